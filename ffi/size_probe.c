@@ -1,0 +1,12 @@
+/* Prints the C sizes of the structs Rust shares with Embree, for the build's layout asserts. */
+#include <stdio.h>
+#include "veach_embree.h"
+
+int main(void) {
+    printf("pub const RTC_RAY: usize = %zu;\n", sizeof(struct RTCRay));
+    printf("pub const RTC_HIT: usize = %zu;\n", sizeof(struct RTCHit));
+    printf("pub const RTC_RAY_HIT: usize = %zu;\n", sizeof(struct RTCRayHit));
+    printf("pub const RTC_RAY_HIT8: usize = %zu;\n", sizeof(struct RTCRayHit8));
+    printf("pub const RTC_RAY_HIT16: usize = %zu;\n", sizeof(struct RTCRayHit16));
+    return 0;
+}

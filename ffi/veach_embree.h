@@ -1,0 +1,25 @@
+/* The one header bindgen reads: the Embree that was found, plus veach's shim.
+ * Every Embree 3 vs 4 difference is behind these functions (see shim.c). */
+#ifndef VEACH_EMBREE_H
+#define VEACH_EMBREE_H
+
+#if VEACH_EMBREE_MAJOR == 4
+#include <embree4/rtcore.h>
+#else
+#include <embree3/rtcore.h>
+#endif
+
+/* Closest hit and any hit for one ray, default context / arguments. */
+void veach_intersect1(RTCScene scene, struct RTCRayHit *rayhit);
+void veach_occluded1(RTCScene scene, struct RTCRay *ray);
+
+/* Packets; `valid` holds -1 (active) or 0 per lane, aligned to the packet size. */
+void veach_intersect8(const int *valid, RTCScene scene, struct RTCRayHit8 *rayhit);
+void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray);
+void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit);
+void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray);
+
+/* Flush-to-zero and denormals-are-zero for the calling thread, as Embree recommends. */
+void veach_enable_flush_to_zero(void);
+
+#endif

@@ -1,0 +1,166 @@
+//! Triangle meshes and sphere sets: checked in Rust, then copied into Embree-owned buffers.
+
+use glam::Vec3;
+
+use super::device::Device;
+use super::error::EmbreeError;
+use super::ray::RAY_MASK;
+use super::sys;
+
+/// A sphere primitive: Embree's `RTC_GEOMETRY_TYPE_SPHERE_POINT`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sphere {
+    pub center: Vec3,
+    pub radius: f32,
+}
+
+pub(crate) fn validate_triangle_mesh(
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+) -> Result<(), EmbreeError> {
+    if positions.is_empty() || triangles.is_empty() {
+        return Err(EmbreeError::EmptyMesh);
+    }
+    if let Some(index) = positions.iter().position(|p| !p.is_finite()) {
+        return Err(EmbreeError::NonFinitePosition {
+            index,
+            position: positions[index].to_array(),
+        });
+    }
+    for (triangle, vertices) in triangles.iter().enumerate() {
+        if let Some(&vertex) = vertices.iter().find(|&&v| v as usize >= positions.len()) {
+            return Err(EmbreeError::IndexOutOfRange {
+                triangle,
+                vertex,
+                vertex_count: positions.len(),
+            });
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn validate_spheres(spheres: &[Sphere]) -> Result<(), EmbreeError> {
+    if spheres.is_empty() {
+        return Err(EmbreeError::NoSpheres);
+    }
+    let invalid = |s: &Sphere| !s.center.is_finite() || !s.radius.is_finite() || s.radius <= 0.0;
+    match spheres.iter().position(invalid) {
+        Some(index) => Err(EmbreeError::InvalidSphere {
+            index,
+            center: spheres[index].center.to_array(),
+            radius: spheres[index].radius,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// An Embree geometry under construction; released on drop (the scene keeps its own reference).
+pub(crate) struct GeometryHandle {
+    raw: sys::RTCGeometry,
+}
+
+impl GeometryHandle {
+    fn new(device: &Device, kind: sys::RTCGeometryType) -> Result<Self, EmbreeError> {
+        // SAFETY: the device is live for the duration of the call.
+        let raw = unsafe { sys::rtcNewGeometry(device.raw(), kind) };
+        device.check("geometry creation")?;
+        if raw.is_null() {
+            return Err(EmbreeError::Embree {
+                operation: "geometry creation",
+                code: "null geometry".into(),
+                message: "rtcNewGeometry returned NULL".into(),
+            });
+        }
+        // SAFETY: raw is a live geometry; every ray carries RAY_MASK.
+        unsafe { sys::rtcSetGeometryMask(raw, RAY_MASK) };
+        Ok(GeometryHandle { raw })
+    }
+
+    pub(crate) fn raw(&self) -> sys::RTCGeometry {
+        self.raw
+    }
+
+    /// Allocates an Embree-owned buffer (padded by Embree for its SIMD loads) and fills it.
+    fn fill_buffer<T: Copy>(
+        &self,
+        device: &Device,
+        kind: sys::RTCBufferType,
+        format: sys::RTCFormat,
+        data: &[T],
+    ) -> Result<(), EmbreeError> {
+        let stride = std::mem::size_of::<T>();
+        // SAFETY: raw is a live geometry; Embree allocates data.len() items of `stride` bytes.
+        let target =
+            unsafe { sys::rtcSetNewGeometryBuffer(self.raw, kind, 0, format, stride, data.len()) };
+        device.check("buffer allocation")?;
+        if target.is_null() {
+            return Err(EmbreeError::Embree {
+                operation: "buffer allocation",
+                code: "null buffer".into(),
+                message: format!("rtcSetNewGeometryBuffer of {} items failed", data.len()),
+            });
+        }
+        // SAFETY: target holds data.len() * stride writable bytes, suitably aligned for T
+        // (Embree aligns its buffers to 16 bytes), and cannot overlap the Rust slice.
+        unsafe { std::ptr::copy_nonoverlapping(data.as_ptr(), target as *mut T, data.len()) };
+        Ok(())
+    }
+
+    fn commit(&self, device: &Device) -> Result<(), EmbreeError> {
+        // SAFETY: raw is a live geometry whose buffers are all set.
+        unsafe { sys::rtcCommitGeometry(self.raw) };
+        device.check("geometry commit")
+    }
+}
+
+impl Drop for GeometryHandle {
+    fn drop(&mut self) {
+        // SAFETY: this handle owns one reference to a live geometry.
+        unsafe { sys::rtcReleaseGeometry(self.raw) };
+    }
+}
+
+pub(crate) fn triangle_mesh(
+    device: &Device,
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+) -> Result<GeometryHandle, EmbreeError> {
+    validate_triangle_mesh(positions, triangles)?;
+    let geometry = GeometryHandle::new(device, sys::RTCGeometryType::RTC_GEOMETRY_TYPE_TRIANGLE)?;
+    let packed: Vec<[f32; 3]> = positions.iter().map(|p| p.to_array()).collect();
+    geometry.fill_buffer(
+        device,
+        sys::RTCBufferType::RTC_BUFFER_TYPE_VERTEX,
+        sys::RTCFormat::RTC_FORMAT_FLOAT3,
+        &packed,
+    )?;
+    geometry.fill_buffer(
+        device,
+        sys::RTCBufferType::RTC_BUFFER_TYPE_INDEX,
+        sys::RTCFormat::RTC_FORMAT_UINT3,
+        triangles,
+    )?;
+    geometry.commit(device)?;
+    Ok(geometry)
+}
+
+pub(crate) fn sphere_set(
+    device: &Device,
+    spheres: &[Sphere],
+) -> Result<GeometryHandle, EmbreeError> {
+    validate_spheres(spheres)?;
+    let geometry =
+        GeometryHandle::new(device, sys::RTCGeometryType::RTC_GEOMETRY_TYPE_SPHERE_POINT)?;
+    let packed: Vec<[f32; 4]> = spheres
+        .iter()
+        .map(|s| [s.center.x, s.center.y, s.center.z, s.radius])
+        .collect();
+    geometry.fill_buffer(
+        device,
+        sys::RTCBufferType::RTC_BUFFER_TYPE_VERTEX,
+        sys::RTCFormat::RTC_FORMAT_FLOAT4,
+        &packed,
+    )?;
+    geometry.commit(device)?;
+    Ok(geometry)
+}

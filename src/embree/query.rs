@@ -1,0 +1,216 @@
+//! Ray queries on a committed scene: single rays, packets of 8 or 16, and batches.
+//!
+//! Tracing does no error checks: the inputs were validated when the scene was built.
+
+use glam::Vec3;
+
+use super::ray::{
+    hit_from_parts, hit_from_single, raw_ray, raw_ray_hit, Hit, RawHitLane, Ray, RAY_MASK,
+};
+use super::scene::Scene;
+use super::sys;
+
+/// Lanes per packet used by the batch queries.
+pub const BATCH_PACKET_WIDTH: usize = 8;
+
+/// Embree's per-lane validity flags, aligned for the widest packet.
+#[repr(C, align(64))]
+struct ValidMask([i32; 16]);
+
+impl ValidMask {
+    fn new(active: &[bool]) -> Self {
+        let mut mask = ValidMask([0; 16]);
+        for (lane, &on) in active.iter().enumerate() {
+            mask.0[lane] = if on { -1 } else { 0 };
+        }
+        mask
+    }
+}
+
+/// One of Embree's struct-of-arrays packet layouts.
+trait Packet {
+    type RayHit: Default;
+    type Ray: Default;
+    fn set_ray(packet: &mut Self::Ray, lane: usize, ray: &Ray);
+    fn ray_of(packet: &mut Self::RayHit) -> &mut Self::Ray;
+    fn hit(packet: &Self::RayHit, lane: usize) -> Option<Hit>;
+    fn occluded(packet: &Self::Ray, lane: usize) -> bool;
+    fn intersect(scene: &Scene, valid: &ValidMask, packet: &mut Self::RayHit);
+    fn occlude(scene: &Scene, valid: &ValidMask, packet: &mut Self::Ray);
+}
+
+macro_rules! packet_layout {
+    ($name:ident, $ray_hit:ty, $ray:ty, $intersect:ident, $occluded:ident) => {
+        struct $name;
+
+        impl Packet for $name {
+            type RayHit = $ray_hit;
+            type Ray = $ray;
+
+            fn set_ray(packet: &mut $ray, lane: usize, ray: &Ray) {
+                packet.org_x[lane] = ray.origin.x;
+                packet.org_y[lane] = ray.origin.y;
+                packet.org_z[lane] = ray.origin.z;
+                packet.tnear[lane] = ray.tnear;
+                packet.dir_x[lane] = ray.direction.x;
+                packet.dir_y[lane] = ray.direction.y;
+                packet.dir_z[lane] = ray.direction.z;
+                packet.time[lane] = 0.0;
+                packet.tfar[lane] = ray.tfar;
+                packet.mask[lane] = RAY_MASK;
+            }
+
+            fn ray_of(packet: &mut $ray_hit) -> &mut $ray {
+                packet.hit.geomID = [sys::INVALID_GEOMETRY_ID; _];
+                &mut packet.ray
+            }
+
+            fn hit(packet: &$ray_hit, lane: usize) -> Option<Hit> {
+                let hit = &packet.hit;
+                hit_from_parts(
+                    packet.ray.tfar[lane],
+                    RawHitLane {
+                        geometry: hit.geomID[lane],
+                        primitive: hit.primID[lane],
+                        u: hit.u[lane],
+                        v: hit.v[lane],
+                        normal: Vec3::new(hit.Ng_x[lane], hit.Ng_y[lane], hit.Ng_z[lane]),
+                    },
+                )
+            }
+
+            fn occluded(packet: &$ray, lane: usize) -> bool {
+                packet.tfar[lane] == f32::NEG_INFINITY
+            }
+
+            fn intersect(scene: &Scene, valid: &ValidMask, packet: &mut $ray_hit) {
+                // SAFETY: the scene is committed and immutable; `valid` is 64-byte aligned and
+                // `packet` is a properly aligned packet of the width the function expects.
+                unsafe { sys::$intersect(valid.0.as_ptr(), scene.raw(), packet) }
+            }
+
+            fn occlude(scene: &Scene, valid: &ValidMask, packet: &mut $ray) {
+                // SAFETY: as for `intersect`.
+                unsafe { sys::$occluded(valid.0.as_ptr(), scene.raw(), packet) }
+            }
+        }
+    };
+}
+
+packet_layout!(
+    Packet8,
+    sys::RTCRayHit8,
+    sys::RTCRay8,
+    veach_intersect8,
+    veach_occluded8
+);
+packet_layout!(
+    Packet16,
+    sys::RTCRayHit16,
+    sys::RTCRay16,
+    veach_intersect16,
+    veach_occluded16
+);
+
+impl Scene {
+    /// The closest hit along `ray` within `[tnear, tfar]`.
+    pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        let mut ray_hit = raw_ray_hit(ray);
+        // SAFETY: the scene is committed and immutable; ray_hit is a valid RTCRayHit.
+        unsafe { sys::veach_intersect1(self.raw(), &mut ray_hit) };
+        hit_from_single(&ray_hit)
+    }
+
+    /// Whether anything blocks `ray` within `[tnear, tfar]`.
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        let mut raw = raw_ray(ray);
+        // SAFETY: the scene is committed and immutable; raw is a valid RTCRay.
+        unsafe { sys::veach_occluded1(self.raw(), &mut raw) };
+        raw.tfar == f32::NEG_INFINITY
+    }
+
+    /// Closest hits for 8 rays; inactive lanes give `None`.
+    pub fn intersect8(&self, rays: &[Ray; 8], active: &[bool; 8]) -> [Option<Hit>; 8] {
+        let mut hits = [None; 8];
+        intersect_packet::<Packet8>(self, rays, active, &mut hits);
+        hits
+    }
+
+    /// Occlusion for 8 rays; inactive lanes give `false`.
+    pub fn occluded8(&self, rays: &[Ray; 8], active: &[bool; 8]) -> [bool; 8] {
+        let mut occluded = [false; 8];
+        occluded_packet::<Packet8>(self, rays, active, &mut occluded);
+        occluded
+    }
+
+    /// Closest hits for 16 rays; inactive lanes give `None`.
+    pub fn intersect16(&self, rays: &[Ray; 16], active: &[bool; 16]) -> [Option<Hit>; 16] {
+        let mut hits = [None; 16];
+        intersect_packet::<Packet16>(self, rays, active, &mut hits);
+        hits
+    }
+
+    /// Occlusion for 16 rays; inactive lanes give `false`.
+    pub fn occluded16(&self, rays: &[Ray; 16], active: &[bool; 16]) -> [bool; 16] {
+        let mut occluded = [false; 16];
+        occluded_packet::<Packet16>(self, rays, active, &mut occluded);
+        occluded
+    }
+
+    /// Closest hits for any number of rays, traced in packets of `BATCH_PACKET_WIDTH`.
+    pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
+        assert_eq!(rays.len(), hits.len(), "one hit slot per ray");
+        let active = [true; BATCH_PACKET_WIDTH];
+        for (ray_chunk, hit_chunk) in rays
+            .chunks(BATCH_PACKET_WIDTH)
+            .zip(hits.chunks_mut(BATCH_PACKET_WIDTH))
+        {
+            intersect_packet::<Packet8>(self, ray_chunk, &active[..ray_chunk.len()], hit_chunk);
+        }
+    }
+
+    /// Occlusion for any number of rays, traced in packets of `BATCH_PACKET_WIDTH`.
+    pub fn occluded_batch(&self, rays: &[Ray], occluded: &mut [bool]) {
+        assert_eq!(rays.len(), occluded.len(), "one result slot per ray");
+        let active = [true; BATCH_PACKET_WIDTH];
+        for (ray_chunk, out_chunk) in rays
+            .chunks(BATCH_PACKET_WIDTH)
+            .zip(occluded.chunks_mut(BATCH_PACKET_WIDTH))
+        {
+            occluded_packet::<Packet8>(self, ray_chunk, &active[..ray_chunk.len()], out_chunk);
+        }
+    }
+}
+
+/// Traces up to one packet of rays; `rays`, `active` and `hits` have the same length.
+fn intersect_packet<P: Packet>(
+    scene: &Scene,
+    rays: &[Ray],
+    active: &[bool],
+    hits: &mut [Option<Hit>],
+) {
+    let mut packet = P::RayHit::default();
+    let ray_lanes = P::ray_of(&mut packet);
+    for (lane, ray) in rays.iter().enumerate() {
+        P::set_ray(ray_lanes, lane, ray);
+    }
+    P::intersect(scene, &ValidMask::new(active), &mut packet);
+    for (lane, hit) in hits.iter_mut().enumerate() {
+        *hit = if active[lane] {
+            P::hit(&packet, lane)
+        } else {
+            None
+        };
+    }
+}
+
+fn occluded_packet<P: Packet>(scene: &Scene, rays: &[Ray], active: &[bool], occluded: &mut [bool]) {
+    let mut packet = P::Ray::default();
+    for (lane, ray) in rays.iter().enumerate() {
+        P::set_ray(&mut packet, lane, ray);
+    }
+    P::occlude(scene, &ValidMask::new(active), &mut packet);
+    for (lane, out) in occluded.iter_mut().enumerate() {
+        *out = active[lane] && P::occluded(&packet, lane);
+    }
+}

@@ -1,0 +1,120 @@
+//! Rays handed to Embree and the hits it returns.
+
+use glam::Vec3;
+
+use super::sys;
+
+/// Every ray carries this mask and every geometry accepts it.
+pub const RAY_MASK: u32 = u32::MAX;
+
+/// A ray segment `origin + t * direction` for `t` in `[tnear, tfar]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ray {
+    pub origin: Vec3,
+    pub direction: Vec3,
+    pub tnear: f32,
+    pub tfar: f32,
+}
+
+impl Ray {
+    /// A ray from `origin` to infinity.
+    pub fn new(origin: Vec3, direction: Vec3) -> Self {
+        Self::segment(origin, direction, 0.0, f32::INFINITY)
+    }
+
+    pub fn segment(origin: Vec3, direction: Vec3, tnear: f32, tfar: f32) -> Self {
+        Ray {
+            origin,
+            direction,
+            tnear,
+            tfar,
+        }
+    }
+
+    pub fn at(&self, t: f32) -> Vec3 {
+        self.origin + t * self.direction
+    }
+}
+
+/// Index of a geometry within its scene, in the order it was added.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GeometryId(pub u32);
+
+/// The closest intersection found along a ray.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hit {
+    pub t: f32,
+    pub geometry: GeometryId,
+    /// Triangle or sphere index within the geometry.
+    pub primitive: u32,
+    /// Barycentric coordinates: the hit is (1 − u − v)·v0 + u·v1 + v·v2 on a triangle.
+    pub u: f32,
+    pub v: f32,
+    /// Unit geometric normal; on triangles it faces the side where the winding is counter-clockwise.
+    pub geometric_normal: Vec3,
+}
+
+pub(crate) fn raw_ray(ray: &Ray) -> sys::RTCRay {
+    sys::RTCRay {
+        org_x: ray.origin.x,
+        org_y: ray.origin.y,
+        org_z: ray.origin.z,
+        tnear: ray.tnear,
+        dir_x: ray.direction.x,
+        dir_y: ray.direction.y,
+        dir_z: ray.direction.z,
+        time: 0.0,
+        tfar: ray.tfar,
+        mask: RAY_MASK,
+        id: 0,
+        flags: 0,
+    }
+}
+
+pub(crate) fn raw_ray_hit(ray: &Ray) -> sys::RTCRayHit {
+    let mut ray_hit = sys::RTCRayHit {
+        ray: raw_ray(ray),
+        ..Default::default()
+    };
+    ray_hit.hit.geomID = sys::INVALID_GEOMETRY_ID;
+    ray_hit.hit.primID = sys::INVALID_GEOMETRY_ID;
+    ray_hit
+}
+
+/// The hit in an answered ray, if Embree found one.
+pub(crate) fn hit_from_parts(tfar: f32, hit: RawHitLane) -> Option<Hit> {
+    if hit.geometry == sys::INVALID_GEOMETRY_ID {
+        return None;
+    }
+    Some(Hit {
+        t: tfar,
+        geometry: GeometryId(hit.geometry),
+        primitive: hit.primitive,
+        u: hit.u,
+        v: hit.v,
+        geometric_normal: hit.normal.normalize(),
+    })
+}
+
+/// One lane of Embree's hit record, whatever the packet width.
+pub(crate) struct RawHitLane {
+    pub geometry: u32,
+    pub primitive: u32,
+    pub u: f32,
+    pub v: f32,
+    pub normal: Vec3,
+}
+
+pub(crate) fn hit_from_single(ray_hit: &sys::RTCRayHit) -> Option<Hit> {
+    let hit = &ray_hit.hit;
+    hit_from_parts(
+        ray_hit.ray.tfar,
+        RawHitLane {
+            geometry: hit.geomID,
+            primitive: hit.primID,
+            u: hit.u,
+            v: hit.v,
+            normal: Vec3::new(hit.Ng_x, hit.Ng_y, hit.Ng_z),
+        },
+    )
+}

@@ -1,0 +1,105 @@
+//! `SceneBuilder` (mutable, one thread) → `commit()` → `Scene` (immutable, shared by all threads).
+
+use glam::Vec3;
+
+use super::device::Device;
+use super::error::EmbreeError;
+use super::geometry::{self, GeometryHandle, Sphere};
+use super::ray::GeometryId;
+use super::sys;
+
+/// One reference to an Embree scene, released on drop.
+struct SceneHandle {
+    raw: sys::RTCScene,
+    // Keeps the device (and its error callback's log) alive as long as the scene.
+    device: Device,
+}
+
+impl Drop for SceneHandle {
+    fn drop(&mut self) {
+        // SAFETY: this handle owns one reference to a live scene.
+        unsafe { sys::rtcReleaseScene(self.raw) };
+    }
+}
+
+/// Collects geometry for a scene. Not `Send` or `Sync`: it is built on one thread.
+pub struct SceneBuilder {
+    handle: SceneHandle,
+    geometry_count: u32,
+}
+
+impl SceneBuilder {
+    pub fn new(device: &Device) -> Result<Self, EmbreeError> {
+        // SAFETY: the device is live for the duration of the call.
+        let raw = unsafe { sys::rtcNewScene(device.raw()) };
+        device.check("scene creation")?;
+        Ok(SceneBuilder {
+            handle: SceneHandle {
+                raw,
+                device: device.clone(),
+            },
+            geometry_count: 0,
+        })
+    }
+
+    /// Adds a triangle mesh; triangles wound counter-clockwise face their geometric normal.
+    pub fn add_triangle_mesh(
+        &mut self,
+        positions: &[Vec3],
+        triangles: &[[u32; 3]],
+    ) -> Result<GeometryId, EmbreeError> {
+        let geometry = geometry::triangle_mesh(&self.handle.device, positions, triangles)?;
+        self.attach(geometry)
+    }
+
+    /// Adds a set of spheres as one geometry; `Hit::primitive` is the sphere's index.
+    pub fn add_spheres(&mut self, spheres: &[Sphere]) -> Result<GeometryId, EmbreeError> {
+        let geometry = geometry::sphere_set(&self.handle.device, spheres)?;
+        self.attach(geometry)
+    }
+
+    fn attach(&mut self, geometry: GeometryHandle) -> Result<GeometryId, EmbreeError> {
+        let id = self.geometry_count;
+        if id == sys::INVALID_GEOMETRY_ID {
+            return Err(EmbreeError::TooManyGeometries(id as usize));
+        }
+        // SAFETY: scene and geometry are live; ids are given densely from 0 so the id is unused.
+        unsafe { sys::rtcAttachGeometryByID(self.handle.raw, geometry.raw(), id) };
+        self.handle.device.check("geometry attach")?;
+        self.geometry_count += 1;
+        Ok(GeometryId(id))
+    }
+
+    /// Builds the acceleration structure; the scene can no longer change after this.
+    pub fn commit(self) -> Result<Scene, EmbreeError> {
+        // SAFETY: the scene is live and only this thread can reach it.
+        unsafe { sys::rtcCommitScene(self.handle.raw) };
+        self.handle.device.check("scene commit")?;
+        Ok(Scene {
+            handle: self.handle,
+            geometry_count: self.geometry_count,
+        })
+    }
+}
+
+/// A committed scene: immutable, traced from any number of threads at once.
+pub struct Scene {
+    handle: SceneHandle,
+    geometry_count: u32,
+}
+
+// SAFETY: Embree allows a committed scene to be used and released from any thread, and
+// `Scene` exposes no way to modify it.
+unsafe impl Send for Scene {}
+// SAFETY: rtcIntersect*/rtcOccluded* on a committed, unmodified scene are thread-safe.
+unsafe impl Sync for Scene {}
+
+impl Scene {
+    pub(crate) fn raw(&self) -> sys::RTCScene {
+        self.handle.raw
+    }
+
+    pub fn geometry_count(&self) -> u32 {
+        self.geometry_count
+    }
+}
