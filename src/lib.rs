@@ -1,3 +1,8 @@
 //! veach: direct illumination with multiple importance sampling over Intel Embree.
 
+pub mod bench_rays;
 pub mod embree;
+pub mod frame;
+pub mod output;
+pub mod sampling;
+pub mod scene;

@@ -1,0 +1,35 @@
+//! Warps from the unit square to directions, in a local frame whose z axis is the normal.
+
+use glam::{Vec2, Vec3};
+use std::f32::consts::{FRAC_1_PI, PI};
+
+/// A direction with the density it was drawn from (per steradian).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DirectionSample {
+    pub direction: Vec3,
+    pub pdf_solid_angle: f32,
+}
+
+/// Cosine-weighted hemisphere around +z (Malley's method over a concentric disk).
+pub fn cosine_hemisphere(u: Vec2) -> DirectionSample {
+    let disk = concentric_disk(u);
+    let z = (1.0 - disk.length_squared()).max(0.0).sqrt();
+    DirectionSample {
+        direction: Vec3::new(disk.x, disk.y, z),
+        pdf_solid_angle: z * FRAC_1_PI,
+    }
+}
+
+/// Shirley–Chiu concentric map of [0,1)² onto the unit disk.
+pub fn concentric_disk(u: Vec2) -> Vec2 {
+    let offset = 2.0 * u - Vec2::ONE;
+    if offset == Vec2::ZERO {
+        return Vec2::ZERO;
+    }
+    let (radius, theta) = if offset.x.abs() > offset.y.abs() {
+        (offset.x, PI / 4.0 * (offset.y / offset.x))
+    } else {
+        (offset.y, PI / 2.0 - PI / 4.0 * (offset.x / offset.y))
+    };
+    radius * Vec2::new(theta.cos(), theta.sin())
+}
