@@ -89,14 +89,18 @@ fn measure(
     let mut mrays_per_second = Vec::new();
     for &threads in &options.thread_counts {
         let pool = tracing_thread_pool(threads).expect("a rayon pool can be built");
+        let pass = || {
+            pool.install(|| {
+                rays.par_chunks(1024)
+                    .map(|chunk| answer(scene, kind, form, chunk))
+                    .sum()
+            })
+        };
+        answered = pass(); // untimed: starts the pool's threads and warms the caches
         let mut seconds: Vec<f64> = (0..options.repeats.max(1))
             .map(|_| {
                 let start = Instant::now();
-                answered = pool.install(|| {
-                    rays.par_chunks(1024)
-                        .map(|chunk| answer(scene, kind, form, chunk))
-                        .sum()
-                });
+                std::hint::black_box(pass());
                 start.elapsed().as_secs_f64()
             })
             .collect();

@@ -164,3 +164,34 @@ pub(crate) fn sphere_set(
     geometry.commit(device)?;
     Ok(geometry)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embree_errors_come_back_with_embrees_message() {
+        let device = Device::new().unwrap();
+        let geometry =
+            GeometryHandle::new(&device, sys::RTCGeometryType::RTC_GEOMETRY_TYPE_TRIANGLE).unwrap();
+        // Float triangle indices: Embree rejects the buffer and reports why through the callback.
+        let indices = [[0.0f32, 1.0, 2.0]];
+        let result = geometry.fill_buffer(
+            &device,
+            sys::RTCBufferType::RTC_BUFFER_TYPE_INDEX,
+            sys::RTCFormat::RTC_FORMAT_FLOAT3,
+            &indices,
+        );
+        match result {
+            Err(EmbreeError::Embree {
+                operation, message, ..
+            }) => {
+                assert_eq!(operation, "buffer allocation");
+                assert!(message.contains("format"), "message: {message}");
+            }
+            other => panic!("expected an Embree error, got {other:?}"),
+        }
+        // The error was taken: the device is clean again.
+        assert_eq!(device.check("after"), Ok(()));
+    }
+}

@@ -1,0 +1,121 @@
+//! `veach gen-mesh` and `veach bench-rays` as a user runs them.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn veach(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_veach"))
+        .args(args)
+        .output()
+        .expect("veach runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("veach-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr_line(output: &Output) -> String {
+    let text = String::from_utf8_lossy(&output.stderr)
+        .trim_end()
+        .to_string();
+    assert_eq!(text.lines().count(), 1, "one error line, got: {text}");
+    text
+}
+
+#[test]
+fn generated_mesh_is_benchmarked_for_every_kind_and_form() {
+    let dir = scratch("bench");
+    let mesh = dir.join("terrain.obj");
+    let made = veach(&[
+        "gen-mesh",
+        "terrain",
+        "--triangles",
+        "5000",
+        "-o",
+        mesh.to_str().unwrap(),
+    ]);
+    assert!(made.status.success(), "{made:?}");
+    assert!(String::from_utf8_lossy(&made.stdout).contains("5000 triangles"));
+
+    let out = veach(&[
+        "bench-rays",
+        mesh.to_str().unwrap(),
+        "--threads",
+        "2",
+        "--image-side",
+        "32",
+        "--repeats",
+        "1",
+    ]);
+    assert!(out.status.success(), "{out:?}");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("5000 triangles") && text.contains("Embree build"),
+        "{text}"
+    );
+    assert!(
+        text.contains("1 thr Mrays/s") && text.contains("2 thr Mrays/s"),
+        "{text}"
+    );
+    for kind in ["primary", "secondary", "shadow"] {
+        for form in ["single", "packet8", "packet16"] {
+            let row = text
+                .lines()
+                .find(|l| l.starts_with(kind) && l.split_whitespace().nth(1) == Some(form))
+                .unwrap_or_else(|| panic!("no {kind} {form} row in {text}"));
+            let figures: Vec<f64> = row
+                .split_whitespace()
+                .skip(4)
+                .map(|f| f.parse().unwrap())
+                .collect();
+            assert_eq!(figures.len(), 2, "{row}");
+            assert!(figures.iter().all(|&m| m > 0.0 && m.is_finite()), "{row}");
+        }
+    }
+    // Primary rays of the framed camera mostly hit the terrain.
+    let primary = text.lines().find(|l| l.starts_with("primary")).unwrap();
+    let hit_percent: f64 = primary.split_whitespace().nth(3).unwrap().parse().unwrap();
+    assert!(hit_percent > 50.0, "{primary}");
+}
+
+#[test]
+fn bad_meshes_give_one_error_line_naming_the_file() {
+    let dir = scratch("bad");
+    let missing = dir.join("missing.obj");
+    let broken = dir.join("broken.obj");
+    std::fs::write(&broken, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap();
+    let empty = dir.join("empty.obj");
+    std::fs::write(&empty, "# nothing here\nv 0 0 0\n").unwrap();
+    let nan = dir.join("nan.obj");
+    std::fs::write(&nan, "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    for path in [&missing, &broken, &empty, &nan] {
+        let out = veach(&["bench-rays", path.to_str().unwrap(), "--image-side", "8"]);
+        assert!(!out.status.success(), "{path:?} should fail");
+        let line = stderr_line(&out);
+        assert!(
+            line.starts_with("veach: ") && line.contains(path.to_str().unwrap()),
+            "{line}"
+        );
+        assert!(!line.contains("panicked"), "{line}");
+    }
+}
+
+#[test]
+fn failed_mesh_write_leaves_no_file() {
+    let dir = scratch("nowrite");
+    let target = dir.join("no-such-folder").join("mesh.obj");
+    let out = veach(&[
+        "gen-mesh",
+        "terrain",
+        "--triangles",
+        "100",
+        "-o",
+        target.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(stderr_line(&out).contains("mesh.obj"));
+    assert!(!target.exists());
+}
