@@ -1,0 +1,93 @@
+//! Materials: each evaluates f(ωo, ωi), samples ωi and gives the pdf of ωi, in a local frame
+//! whose z axis is the shading normal. All are two-sided and reflect only.
+
+mod diffuse;
+mod ggx;
+mod ward;
+
+pub use diffuse::Diffuse;
+pub use ggx::Ggx;
+pub use ward::Ward;
+
+use glam::{Vec2, Vec3};
+
+use crate::color::Rgb;
+
+/// A sampled incident direction with the BSDF value and density that go with it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BsdfSample {
+    pub wi: Vec3,
+    pub f: Rgb,
+    pub pdf_solid_angle: f32,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Material {
+    Diffuse(Diffuse),
+    Ward(Ward),
+    Ggx(Ggx),
+}
+
+/// Mirrors a direction into the upper hemisphere when ωo is below it (two-sidedness).
+fn to_upper(w: Vec3, flip: bool) -> Vec3 {
+    if flip {
+        Vec3::new(w.x, w.y, -w.z)
+    } else {
+        w
+    }
+}
+
+impl Material {
+    /// f(ωo, ωi); zero unless both directions are on the same side of the surface.
+    pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        if wo.z * wi.z <= 0.0 {
+            return Rgb::ZERO;
+        }
+        let flip = wo.z < 0.0;
+        let (wo, wi) = (to_upper(wo, flip), to_upper(wi, flip));
+        match self {
+            Material::Diffuse(m) => m.eval(wo, wi),
+            Material::Ward(m) => m.eval(wo, wi),
+            Material::Ggx(m) => m.eval(wo, wi),
+        }
+    }
+
+    /// Density (per steradian) with which `sample` returns ωi.
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        if wo.z * wi.z <= 0.0 {
+            return 0.0;
+        }
+        let flip = wo.z < 0.0;
+        let (wo, wi) = (to_upper(wo, flip), to_upper(wi, flip));
+        match self {
+            Material::Diffuse(m) => m.pdf(wo, wi),
+            Material::Ward(m) => m.pdf(wo, wi),
+            Material::Ggx(m) => m.pdf(wo, wi),
+        }
+    }
+
+    /// Draws ωi from two uniform numbers (and a third to choose a lobe); `None` when the
+    /// drawn direction falls below the surface (that mass is what the pdf does not cover).
+    pub fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
+        if wo.z == 0.0 {
+            return None;
+        }
+        let flip = wo.z < 0.0;
+        let wo_upper = to_upper(wo, flip);
+        let wi_upper = match self {
+            Material::Diffuse(m) => m.sample(u),
+            Material::Ward(m) => m.sample(wo_upper, u, u_lobe),
+            Material::Ggx(m) => m.sample(wo_upper, u),
+        };
+        if wi_upper.z <= 0.0 {
+            return None;
+        }
+        let wi = to_upper(wi_upper, flip);
+        let pdf_solid_angle = self.pdf(wo, wi);
+        (pdf_solid_angle > 0.0).then(|| BsdfSample {
+            wi,
+            f: self.eval(wo, wi),
+            pdf_solid_angle,
+        })
+    }
+}
