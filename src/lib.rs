@@ -5,6 +5,7 @@ pub mod bsdf;
 pub mod color;
 pub mod embree;
 pub mod frame;
+pub mod light;
 pub mod output;
 pub mod sampling;
 pub mod scene;

@@ -33,3 +33,9 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
     };
     radius * Vec2::new(theta.cos(), theta.sin())
 }
+
+/// Uniform barycentric coordinates (b1, b2) on a triangle: x = (1 − b1 − b2)·p0 + b1·p1 + b2·p2.
+pub fn uniform_triangle(u: Vec2) -> Vec2 {
+    let root = u.x.sqrt();
+    Vec2::new(1.0 - root, u.y * root)
+}

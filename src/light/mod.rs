@@ -1,0 +1,80 @@
+//! Emitters: area triangles, spheres and points, each able to sample a direction toward
+//! itself from a shading point and to give the density of a direction that reached it.
+
+mod point;
+mod selection;
+mod sphere;
+mod triangle;
+
+pub use point::PointLight;
+pub use selection::{LightSelection, LightSet, SelectedLight};
+pub use sphere::SphereLight;
+pub use triangle::{TriangleLight, TriangleSampling};
+
+use glam::{Vec2, Vec3};
+
+use crate::color::Rgb;
+
+/// A direction toward a point on an emitter, as seen from a shading point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightSample {
+    /// Unit direction from the shading point toward the light.
+    pub direction: Vec3,
+    /// Distance to the sampled point along `direction`.
+    pub distance: f32,
+    /// Radiance arriving along `direction` (for a point light: intensity / distance²).
+    pub radiance: Rgb,
+    /// Density per steradian of this emitter's sampler; 1 for a delta light.
+    pub pdf_solid_angle: f32,
+    pub is_delta: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Emitter {
+    Triangle(TriangleLight),
+    Sphere(SphereLight),
+    Point(PointLight),
+}
+
+impl Emitter {
+    pub fn sample(&self, reference: Vec3, u: Vec2, mode: TriangleSampling) -> Option<LightSample> {
+        match self {
+            Emitter::Triangle(light) => light.sample(reference, u, mode),
+            Emitter::Sphere(light) => light.sample(reference, u),
+            Emitter::Point(light) => light.sample(reference),
+        }
+    }
+
+    /// Density with which `sample` would produce `direction`, which reaches the emitter at `point`.
+    pub fn pdf_solid_angle(
+        &self,
+        reference: Vec3,
+        direction: Vec3,
+        point: Vec3,
+        mode: TriangleSampling,
+    ) -> f32 {
+        match self {
+            Emitter::Triangle(light) => light.pdf_solid_angle(reference, direction, point, mode),
+            Emitter::Sphere(light) => light.pdf_solid_angle(reference),
+            Emitter::Point(_) => 0.0,
+        }
+    }
+
+    /// Radiance leaving the emitter toward −`direction` when a ray along `direction` hits it.
+    pub fn radiance(&self, direction: Vec3) -> Rgb {
+        match self {
+            Emitter::Triangle(light) => light.radiance(direction),
+            Emitter::Sphere(light) => light.radiance,
+            Emitter::Point(_) => Rgb::ZERO,
+        }
+    }
+
+    /// Emitted power in luminance units, for selecting lights in proportion to it.
+    pub fn power(&self) -> f32 {
+        match self {
+            Emitter::Triangle(light) => light.power(),
+            Emitter::Sphere(light) => light.power(),
+            Emitter::Point(light) => light.power(),
+        }
+    }
+}
