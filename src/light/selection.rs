@@ -5,7 +5,17 @@ use glam::{Vec2, Vec3};
 use super::{Emitter, LightSample, TriangleSampling};
 use crate::sampling::Discrete;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Deserialize,
+    serde::Serialize,
+    clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum LightSelection {
     /// In proportion to each emitter's power.

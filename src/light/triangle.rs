@@ -9,7 +9,17 @@ use crate::color::{luminance, Rgb};
 use crate::sampling::warp;
 
 /// How a triangle light picks its points.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Deserialize,
+    serde::Serialize,
+    clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum TriangleSampling {
     /// Uniform in area; the pdf is converted to solid angle, ‖x − y‖² / (A cos θy).

@@ -1,4 +1,4 @@
-//! Triangle meshes and loading them from OBJ files with tobj.
+//! Triangle meshes and loading them from OBJ/MTL files with tobj.
 
 use std::path::{Path, PathBuf};
 
@@ -22,19 +22,40 @@ impl TriangleMesh {
                 .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p))),
         )
     }
+
+    pub fn triangle(&self, index: usize) -> [Vec3; 3] {
+        self.triangles[index].map(|v| self.positions[v as usize])
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
-#[error("{}: {message}", path.display())]
+#[error("{}{}: {message}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
 pub struct MeshError {
     pub path: PathBuf,
+    pub line: Option<usize>,
     pub message: String,
 }
 
-/// Loads every object of an OBJ file into one mesh (polygons triangulated).
-pub fn load_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let error = |message: String| MeshError {
+/// One object of an OBJ file with the index of its MTL material, if any.
+#[derive(Debug, Clone)]
+pub struct ObjModel {
+    pub name: String,
+    pub mesh: TriangleMesh,
+    pub material: Option<usize>,
+}
+
+/// The objects of an OBJ file and the materials of its MTL library.
+#[derive(Debug, Clone)]
+pub struct ObjFile {
+    pub models: Vec<ObjModel>,
+    pub materials: Vec<tobj::Material>,
+}
+
+/// Loads every object of an OBJ file (polygons triangulated) with its MTL materials.
+pub fn load_obj_file(path: &Path) -> Result<ObjFile, MeshError> {
+    let error = |line: Option<usize>, message: String| MeshError {
         path: path.to_path_buf(),
+        line,
         message,
     };
     let options = tobj::LoadOptions {
@@ -43,31 +64,101 @@ pub fn load_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
         ignore_points: true,
         ignore_lines: true,
     };
-    let (models, _materials) =
-        tobj::load_obj(path, &options).map_err(|e| error(format!("cannot load OBJ: {e}")))?;
-    let mut mesh = TriangleMesh::default();
-    let has_normals = !models.is_empty() && models.iter().all(|m| !m.mesh.normals.is_empty());
-    let mut normals = Vec::new();
-    for model in &models {
-        let base = mesh.positions.len() as u32;
-        mesh.positions
-            .extend(model.mesh.positions.chunks_exact(3).map(Vec3::from_slice));
-        if has_normals {
-            normals.extend(model.mesh.normals.chunks_exact(3).map(Vec3::from_slice));
+    let (models, materials) = tobj::load_obj(path, &options).map_err(|e| {
+        let text = std::fs::read_to_string(path).unwrap_or_default();
+        match first_bad_face(&text) {
+            Some(bad) => error(Some(bad.line), format!("bad face: {}", bad.reason)),
+            None => error(None, format!("cannot load OBJ: {e}")),
         }
-        mesh.triangles.extend(
-            model
-                .mesh
+    })?;
+    let materials = materials.map_err(|e| error(None, format!("cannot load its MTL: {e}")))?;
+    let models: Vec<ObjModel> = models.into_iter().map(obj_model).collect();
+    if models.iter().all(|m| m.mesh.triangles.is_empty()) {
+        return Err(error(None, "the OBJ file has no faces".into()));
+    }
+    Ok(ObjFile { models, materials })
+}
+
+fn obj_model(model: tobj::Model) -> ObjModel {
+    let mesh = &model.mesh;
+    let normals = (!mesh.normals.is_empty() && mesh.normals.len() == mesh.positions.len())
+        .then(|| mesh.normals.chunks_exact(3).map(Vec3::from_slice).collect());
+    ObjModel {
+        name: model.name,
+        material: mesh.material_id,
+        mesh: TriangleMesh {
+            positions: mesh
+                .positions
+                .chunks_exact(3)
+                .map(Vec3::from_slice)
+                .collect(),
+            triangles: mesh
                 .indices
                 .chunks_exact(3)
-                .map(|t| [base + t[0], base + t[1], base + t[2]]),
-        );
+                .map(|t| [t[0], t[1], t[2]])
+                .collect(),
+            normals,
+        },
     }
-    if mesh.triangles.is_empty() {
-        return Err(error("the OBJ file has no faces".into()));
+}
+
+/// Loads every object of an OBJ file into one mesh, without materials (for benchmarks).
+pub fn load_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
+    let file = load_obj_file(path)?;
+    let has_normals = file.models.iter().all(|m| m.mesh.normals.is_some());
+    let mut merged = TriangleMesh::default();
+    let mut normals = Vec::new();
+    for model in &file.models {
+        let base = merged.positions.len() as u32;
+        merged.positions.extend(&model.mesh.positions);
+        normals.extend(model.mesh.normals.iter().flatten());
+        merged
+            .triangles
+            .extend(model.mesh.triangles.iter().map(|t| t.map(|v| v + base)));
     }
-    mesh.normals = has_normals.then_some(normals);
-    Ok(mesh)
+    merged.normals = has_normals.then_some(normals);
+    Ok(merged)
+}
+
+/// A face line that tobj cannot use, found again to name its line.
+struct BadFace {
+    line: usize,
+    reason: String,
+}
+
+fn first_bad_face(text: &str) -> Option<BadFace> {
+    let mut vertices = 0i64;
+    for (number, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => vertices += 1,
+            Some("f") => {
+                let corners: Vec<&str> = words.collect();
+                let bad = |reason: String| {
+                    Some(BadFace {
+                        line: number + 1,
+                        reason,
+                    })
+                };
+                if corners.len() < 3 {
+                    return bad(format!("{} corners, a face needs 3", corners.len()));
+                }
+                for corner in corners {
+                    let index = corner.split('/').next().unwrap_or("");
+                    match index.parse::<i64>() {
+                        Ok(i) if i > 0 && i <= vertices => {}
+                        Ok(i) if i < 0 && -i <= vertices => {}
+                        Ok(i) => {
+                            return bad(format!("vertex {i} does not exist ({vertices} so far)"))
+                        }
+                        Err(_) => return bad(format!("{corner:?} is not a vertex index")),
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
 /// Writes `mesh` as OBJ; a failed write leaves no partial file.

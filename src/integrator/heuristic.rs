@@ -1,0 +1,114 @@
+//! MIS weights for two techniques (Veach & Guibas 1995), from each one's n_i · p_i.
+
+/// A heuristic as named in scene files and on the command line.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum HeuristicName {
+    Balance,
+    Power,
+    Maximum,
+    Cutoff,
+    Average,
+}
+
+pub const DEFAULT_POWER_BETA: f32 = 2.0;
+pub const DEFAULT_CUTOFF_ALPHA: f32 = 0.1;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Heuristic {
+    Balance,
+    /// Exponent β.
+    Power(f32),
+    Maximum,
+    /// Techniques below α · the largest n·p are dropped; the rest are balanced.
+    Cutoff(f32),
+    /// w = 1/2 for each technique that can produce the sample: the lecture's bad baseline.
+    Average,
+}
+
+impl Heuristic {
+    pub fn new(name: HeuristicName, power_beta: f32, cutoff_alpha: f32) -> Self {
+        match name {
+            HeuristicName::Balance => Heuristic::Balance,
+            HeuristicName::Power => Heuristic::Power(power_beta),
+            HeuristicName::Maximum => Heuristic::Maximum,
+            HeuristicName::Cutoff => Heuristic::Cutoff(cutoff_alpha),
+            HeuristicName::Average => Heuristic::Average,
+        }
+    }
+
+    /// Weight of the technique with density `this` (= n·p) against the other's `other`.
+    /// The two weights of a sample always sum to 1 when `this` > 0; a technique that cannot
+    /// produce the sample (density 0) leaves the whole weight to the other.
+    pub fn weight(&self, this: f32, other: f32) -> f32 {
+        if !(this > 0.0) {
+            return 0.0;
+        }
+        if !(other > 0.0) {
+            return 1.0;
+        }
+        match *self {
+            Heuristic::Balance => balance(this, other),
+            // Written as 1 / (1 + (o/t)^β) so that large densities do not overflow.
+            Heuristic::Power(beta) => 1.0 / (1.0 + (other / this).powf(beta)),
+            Heuristic::Maximum => match this.partial_cmp(&other) {
+                Some(std::cmp::Ordering::Greater) => 1.0,
+                Some(std::cmp::Ordering::Less) => 0.0,
+                _ => 0.5,
+            },
+            Heuristic::Cutoff(alpha) => {
+                let threshold = alpha * this.max(other);
+                match (this >= threshold, other >= threshold) {
+                    (false, _) => 0.0,
+                    (true, false) => 1.0,
+                    (true, true) => balance(this, other),
+                }
+            }
+            Heuristic::Average => 0.5,
+        }
+    }
+}
+
+fn balance(this: f32, other: f32) -> f32 {
+    this / (this + other)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weights_of_a_sample_sum_to_one() {
+        let heuristics = [
+            Heuristic::Balance,
+            Heuristic::Power(2.0),
+            Heuristic::Power(3.0),
+            Heuristic::Maximum,
+            Heuristic::Cutoff(0.1),
+            Heuristic::Average,
+        ];
+        let densities = [1e-30f32, 1e-3, 0.05, 0.5, 1.0, 3.0, 1e6, 1e30];
+        for h in heuristics {
+            for &a in &densities {
+                for &b in &densities {
+                    let sum = h.weight(a, b) + h.weight(b, a);
+                    assert!((sum - 1.0).abs() < 1e-6, "{h:?} {a} {b}: {sum}");
+                }
+                assert_eq!(h.weight(a, 0.0), 1.0, "{h:?}: alone");
+                assert_eq!(h.weight(0.0, a), 0.0, "{h:?}: cannot produce");
+            }
+        }
+    }
+
+    #[test]
+    fn heuristics_have_their_textbook_values() {
+        assert!((Heuristic::Balance.weight(1.0, 3.0) - 0.25).abs() < 1e-7);
+        assert!((Heuristic::Power(2.0).weight(1.0, 3.0) - 0.1).abs() < 1e-7);
+        assert_eq!(Heuristic::Maximum.weight(1.0, 3.0), 0.0);
+        assert_eq!(Heuristic::Cutoff(0.1).weight(0.2, 3.0), 0.0);
+        assert!((Heuristic::Cutoff(0.1).weight(1.0, 3.0) - 0.25).abs() < 1e-7);
+        assert_eq!(Heuristic::Average.weight(1.0, 3.0), 0.5);
+    }
+}

@@ -1,0 +1,106 @@
+//! The two sampling techniques at one shading point: light sampling and BSDF sampling. Each
+//! returns the unweighted integrand with both techniques' densities, for the MIS weights.
+
+use glam::Vec3;
+
+use crate::bsdf::Material;
+use crate::color::Rgb;
+use crate::embree::Ray;
+use crate::sampling::Rng;
+use crate::scene::{Scene, SurfacePoint};
+
+/// One sampled direction: f · Le · |cos θ| and the densities p_light and p_bsdf of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TechniqueSample {
+    pub integrand: Rgb,
+    pub pdf_light: f32,
+    pub pdf_bsdf: f32,
+}
+
+/// Rays traced, by kind.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct RayCounts {
+    pub camera: u64,
+    pub shadow: u64,
+    pub bsdf: u64,
+}
+
+impl RayCounts {
+    pub fn total(&self) -> u64 {
+        self.camera + self.shadow + self.bsdf
+    }
+
+    pub fn add(&mut self, other: &RayCounts) {
+        self.camera += other.camera;
+        self.shadow += other.shadow;
+        self.bsdf += other.bsdf;
+    }
+}
+
+/// A shading point with its material and outgoing direction (local frame).
+pub struct ShadingPoint<'a> {
+    pub scene: &'a Scene,
+    pub point: SurfacePoint,
+    pub material: &'a Material,
+    pub wo: Vec3,
+}
+
+impl ShadingPoint<'_> {
+    /// Picks an emitter and a point on it, then traces a shadow ray to it.
+    pub fn sample_light(&self, rng: &mut Rng, rays: &mut RayCounts) -> Option<TechniqueSample> {
+        let lights = &self.scene.lights;
+        let selected = lights.sample(self.point.position, rng.next_f32(), rng.next_vec2())?;
+        let light = selected.sample;
+        let wi = self.point.shading.to_local(light.direction);
+        let f = self.material.eval(self.wo, wi);
+        if f == Rgb::ZERO || light.radiance == Rgb::ZERO {
+            return None;
+        }
+        rays.shadow += 1;
+        let target = self.point.position + light.distance * light.direction;
+        if self
+            .scene
+            .accel
+            .occluded(&self.scene.shadow_ray(&self.point, target))
+        {
+            return None;
+        }
+        Some(TechniqueSample {
+            integrand: f * light.radiance * wi.z.abs(),
+            pdf_light: light.pdf_solid_angle,
+            pdf_bsdf: if light.is_delta {
+                0.0
+            } else {
+                self.material.pdf(self.wo, wi)
+            },
+        })
+    }
+
+    /// Samples the BSDF and follows the ray; it counts when it reaches an emitter.
+    pub fn sample_bsdf(&self, rng: &mut Rng, rays: &mut RayCounts) -> Option<TechniqueSample> {
+        let u = rng.next_vec2();
+        let sample = self.material.sample(self.wo, u, rng.next_f32())?;
+        let direction = self.point.shading.to_world(sample.wi);
+        rays.bsdf += 1;
+        let ray = Ray::new(self.scene.spawn_origin(&self.point, direction), direction);
+        let hit = self.scene.accel.intersect(&ray)?;
+        // The hit is used twice: for the emitter's radiance and, through its pdf, for the weight.
+        let reached = self.scene.surface(&ray, &hit);
+        let emitter = reached.emitter?;
+        let radiance = self.scene.lights.emitters[emitter].radiance(direction);
+        if radiance == Rgb::ZERO {
+            return None;
+        }
+        let pdf_light = self.scene.lights.pdf_solid_angle(
+            emitter,
+            self.point.position,
+            direction,
+            reached.position,
+        );
+        Some(TechniqueSample {
+            integrand: sample.f * radiance * sample.wi.z.abs(),
+            pdf_light,
+            pdf_bsdf: sample.pdf_solid_angle,
+        })
+    }
+}

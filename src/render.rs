@@ -1,0 +1,149 @@
+//! Rendering: rayon over 16 × 16 tiles, in passes of `spp` samples per pixel. The random
+//! stream of every (pixel, sample index) comes from the seed, so any thread count gives the
+//! same image.
+
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::embree::tracing_thread_pool;
+use crate::film::{Film, PixelSums};
+use crate::integrator::RayCounts;
+use crate::sampling::Rng;
+use crate::scene::Scene;
+use crate::settings::RenderSettings;
+
+const TILE: u32 = 16;
+
+/// How long to render and what to show while doing it.
+#[derive(Debug, Clone, Default)]
+pub struct RenderControl {
+    /// 0: one thread per core.
+    pub threads: usize,
+    /// Keep rendering passes while another pass fits in this budget.
+    pub time_budget: Option<Duration>,
+    pub progress_bar: bool,
+}
+
+#[derive(Debug, Clone)]
+pub struct RenderResult {
+    pub film: Film,
+    pub seconds: f64,
+    pub rays: RayCounts,
+    pub passes: u32,
+}
+
+struct Tile {
+    x0: u32,
+    y0: u32,
+    x1: u32,
+    y1: u32,
+}
+
+fn tiles(width: u32, height: u32) -> Vec<Tile> {
+    let mut tiles = Vec::new();
+    for y0 in (0..height).step_by(TILE as usize) {
+        for x0 in (0..width).step_by(TILE as usize) {
+            tiles.push(Tile {
+                x0,
+                y0,
+                x1: (x0 + TILE).min(width),
+                y1: (y0 + TILE).min(height),
+            });
+        }
+    }
+    tiles
+}
+
+pub fn render(
+    scene: &Scene,
+    settings: &RenderSettings,
+    control: &RenderControl,
+) -> Result<RenderResult, rayon::ThreadPoolBuildError> {
+    let pool = tracing_thread_pool(control.threads)?;
+    let (width, height) = (scene.camera.width(), scene.camera.height());
+    let tiles = tiles(width, height);
+    let bar = progress_bar(control.progress_bar, tiles.len());
+    let mut film = Film::new(width, height);
+    let mut rays = RayCounts::default();
+    let start = Instant::now();
+    let mut passes = 0;
+    loop {
+        let first_sample = passes * settings.spp;
+        bar.set_message(format!("pass {}", passes + 1));
+        bar.set_position(0);
+        let results: Vec<(Vec<PixelSums>, RayCounts)> = pool.install(|| {
+            tiles
+                .par_iter()
+                .map(|tile| {
+                    let result = render_tile(scene, settings, tile, first_sample);
+                    bar.inc(1);
+                    result
+                })
+                .collect()
+        });
+        for (tile, (sums, tile_rays)) in tiles.iter().zip(&results) {
+            let pixels = (tile.y0..tile.y1).flat_map(|y| (tile.x0..tile.x1).map(move |x| (x, y)));
+            pixels.zip(sums).for_each(|((x, y), s)| film.add(x, y, s));
+            rays.add(tile_rays);
+        }
+        passes += 1;
+        film.samples = passes * settings.spp;
+        let elapsed = start.elapsed();
+        let per_pass = elapsed / passes;
+        match control.time_budget {
+            Some(budget) if elapsed + per_pass <= budget => continue,
+            _ => break,
+        }
+    }
+    bar.finish_and_clear();
+    Ok(RenderResult {
+        film,
+        seconds: start.elapsed().as_secs_f64(),
+        rays,
+        passes,
+    })
+}
+
+fn render_tile(
+    scene: &Scene,
+    settings: &RenderSettings,
+    tile: &Tile,
+    first_sample: u32,
+) -> (Vec<PixelSums>, RayCounts) {
+    let width = scene.camera.width() as u64;
+    let mut rays = RayCounts::default();
+    let mut sums = Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
+    for y in tile.y0..tile.y1 {
+        for x in tile.x0..tile.x1 {
+            let pixel = y as u64 * width + x as u64;
+            let mut pixel_sums = PixelSums::default();
+            for sample in first_sample..first_sample + settings.spp {
+                let mut rng = Rng::new(settings.seed, (pixel << 32) | sample as u64);
+                let film_position = glam::Vec2::new(x as f32, y as f32) + rng.next_vec2();
+                let ray = scene.camera.ray(film_position);
+                let value = settings
+                    .estimator
+                    .radiance(scene, &ray, &mut rng, &mut rays)
+                    .as_dvec3();
+                pixel_sums.sum += value;
+                pixel_sums.sum_squares += value * value;
+            }
+            sums.push(pixel_sums);
+        }
+    }
+    (sums, rays)
+}
+
+fn progress_bar(visible: bool, tiles: usize) -> ProgressBar {
+    if !visible {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(tiles as u64);
+    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} tiles {elapsed}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}

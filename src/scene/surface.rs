@@ -1,0 +1,77 @@
+//! What a ray hit: position, normals and shading frame, material, emitter.
+
+use glam::Vec3;
+
+use super::{Scene, Shape};
+use crate::embree::{Hit, Ray};
+use crate::frame::Frame;
+
+/// A point on a surface with everything shading needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfacePoint {
+    pub position: Vec3,
+    /// Unit geometric normal (front side for emitters, as wound).
+    pub geometric_normal: Vec3,
+    /// Shading frame; its normal is on the same side as the geometric normal.
+    pub shading: Frame,
+    pub material: Option<usize>,
+    pub emitter: Option<usize>,
+}
+
+impl Scene {
+    pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
+        match &self.shapes[hit.geometry.0 as usize] {
+            Shape::Mesh(shape) => {
+                let triangle = hit.primitive as usize;
+                let [p0, p1, p2] = shape.mesh.triangle(triangle);
+                let (u, v) = (hit.u, hit.v);
+                // From the barycentrics rather than ray.at(t): accurate to the vertices' precision.
+                let position = (1.0 - u - v) * p0 + u * p1 + v * p2;
+                let geometric_normal = hit.geometric_normal;
+                let shading_normal = shape
+                    .mesh
+                    .normals
+                    .as_ref()
+                    .and_then(|normals| {
+                        let [a, b, c] = shape.mesh.triangles[triangle].map(|i| normals[i as usize]);
+                        ((1.0 - u - v) * a + u * b + v * c).try_normalize()
+                    })
+                    .map_or(geometric_normal, |n| n * n.dot(geometric_normal).signum());
+                SurfacePoint {
+                    position,
+                    geometric_normal,
+                    shading: Frame::from_normal(shading_normal),
+                    material: Some(shape.material),
+                    emitter: shape.first_emitter.map(|first| first + triangle),
+                }
+            }
+            Shape::Spheres(shape) => {
+                let sphere = shape.spheres[hit.primitive as usize];
+                let normal = (ray.at(hit.t) - sphere.center).normalize();
+                SurfacePoint {
+                    position: sphere.center + sphere.radius * normal,
+                    geometric_normal: normal,
+                    shading: Frame::from_normal(normal),
+                    material: None,
+                    emitter: Some(shape.first_emitter + hit.primitive as usize),
+                }
+            }
+        }
+    }
+
+    /// A ray origin just off `point` on the side `direction` leaves to; the offset scales with
+    /// the coordinates' magnitude (and the scene's size) so that both large and small scenes work.
+    pub fn spawn_origin(&self, point: &SurfacePoint, direction: Vec3) -> Vec3 {
+        let scale = point.position.abs().max_element().max(1e-2 * self.extent);
+        let side = point.geometric_normal.dot(direction).signum();
+        point.position + (1e-5 * scale * side) * point.geometric_normal
+    }
+
+    /// A shadow ray from `point` toward `target`, ending just before it.
+    pub fn shadow_ray(&self, point: &SurfacePoint, target: Vec3) -> Ray {
+        let origin = self.spawn_origin(point, target - point.position);
+        let offset = target - origin;
+        let distance = offset.length();
+        Ray::segment(origin, offset / distance, 0.0, distance * (1.0 - 1e-4))
+    }
+}
