@@ -43,10 +43,10 @@ impl Heuristic {
     /// The two weights of a sample always sum to 1 when `this` > 0; a technique that cannot
     /// produce the sample (density 0) leaves the whole weight to the other.
     pub fn weight(&self, this: f32, other: f32) -> f32 {
-        if !(this > 0.0) {
+        if this.is_nan() || this <= 0.0 {
             return 0.0;
         }
-        if !(other > 0.0) {
+        if other.is_nan() || other <= 0.0 {
             return 1.0;
         }
         match *self {

@@ -17,7 +17,7 @@ impl Discrete {
     /// From non-negative weights; `None` when there are none or they sum to zero.
     pub fn new(weights: &[f64]) -> Option<Self> {
         let total: f64 = weights.iter().sum();
-        if weights.is_empty() || !(total > 0.0) || !total.is_finite() {
+        if weights.is_empty() || total.is_nan() || total <= 0.0 || !total.is_finite() {
             return None;
         }
         let mut running = 0.0;

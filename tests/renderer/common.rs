@@ -1,0 +1,70 @@
+//! Helpers shared by the renderer's integration tests.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use veach::render::{render, RenderControl, RenderResult};
+use veach::scene::file::RenderSection;
+use veach::scene::Scene;
+use veach::settings::RenderSettings;
+
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("veach-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// A bundled scene rewritten with a smaller film and absolute mesh paths, in `dir`.
+pub fn bundled_scene(name: &str, dir: &Path, width: u32, height: u32) -> PathBuf {
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name);
+    let text = std::fs::read_to_string(folder.join("scene.toml")).unwrap();
+    let rewritten: Vec<String> = text
+        .lines()
+        .map(|line| {
+            if let Some(file) = line.strip_prefix("file = \"") {
+                format!("file = \"{}\"", folder.join(file.trim_end_matches('"')).display())
+            } else if line.starts_with("width = ") {
+                format!("width = {width}")
+            } else if line.starts_with("height = ") {
+                format!("height = {height}")
+            } else {
+                line.to_string()
+            }
+        })
+        .collect();
+    write(dir, &format!("{name}.toml"), &rewritten.join("\n"))
+}
+
+pub fn render_with(path: &Path, overrides: &RenderSection, threads: usize) -> RenderResult {
+    let scene = Scene::load(path, overrides).unwrap_or_else(|e| panic!("{e}"));
+    let settings = RenderSettings::from_section(&scene.render).unwrap();
+    let control = RenderControl { threads, ..Default::default() };
+    render(&scene, &settings, &control).unwrap()
+}
+
+/// A pixel's mean and the standard error of that mean, per channel.
+pub struct PixelEstimate {
+    pub mean: Vec3,
+    pub standard_error: Vec3,
+}
+
+pub fn pixel(result: &RenderResult, x: u32, y: u32) -> PixelEstimate {
+    let film = &result.film;
+    PixelEstimate {
+        mean: film.mean(x, y),
+        standard_error: (film.sample_variance(x, y) / film.samples as f32).powf(0.5),
+    }
+}
+
+pub fn assert_all_finite(result: &RenderResult, what: &str) {
+    for (i, p) in result.film.means().iter().enumerate() {
+        assert!(p.is_finite() && p.min_element() >= 0.0, "{what}: pixel {i} is {p}");
+    }
+}

@@ -1,0 +1,8 @@
+//! The renderer end to end: closed forms, convergence, failure regimes, determinism, bad input.
+
+mod bad_input;
+mod common;
+mod convergence;
+mod determinism;
+mod failure_regimes;
+mod unbiased;

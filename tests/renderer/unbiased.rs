@@ -1,0 +1,132 @@
+//! Every method × heuristic × triangle sampling mode agrees with closed forms: Lambert's
+//! polygon formula for a quad light and the cap formula for a sphere light.
+
+use glam::{DVec3, Vec3};
+use veach::integrator::{HeuristicName, Method};
+use veach::light::{LightSelection, TriangleSampling};
+use veach::scene::file::RenderSection;
+
+use crate::common::{pixel, render_with, scratch, write};
+
+const ALBEDO: f64 = 0.6;
+/// The shading point the single pixel sees.
+const POINT: [f32; 3] = [0.2, 0.0, 0.1];
+const QUAD: [[f32; 3]; 4] = [[-0.5, 1.0, -0.3], [0.5, 1.0, -0.3], [0.5, 1.0, 0.4], [-0.5, 1.0, 0.4]];
+const QUAD_RADIANCE: f64 = 2.0;
+const SPHERE_CENTER: [f32; 3] = [0.9, 1.2, -0.6];
+const SPHERE_RADIUS: f32 = 0.4;
+const SPHERE_RADIANCE: f64 = 3.0;
+
+fn lambert_irradiance(x: DVec3, n: DVec3, polygon: &[DVec3]) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..polygon.len() {
+        let a = (polygon[i] - x).normalize();
+        let b = (polygon[(i + 1) % polygon.len()] - x).normalize();
+        sum += a.dot(b).clamp(-1.0, 1.0).acos() * n.dot(a.cross(b).normalize());
+    }
+    (sum / 2.0).abs()
+}
+
+fn expected_radiance(with_quad: bool, with_sphere: bool) -> f64 {
+    let x = Vec3::from_array(POINT).as_dvec3();
+    let mut irradiance = 0.0;
+    if with_quad {
+        let polygon: Vec<DVec3> = QUAD.iter().map(|p| Vec3::from_array(*p).as_dvec3()).collect();
+        irradiance += QUAD_RADIANCE * lambert_irradiance(x, DVec3::Y, &polygon);
+    }
+    if with_sphere {
+        let offset = Vec3::from_array(SPHERE_CENTER).as_dvec3() - x;
+        let sin2 = (SPHERE_RADIUS as f64).powi(2) / offset.length_squared();
+        irradiance += SPHERE_RADIANCE * std::f64::consts::PI * sin2 * offset.normalize().y;
+    }
+    ALBEDO / std::f64::consts::PI * irradiance
+}
+
+/// One pixel with a 0.01° field of view looking at POINT on a diffuse plane.
+fn closed_form_scene(dir: &std::path::Path, with_quad: bool, with_sphere: bool) -> std::path::PathBuf {
+    write(dir, "plane.obj", "v -5 0 -5\nv -5 0 5\nv 5 0 5\nv 5 0 -5\nf 1 2 3\nf 1 3 4\n");
+    // Counter-clockwise from below: the quad emits downward.
+    let q = QUAD.map(|p| format!("v {} {} {}", p[0], p[1], p[2])).join("\n");
+    write(dir, "quad.obj", &format!("{q}\nf 1 2 3\nf 1 3 4\n"));
+    let [px, py, pz] = POINT;
+    let mut text = format!(
+        "[camera]\neye = [{}, {}, {}]\ntarget = [{px}, {py}, {pz}]\nup = [0.0, 1.0, 0.0]\nfov = 0.01\n\n\
+         [film]\nwidth = 1\nheight = 1\n\n\
+         [[material]]\nname = \"white\"\ntype = \"diffuse\"\nalbedo = [{ALBEDO}, {ALBEDO}, {ALBEDO}]\n\n\
+         [[mesh]]\nfile = \"plane.obj\"\nmaterial = \"white\"\n",
+        px + 1.5,
+        py + 1.0,
+        pz + 1.5
+    );
+    if with_quad {
+        text += &format!("\n[[mesh]]\nfile = \"quad.obj\"\nemission = [{QUAD_RADIANCE}, {QUAD_RADIANCE}, {QUAD_RADIANCE}]\n");
+    }
+    if with_sphere {
+        let [cx, cy, cz] = SPHERE_CENTER;
+        text += &format!(
+            "\n[[light]]\ntype = \"sphere\"\ncenter = [{cx}, {cy}, {cz}]\nradius = {SPHERE_RADIUS}\nradiance = [{SPHERE_RADIANCE}, {SPHERE_RADIANCE}, {SPHERE_RADIANCE}]\n"
+        );
+    }
+    write(dir, "scene.toml", &text)
+}
+
+fn configurations() -> Vec<RenderSection> {
+    let mut all = Vec::new();
+    let heuristics = [
+        HeuristicName::Balance,
+        HeuristicName::Power,
+        HeuristicName::Maximum,
+        HeuristicName::Cutoff,
+        HeuristicName::Average,
+    ];
+    for triangle_sampling in [TriangleSampling::Area, TriangleSampling::SolidAngle] {
+        let base = RenderSection { triangle_sampling: Some(triangle_sampling), spp: Some(20_000), ..Default::default() };
+        for method in [Method::Bsdf, Method::Light, Method::OneSample] {
+            all.push(RenderSection { method: Some(method), ..base });
+        }
+        for heuristic in heuristics {
+            all.push(RenderSection { method: Some(Method::Mis), heuristic: Some(heuristic), ..base });
+        }
+        all.push(RenderSection {
+            method: Some(Method::Mis),
+            light_samples: Some(2),
+            bsdf_samples: Some(1),
+            light_selection: Some(LightSelection::Uniform),
+            ..base
+        });
+        all.push(RenderSection { method: Some(Method::OneSample), light_samples: Some(1), bsdf_samples: Some(3), ..base });
+    }
+    all
+}
+
+fn check_against_closed_form(name: &str, with_quad: bool, with_sphere: bool) {
+    let dir = scratch(name);
+    let scene = closed_form_scene(&dir, with_quad, with_sphere);
+    let expected = expected_radiance(with_quad, with_sphere);
+    for (index, overrides) in configurations().iter().enumerate() {
+        let overrides = RenderSection { seed: Some(index as u64), ..*overrides };
+        let estimate = pixel(&render_with(&scene, &overrides, 2), 0, 0);
+        let (mean, error) = (estimate.mean.x as f64, estimate.standard_error.x as f64);
+        assert!(error > 0.0 && error < 0.05 * expected, "{name} {overrides:?}: σ = {error}");
+        assert!(
+            (mean - expected).abs() < 4.0 * error,
+            "{name} {overrides:?}: {mean} ± {error}, expected {expected} ({:.1} σ)",
+            (mean - expected) / error
+        );
+    }
+}
+
+#[test]
+fn quad_light_matches_lamberts_formula() {
+    check_against_closed_form("quad", true, false);
+}
+
+#[test]
+fn sphere_light_matches_the_cap_formula() {
+    check_against_closed_form("sphere", false, true);
+}
+
+#[test]
+fn quad_and_sphere_together_match_the_sum() {
+    check_against_closed_form("both", true, true);
+}
