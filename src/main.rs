@@ -31,8 +31,9 @@ struct Cli {
 enum Command {
     /// Render a scene file to OUT.exr and OUT.png.
     Render(RenderArgs),
-    /// Measure Embree build time and ray throughput on an OBJ mesh.
+    /// Measure Embree build time and ray throughput on an OBJ mesh or a scene's meshes.
     BenchRays {
+        /// An OBJ file, or a scene file (.toml) whose triangle meshes are merged.
         mesh: PathBuf,
         /// Threads for the many-thread column (default: one per core).
         #[arg(long)]
@@ -120,7 +121,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             repeats,
         } => {
             let start = Instant::now();
-            let loaded = load_obj(&mesh)?;
+            let loaded = benchmark_mesh(&mesh)?;
             let load_seconds = start.elapsed().as_secs_f64();
             let all = threads.unwrap_or_else(rayon::current_num_threads).max(1);
             let mut thread_counts = vec![1];
@@ -253,4 +254,13 @@ fn render(args: RenderArgs) -> anyhow::Result<()> {
     }
     println!("{}", stats.summary(&output));
     Ok(())
+}
+
+/// The triangles of an OBJ file, or of every mesh of a scene file.
+fn benchmark_mesh(path: &std::path::Path) -> anyhow::Result<veach::scene::TriangleMesh> {
+    if path.extension().is_some_and(|e| e == "toml") {
+        let scene = Scene::load(path, &RenderSection::default())?;
+        return Ok(veach::scene::TriangleMesh::merged(scene.triangle_meshes()));
+    }
+    Ok(load_obj(path)?)
 }

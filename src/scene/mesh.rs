@@ -23,6 +23,23 @@ impl TriangleMesh {
         )
     }
 
+    /// One mesh holding all of `meshes`; normals are kept only if every mesh has them.
+    pub fn merged<'a>(meshes: impl IntoIterator<Item = &'a TriangleMesh>) -> TriangleMesh {
+        let mut merged = TriangleMesh::default();
+        let mut normals = Some(Vec::new());
+        for mesh in meshes {
+            let base = merged.positions.len() as u32;
+            merged.positions.extend(&mesh.positions);
+            merged.triangles.extend(mesh.triangles.iter().map(|t| t.map(|v| v + base)));
+            normals = normals.zip(mesh.normals.as_ref()).map(|(mut all, n)| {
+                all.extend(n);
+                all
+            });
+        }
+        merged.normals = normals;
+        merged
+    }
+
     pub fn triangle(&self, index: usize) -> [Vec3; 3] {
         self.triangles[index].map(|v| self.positions[v as usize])
     }
@@ -105,19 +122,7 @@ fn obj_model(model: tobj::Model) -> ObjModel {
 /// Loads every object of an OBJ file into one mesh, without materials (for benchmarks).
 pub fn load_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
     let file = load_obj_file(path)?;
-    let has_normals = file.models.iter().all(|m| m.mesh.normals.is_some());
-    let mut merged = TriangleMesh::default();
-    let mut normals = Vec::new();
-    for model in &file.models {
-        let base = merged.positions.len() as u32;
-        merged.positions.extend(&model.mesh.positions);
-        normals.extend(model.mesh.normals.iter().flatten());
-        merged
-            .triangles
-            .extend(model.mesh.triangles.iter().map(|t| t.map(|v| v + base)));
-    }
-    merged.normals = has_normals.then_some(normals);
-    Ok(merged)
+    Ok(TriangleMesh::merged(file.models.iter().map(|m| &m.mesh)))
 }
 
 /// A face line that tobj cannot use, found again to name its line.

@@ -55,3 +55,13 @@ pub struct Scene {
     pub extent: f32,
     pub triangle_count: usize,
 }
+
+impl Scene {
+    /// The triangle meshes, without the sphere lights.
+    pub fn triangle_meshes(&self) -> impl Iterator<Item = &TriangleMesh> {
+        self.shapes.iter().filter_map(|shape| match shape {
+            Shape::Mesh(m) => Some(&m.mesh),
+            Shape::Spheres(_) => None,
+        })
+    }
+}
