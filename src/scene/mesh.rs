@@ -30,7 +30,9 @@ impl TriangleMesh {
         for mesh in meshes {
             let base = merged.positions.len() as u32;
             merged.positions.extend(&mesh.positions);
-            merged.triangles.extend(mesh.triangles.iter().map(|t| t.map(|v| v + base)));
+            merged
+                .triangles
+                .extend(mesh.triangles.iter().map(|t| t.map(|v| v + base)));
             normals = normals.zip(mesh.normals.as_ref()).map(|(mut all, n)| {
                 all.extend(n);
                 all

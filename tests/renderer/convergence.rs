@@ -21,7 +21,9 @@ fn block_estimates(result: &RenderResult) -> Vec<(DVec3, DVec3)> {
             for y in by..by + BLOCK {
                 for x in bx..bx + BLOCK {
                     mean += film.mean(x, y).as_dvec3() / pixels;
-                    variance += film.sample_variance(x, y).as_dvec3() / film.samples as f64 / (pixels * pixels);
+                    variance += film.sample_variance(x, y).as_dvec3()
+                        / film.samples as f64
+                        / (pixels * pixels);
                 }
             }
             blocks.push((mean, variance.powf(0.5)));
@@ -33,20 +35,27 @@ fn block_estimates(result: &RenderResult) -> Vec<(DVec3, DVec3)> {
 #[test]
 fn every_method_converges_to_the_same_image_on_veach_mis() {
     let dir = scratch("converge");
-    let path = bundled_scene("veach-mis", &dir, 96, 64);
+    let path = bundled_scene("veach-mis", &dir, 48, 32);
     let render = |method, heuristic, seed, spp| {
-        let overrides = RenderSection { method: Some(method), heuristic, spp: Some(spp), seed: Some(seed), ..Default::default() };
+        let overrides = RenderSection {
+            method: Some(method),
+            heuristic,
+            spp: Some(spp),
+            seed: Some(seed),
+            ..Default::default()
+        };
         let result = render_with(&path, &overrides, 2);
         assert_all_finite(&result, &format!("{method:?} {heuristic:?}"));
         result
     };
-    let reference = block_estimates(&render(Method::Mis, Some(HeuristicName::Power), 100, 256));
-    // The techniques that fail somewhere in this scene get more samples: their errors are
-    // heavy-tailed there, and a sample variance from few samples underestimates them.
+    let reference = block_estimates(&render(Method::Mis, Some(HeuristicName::Power), 100, 1024));
+    // The techniques that fail somewhere in this scene get more samples: there their error
+    // comes from rare, huge samples (a BSDF ray finding the smallest light), and the sample
+    // variance is only trustworthy once each block has seen a few dozen of them.
     let others = [
-        (Method::Bsdf, None, 2048),
-        (Method::Light, None, 2048),
-        (Method::Mis, Some(HeuristicName::Average), 2048),
+        (Method::Bsdf, None, 8192),
+        (Method::Light, None, 8192),
+        (Method::Mis, Some(HeuristicName::Average), 8192),
         (Method::OneSample, None, 256),
         (Method::Mis, Some(HeuristicName::Balance), 256),
         (Method::Mis, Some(HeuristicName::Maximum), 256),
@@ -64,6 +73,9 @@ fn every_method_converges_to_the_same_image_on_veach_mis() {
             }
         }
         println!("{method:?} {heuristic:?}: worst block differs by {worst:.2} σ");
-        assert!(worst < 5.0, "{method:?} {heuristic:?}: a block differs by {worst:.2} σ");
+        assert!(
+            worst < 5.0,
+            "{method:?} {heuristic:?}: a block differs by {worst:.2} σ"
+        );
     }
 }

@@ -11,7 +11,12 @@ use crate::common::{pixel, render_with, scratch, write};
 const ALBEDO: f64 = 0.6;
 /// The shading point the single pixel sees.
 const POINT: [f32; 3] = [0.2, 0.0, 0.1];
-const QUAD: [[f32; 3]; 4] = [[-0.5, 1.0, -0.3], [0.5, 1.0, -0.3], [0.5, 1.0, 0.4], [-0.5, 1.0, 0.4]];
+const QUAD: [[f32; 3]; 4] = [
+    [-0.5, 1.0, -0.3],
+    [0.5, 1.0, -0.3],
+    [0.5, 1.0, 0.4],
+    [-0.5, 1.0, 0.4],
+];
 const QUAD_RADIANCE: f64 = 2.0;
 const SPHERE_CENTER: [f32; 3] = [0.9, 1.2, -0.6];
 const SPHERE_RADIUS: f32 = 0.4;
@@ -31,7 +36,10 @@ fn expected_radiance(with_quad: bool, with_sphere: bool) -> f64 {
     let x = Vec3::from_array(POINT).as_dvec3();
     let mut irradiance = 0.0;
     if with_quad {
-        let polygon: Vec<DVec3> = QUAD.iter().map(|p| Vec3::from_array(*p).as_dvec3()).collect();
+        let polygon: Vec<DVec3> = QUAD
+            .iter()
+            .map(|p| Vec3::from_array(*p).as_dvec3())
+            .collect();
         irradiance += QUAD_RADIANCE * lambert_irradiance(x, DVec3::Y, &polygon);
     }
     if with_sphere {
@@ -43,10 +51,20 @@ fn expected_radiance(with_quad: bool, with_sphere: bool) -> f64 {
 }
 
 /// One pixel with a 0.01° field of view looking at POINT on a diffuse plane.
-fn closed_form_scene(dir: &std::path::Path, with_quad: bool, with_sphere: bool) -> std::path::PathBuf {
-    write(dir, "plane.obj", "v -5 0 -5\nv -5 0 5\nv 5 0 5\nv 5 0 -5\nf 1 2 3\nf 1 3 4\n");
+fn closed_form_scene(
+    dir: &std::path::Path,
+    with_quad: bool,
+    with_sphere: bool,
+) -> std::path::PathBuf {
+    write(
+        dir,
+        "plane.obj",
+        "v -5 0 -5\nv -5 0 5\nv 5 0 5\nv 5 0 -5\nf 1 2 3\nf 1 3 4\n",
+    );
     // Counter-clockwise from below: the quad emits downward.
-    let q = QUAD.map(|p| format!("v {} {} {}", p[0], p[1], p[2])).join("\n");
+    let q = QUAD
+        .map(|p| format!("v {} {} {}", p[0], p[1], p[2]))
+        .join("\n");
     write(dir, "quad.obj", &format!("{q}\nf 1 2 3\nf 1 3 4\n"));
     let [px, py, pz] = POINT;
     let mut text = format!(
@@ -80,12 +98,23 @@ fn configurations() -> Vec<RenderSection> {
         HeuristicName::Average,
     ];
     for triangle_sampling in [TriangleSampling::Area, TriangleSampling::SolidAngle] {
-        let base = RenderSection { triangle_sampling: Some(triangle_sampling), spp: Some(20_000), ..Default::default() };
+        let base = RenderSection {
+            triangle_sampling: Some(triangle_sampling),
+            spp: Some(20_000),
+            ..Default::default()
+        };
         for method in [Method::Bsdf, Method::Light, Method::OneSample] {
-            all.push(RenderSection { method: Some(method), ..base });
+            all.push(RenderSection {
+                method: Some(method),
+                ..base
+            });
         }
         for heuristic in heuristics {
-            all.push(RenderSection { method: Some(Method::Mis), heuristic: Some(heuristic), ..base });
+            all.push(RenderSection {
+                method: Some(Method::Mis),
+                heuristic: Some(heuristic),
+                ..base
+            });
         }
         all.push(RenderSection {
             method: Some(Method::Mis),
@@ -94,7 +123,12 @@ fn configurations() -> Vec<RenderSection> {
             light_selection: Some(LightSelection::Uniform),
             ..base
         });
-        all.push(RenderSection { method: Some(Method::OneSample), light_samples: Some(1), bsdf_samples: Some(3), ..base });
+        all.push(RenderSection {
+            method: Some(Method::OneSample),
+            light_samples: Some(1),
+            bsdf_samples: Some(3),
+            ..base
+        });
     }
     all
 }
@@ -104,10 +138,16 @@ fn check_against_closed_form(name: &str, with_quad: bool, with_sphere: bool) {
     let scene = closed_form_scene(&dir, with_quad, with_sphere);
     let expected = expected_radiance(with_quad, with_sphere);
     for (index, overrides) in configurations().iter().enumerate() {
-        let overrides = RenderSection { seed: Some(index as u64), ..*overrides };
+        let overrides = RenderSection {
+            seed: Some(index as u64),
+            ..*overrides
+        };
         let estimate = pixel(&render_with(&scene, &overrides, 2), 0, 0);
         let (mean, error) = (estimate.mean.x as f64, estimate.standard_error.x as f64);
-        assert!(error > 0.0 && error < 0.05 * expected, "{name} {overrides:?}: σ = {error}");
+        assert!(
+            error > 0.0 && error < 0.05 * expected,
+            "{name} {overrides:?}: σ = {error}"
+        );
         assert!(
             (mean - expected).abs() < 4.0 * error,
             "{name} {overrides:?}: {mean} ± {error}, expected {expected} ({:.1} σ)",
