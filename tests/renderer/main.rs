@@ -5,4 +5,5 @@ mod common;
 mod convergence;
 mod determinism;
 mod failure_regimes;
+mod scene_loading;
 mod unbiased;
