@@ -47,12 +47,7 @@ impl Estimator {
         let Some(material) = point.material.map(|m| &scene.materials[m]) else {
             return Rgb::ZERO;
         };
-        let shading = ShadingPoint {
-            scene,
-            wo: point.shading.to_local(-ray.direction),
-            point,
-            material,
-        };
+        let shading = ShadingPoint::new(scene, point, material, -ray.direction);
         match self.method {
             Method::OneSample => self.one_sample(&shading, rng, rays),
             Method::Bsdf | Method::Light | Method::Mis => self.multi_sample(&shading, rng, rays),

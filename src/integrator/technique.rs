@@ -41,15 +41,34 @@ impl RayCounts {
 pub struct ShadingPoint<'a> {
     pub scene: &'a Scene,
     pub point: SurfacePoint,
+    /// Where every ray from this point starts, just off the surface on the side of ωo; both
+    /// techniques sample directions from here, so their densities describe the same rays.
+    pub origin: Vec3,
     pub material: &'a Material,
     pub wo: Vec3,
 }
 
-impl ShadingPoint<'_> {
+impl<'a> ShadingPoint<'a> {
+    /// `wo_world` points away from the surface, toward the viewer.
+    pub fn new(
+        scene: &'a Scene,
+        point: SurfacePoint,
+        material: &'a Material,
+        wo_world: Vec3,
+    ) -> Self {
+        ShadingPoint {
+            scene,
+            origin: scene.spawn_origin(&point, wo_world),
+            wo: point.shading.to_local(wo_world),
+            point,
+            material,
+        }
+    }
+
     /// Picks an emitter and a point on it, then traces a shadow ray to it.
     pub fn sample_light(&self, rng: &mut Rng, rays: &mut RayCounts) -> Option<TechniqueSample> {
         let lights = &self.scene.lights;
-        let selected = lights.sample(self.point.position, rng.next_f32(), rng.next_vec2())?;
+        let selected = lights.sample(self.origin, rng.next_f32(), rng.next_vec2())?;
         let light = selected.sample;
         let wi = self.point.shading.to_local(light.direction);
         let f = self.material.eval(self.wo, wi);
@@ -57,11 +76,11 @@ impl ShadingPoint<'_> {
             return None;
         }
         rays.shadow += 1;
-        let target = self.point.position + light.distance * light.direction;
+        let target = self.origin + light.distance * light.direction;
         if self
             .scene
             .accel
-            .occluded(&self.scene.shadow_ray(&self.point, target))
+            .occluded(&self.scene.shadow_ray(self.origin, target))
         {
             return None;
         }
@@ -82,7 +101,7 @@ impl ShadingPoint<'_> {
         let sample = self.material.sample(self.wo, u, rng.next_f32())?;
         let direction = self.point.shading.to_world(sample.wi);
         rays.bsdf += 1;
-        let ray = Ray::new(self.scene.spawn_origin(&self.point, direction), direction);
+        let ray = Ray::new(self.origin, direction);
         let hit = self.scene.accel.intersect(&ray)?;
         // The hit is used twice: for the emitter's radiance and, through its pdf, for the weight.
         let reached = self.scene.surface(&ray, &hit);
@@ -91,12 +110,10 @@ impl ShadingPoint<'_> {
         if radiance == Rgb::ZERO {
             return None;
         }
-        let pdf_light = self.scene.lights.pdf_solid_angle(
-            emitter,
-            self.point.position,
-            direction,
-            reached.position,
-        );
+        let pdf_light =
+            self.scene
+                .lights
+                .pdf_solid_angle(emitter, self.origin, direction, reached.position);
         Some(TechniqueSample {
             integrand: sample.f * radiance * sample.wi.z.abs(),
             pdf_light,

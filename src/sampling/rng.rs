@@ -9,15 +9,21 @@ pub struct Rng {
 
 const MULTIPLIER: u64 = 6364136223846793005;
 
+/// SplitMix64's finaliser: a bijective hash whose outputs look independent for nearby inputs.
+fn mix64(mut x: u64) -> u64 {
+    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    x ^ (x >> 31)
+}
+
 impl Rng {
-    /// A generator for `stream` of `seed`; different streams give unrelated sequences.
+    /// A generator for `stream` of `seed`. Both the starting state and the increment are
+    /// hashed from (seed, stream): PCG streams that share a state are correlated.
     pub fn new(seed: u64, stream: u64) -> Self {
         let mut rng = Rng {
-            state: 0,
-            increment: (stream << 1) | 1,
+            state: mix64(seed ^ mix64(stream)),
+            increment: (mix64(stream.wrapping_add(0x9e37_79b9_7f4a_7c15)) << 1) | 1,
         };
-        rng.next_u32();
-        rng.state = rng.state.wrapping_add(seed);
         rng.next_u32();
         rng
     }
@@ -66,6 +72,37 @@ mod tests {
             .collect();
         assert_eq!(a, b);
         assert_ne!(a, c);
+    }
+
+    /// As the renderer uses them: a pixel's mean over its sample streams has the spread that
+    /// the samples' own variance predicts, for each of the first draws of a sample.
+    #[test]
+    fn pixel_means_have_the_predicted_spread() {
+        let (pixels, samples) = (400u64, 256u64);
+        for draw in 0..8 {
+            let z_scores: Vec<f64> = (0..pixels)
+                .map(|pixel| {
+                    let values: Vec<f64> = (0..samples)
+                        .map(|sample| {
+                            let mut rng = Rng::new(3, (pixel << 32) | sample);
+                            (0..draw).for_each(|_| {
+                                rng.next_u32();
+                            });
+                            rng.next_f32() as f64
+                        })
+                        .collect();
+                    let mean = values.iter().sum::<f64>() / samples as f64;
+                    (mean - 0.5) / (1.0 / 12.0 / samples as f64).sqrt()
+                })
+                .collect();
+            let spread = (z_scores.iter().map(|z| z * z).sum::<f64>() / pixels as f64).sqrt();
+            // The spread of n standard normals has standard error 1 / √(2n).
+            let tolerance = 4.0 / (2.0 * pixels as f64).sqrt();
+            assert!(
+                (spread - 1.0).abs() < tolerance,
+                "draw {draw}: pixel means spread {spread:.3} σ"
+            );
+        }
     }
 
     #[test]

@@ -59,19 +59,23 @@ impl Scene {
         }
     }
 
-    /// A ray origin just off `point` on the side `direction` leaves to; the offset scales with
-    /// the coordinates' magnitude (and the scene's size) so that both large and small scenes work.
+    /// A ray origin just off `point` on the side `direction` points to.
     pub fn spawn_origin(&self, point: &SurfacePoint, direction: Vec3) -> Vec3 {
-        let scale = point.position.abs().max_element().max(1e-2 * self.extent);
         let side = point.geometric_normal.dot(direction).signum();
-        point.position + (1e-5 * scale * side) * point.geometric_normal
+        point.position + (self.offset_distance(point.position) * side) * point.geometric_normal
     }
 
-    /// A shadow ray from `point` toward `target`, ending just before it.
-    pub fn shadow_ray(&self, point: &SurfacePoint, target: Vec3) -> Ray {
-        let origin = self.spawn_origin(point, target - point.position);
+    /// A shadow ray from `origin` toward `target`, ending just before it.
+    pub fn shadow_ray(&self, origin: Vec3, target: Vec3) -> Ray {
         let offset = target - origin;
         let distance = offset.length();
-        Ray::segment(origin, offset / distance, 0.0, distance * (1.0 - 1e-4))
+        let short_of_target = self.offset_distance(target) + 1e-4 * distance;
+        Ray::segment(origin, offset / distance, 0.0, distance - short_of_target)
+    }
+
+    /// How far rays keep from surfaces near `p`: a few hundred ulps of its coordinates (and
+    /// of the scene's size), so that scenes far from the origin and of any size work alike.
+    fn offset_distance(&self, p: Vec3) -> f32 {
+        2e-6 * p.abs().max_element().max(1e-1 * self.extent)
     }
 }

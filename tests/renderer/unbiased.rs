@@ -50,39 +50,73 @@ fn expected_radiance(with_quad: bool, with_sphere: bool) -> f64 {
     ALBEDO / std::f64::consts::PI * irradiance
 }
 
+/// Where the test scene sits: every point p becomes p · scale + offset (radiance is unchanged).
+#[derive(Clone, Copy)]
+struct Placement {
+    scale: f32,
+    offset: Vec3,
+}
+
+const AT_ORIGIN: Placement = Placement {
+    scale: 1.0,
+    offset: Vec3::ZERO,
+};
+
+impl Placement {
+    fn point(&self, p: [f32; 3]) -> String {
+        let q = Vec3::from_array(p) * self.scale + self.offset;
+        format!("{}, {}, {}", q.x, q.y, q.z)
+    }
+
+    fn vertices(&self, points: &[[f32; 3]]) -> String {
+        points
+            .iter()
+            .map(|p| format!("v {}\n", self.point(*p).replace(',', "")))
+            .collect()
+    }
+}
+
 /// One pixel with a 0.01° field of view looking at POINT on a diffuse plane.
 fn closed_form_scene(
     dir: &std::path::Path,
     with_quad: bool,
     with_sphere: bool,
+    place: Placement,
 ) -> std::path::PathBuf {
+    let plane = [
+        [-5.0, 0.0, -5.0],
+        [-5.0, 0.0, 5.0],
+        [5.0, 0.0, 5.0],
+        [5.0, 0.0, -5.0],
+    ];
     write(
         dir,
         "plane.obj",
-        "v -5 0 -5\nv -5 0 5\nv 5 0 5\nv 5 0 -5\nf 1 2 3\nf 1 3 4\n",
+        &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&plane)),
     );
     // Counter-clockwise from below: the quad emits downward.
-    let q = QUAD
-        .map(|p| format!("v {} {} {}", p[0], p[1], p[2]))
-        .join("\n");
-    write(dir, "quad.obj", &format!("{q}\nf 1 2 3\nf 1 3 4\n"));
-    let [px, py, pz] = POINT;
+    write(
+        dir,
+        "quad.obj",
+        &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&QUAD)),
+    );
+    let eye = [POINT[0] + 1.5, POINT[1] + 1.0, POINT[2] + 1.5];
     let mut text = format!(
-        "[camera]\neye = [{}, {}, {}]\ntarget = [{px}, {py}, {pz}]\nup = [0.0, 1.0, 0.0]\nfov = 0.01\n\n\
+        "[camera]\neye = [{}]\ntarget = [{}]\nup = [0.0, 1.0, 0.0]\nfov = 0.01\n\n\
          [film]\nwidth = 1\nheight = 1\n\n\
          [[material]]\nname = \"white\"\ntype = \"diffuse\"\nalbedo = [{ALBEDO}, {ALBEDO}, {ALBEDO}]\n\n\
          [[mesh]]\nfile = \"plane.obj\"\nmaterial = \"white\"\n",
-        px + 1.5,
-        py + 1.0,
-        pz + 1.5
+        place.point(eye),
+        place.point(POINT)
     );
     if with_quad {
         text += &format!("\n[[mesh]]\nfile = \"quad.obj\"\nemission = [{QUAD_RADIANCE}, {QUAD_RADIANCE}, {QUAD_RADIANCE}]\n");
     }
     if with_sphere {
-        let [cx, cy, cz] = SPHERE_CENTER;
         text += &format!(
-            "\n[[light]]\ntype = \"sphere\"\ncenter = [{cx}, {cy}, {cz}]\nradius = {SPHERE_RADIUS}\nradiance = [{SPHERE_RADIANCE}, {SPHERE_RADIANCE}, {SPHERE_RADIANCE}]\n"
+            "\n[[light]]\ntype = \"sphere\"\ncenter = [{}]\nradius = {}\nradiance = [{SPHERE_RADIANCE}, {SPHERE_RADIANCE}, {SPHERE_RADIANCE}]\n",
+            place.point(SPHERE_CENTER),
+            SPHERE_RADIUS * place.scale
         );
     }
     write(dir, "scene.toml", &text)
@@ -133,9 +167,9 @@ fn configurations() -> Vec<RenderSection> {
     all
 }
 
-fn check_against_closed_form(name: &str, with_quad: bool, with_sphere: bool) {
+fn check_against_closed_form(name: &str, with_quad: bool, with_sphere: bool, place: Placement) {
     let dir = scratch(name);
-    let scene = closed_form_scene(&dir, with_quad, with_sphere);
+    let scene = closed_form_scene(&dir, with_quad, with_sphere, place);
     let expected = expected_radiance(with_quad, with_sphere);
     for (index, overrides) in configurations().iter().enumerate() {
         let overrides = RenderSection {
@@ -158,15 +192,45 @@ fn check_against_closed_form(name: &str, with_quad: bool, with_sphere: bool) {
 
 #[test]
 fn quad_light_matches_lamberts_formula() {
-    check_against_closed_form("quad", true, false);
+    check_against_closed_form("quad", true, false, AT_ORIGIN);
 }
 
 #[test]
 fn sphere_light_matches_the_cap_formula() {
-    check_against_closed_form("sphere", false, true);
+    check_against_closed_form("sphere", false, true, AT_ORIGIN);
 }
 
 #[test]
 fn quad_and_sphere_together_match_the_sum() {
-    check_against_closed_form("both", true, true);
+    check_against_closed_form("both", true, true, AT_ORIGIN);
+}
+
+#[test]
+fn ray_offsets_work_for_tiny_huge_and_far_away_scenes() {
+    let placements = [
+        (
+            "tiny",
+            Placement {
+                scale: 1e-3,
+                offset: Vec3::ZERO,
+            },
+        ),
+        (
+            "huge",
+            Placement {
+                scale: 1e3,
+                offset: Vec3::ZERO,
+            },
+        ),
+        (
+            "far",
+            Placement {
+                scale: 1.0,
+                offset: Vec3::new(1e3, -7e2, 4e2),
+            },
+        ),
+    ];
+    for (name, place) in placements {
+        check_against_closed_form(name, true, true, place);
+    }
 }
