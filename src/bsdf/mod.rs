@@ -37,14 +37,22 @@ fn to_upper(w: Vec3, flip: bool) -> Vec3 {
     }
 }
 
+/// Both directions mirrored so that ωo is in the upper hemisphere; `None` when they lie on
+/// opposite sides (these materials transmit nothing).
+fn upper_pair(wo: Vec3, wi: Vec3) -> Option<(Vec3, Vec3)> {
+    if wo.z * wi.z <= 0.0 {
+        return None;
+    }
+    let flip = wo.z < 0.0;
+    Some((to_upper(wo, flip), to_upper(wi, flip)))
+}
+
 impl Material {
     /// f(ωo, ωi); zero unless both directions are on the same side of the surface.
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
-        if wo.z * wi.z <= 0.0 {
+        let Some((wo, wi)) = upper_pair(wo, wi) else {
             return Rgb::ZERO;
-        }
-        let flip = wo.z < 0.0;
-        let (wo, wi) = (to_upper(wo, flip), to_upper(wi, flip));
+        };
         match self {
             Material::Diffuse(m) => m.eval(wo, wi),
             Material::Ward(m) => m.eval(wo, wi),
@@ -54,11 +62,9 @@ impl Material {
 
     /// Density (per steradian) with which `sample` returns ωi.
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        if wo.z * wi.z <= 0.0 {
+        let Some((wo, wi)) = upper_pair(wo, wi) else {
             return 0.0;
-        }
-        let flip = wo.z < 0.0;
-        let (wo, wi) = (to_upper(wo, flip), to_upper(wi, flip));
+        };
         match self {
             Material::Diffuse(m) => m.pdf(wo, wi),
             Material::Ward(m) => m.pdf(wo, wi),
