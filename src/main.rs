@@ -244,7 +244,7 @@ fn render(args: RenderArgs) -> anyhow::Result<()> {
     } else {
         threads
     };
-    let stats = RenderStats::new(&args.scene, &settings, used_threads, &result);
+    let stats = RenderStats::new(&scene, &settings, used_threads, &result);
     if let Some(path) = &args.stats {
         let json = serde_json::to_string_pretty(&stats)?;
         veach::output::write_atomically(path, |out| {

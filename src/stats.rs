@@ -6,11 +6,13 @@ use serde::Serialize;
 
 use crate::integrator::RayCounts;
 use crate::render::RenderResult;
+use crate::scene::Scene;
 use crate::settings::RenderSettings;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct RenderStats {
     pub scene: String,
+    pub triangles: usize,
     pub method: crate::integrator::Method,
     pub heuristic: crate::integrator::HeuristicName,
     pub light_samples: u32,
@@ -32,7 +34,7 @@ pub struct RenderStats {
 
 impl RenderStats {
     pub fn new(
-        scene: &Path,
+        scene: &Scene,
         settings: &RenderSettings,
         threads: usize,
         result: &RenderResult,
@@ -41,7 +43,8 @@ impl RenderStats {
             result.film.samples as f64 * result.film.width as f64 * result.film.height as f64;
         let seconds = result.seconds.max(1e-9);
         RenderStats {
-            scene: scene.display().to_string(),
+            scene: scene.path.display().to_string(),
+            triangles: scene.triangle_count,
             method: settings.estimator.method,
             heuristic: settings.heuristic_name,
             light_samples: settings.estimator.counts.light,

@@ -58,10 +58,6 @@ impl LightSet {
         }
     }
 
-    pub fn is_empty(&self) -> bool {
-        self.selection.is_none()
-    }
-
     pub fn sample(&self, reference: Vec3, u_select: f32, u: Vec2) -> Option<SelectedLight> {
         let chosen = self.selection.as_ref()?.sample(u_select);
         let mut sample =

@@ -53,10 +53,6 @@ impl TriangleLight {
         })
     }
 
-    pub fn area(&self) -> f32 {
-        self.area
-    }
-
     /// Le toward −`direction`: only a ray arriving at the front side sees the emission.
     pub fn radiance(&self, direction: Vec3) -> Rgb {
         if direction.dot(self.normal) < 0.0 {

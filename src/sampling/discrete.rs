@@ -31,14 +31,6 @@ impl Discrete {
         Some(Discrete { cdf })
     }
 
-    pub fn len(&self) -> usize {
-        self.cdf.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.cdf.is_empty()
-    }
-
     pub fn probability(&self, index: usize) -> f32 {
         let below = if index == 0 { 0.0 } else { self.cdf[index - 1] };
         (self.cdf[index] - below) as f32

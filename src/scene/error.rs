@@ -38,6 +38,16 @@ impl fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
+impl From<super::MeshError> for SceneError {
+    fn from(e: super::MeshError) -> Self {
+        SceneError {
+            path: e.path,
+            line: e.line,
+            message: e.message,
+        }
+    }
+}
+
 /// 1-based line of a byte offset in `text`.
 pub fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1

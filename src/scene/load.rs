@@ -21,6 +21,7 @@ struct Loader<'a> {
     path: &'a Path,
     text: &'a str,
     materials: Vec<Material>,
+    /// Names of the scene file's materials, which come first in `materials`.
     material_names: Vec<String>,
     shapes: Vec<Shape>,
     emitters: Vec<Emitter>,
@@ -135,11 +136,7 @@ impl Loader<'_> {
             .parent()
             .unwrap_or(Path::new("."))
             .join(&mesh.file);
-        let obj = load_obj_file(&obj_path).map_err(|e| SceneError {
-            path: e.path,
-            line: e.line,
-            message: e.message,
-        })?;
+        let obj = load_obj_file(&obj_path)?;
         let mtl_base = self.materials.len();
         let mtl_materials: Vec<Material> = obj.materials.iter().map(material_from_mtl).collect();
         self.materials.extend(mtl_materials);
@@ -172,7 +169,6 @@ impl Loader<'_> {
             return index;
         }
         self.materials.push(default);
-        self.material_names.push(String::new());
         self.materials.len() - 1
     }
 
@@ -211,61 +207,41 @@ impl Loader<'_> {
         Ok(())
     }
 
+    /// Sphere lights first, so that they are consecutive emitters of one Embree geometry.
     fn add_lights(&mut self, lights: &[Spanned<LightSection>]) -> Result<(), SceneError> {
+        let first_emitter = self.emitters.len();
         let mut spheres = Vec::new();
-        let first_sphere_emitter = self.emitters.len();
-        for section in lights
-            .iter()
-            .filter(|l| matches!(l.get_ref(), LightSection::Sphere { .. }))
-        {
-            let at = |message: String| self.error_at(section.span(), message);
-            let LightSection::Sphere {
+        for section in lights {
+            if let LightSection::Sphere {
                 center,
                 radius,
                 radiance,
             } = section.get_ref()
-            else {
-                continue;
-            };
-            let center = Vec3::from_array(*center);
-            if !(radius.is_finite() && *radius > 0.0 && center.is_finite()) {
-                return Err(at(format!(
-                    "sphere light radius must be positive and finite, not {radius}"
-                )));
+            {
+                let light = sphere_light(center, *radius, radiance)
+                    .map_err(|m| self.error_at(section.span(), m))?;
+                spheres.push(Sphere {
+                    center: light.center,
+                    radius: light.radius,
+                });
+                self.emitters.push(Emitter::Sphere(light));
             }
-            spheres.push(Sphere {
-                center,
-                radius: *radius,
-            });
-            let radiance = color(radiance, "radiance").map_err(at)?;
-            self.emitters.push(Emitter::Sphere(SphereLight {
-                center,
-                radius: *radius,
-                radiance,
-            }));
         }
         if !spheres.is_empty() {
             self.shapes.push(Shape::Spheres(SphereShape {
                 spheres,
-                first_emitter: first_sphere_emitter,
+                first_emitter,
             }));
         }
         for section in lights {
-            let at = |message: String| self.error_at(section.span(), message);
             if let LightSection::Point {
                 position,
                 intensity,
             } = section.get_ref()
             {
-                let position = Vec3::from_array(*position);
-                if !position.is_finite() {
-                    return Err(at("point light position must be finite".into()));
-                }
-                let intensity = color(intensity, "intensity").map_err(at)?;
-                self.emitters.push(Emitter::Point(PointLight {
-                    position,
-                    intensity,
-                }));
+                let light = point_light(position, intensity)
+                    .map_err(|m| self.error_at(section.span(), m))?;
+                self.emitters.push(Emitter::Point(light));
             }
         }
         Ok(())
@@ -324,6 +300,37 @@ impl Loader<'_> {
             triangle_count,
         })
     }
+}
+
+fn sphere_light(
+    center: &[f32; 3],
+    radius: f32,
+    radiance: &[f32; 3],
+) -> Result<SphereLight, String> {
+    let center = Vec3::from_array(*center);
+    if !(radius.is_finite() && radius > 0.0 && center.is_finite()) {
+        return Err(format!(
+            "sphere light radius must be positive and finite, not {radius}"
+        ));
+    }
+    let radiance = color(radiance, "radiance")?;
+    Ok(SphereLight {
+        center,
+        radius,
+        radiance,
+    })
+}
+
+fn point_light(position: &[f32; 3], intensity: &[f32; 3]) -> Result<PointLight, String> {
+    let position = Vec3::from_array(*position);
+    if !position.is_finite() {
+        return Err("point light position must be finite".into());
+    }
+    let intensity = color(intensity, "intensity")?;
+    Ok(PointLight {
+        position,
+        intensity,
+    })
 }
 
 /// A non-negative, finite RGB triple.
