@@ -12,21 +12,13 @@ fn main() {
     for var in ["EMBREE_DIR", "EMBREE_VERSION", "LIBCLANG_PATH"] {
         println!("cargo:rerun-if-env-changed={var}");
     }
-    for file in [
-        "ffi/veach_embree.h",
-        "ffi/shim.c",
-        "ffi/size_probe.c",
-        "ffi/discover.rs",
-    ] {
+    for file in ["ffi/veach_embree.h", "ffi/shim.c", "ffi/size_probe.c", "ffi/discover.rs"] {
         println!("cargo:rerun-if-changed={file}");
     }
 
     let embree_dir = env::var_os("EMBREE_DIR").map(PathBuf::from);
     let forced = env::var("EMBREE_VERSION").ok();
-    let system: Vec<PathBuf> = discover::SYSTEM_INCLUDE_DIRS
-        .iter()
-        .map(PathBuf::from)
-        .collect();
+    let system: Vec<PathBuf> = discover::SYSTEM_INCLUDE_DIRS.iter().map(PathBuf::from).collect();
     let install = match discover::discover(embree_dir.as_deref(), forced.as_deref(), &system) {
         Ok(install) => install,
         Err(message) => fail(&message),
@@ -61,10 +53,7 @@ fn compile_shim(install: &discover::EmbreeInstall) {
         .file("ffi/shim.c")
         .include("ffi")
         .include(&install.include_dir)
-        .define(
-            "VEACH_EMBREE_MAJOR",
-            Some(install.major.to_string().as_str()),
-        )
+        .define("VEACH_EMBREE_MAJOR", Some(install.major.to_string().as_str()))
         .warnings(true)
         .flag_if_supported("-Wno-unused-parameter")
         .compile("veach_shim");
@@ -78,17 +67,12 @@ fn generate_bindings(install: &discover::EmbreeInstall, major_define: &str, out_
         .allowlist_function("rtc.*|veach_.*")
         .allowlist_type("RTC.*")
         .allowlist_var("RTC.*")
-        .default_enum_style(bindgen::EnumVariation::Rust {
-            non_exhaustive: false,
-        })
+        .default_enum_style(bindgen::EnumVariation::Rust { non_exhaustive: false })
         .derive_default(true)
         .layout_tests(false)
         .generate()
         .unwrap_or_else(|error| {
-            fail(&format!(
-                "veach: bindgen failed on {}: {error}",
-                install.header().display()
-            ))
+            fail(&format!("veach: bindgen failed on {}: {error}", install.header().display()))
         });
     bindings
         .write_to_file(out_dir.join("embree_bindings.rs"))

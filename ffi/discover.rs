@@ -17,9 +17,7 @@ pub struct EmbreeInstall {
 
 impl EmbreeInstall {
     pub fn header(&self) -> PathBuf {
-        self.include_dir
-            .join(format!("embree{}", self.major))
-            .join("rtcore.h")
+        self.include_dir.join(format!("embree{}", self.major)).join("rtcore.h")
     }
 
     pub fn library_name(&self) -> String {
@@ -40,40 +38,23 @@ pub fn discover(
         None | Some("") => vec![4, 3],
         Some("3") => vec![3],
         Some("4") => vec![4],
-        Some(other) => {
-            return Err(format!(
-                "veach: EMBREE_VERSION must be 3 or 4, not {other:?}"
-            ))
-        }
+        Some(other) => return Err(format!("veach: EMBREE_VERSION must be 3 or 4, not {other:?}")),
     };
     let (candidates, lib_dir, place) = match embree_dir {
-        Some(dir) => (
-            vec![dir.join("include")],
-            Some(dir.join("lib")),
-            format!("EMBREE_DIR={}", dir.display()),
-        ),
-        None => (
-            system_include_dirs.to_vec(),
-            None,
-            "the system include path".to_string(),
-        ),
+        Some(dir) => {
+            (vec![dir.join("include")], Some(dir.join("lib")), format!("EMBREE_DIR={}", dir.display()))
+        }
+        None => (system_include_dirs.to_vec(), None, "the system include path".to_string()),
     };
     for &major in &majors {
         for include_dir in &candidates {
-            let install = EmbreeInstall {
-                major,
-                include_dir: include_dir.clone(),
-                lib_dir: lib_dir.clone(),
-            };
+            let install = EmbreeInstall { major, include_dir: include_dir.clone(), lib_dir: lib_dir.clone() };
             if install.header().is_file() {
                 return Ok(install);
             }
         }
     }
-    let wanted: Vec<String> = majors
-        .iter()
-        .map(|m| format!("embree{m}/rtcore.h"))
-        .collect();
+    let wanted: Vec<String> = majors.iter().map(|m| format!("embree{m}/rtcore.h")).collect();
     Err(format!(
         "veach: Embree not found ({} in {place}); install Debian's libembree-dev (apt-get install libembree-dev) or set EMBREE_DIR",
         wanted.join(" or ")

@@ -71,11 +71,7 @@ pub fn run(mesh: &TriangleMesh, options: &BenchOptions) -> Result<BenchReport, E
             throughputs.push(measure(&scene, kind, form, rays, options));
         }
     }
-    Ok(BenchReport {
-        triangles: mesh.triangles.len(),
-        build_seconds,
-        throughputs,
-    })
+    Ok(BenchReport { triangles: mesh.triangles.len(), build_seconds, throughputs })
 }
 
 fn measure(
@@ -89,13 +85,8 @@ fn measure(
     let mut mrays_per_second = Vec::new();
     for &threads in &options.thread_counts {
         let pool = tracing_thread_pool(threads).expect("a rayon pool can be built");
-        let pass = || {
-            pool.install(|| {
-                rays.par_chunks(1024)
-                    .map(|chunk| answer(scene, kind, form, chunk))
-                    .sum()
-            })
-        };
+        let pass =
+            || pool.install(|| rays.par_chunks(1024).map(|chunk| answer(scene, kind, form, chunk)).sum());
         answered = pass(); // untimed: starts the pool's threads and warms the caches
         let mut seconds: Vec<f64> = (0..options.repeats.max(1))
             .map(|_| {
@@ -107,13 +98,7 @@ fn measure(
         seconds.sort_by(f64::total_cmp);
         mrays_per_second.push(rays.len() as f64 / seconds[seconds.len() / 2] / 1e6);
     }
-    Throughput {
-        kind,
-        form,
-        rays: rays.len(),
-        answered,
-        mrays_per_second,
-    }
+    Throughput { kind, form, rays: rays.len(), answered, mrays_per_second }
 }
 
 /// Traces `rays` and counts hits (or occlusions, for shadow rays).
@@ -123,24 +108,19 @@ fn answer(scene: &Scene, kind: RayKind, form: QueryForm, rays: &[Ray]) -> usize 
     match (form, any_hit) {
         (QueryForm::Single, false) => rays.iter().filter(|r| scene.intersect(r).is_some()).count(),
         (QueryForm::Single, true) => rays.iter().filter(|r| scene.occluded(r)).count(),
-        (QueryForm::Packet8, false) => in_packets::<8>(rays, |p, a| {
-            count(&scene.intersect8(p, a).map(|h| h.is_some()))
-        }),
-        (QueryForm::Packet8, true) => in_packets::<8>(rays, |p, a| count(&scene.occluded8(p, a))),
-        (QueryForm::Packet16, false) => in_packets::<16>(rays, |p, a| {
-            count(&scene.intersect16(p, a).map(|h| h.is_some()))
-        }),
-        (QueryForm::Packet16, true) => {
-            in_packets::<16>(rays, |p, a| count(&scene.occluded16(p, a)))
+        (QueryForm::Packet8, false) => {
+            in_packets::<8>(rays, |p, a| count(&scene.intersect8(p, a).map(|h| h.is_some())))
         }
+        (QueryForm::Packet8, true) => in_packets::<8>(rays, |p, a| count(&scene.occluded8(p, a))),
+        (QueryForm::Packet16, false) => {
+            in_packets::<16>(rays, |p, a| count(&scene.intersect16(p, a).map(|h| h.is_some())))
+        }
+        (QueryForm::Packet16, true) => in_packets::<16>(rays, |p, a| count(&scene.occluded16(p, a))),
     }
 }
 
 /// Calls `query` on packets of N rays; the last packet's missing lanes are inactive.
-fn in_packets<const N: usize>(
-    rays: &[Ray],
-    mut query: impl FnMut(&[Ray; N], &[bool; N]) -> usize,
-) -> usize {
+fn in_packets<const N: usize>(rays: &[Ray], mut query: impl FnMut(&[Ray; N], &[bool; N]) -> usize) -> usize {
     rays.chunks(N)
         .map(|chunk| {
             let mut packet = [chunk[0]; N];
@@ -180,23 +160,12 @@ impl RaySets {
             let normal = hit.geometric_normal * -hit.geometric_normal.dot(ray.direction).signum();
             let origin = ray.at(hit.t) + offset * normal;
             let bounce = warp::cosine_hemisphere(rng.next_vec2()).direction;
-            secondary.push(Ray::new(
-                origin,
-                Frame::from_normal(normal).to_world(bounce),
-            ));
+            secondary.push(Ray::new(origin, Frame::from_normal(normal).to_world(bounce)));
             let on_quad = lo.lerp(hi, rng.next_f32());
-            let target = Vec3::new(
-                on_quad.x,
-                light_height,
-                lo.z + (hi.z - lo.z) * rng.next_f32(),
-            );
+            let target = Vec3::new(on_quad.x, light_height, lo.z + (hi.z - lo.z) * rng.next_f32());
             shadow.push(Ray::segment(origin, target - origin, 0.0, 1.0 - 1e-4));
         }
-        RaySets {
-            primary,
-            secondary,
-            shadow,
-        }
+        RaySets { primary, secondary, shadow }
     }
 
     fn all(&self) -> [(RayKind, &[Ray]); 3] {

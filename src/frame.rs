@@ -16,11 +16,7 @@ impl Frame {
         let a = -1.0 / (sign + normal.z);
         let b = normal.x * normal.y * a;
         Frame {
-            tangent: Vec3::new(
-                1.0 + sign * normal.x * normal.x * a,
-                sign * b,
-                -sign * normal.x,
-            ),
+            tangent: Vec3::new(1.0 + sign * normal.x * normal.x * a, sign * b, -sign * normal.x),
             bitangent: Vec3::new(b, sign + normal.y * normal.y * a, -normal.y),
             normal,
         }
@@ -31,11 +27,7 @@ impl Frame {
     }
 
     pub fn to_local(&self, world: Vec3) -> Vec3 {
-        Vec3::new(
-            world.dot(self.tangent),
-            world.dot(self.bitangent),
-            world.dot(self.normal),
-        )
+        Vec3::new(world.dot(self.tangent), world.dot(self.bitangent), world.dot(self.normal))
     }
 }
 
@@ -45,19 +37,11 @@ mod tests {
 
     #[test]
     fn frames_are_orthonormal_for_every_octant() {
-        for normal in [
-            Vec3::X,
-            -Vec3::Y,
-            Vec3::Z,
-            -Vec3::Z,
-            Vec3::new(0.3, -0.5, -0.8).normalize(),
-        ] {
+        for normal in [Vec3::X, -Vec3::Y, Vec3::Z, -Vec3::Z, Vec3::new(0.3, -0.5, -0.8).normalize()] {
             let frame = Frame::from_normal(normal);
-            for (a, b) in [
-                (frame.tangent, frame.bitangent),
-                (frame.tangent, normal),
-                (frame.bitangent, normal),
-            ] {
+            for (a, b) in
+                [(frame.tangent, frame.bitangent), (frame.tangent, normal), (frame.bitangent, normal)]
+            {
                 assert!(a.dot(b).abs() < 1e-6);
             }
             assert!((frame.tangent.length() - 1.0).abs() < 1e-6);

@@ -13,7 +13,6 @@ use veach::render::{render as render_scene, RenderControl};
 use veach::scene::file::RenderSection;
 use veach::scene::Scene;
 use veach::scene::{load_obj, mesh::save_obj, terrain::terrain};
-use veach::settings::RenderSettings;
 use veach::stats::RenderStats;
 
 #[derive(Parser)]
@@ -114,12 +113,7 @@ fn main() {
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Render(args) => render(args)?,
-        Command::BenchRays {
-            mesh,
-            threads,
-            image_side,
-            repeats,
-        } => {
+        Command::BenchRays { mesh, threads, image_side, repeats } => {
             let start = Instant::now();
             let loaded = benchmark_mesh(&mesh)?;
             let load_seconds = start.elapsed().as_secs_f64();
@@ -128,23 +122,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if all > 1 {
                 thread_counts.push(all);
             }
-            let options = BenchOptions {
-                thread_counts,
-                image_side,
-                repeats,
-            };
+            let options = BenchOptions { thread_counts, image_side, repeats };
             let report = bench_rays::run(&loaded, &options)
                 .with_context(|| format!("{}: cannot build the Embree scene", mesh.display()))?;
             print_report(&mesh, load_seconds, &options, &report);
         }
-        Command::GenMesh {
-            kind: MeshKind::Terrain,
-            triangles,
-            output,
-        } => {
+        Command::GenMesh { kind: MeshKind::Terrain, triangles, output } => {
             let mesh = terrain(triangles);
-            save_obj(&mesh, &output)
-                .with_context(|| format!("{}: cannot write", output.display()))?;
+            save_obj(&mesh, &output).with_context(|| format!("{}: cannot write", output.display()))?;
             println!(
                 "wrote {} ({} triangles, {} vertices)",
                 output.display(),
@@ -156,37 +141,17 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn print_report(
-    mesh: &std::path::Path,
-    load_seconds: f64,
-    options: &BenchOptions,
-    report: &BenchReport,
-) {
+fn print_report(mesh: &std::path::Path, load_seconds: f64, options: &BenchOptions, report: &BenchReport) {
     println!("mesh {}: {} triangles", mesh.display(), report.triangles);
     println!(
         "OBJ load {load_seconds:.2} s, Embree build {:.3} s (Embree {})",
         report.build_seconds,
         veach::embree::sys::EMBREE_MAJOR
     );
-    let columns: Vec<String> = options
-        .thread_counts
-        .iter()
-        .map(|t| format!("{t} thr Mrays/s"))
-        .collect();
-    println!(
-        "{:<10} {:<9} {:>9} {:>7} {}",
-        "rays",
-        "form",
-        "count",
-        "hit %",
-        columns.join("  ")
-    );
+    let columns: Vec<String> = options.thread_counts.iter().map(|t| format!("{t} thr Mrays/s")).collect();
+    println!("{:<10} {:<9} {:>9} {:>7} {}", "rays", "form", "count", "hit %", columns.join("  "));
     for row in &report.throughputs {
-        let figures: Vec<String> = row
-            .mrays_per_second
-            .iter()
-            .map(|m| format!("{m:>14.2}"))
-            .collect();
+        let figures: Vec<String> = row.mrays_per_second.iter().map(|m| format!("{m:>14.2}")).collect();
         println!(
             "{:<10} {:<9} {:>9} {:>7.1} {}",
             format!("{:?}", row.kind).to_lowercase(),
@@ -213,8 +178,7 @@ fn render(args: RenderArgs) -> anyhow::Result<()> {
         light_selection: args.light_selection,
     };
     let scene = Scene::load(&args.scene, &overrides)?;
-    let settings = RenderSettings::from_section(&scene.render)
-        .map_err(|message| anyhow::anyhow!("{}: {message}", args.scene.display()))?;
+    let settings = &scene.settings;
     let budget = match args.time_budget {
         Some(seconds) if !(seconds.is_finite() && seconds > 0.0) => {
             anyhow::bail!("--time-budget must be a positive number of seconds, not {seconds}")
@@ -222,35 +186,22 @@ fn render(args: RenderArgs) -> anyhow::Result<()> {
         other => other.map(std::time::Duration::from_secs_f64),
     };
     let threads = args.threads.unwrap_or(0);
-    let control = RenderControl {
-        threads,
-        time_budget: budget,
-        progress_bar: std::io::stderr().is_terminal(),
-    };
-    let result = render_scene(&scene, &settings, &control)?;
-    let output = args
-        .output
-        .unwrap_or_else(|| args.scene.with_extension("exr"));
+    let control =
+        RenderControl { threads, time_budget: budget, progress_bar: std::io::stderr().is_terminal() };
+    let result = render_scene(&scene, settings, &control)?;
+    let output = args.output.unwrap_or_else(|| args.scene.with_extension("exr"));
     let pixels = result.film.means();
     let (width, height) = (result.film.width, result.film.height);
     let write_error = |path: &std::path::Path| format!("{}: cannot write", path.display());
-    veach::output::write_exr(&output, width, height, &pixels)
-        .with_context(|| write_error(&output))?;
+    veach::output::write_exr(&output, width, height, &pixels).with_context(|| write_error(&output))?;
     let preview = output.with_extension("png");
-    veach::output::write_png(&preview, width, height, &pixels)
-        .with_context(|| write_error(&preview))?;
-    let used_threads = if threads == 0 {
-        rayon::current_num_threads()
-    } else {
-        threads
-    };
-    let stats = RenderStats::new(&scene, &settings, used_threads, &result);
+    veach::output::write_png(&preview, width, height, &pixels).with_context(|| write_error(&preview))?;
+    let used_threads = if threads == 0 { rayon::current_num_threads() } else { threads };
+    let stats = RenderStats::new(&scene, settings, used_threads, &result);
     if let Some(path) = &args.stats {
         let json = serde_json::to_string_pretty(&stats)?;
-        veach::output::write_atomically(path, |out| {
-            std::io::Write::write_all(out, json.as_bytes())
-        })
-        .with_context(|| write_error(path))?;
+        veach::output::write_atomically(path, |out| std::io::Write::write_all(out, json.as_bytes()))
+            .with_context(|| write_error(path))?;
     }
     println!("{}", stats.summary(&output));
     Ok(())

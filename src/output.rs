@@ -1,4 +1,5 @@
-//! Writing result files atomically: to a temporary name beside the target, then renamed.
+//! Image and result files: written atomically (to a temporary name beside the target, then
+//! renamed), and EXR maps read back.
 
 use std::fs::File;
 use std::io::{self, BufWriter};
@@ -25,10 +26,7 @@ pub fn write_atomically(
 
 /// `dir/.name.tmp` beside `path`, on the same file system so that the rename is atomic.
 fn temporary_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     path.with_file_name(format!(".{name}.tmp"))
 }
 
@@ -40,12 +38,7 @@ pub fn write_exr(path: &Path, width: u32, height: u32, pixels: &[glam::Vec3]) ->
         (p.x, p.y, p.z)
     });
     let image = Image::from_channels((width as usize, height as usize), channels);
-    write_atomically(path, |out| {
-        image
-            .write()
-            .to_buffered(out)
-            .map_err(|e| io::Error::other(e.to_string()))
-    })
+    write_atomically(path, |out| image.write().to_buffered(out).map_err(|e| io::Error::other(e.to_string())))
 }
 
 /// Writes an 8-bit sRGB PNG preview: values clamped to [0, 1], then the sRGB curve.
@@ -92,9 +85,5 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), String> {
     )
     .map_err(|e| format!("{}: cannot read EXR: {e}", path.display()))?;
     let size = image.layer_data.size;
-    Ok((
-        size.width() as u32,
-        size.height() as u32,
-        image.layer_data.channel_data.pixels.data,
-    ))
+    Ok((size.width() as u32, size.height() as u32, image.layer_data.channel_data.pixels.data))
 }

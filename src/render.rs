@@ -45,12 +45,7 @@ fn tiles(width: u32, height: u32) -> Vec<Tile> {
     let mut tiles = Vec::new();
     for y0 in (0..height).step_by(TILE as usize) {
         for x0 in (0..width).step_by(TILE as usize) {
-            tiles.push(Tile {
-                x0,
-                y0,
-                x1: (x0 + TILE).min(width),
-                y1: (y0 + TILE).min(height),
-            });
+            tiles.push(Tile { x0, y0, x1: (x0 + TILE).min(width), y1: (y0 + TILE).min(height) });
         }
     }
     tiles
@@ -98,12 +93,7 @@ pub fn render(
         }
     }
     bar.finish_and_clear();
-    Ok(RenderResult {
-        film,
-        seconds: start.elapsed().as_secs_f64(),
-        rays,
-        passes,
-    })
+    Ok(RenderResult { film, seconds: start.elapsed().as_secs_f64(), rays, passes })
 }
 
 fn render_tile(
@@ -123,10 +113,7 @@ fn render_tile(
                 let mut rng = Rng::new(settings.seed, (pixel << 32) | sample as u64);
                 let film_position = glam::Vec2::new(x as f32, y as f32) + rng.next_vec2();
                 let ray = scene.camera.ray(film_position);
-                let value = settings
-                    .estimator
-                    .radiance(scene, &ray, &mut rng, &mut rays)
-                    .as_dvec3();
+                let value = settings.estimator.radiance(scene, &ray, &mut rng, &mut rays).as_dvec3();
                 pixel_sums.sum += value;
                 pixel_sums.sum_squares += value * value;
             }
@@ -141,8 +128,7 @@ fn progress_bar(visible: bool, tiles: usize) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(tiles as u64);
-    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} tiles {elapsed}")
-    {
+    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} tiles {elapsed}") {
         bar.set_style(style);
     }
     bar

@@ -33,14 +33,8 @@ pub struct RenderStats {
 }
 
 impl RenderStats {
-    pub fn new(
-        scene: &Scene,
-        settings: &RenderSettings,
-        threads: usize,
-        result: &RenderResult,
-    ) -> Self {
-        let samples =
-            result.film.samples as f64 * result.film.width as f64 * result.film.height as f64;
+    pub fn new(scene: &Scene, settings: &RenderSettings, threads: usize, result: &RenderResult) -> Self {
+        let samples = result.film.samples as f64 * result.film.width as f64 * result.film.height as f64;
         let seconds = result.seconds.max(1e-9);
         RenderStats {
             scene: scene.path.display().to_string(),

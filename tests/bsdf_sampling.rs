@@ -12,50 +12,21 @@ const SAMPLES: usize = 1_000_000;
 
 fn materials() -> Vec<(&'static str, Material)> {
     vec![
-        (
-            "diffuse",
-            Material::Diffuse(Diffuse {
-                albedo: Vec3::splat(0.5),
-            }),
-        ),
+        ("diffuse", Material::Diffuse(Diffuse { albedo: Vec3::splat(0.5) })),
         (
             "ward 0.2",
-            Material::Ward(Ward {
-                diffuse: Vec3::splat(0.2),
-                specular: Vec3::splat(0.6),
-                alpha: 0.2,
-            }),
+            Material::Ward(Ward { diffuse: Vec3::splat(0.2), specular: Vec3::splat(0.6), alpha: 0.2 }),
         ),
         (
             "ward 0.05",
-            Material::Ward(Ward {
-                diffuse: Vec3::splat(0.1),
-                specular: Vec3::splat(0.8),
-                alpha: 0.05,
-            }),
+            Material::Ward(Ward { diffuse: Vec3::splat(0.1), specular: Vec3::splat(0.8), alpha: 0.05 }),
         ),
         (
             "ward specular only 0.3",
-            Material::Ward(Ward {
-                diffuse: Vec3::ZERO,
-                specular: Vec3::ONE,
-                alpha: 0.3,
-            }),
+            Material::Ward(Ward { diffuse: Vec3::ZERO, specular: Vec3::ONE, alpha: 0.3 }),
         ),
-        (
-            "ggx 0.1",
-            Material::Ggx(Ggx {
-                reflectance: Vec3::ONE,
-                alpha: 0.1,
-            }),
-        ),
-        (
-            "ggx 0.5",
-            Material::Ggx(Ggx {
-                reflectance: Vec3::ONE,
-                alpha: 0.5,
-            }),
-        ),
+        ("ggx 0.1", Material::Ggx(Ggx { reflectance: Vec3::ONE, alpha: 0.1 })),
+        ("ggx 0.5", Material::Ggx(Ggx { reflectance: Vec3::ONE, alpha: 0.5 })),
     ]
 }
 
@@ -71,11 +42,7 @@ fn outgoing_directions() -> Vec<Vec3> {
 
 fn direction(cos_theta: f64, phi: f64) -> Vec3 {
     let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
-    Vec3::new(
-        (sin_theta * phi.cos()) as f32,
-        (sin_theta * phi.sin()) as f32,
-        cos_theta as f32,
-    )
+    Vec3::new((sin_theta * phi.cos()) as f32, (sin_theta * phi.sin()) as f32, cos_theta as f32)
 }
 
 fn bin_of(w: Vec3) -> usize {
@@ -119,27 +86,17 @@ fn samplers_match_their_pdfs() {
                     kept += 1;
                     observed[bin_of(s.wi)] += 1.0;
                     let pdf = material.pdf(wo, s.wi);
-                    assert!(
-                        (s.pdf_solid_angle - pdf).abs() <= 1e-4 * pdf,
-                        "{name}: pdf mismatch"
-                    );
+                    assert!((s.pdf_solid_angle - pdf).abs() <= 1e-4 * pdf, "{name}: pdf mismatch");
                 }
             }
-            let expected: Vec<f64> = integrated_bins(&material, wo)
-                .iter()
-                .map(|p| p * SAMPLES as f64)
-                .collect();
+            let expected: Vec<f64> =
+                integrated_bins(&material, wo).iter().map(|p| p * SAMPLES as f64).collect();
 
             // The kept fraction equals ∫ pdf over the upper hemisphere, within 4 σ.
             let integral: f64 = expected.iter().sum::<f64>() / SAMPLES as f64;
             let fraction = kept as f64 / SAMPLES as f64;
-            let sigma = (fraction * (1.0 - fraction) / SAMPLES as f64)
-                .sqrt()
-                .max(1.0 / SAMPLES as f64);
-            assert!(
-                integral <= 1.0 + 2e-3,
-                "{name} wo={wo}: pdf integrates to {integral}"
-            );
+            let sigma = (fraction * (1.0 - fraction) / SAMPLES as f64).sqrt().max(1.0 / SAMPLES as f64);
+            assert!(integral <= 1.0 + 2e-3, "{name} wo={wo}: pdf integrates to {integral}");
             assert!(
                 (integral - fraction).abs() < 4.0 * sigma + 1e-3,
                 "{name} wo={wo}: ∫pdf {integral} vs kept {fraction}"
@@ -175,21 +132,9 @@ fn materials_are_two_sided_and_reflect_only() {
     let wi = Vec3::new(-0.4, 0.2, 0.8).normalize();
     let below = |w: Vec3| Vec3::new(w.x, w.y, -w.z);
     for (name, material) in materials() {
-        assert_eq!(
-            material.eval(wo, wi),
-            material.eval(below(wo), below(wi)),
-            "{name}"
-        );
-        assert_eq!(
-            material.pdf(wo, wi),
-            material.pdf(below(wo), below(wi)),
-            "{name}"
-        );
-        assert_eq!(
-            material.eval(wo, below(wi)),
-            Vec3::ZERO,
-            "{name}: transmission"
-        );
+        assert_eq!(material.eval(wo, wi), material.eval(below(wo), below(wi)), "{name}");
+        assert_eq!(material.pdf(wo, wi), material.pdf(below(wo), below(wi)), "{name}");
+        assert_eq!(material.eval(wo, below(wi)), Vec3::ZERO, "{name}: transmission");
         assert_eq!(material.pdf(wo, below(wi)), 0.0, "{name}: transmission pdf");
         let mut rng = Rng::new(5, 5);
         for _ in 0..1000 {
@@ -200,13 +145,7 @@ fn materials_are_two_sided_and_reflect_only() {
         }
         // Grazing and degenerate directions give finite values.
         let grazing = Vec3::new(1.0, 0.0, 1e-7).normalize();
-        assert!(
-            material.eval(grazing, wi).is_finite() && material.pdf(grazing, wi).is_finite(),
-            "{name}"
-        );
-        assert!(
-            material.sample(Vec3::X, Vec2::splat(0.5), 0.5).is_none(),
-            "{name}"
-        );
+        assert!(material.eval(grazing, wi).is_finite() && material.pdf(grazing, wi).is_finite(), "{name}");
+        assert!(material.sample(Vec3::X, Vec2::splat(0.5), 0.5).is_none(), "{name}");
     }
 }

@@ -4,10 +4,7 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 fn veach(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_veach"))
-        .args(args)
-        .output()
-        .expect("veach runs")
+    Command::new(env!("CARGO_BIN_EXE_veach")).args(args).output().expect("veach runs")
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -18,9 +15,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn stderr_line(output: &Output) -> String {
-    let text = String::from_utf8_lossy(&output.stderr)
-        .trim_end()
-        .to_string();
+    let text = String::from_utf8_lossy(&output.stderr).trim_end().to_string();
     assert_eq!(text.lines().count(), 1, "one error line, got: {text}");
     text
 }
@@ -29,14 +24,7 @@ fn stderr_line(output: &Output) -> String {
 fn generated_mesh_is_benchmarked_for_every_kind_and_form() {
     let dir = scratch("bench");
     let mesh = dir.join("terrain.obj");
-    let made = veach(&[
-        "gen-mesh",
-        "terrain",
-        "--triangles",
-        "5000",
-        "-o",
-        mesh.to_str().unwrap(),
-    ]);
+    let made = veach(&["gen-mesh", "terrain", "--triangles", "5000", "-o", mesh.to_str().unwrap()]);
     assert!(made.status.success(), "{made:?}");
     assert!(String::from_utf8_lossy(&made.stdout).contains("5000 triangles"));
 
@@ -52,25 +40,15 @@ fn generated_mesh_is_benchmarked_for_every_kind_and_form() {
     ]);
     assert!(out.status.success(), "{out:?}");
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        text.contains("5000 triangles") && text.contains("Embree build"),
-        "{text}"
-    );
-    assert!(
-        text.contains("1 thr Mrays/s") && text.contains("2 thr Mrays/s"),
-        "{text}"
-    );
+    assert!(text.contains("5000 triangles") && text.contains("Embree build"), "{text}");
+    assert!(text.contains("1 thr Mrays/s") && text.contains("2 thr Mrays/s"), "{text}");
     for kind in ["primary", "secondary", "shadow"] {
         for form in ["single", "packet8", "packet16"] {
             let row = text
                 .lines()
                 .find(|l| l.starts_with(kind) && l.split_whitespace().nth(1) == Some(form))
                 .unwrap_or_else(|| panic!("no {kind} {form} row in {text}"));
-            let figures: Vec<f64> = row
-                .split_whitespace()
-                .skip(4)
-                .map(|f| f.parse().unwrap())
-                .collect();
+            let figures: Vec<f64> = row.split_whitespace().skip(4).map(|f| f.parse().unwrap()).collect();
             assert_eq!(figures.len(), 2, "{row}");
             assert!(figures.iter().all(|&m| m > 0.0 && m.is_finite()), "{row}");
         }
@@ -95,10 +73,7 @@ fn bad_meshes_give_one_error_line_naming_the_file() {
         let out = veach(&["bench-rays", path.to_str().unwrap(), "--image-side", "8"]);
         assert!(!out.status.success(), "{path:?} should fail");
         let line = stderr_line(&out);
-        assert!(
-            line.starts_with("veach: ") && line.contains(path.to_str().unwrap()),
-            "{line}"
-        );
+        assert!(line.starts_with("veach: ") && line.contains(path.to_str().unwrap()), "{line}");
         assert!(!line.contains("panicked"), "{line}");
     }
 }
@@ -107,14 +82,7 @@ fn bad_meshes_give_one_error_line_naming_the_file() {
 fn failed_mesh_write_leaves_no_file() {
     let dir = scratch("nowrite");
     let target = dir.join("no-such-folder").join("mesh.obj");
-    let out = veach(&[
-        "gen-mesh",
-        "terrain",
-        "--triangles",
-        "100",
-        "-o",
-        target.to_str().unwrap(),
-    ]);
+    let out = veach(&["gen-mesh", "terrain", "--triangles", "100", "-o", target.to_str().unwrap()]);
     assert!(!out.status.success());
     assert!(stderr_line(&out).contains("mesh.obj"));
     assert!(!target.exists());

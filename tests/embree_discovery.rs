@@ -38,11 +38,7 @@ fn embree_dir_is_used_and_embree_4_preferred() {
     let found = discover(Some(&root), None, &[]).unwrap();
     assert_eq!(
         found,
-        EmbreeInstall {
-            major: 4,
-            include_dir: root.join("include"),
-            lib_dir: Some(root.join("lib"))
-        }
+        EmbreeInstall { major: 4, include_dir: root.join("include"), lib_dir: Some(root.join("lib")) }
     );
     assert_eq!(found.library_name(), "embree4");
     assert_eq!(discover(Some(&root), Some("3"), &[]).unwrap().major, 3);
@@ -55,9 +51,7 @@ fn forcing_a_version_that_is_absent_fails() {
     assert_eq!(discover(Some(&root), None, &[]).unwrap().major, 3);
     let message = discover(Some(&root), Some("4"), &[]).unwrap_err();
     assert!(message.contains("embree4/rtcore.h"), "{message}");
-    assert!(discover(Some(&root), Some("5"), &[])
-        .unwrap_err()
-        .contains("must be 3 or 4"));
+    assert!(discover(Some(&root), Some("5"), &[]).unwrap_err().contains("must be 3 or 4"));
 }
 
 #[test]
@@ -70,18 +64,12 @@ fn system_include_path_is_searched_in_order() {
     assert_eq!(found.include_dir, second.join("include"));
     assert_eq!(found.lib_dir, None);
     add_headers(&first, 3);
-    assert_eq!(
-        discover(None, None, &dirs).unwrap().include_dir,
-        first.join("include")
-    );
+    assert_eq!(discover(None, None, &dirs).unwrap().include_dir, first.join("include"));
 }
 
 #[test]
 fn this_machines_embree_is_found_on_the_system_include_path() {
-    let dirs: Vec<PathBuf> = discover::SYSTEM_INCLUDE_DIRS
-        .iter()
-        .map(PathBuf::from)
-        .collect();
+    let dirs: Vec<PathBuf> = discover::SYSTEM_INCLUDE_DIRS.iter().map(PathBuf::from).collect();
     let found = discover(None, None, &dirs).expect("scripts/bootstrap installs libembree-dev");
     assert!(found.header().is_file());
 }

@@ -11,47 +11,31 @@ fn triangle_and_sphere() -> Scene {
     let device = Device::new().unwrap();
     let mut builder = SceneBuilder::new(&device).unwrap();
     let triangle = [Vec3::ZERO, Vec3::X, Vec3::Y];
-    assert_eq!(
-        builder.add_triangle_mesh(&triangle, &[[0, 1, 2]]).unwrap(),
-        GeometryId(0)
-    );
-    let sphere = Sphere {
-        center: Vec3::new(5.0, 0.0, 0.0),
-        radius: 0.5,
-    };
+    assert_eq!(builder.add_triangle_mesh(&triangle, &[[0, 1, 2]]).unwrap(), GeometryId(0));
+    let sphere = Sphere { center: Vec3::new(5.0, 0.0, 0.0), radius: 0.5 };
     assert_eq!(builder.add_spheres(&[sphere]).unwrap(), GeometryId(1));
     builder.commit().unwrap()
 }
 
 fn assert_close(actual: f32, expected: f32, what: &str) {
-    assert!(
-        (actual - expected).abs() < 1e-5,
-        "{what}: {actual} vs {expected}"
-    );
+    assert!((actual - expected).abs() < 1e-5, "{what}: {actual} vs {expected}");
 }
 
 fn assert_vec_close(actual: Vec3, expected: Vec3, what: &str) {
-    assert!(
-        (actual - expected).length() < 1e-5,
-        "{what}: {actual} vs {expected}"
-    );
+    assert!((actual - expected).length() < 1e-5, "{what}: {actual} vs {expected}");
 }
 
 #[test]
 fn ray_hits_triangle_with_analytic_t_barycentrics_and_normal() {
     let scene = triangle_and_sphere();
-    let hit = scene
-        .intersect(&Ray::new(Vec3::new(0.2, 0.3, 1.0), -Vec3::Z))
-        .expect("hit");
+    let hit = scene.intersect(&Ray::new(Vec3::new(0.2, 0.3, 1.0), -Vec3::Z)).expect("hit");
     assert_eq!((hit.geometry, hit.primitive), (GeometryId(0), 0));
     assert_close(hit.t, 1.0, "t");
     assert_close(hit.u, 0.2, "u");
     assert_close(hit.v, 0.3, "v");
     assert_vec_close(hit.geometric_normal, Vec3::Z, "normal");
     // From behind: same normal (it follows the winding, not the ray).
-    let back = scene
-        .intersect(&Ray::new(Vec3::new(0.2, 0.3, -2.0), Vec3::Z))
-        .expect("hit");
+    let back = scene.intersect(&Ray::new(Vec3::new(0.2, 0.3, -2.0), Vec3::Z)).expect("hit");
     assert_close(back.t, 2.0, "t from behind");
     assert_vec_close(back.geometric_normal, Vec3::Z, "normal from behind");
 }
@@ -59,9 +43,7 @@ fn ray_hits_triangle_with_analytic_t_barycentrics_and_normal() {
 #[test]
 fn ray_hits_sphere_with_analytic_t_and_normal() {
     let scene = triangle_and_sphere();
-    let hit = scene
-        .intersect(&Ray::new(Vec3::new(5.3, 0.0, 3.0), -Vec3::Z))
-        .expect("hit");
+    let hit = scene.intersect(&Ray::new(Vec3::new(5.3, 0.0, 3.0), -Vec3::Z)).expect("hit");
     assert_eq!((hit.geometry, hit.primitive), (GeometryId(1), 0));
     // z of the hit = sqrt(0.25 - 0.09) = 0.4, so t = 3 - 0.4.
     assert_close(hit.t, 2.6, "t");
@@ -71,23 +53,12 @@ fn ray_hits_sphere_with_analytic_t_and_normal() {
 #[test]
 fn rays_beside_the_shapes_miss() {
     let scene = triangle_and_sphere();
-    for origin in [
-        Vec3::new(0.8, 0.8, 1.0),
-        Vec3::new(-0.01, 0.5, 1.0),
-        Vec3::new(5.51, 0.0, 3.0),
-    ] {
-        assert_eq!(
-            scene.intersect(&Ray::new(origin, -Vec3::Z)),
-            None,
-            "{origin}"
-        );
+    for origin in [Vec3::new(0.8, 0.8, 1.0), Vec3::new(-0.01, 0.5, 1.0), Vec3::new(5.51, 0.0, 3.0)] {
+        assert_eq!(scene.intersect(&Ray::new(origin, -Vec3::Z)), None, "{origin}");
         assert!(!scene.occluded(&Ray::new(origin, -Vec3::Z)), "{origin}");
     }
     // Pointing away from everything.
-    assert_eq!(
-        scene.intersect(&Ray::new(Vec3::new(0.2, 0.3, 1.0), Vec3::Z)),
-        None
-    );
+    assert_eq!(scene.intersect(&Ray::new(Vec3::new(0.2, 0.3, 1.0), Vec3::Z)), None);
 }
 
 #[test]
@@ -98,25 +69,15 @@ fn occluded_honours_tfar_and_tnear() {
     assert!(scene.occluded(&Ray::segment(origin, -Vec3::Z, 0.0, 1.0 + 1e-4)));
     assert!(!scene.occluded(&Ray::segment(origin, -Vec3::Z, 1.0 + 1e-4, 5.0)));
     // Closest hit honours them too.
-    assert_eq!(
-        scene.intersect(&Ray::segment(origin, -Vec3::Z, 0.0, 0.99)),
-        None
-    );
+    assert_eq!(scene.intersect(&Ray::segment(origin, -Vec3::Z, 0.0, 0.99)), None);
 }
 
 fn terrain_scene() -> Scene {
     let mesh = terrain(20_000);
     let device = Device::new().unwrap();
     let mut builder = SceneBuilder::new(&device).unwrap();
-    builder
-        .add_triangle_mesh(&mesh.positions, &mesh.triangles)
-        .unwrap();
-    builder
-        .add_spheres(&[Sphere {
-            center: Vec3::new(0.0, 0.3, 0.0),
-            radius: 0.2,
-        }])
-        .unwrap();
+    builder.add_triangle_mesh(&mesh.positions, &mesh.triangles).unwrap();
+    builder.add_spheres(&[Sphere { center: Vec3::new(0.0, 0.3, 0.0), radius: 0.2 }]).unwrap();
     builder.commit().unwrap()
 }
 
@@ -125,8 +86,7 @@ fn random_rays(count: usize) -> Vec<Ray> {
     let mut rng = Rng::new(42, 7);
     (0..count)
         .map(|i| {
-            let origin =
-                Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 3.0 - Vec3::splat(1.5);
+            let origin = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 3.0 - Vec3::splat(1.5);
             let z = 1.0 - 2.0 * rng.next_f32();
             let phi = std::f32::consts::TAU * rng.next_f32();
             let r = (1.0 - z * z).sqrt();
@@ -157,10 +117,7 @@ fn packets_and_batches_agree_with_single_rays() {
     let single: Vec<Option<Hit>> = rays.iter().map(|r| scene.intersect(r)).collect();
     let single_occluded: Vec<bool> = rays.iter().map(|r| scene.occluded(r)).collect();
     let hits = single.iter().filter(|h| h.is_some()).count();
-    assert!(
-        hits > 5_000 && hits < 95_000,
-        "the ray set should both hit and miss: {hits}"
-    );
+    assert!(hits > 5_000 && hits < 95_000, "the ray set should both hit and miss: {hits}");
 
     let mut batch = vec![None; rays.len()];
     scene.intersect_batch(&rays, &mut batch);
@@ -183,27 +140,14 @@ fn packets_and_batches_agree_with_single_rays() {
             let i = base + lane;
             assert!(same_hit(&batch[i], &single[i]), "batch ray {i}");
             assert_eq!(batch_occluded[i], single_occluded[i], "batch occlusion {i}");
-            assert_eq!(
-                single_occluded[i],
-                single[i].is_some(),
-                "occluded iff hit, ray {i}"
-            );
-            let (expect16, expect_occluded16) = if active16[lane] {
-                (single[i], single_occluded[i])
-            } else {
-                (None, false)
-            };
+            assert_eq!(single_occluded[i], single[i].is_some(), "occluded iff hit, ray {i}");
+            let (expect16, expect_occluded16) =
+                if active16[lane] { (single[i], single_occluded[i]) } else { (None, false) };
             assert!(same_hit(&packet16[lane], &expect16), "packet16 ray {i}");
-            assert_eq!(
-                occluded16[lane], expect_occluded16,
-                "packet16 occlusion {i}"
-            );
+            assert_eq!(occluded16[lane], expect_occluded16, "packet16 occlusion {i}");
             if lane < 8 {
-                let (expect8, expect_occluded8) = if active8[lane] {
-                    (single[i], single_occluded[i])
-                } else {
-                    (None, false)
-                };
+                let (expect8, expect_occluded8) =
+                    if active8[lane] { (single[i], single_occluded[i]) } else { (None, false) };
                 assert!(same_hit(&packet8[lane], &expect8), "packet8 ray {i}");
                 assert_eq!(occluded8[lane], expect_occluded8, "packet8 occlusion {i}");
             }
@@ -217,12 +161,10 @@ fn eight_threads_give_exactly_the_results_of_one() {
     let rays = random_rays(50_000);
     let one: Vec<Option<Hit>> = rays.iter().map(|r| scene.intersect(r)).collect();
     let pool = veach::embree::tracing_thread_pool(8).unwrap();
-    let many: Vec<Option<Hit>> =
-        pool.install(|| rays.par_iter().map(|r| scene.intersect(r)).collect());
+    let many: Vec<Option<Hit>> = pool.install(|| rays.par_iter().map(|r| scene.intersect(r)).collect());
     assert_eq!(one, many);
     let one_occluded: Vec<bool> = rays.iter().map(|r| scene.occluded(r)).collect();
-    let many_occluded: Vec<bool> =
-        pool.install(|| rays.par_iter().map(|r| scene.occluded(r)).collect());
+    let many_occluded: Vec<bool> = pool.install(|| rays.par_iter().map(|r| scene.occluded(r)).collect());
     assert_eq!(one_occluded, many_occluded);
 }
 
@@ -250,50 +192,25 @@ fn bad_geometry_is_an_error_before_embree_sees_it() {
     let good = [Vec3::ZERO, Vec3::X, Vec3::Y];
     assert_eq!(
         builder.add_triangle_mesh(&good, &[[0, 1, 2], [0, 3, 1]]),
-        Err(EmbreeError::IndexOutOfRange {
-            triangle: 1,
-            vertex: 3,
-            vertex_count: 3
-        })
+        Err(EmbreeError::IndexOutOfRange { triangle: 1, vertex: 3, vertex_count: 3 })
     );
-    assert_eq!(
-        builder.add_triangle_mesh(&[], &[]),
-        Err(EmbreeError::EmptyMesh)
-    );
-    assert_eq!(
-        builder.add_triangle_mesh(&good, &[]),
-        Err(EmbreeError::EmptyMesh)
-    );
+    assert_eq!(builder.add_triangle_mesh(&[], &[]), Err(EmbreeError::EmptyMesh));
+    assert_eq!(builder.add_triangle_mesh(&good, &[]), Err(EmbreeError::EmptyMesh));
     assert_eq!(builder.add_spheres(&[]), Err(EmbreeError::NoSpheres));
-    let flat = Sphere {
-        center: Vec3::ZERO,
-        radius: 0.0,
-    };
-    assert!(matches!(
-        builder.add_spheres(&[flat]),
-        Err(EmbreeError::InvalidSphere { index: 0, .. })
-    ));
+    let flat = Sphere { center: Vec3::ZERO, radius: 0.0 };
+    assert!(matches!(builder.add_spheres(&[flat]), Err(EmbreeError::InvalidSphere { index: 0, .. })));
     // The builder is still usable, and ids stay dense after rejected geometry.
-    assert_eq!(
-        builder.add_triangle_mesh(&good, &[[0, 1, 2]]).unwrap(),
-        GeometryId(0)
-    );
+    assert_eq!(builder.add_triangle_mesh(&good, &[[0, 1, 2]]).unwrap(), GeometryId(0));
     let scene = builder.commit().unwrap();
     assert_eq!(scene.geometry_count(), 1);
 }
 
 #[test]
 fn device_config_errors_are_results() {
-    assert!(matches!(
-        Device::with_config("threads=1\0"),
-        Err(EmbreeError::ConfigContainsNul(_))
-    ));
+    assert!(matches!(Device::with_config("threads=1\0"), Err(EmbreeError::ConfigContainsNul(_))));
     assert!(matches!(
         Device::with_config("threads=abc"),
-        Err(EmbreeError::Embree {
-            operation: "device creation",
-            ..
-        })
+        Err(EmbreeError::Embree { operation: "device creation", .. })
     ));
     assert!(Device::with_config("threads=1,verbose=0").is_ok());
 }

@@ -48,11 +48,7 @@ impl Ggx {
         // Stretch ωo to the hemisphere configuration of a unit-roughness surface.
         let view = Vec3::new(alpha * wo.x, alpha * wo.y, wo.z).normalize();
         let length2 = view.x * view.x + view.y * view.y;
-        let t1_axis = if length2 > 0.0 {
-            Vec3::new(-view.y, view.x, 0.0) / length2.sqrt()
-        } else {
-            Vec3::X
-        };
+        let t1_axis = if length2 > 0.0 { Vec3::new(-view.y, view.x, 0.0) / length2.sqrt() } else { Vec3::X };
         let t2_axis = view.cross(t1_axis);
         let radius = u.x.sqrt();
         let phi = TAU * u.y;

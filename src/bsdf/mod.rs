@@ -90,10 +90,6 @@ impl Material {
         }
         let wi = to_upper(wi_upper, flip);
         let pdf_solid_angle = self.pdf(wo, wi);
-        (pdf_solid_angle > 0.0).then(|| BsdfSample {
-            wi,
-            f: self.eval(wo, wi),
-            pdf_solid_angle,
-        })
+        (pdf_solid_angle > 0.0).then(|| BsdfSample { wi, f: self.eval(wo, wi), pdf_solid_angle })
     }
 }

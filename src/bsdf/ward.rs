@@ -27,8 +27,8 @@ impl Ward {
 
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
         let half = (wo + wi).normalize();
-        let specular = self.specular * self.half_vector_pdf(half)
-            / (4.0 * (wi.z * wo.z).sqrt() / half.z.powi(3));
+        let specular =
+            self.specular * self.half_vector_pdf(half) / (4.0 * (wi.z * wo.z).sqrt() / half.z.powi(3));
         self.diffuse * FRAC_1_PI + specular
     }
 

@@ -35,9 +35,7 @@ unsafe extern "C" fn record_error(user: *mut c_void, code: sys::RTCError, messag
         format!("{code:?}")
     } else {
         // SAFETY: Embree passes a NUL-terminated string that is valid for this call.
-        unsafe { CStr::from_ptr(message) }
-            .to_string_lossy()
-            .into_owned()
+        unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned()
     };
     // SAFETY: `user` is the ErrorLog boxed in DeviceInner, which outlives the device.
     let log = unsafe { &*(user as *const ErrorLog) };
@@ -54,8 +52,7 @@ impl Device {
 
     /// A device with an Embree config string such as `"threads=1,verbose=0"`.
     pub fn with_config(config: &str) -> Result<Self, EmbreeError> {
-        let c_config =
-            CString::new(config).map_err(|_| EmbreeError::ConfigContainsNul(config.into()))?;
+        let c_config = CString::new(config).map_err(|_| EmbreeError::ConfigContainsNul(config.into()))?;
         // SAFETY: c_config is a valid NUL-terminated string that lives across the call.
         let raw = unsafe { sys::rtcNewDevice(c_config.as_ptr()) };
         if raw.is_null() {
@@ -72,9 +69,7 @@ impl Device {
         // SAFETY: raw is a live device; `user` points into a Box owned by the same
         // DeviceInner, released only after the device itself.
         unsafe { sys::rtcSetDeviceErrorFunction(raw, Some(record_error), user) };
-        Ok(Device {
-            inner: Arc::new(DeviceInner { raw, errors }),
-        })
+        Ok(Device { inner: Arc::new(DeviceInner { raw, errors }) })
     }
 
     pub(crate) fn raw(&self) -> sys::RTCDevice {
@@ -96,11 +91,7 @@ impl Device {
             .ok()
             .and_then(|mut last| last.take())
             .unwrap_or_else(|| "no message".to_string());
-        Err(EmbreeError::Embree {
-            operation,
-            code: format!("{code:?}"),
-            message,
-        })
+        Err(EmbreeError::Embree { operation, code: format!("{code:?}"), message })
     }
 }
 

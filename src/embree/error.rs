@@ -6,29 +6,17 @@ pub enum EmbreeError {
     #[error("the Embree device config {0:?} contains a NUL byte")]
     ConfigContainsNul(String),
     #[error("Embree {operation} failed ({code}): {message}")]
-    Embree {
-        operation: &'static str,
-        code: String,
-        message: String,
-    },
+    Embree { operation: &'static str, code: String, message: String },
     #[error("a triangle mesh needs at least one vertex and one triangle")]
     EmptyMesh,
     #[error("vertex {index} has a non-finite position {position:?}")]
     NonFinitePosition { index: usize, position: [f32; 3] },
     #[error("triangle {triangle} uses vertex {vertex}, but the mesh has {vertex_count} vertices")]
-    IndexOutOfRange {
-        triangle: usize,
-        vertex: u32,
-        vertex_count: usize,
-    },
+    IndexOutOfRange { triangle: usize, vertex: u32, vertex_count: usize },
     #[error("a sphere set needs at least one sphere")]
     NoSpheres,
     #[error("sphere {index} has center {center:?} and radius {radius}; both must be finite and the radius positive")]
-    InvalidSphere {
-        index: usize,
-        center: [f32; 3],
-        radius: f32,
-    },
+    InvalidSphere { index: usize, center: [f32; 3], radius: f32 },
     #[error("a scene holds at most {0} geometries")]
     TooManyGeometries(usize),
 }

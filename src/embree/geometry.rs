@@ -14,26 +14,16 @@ pub struct Sphere {
     pub radius: f32,
 }
 
-pub(crate) fn validate_triangle_mesh(
-    positions: &[Vec3],
-    triangles: &[[u32; 3]],
-) -> Result<(), EmbreeError> {
+pub(crate) fn validate_triangle_mesh(positions: &[Vec3], triangles: &[[u32; 3]]) -> Result<(), EmbreeError> {
     if positions.is_empty() || triangles.is_empty() {
         return Err(EmbreeError::EmptyMesh);
     }
     if let Some(index) = positions.iter().position(|p| !p.is_finite()) {
-        return Err(EmbreeError::NonFinitePosition {
-            index,
-            position: positions[index].to_array(),
-        });
+        return Err(EmbreeError::NonFinitePosition { index, position: positions[index].to_array() });
     }
     for (triangle, vertices) in triangles.iter().enumerate() {
         if let Some(&vertex) = vertices.iter().find(|&&v| v as usize >= positions.len()) {
-            return Err(EmbreeError::IndexOutOfRange {
-                triangle,
-                vertex,
-                vertex_count: positions.len(),
-            });
+            return Err(EmbreeError::IndexOutOfRange { triangle, vertex, vertex_count: positions.len() });
         }
     }
     Ok(())
@@ -90,8 +80,7 @@ impl GeometryHandle {
     ) -> Result<(), EmbreeError> {
         let stride = std::mem::size_of::<T>();
         // SAFETY: raw is a live geometry; Embree allocates data.len() items of `stride` bytes.
-        let target =
-            unsafe { sys::rtcSetNewGeometryBuffer(self.raw, kind, 0, format, stride, data.len()) };
+        let target = unsafe { sys::rtcSetNewGeometryBuffer(self.raw, kind, 0, format, stride, data.len()) };
         device.check("buffer allocation")?;
         if target.is_null() {
             return Err(EmbreeError::Embree {
@@ -144,17 +133,11 @@ pub(crate) fn triangle_mesh(
     Ok(geometry)
 }
 
-pub(crate) fn sphere_set(
-    device: &Device,
-    spheres: &[Sphere],
-) -> Result<GeometryHandle, EmbreeError> {
+pub(crate) fn sphere_set(device: &Device, spheres: &[Sphere]) -> Result<GeometryHandle, EmbreeError> {
     validate_spheres(spheres)?;
-    let geometry =
-        GeometryHandle::new(device, sys::RTCGeometryType::RTC_GEOMETRY_TYPE_SPHERE_POINT)?;
-    let packed: Vec<[f32; 4]> = spheres
-        .iter()
-        .map(|s| [s.center.x, s.center.y, s.center.z, s.radius])
-        .collect();
+    let geometry = GeometryHandle::new(device, sys::RTCGeometryType::RTC_GEOMETRY_TYPE_SPHERE_POINT)?;
+    let packed: Vec<[f32; 4]> =
+        spheres.iter().map(|s| [s.center.x, s.center.y, s.center.z, s.radius]).collect();
     geometry.fill_buffer(
         device,
         sys::RTCBufferType::RTC_BUFFER_TYPE_VERTEX,
@@ -183,9 +166,7 @@ mod tests {
             &indices,
         );
         match result {
-            Err(EmbreeError::Embree {
-                operation, message, ..
-            }) => {
+            Err(EmbreeError::Embree { operation, message, .. }) => {
                 assert_eq!(operation, "buffer allocation");
                 assert!(message.contains("format"), "message: {message}");
             }

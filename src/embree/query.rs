@@ -4,9 +4,7 @@
 
 use glam::Vec3;
 
-use super::ray::{
-    hit_from_parts, hit_from_single, raw_ray, raw_ray_hit, Hit, RawHitLane, Ray, RAY_MASK,
-};
+use super::ray::{hit_from_parts, hit_from_single, raw_ray, raw_ray_hit, Hit, RawHitLane, Ray, RAY_MASK};
 use super::scene::Scene;
 use super::sys;
 
@@ -97,20 +95,8 @@ macro_rules! packet_layout {
     };
 }
 
-packet_layout!(
-    Packet8,
-    sys::RTCRayHit8,
-    sys::RTCRay8,
-    veach_intersect8,
-    veach_occluded8
-);
-packet_layout!(
-    Packet16,
-    sys::RTCRayHit16,
-    sys::RTCRay16,
-    veach_intersect16,
-    veach_occluded16
-);
+packet_layout!(Packet8, sys::RTCRayHit8, sys::RTCRay8, veach_intersect8, veach_occluded8);
+packet_layout!(Packet16, sys::RTCRayHit16, sys::RTCRay16, veach_intersect16, veach_occluded16);
 
 impl Scene {
     /// The closest hit along `ray` within `[tnear, tfar]`.
@@ -161,9 +147,7 @@ impl Scene {
     pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
         assert_eq!(rays.len(), hits.len(), "one hit slot per ray");
         let active = [true; BATCH_PACKET_WIDTH];
-        for (ray_chunk, hit_chunk) in rays
-            .chunks(BATCH_PACKET_WIDTH)
-            .zip(hits.chunks_mut(BATCH_PACKET_WIDTH))
+        for (ray_chunk, hit_chunk) in rays.chunks(BATCH_PACKET_WIDTH).zip(hits.chunks_mut(BATCH_PACKET_WIDTH))
         {
             intersect_packet::<Packet8>(self, ray_chunk, &active[..ray_chunk.len()], hit_chunk);
         }
@@ -173,9 +157,8 @@ impl Scene {
     pub fn occluded_batch(&self, rays: &[Ray], occluded: &mut [bool]) {
         assert_eq!(rays.len(), occluded.len(), "one result slot per ray");
         let active = [true; BATCH_PACKET_WIDTH];
-        for (ray_chunk, out_chunk) in rays
-            .chunks(BATCH_PACKET_WIDTH)
-            .zip(occluded.chunks_mut(BATCH_PACKET_WIDTH))
+        for (ray_chunk, out_chunk) in
+            rays.chunks(BATCH_PACKET_WIDTH).zip(occluded.chunks_mut(BATCH_PACKET_WIDTH))
         {
             occluded_packet::<Packet8>(self, ray_chunk, &active[..ray_chunk.len()], out_chunk);
         }
@@ -183,12 +166,7 @@ impl Scene {
 }
 
 /// Traces up to one packet of rays; `rays`, `active` and `hits` have the same length.
-fn intersect_packet<P: Packet>(
-    scene: &Scene,
-    rays: &[Ray],
-    active: &[bool],
-    hits: &mut [Option<Hit>],
-) {
+fn intersect_packet<P: Packet>(scene: &Scene, rays: &[Ray], active: &[bool], hits: &mut [Option<Hit>]) {
     let mut packet = P::RayHit::default();
     let ray_lanes = P::ray_of(&mut packet);
     for (lane, ray) in rays.iter().enumerate() {
@@ -196,11 +174,7 @@ fn intersect_packet<P: Packet>(
     }
     P::intersect(scene, &ValidMask::new(active), &mut packet);
     for (lane, hit) in hits.iter_mut().enumerate() {
-        *hit = if active[lane] {
-            P::hit(&packet, lane)
-        } else {
-            None
-        };
+        *hit = if active[lane] { P::hit(&packet, lane) } else { None };
     }
 }
 

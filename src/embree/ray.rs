@@ -23,12 +23,7 @@ impl Ray {
     }
 
     pub fn segment(origin: Vec3, direction: Vec3, tnear: f32, tfar: f32) -> Self {
-        Ray {
-            origin,
-            direction,
-            tnear,
-            tfar,
-        }
+        Ray { origin, direction, tnear, tfar }
     }
 
     pub fn at(&self, t: f32) -> Vec3 {
@@ -72,10 +67,7 @@ pub(crate) fn raw_ray(ray: &Ray) -> sys::RTCRay {
 }
 
 pub(crate) fn raw_ray_hit(ray: &Ray) -> sys::RTCRayHit {
-    let mut ray_hit = sys::RTCRayHit {
-        ray: raw_ray(ray),
-        ..Default::default()
-    };
+    let mut ray_hit = sys::RTCRayHit { ray: raw_ray(ray), ..Default::default() };
     ray_hit.hit.geomID = sys::INVALID_GEOMETRY_ID;
     ray_hit.hit.primID = sys::INVALID_GEOMETRY_ID;
     ray_hit

@@ -33,13 +33,7 @@ impl SceneBuilder {
         // SAFETY: the device is live for the duration of the call.
         let raw = unsafe { sys::rtcNewScene(device.raw()) };
         device.check("scene creation")?;
-        Ok(SceneBuilder {
-            handle: SceneHandle {
-                raw,
-                device: device.clone(),
-            },
-            geometry_count: 0,
-        })
+        Ok(SceneBuilder { handle: SceneHandle { raw, device: device.clone() }, geometry_count: 0 })
     }
 
     /// Adds a triangle mesh; triangles wound counter-clockwise face their geometric normal.
@@ -75,10 +69,7 @@ impl SceneBuilder {
         // SAFETY: the scene is live and only this thread can reach it.
         unsafe { sys::rtcCommitScene(self.handle.raw) };
         self.handle.device.check("scene commit")?;
-        Ok(Scene {
-            handle: self.handle,
-            geometry_count: self.geometry_count,
-        })
+        Ok(Scene { handle: self.handle, geometry_count: self.geometry_count })
     }
 }
 

@@ -10,11 +10,6 @@ pub fn enable_flush_to_zero() {
 }
 
 /// A rayon pool of `threads` threads (0: one per core), each with flush-to-zero set.
-pub fn tracing_thread_pool(
-    threads: usize,
-) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .start_handler(|_| enable_flush_to_zero())
-        .build()
+pub fn tracing_thread_pool(threads: usize) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).start_handler(|_| enable_flush_to_zero()).build()
 }

@@ -19,28 +19,19 @@ pub struct Estimator {
 }
 
 impl Estimator {
-    pub fn new(
-        method: Method,
-        heuristic: Heuristic,
-        light_samples: u32,
-        bsdf_samples: u32,
-    ) -> Self {
-        Estimator {
-            method,
-            heuristic,
-            counts: method.sample_counts(light_samples, bsdf_samples),
-        }
+    pub fn new(method: Method, heuristic: Heuristic, light_samples: u32, bsdf_samples: u32) -> Self {
+        Estimator { method, heuristic, counts: method.sample_counts(light_samples, bsdf_samples) }
     }
 
     /// Radiance arriving along a camera ray.
     pub fn radiance(&self, scene: &Scene, ray: &Ray, rng: &mut Rng, rays: &mut RayCounts) -> Rgb {
         rays.camera += 1;
         let Some(hit) = scene.accel.intersect(ray) else {
-            return Rgb::ZERO;
+            return scene.environment_radiance(ray.direction);
         };
         let point = scene.surface(ray, &hit);
 
-        // 1. Emitters seen directly; they reflect nothing.
+        // 1. Emitters seen directly (the environment, above, behind everything); they reflect nothing.
         if let Some(emitter) = point.emitter {
             return scene.lights.emitters[emitter].radiance(ray.direction);
         }
@@ -61,9 +52,7 @@ impl Estimator {
         // 2. Light sampling.
         for _ in 0..self.counts.light {
             if let Some(s) = shading.sample_light(rng, rays) {
-                let weight = self
-                    .heuristic
-                    .weight(n_light * s.pdf_light, n_bsdf * s.pdf_bsdf);
+                let weight = self.heuristic.weight(n_light * s.pdf_light, n_bsdf * s.pdf_bsdf);
                 total += s.integrand * (weight / (n_light * s.pdf_light));
             }
         }
@@ -71,9 +60,7 @@ impl Estimator {
         // 3. BSDF sampling.
         for _ in 0..self.counts.bsdf {
             if let Some(s) = shading.sample_bsdf(rng, rays) {
-                let weight = self
-                    .heuristic
-                    .weight(n_bsdf * s.pdf_bsdf, n_light * s.pdf_light);
+                let weight = self.heuristic.weight(n_bsdf * s.pdf_bsdf, n_light * s.pdf_light);
                 total += s.integrand * (weight / (n_bsdf * s.pdf_bsdf));
             }
         }

@@ -1,9 +1,7 @@
 //! Which techniques an estimate uses and how many samples of each.
 
 /// The estimator, as named in scene files and on the command line.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize, clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
     /// BSDF sampling alone (n_b samples).
@@ -26,18 +24,9 @@ pub struct SampleCounts {
 impl Method {
     pub fn sample_counts(self, light_samples: u32, bsdf_samples: u32) -> SampleCounts {
         match self {
-            Method::Bsdf => SampleCounts {
-                light: 0,
-                bsdf: bsdf_samples,
-            },
-            Method::Light => SampleCounts {
-                light: light_samples,
-                bsdf: 0,
-            },
-            Method::Mis | Method::OneSample => SampleCounts {
-                light: light_samples,
-                bsdf: bsdf_samples,
-            },
+            Method::Bsdf => SampleCounts { light: 0, bsdf: bsdf_samples },
+            Method::Light => SampleCounts { light: light_samples, bsdf: 0 },
+            Method::Mis | Method::OneSample => SampleCounts { light: light_samples, bsdf: bsdf_samples },
         }
     }
 }

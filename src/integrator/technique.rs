@@ -50,12 +50,7 @@ pub struct ShadingPoint<'a> {
 
 impl<'a> ShadingPoint<'a> {
     /// `wo_world` points away from the surface, toward the viewer.
-    pub fn new(
-        scene: &'a Scene,
-        point: SurfacePoint,
-        material: &'a Material,
-        wo_world: Vec3,
-    ) -> Self {
+    pub fn new(scene: &'a Scene, point: SurfacePoint, material: &'a Material, wo_world: Vec3) -> Self {
         ShadingPoint {
             scene,
             origin: scene.spawn_origin(&point, wo_world),
@@ -76,22 +71,14 @@ impl<'a> ShadingPoint<'a> {
             return None;
         }
         rays.shadow += 1;
-        let target = self.origin + light.distance * light.direction;
-        if self
-            .scene
-            .accel
-            .occluded(&self.scene.shadow_ray(self.origin, target))
-        {
+        let shadow_ray = self.scene.shadow_ray(self.origin, light.direction, light.distance);
+        if self.scene.accel.occluded(&shadow_ray) {
             return None;
         }
         Some(TechniqueSample {
             integrand: f * light.radiance * wi.z.abs(),
             pdf_light: light.pdf_solid_angle,
-            pdf_bsdf: if light.is_delta {
-                0.0
-            } else {
-                self.material.pdf(self.wo, wi)
-            },
+            pdf_bsdf: if light.is_delta { 0.0 } else { self.material.pdf(self.wo, wi) },
         })
     }
 
@@ -102,18 +89,19 @@ impl<'a> ShadingPoint<'a> {
         let direction = self.point.shading.to_world(sample.wi);
         rays.bsdf += 1;
         let ray = Ray::new(self.origin, direction);
-        let hit = self.scene.accel.intersect(&ray)?;
         // The hit is used twice: for the emitter's radiance and, through its pdf, for the weight.
-        let reached = self.scene.surface(&ray, &hit);
-        let emitter = reached.emitter?;
+        let (emitter, point) = match self.scene.accel.intersect(&ray) {
+            Some(hit) => {
+                let reached = self.scene.surface(&ray, &hit);
+                (reached.emitter?, reached.position)
+            }
+            None => (self.scene.lights.environment?, Vec3::INFINITY),
+        };
         let radiance = self.scene.lights.emitters[emitter].radiance(direction);
         if radiance == Rgb::ZERO {
             return None;
         }
-        let pdf_light =
-            self.scene
-                .lights
-                .pdf_solid_angle(emitter, self.origin, direction, reached.position);
+        let pdf_light = self.scene.lights.pdf_solid_angle(emitter, self.origin, direction, point);
         Some(TechniqueSample {
             integrand: sample.f * radiance * sample.wi.z.abs(),
             pdf_light,

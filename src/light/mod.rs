@@ -1,11 +1,14 @@
-//! Emitters: area triangles, spheres and points, each able to sample a direction toward
-//! itself from a shading point and to give the density of a direction that reached it.
+//! Emitters: area triangles, spheres, points and the environment, each able to sample a
+//! direction toward itself from a shading point and to give the density of a direction that
+//! reached it.
 
+mod environment;
 mod point;
 mod selection;
 mod sphere;
 mod triangle;
 
+pub use environment::{direction_to_uv, uv_to_direction, EnvironmentLight, EnvironmentMap};
 pub use point::PointLight;
 pub use selection::{LightSelection, LightSet, SelectedLight};
 pub use sphere::SphereLight;
@@ -20,7 +23,7 @@ use crate::color::Rgb;
 pub struct LightSample {
     /// Unit direction from the shading point toward the light.
     pub direction: Vec3,
-    /// Distance to the sampled point along `direction`.
+    /// Distance to the sampled point along `direction`; infinite for the environment.
     pub distance: f32,
     /// Radiance arriving along `direction` (for a point light: intensity / distance²).
     pub radiance: Rgb,
@@ -34,6 +37,7 @@ pub enum Emitter {
     Triangle(TriangleLight),
     Sphere(SphereLight),
     Point(PointLight),
+    Environment(EnvironmentLight),
 }
 
 impl Emitter {
@@ -42,10 +46,12 @@ impl Emitter {
             Emitter::Triangle(light) => light.sample(reference, u, mode),
             Emitter::Sphere(light) => light.sample(reference, u),
             Emitter::Point(light) => light.sample(reference),
+            Emitter::Environment(light) => light.sample(u),
         }
     }
 
-    /// Density with which `sample` would produce `direction`, which reaches the emitter at `point`.
+    /// Density with which `sample` would produce `direction`, which reaches the emitter at
+    /// `point` (ignored by the environment, which is reached at infinity).
     pub fn pdf_solid_angle(
         &self,
         reference: Vec3,
@@ -57,6 +63,7 @@ impl Emitter {
             Emitter::Triangle(light) => light.pdf_solid_angle(reference, direction, point, mode),
             Emitter::Sphere(light) => light.pdf_solid_angle(reference),
             Emitter::Point(_) => 0.0,
+            Emitter::Environment(light) => light.pdf_solid_angle(direction),
         }
     }
 
@@ -66,6 +73,7 @@ impl Emitter {
             Emitter::Triangle(light) => light.radiance(direction),
             Emitter::Sphere(light) => light.radiance,
             Emitter::Point(_) => Rgb::ZERO,
+            Emitter::Environment(light) => light.radiance(direction),
         }
     }
 
@@ -75,6 +83,7 @@ impl Emitter {
             Emitter::Triangle(light) => light.power(),
             Emitter::Sphere(light) => light.power(),
             Emitter::Point(light) => light.power(),
+            Emitter::Environment(light) => light.power(),
         }
     }
 }

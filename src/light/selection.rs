@@ -6,15 +6,7 @@ use super::{Emitter, LightSample, TriangleSampling};
 use crate::sampling::Discrete;
 
 #[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Deserialize,
-    serde::Serialize,
-    clap::ValueEnum,
+    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
 )]
 #[serde(rename_all = "kebab-case")]
 pub enum LightSelection {
@@ -34,6 +26,8 @@ pub struct SelectedLight {
 #[derive(Debug, Clone)]
 pub struct LightSet {
     pub emitters: Vec<Emitter>,
+    /// Index of the environment among `emitters`, if the scene has one.
+    pub environment: Option<usize>,
     selection: Option<Discrete>,
     pub triangle_sampling: TriangleSampling,
 }
@@ -53,6 +47,7 @@ impl LightSet {
             .collect();
         LightSet {
             selection: Discrete::new(&weights),
+            environment: emitters.iter().position(|e| matches!(e, Emitter::Environment(_))),
             emitters,
             triangle_sampling,
         }
@@ -60,33 +55,18 @@ impl LightSet {
 
     pub fn sample(&self, reference: Vec3, u_select: f32, u: Vec2) -> Option<SelectedLight> {
         let chosen = self.selection.as_ref()?.sample(u_select);
-        let mut sample =
-            self.emitters[chosen.index].sample(reference, u, self.triangle_sampling)?;
+        let mut sample = self.emitters[chosen.index].sample(reference, u, self.triangle_sampling)?;
         // For a delta light (pdf 1) this leaves the discrete probability of choosing it.
         sample.pdf_solid_angle *= chosen.probability;
-        Some(SelectedLight {
-            emitter: chosen.index,
-            sample,
-        })
+        Some(SelectedLight { emitter: chosen.index, sample })
     }
 
     /// p_light of a direction from `reference` that reached `emitter` at `point`.
-    pub fn pdf_solid_angle(
-        &self,
-        emitter: usize,
-        reference: Vec3,
-        direction: Vec3,
-        point: Vec3,
-    ) -> f32 {
+    pub fn pdf_solid_angle(&self, emitter: usize, reference: Vec3, direction: Vec3, point: Vec3) -> f32 {
         let Some(selection) = &self.selection else {
             return 0.0;
         };
         selection.probability(emitter)
-            * self.emitters[emitter].pdf_solid_angle(
-                reference,
-                direction,
-                point,
-                self.triangle_sampling,
-            )
+            * self.emitters[emitter].pdf_solid_angle(reference, direction, point, self.triangle_sampling)
     }
 }

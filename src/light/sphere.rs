@@ -63,8 +63,7 @@ impl SphereLight {
     }
 
     pub fn pdf_solid_angle(&self, reference: Vec3) -> f32 {
-        self.cone(reference)
-            .map_or(0.0, |cone| 1.0 / (TAU * cone.one_minus_cos_max))
+        self.cone(reference).map_or(0.0, |cone| 1.0 / (TAU * cone.one_minus_cos_max))
     }
 
     pub fn power(&self) -> f32 {

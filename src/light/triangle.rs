@@ -10,15 +10,7 @@ use crate::sampling::warp;
 
 /// How a triangle light picks its points.
 #[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    serde::Deserialize,
-    serde::Serialize,
-    clap::ValueEnum,
+    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
 )]
 #[serde(rename_all = "kebab-case")]
 pub enum TriangleSampling {
@@ -174,11 +166,7 @@ impl SphericalTriangle {
         SphericalTriangle {
             corners,
             angles,
-            solid_angle: if solid_angle.is_finite() {
-                solid_angle
-            } else {
-                0.0
-            },
+            solid_angle: if solid_angle.is_finite() { solid_angle } else { 0.0 },
         }
     }
 
@@ -191,8 +179,7 @@ impl SphericalTriangle {
         let cos_c = a.dot(b);
         let uu = t - alpha.cos();
         let vv = s + alpha.sin() * cos_c;
-        let q = (((vv * t - uu * s) * alpha.cos() - vv) / ((vv * s + uu * t) * alpha.sin()))
-            .clamp(-1.0, 1.0);
+        let q = (((vv * t - uu * s) * alpha.cos() - vv) / ((vv * s + uu * t) * alpha.sin())).clamp(-1.0, 1.0);
         let c_hat = q * a + (1.0 - q * q).sqrt() * orthogonal_part(c, a);
         let z = 1.0 - u.y as f64 * (1.0 - c_hat.dot(b));
         z * b + (1.0 - z * z).max(0.0).sqrt() * orthogonal_part(c_hat, b)

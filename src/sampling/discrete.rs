@@ -5,6 +5,8 @@
 pub struct DiscreteSample {
     pub index: usize,
     pub probability: f32,
+    /// Where u fell within the chosen entry's share of [0, 1), rescaled to [0, 1).
+    pub remapped: f32,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -32,20 +34,27 @@ impl Discrete {
     }
 
     pub fn probability(&self, index: usize) -> f32 {
-        let below = if index == 0 { 0.0 } else { self.cdf[index - 1] };
-        (self.cdf[index] - below) as f32
+        (self.cdf[index] - self.cdf_below(index)) as f32
+    }
+
+    fn cdf_below(&self, index: usize) -> f64 {
+        if index == 0 {
+            0.0
+        } else {
+            self.cdf[index - 1]
+        }
     }
 
     pub fn sample(&self, u: f32) -> DiscreteSample {
         let target = u as f64;
         // The first entry whose cdf exceeds u: zero-weight entries never do.
-        let index = self
-            .cdf
-            .partition_point(|&c| c <= target)
-            .min(self.cdf.len() - 1);
+        let index = self.cdf.partition_point(|&c| c <= target).min(self.cdf.len() - 1);
+        let below = self.cdf_below(index);
+        let share = self.cdf[index] - below;
         DiscreteSample {
             index,
-            probability: self.probability(index),
+            probability: share as f32,
+            remapped: (((target - below) / share) as f32).clamp(0.0, 1.0 - f32::EPSILON / 2.0),
         }
     }
 }

@@ -1,8 +1,10 @@
 //! Random numbers and warps from uniform samples to the distributions the renderer draws from.
 
 pub mod discrete;
+pub mod distribution2d;
 pub mod rng;
 pub mod warp;
 
 pub use discrete::{Discrete, DiscreteSample};
+pub use distribution2d::{Distribution2D, PlanarSample};
 pub use rng::Rng;

@@ -98,10 +98,7 @@ mod tests {
             let spread = (z_scores.iter().map(|z| z * z).sum::<f64>() / pixels as f64).sqrt();
             // The spread of n standard normals has standard error 1 / √(2n).
             let tolerance = 4.0 / (2.0 * pixels as f64).sqrt();
-            assert!(
-                (spread - 1.0).abs() < tolerance,
-                "draw {draw}: pixel means spread {spread:.3} σ"
-            );
+            assert!((spread - 1.0).abs() < tolerance, "draw {draw}: pixel means spread {spread:.3} σ");
         }
     }
 

@@ -14,10 +14,7 @@ pub struct DirectionSample {
 pub fn cosine_hemisphere(u: Vec2) -> DirectionSample {
     let disk = concentric_disk(u);
     let z = (1.0 - disk.length_squared()).max(0.0).sqrt();
-    DirectionSample {
-        direction: Vec3::new(disk.x, disk.y, z),
-        pdf_solid_angle: z * FRAC_1_PI,
-    }
+    DirectionSample { direction: Vec3::new(disk.x, disk.y, z), pdf_solid_angle: z * FRAC_1_PI }
 }
 
 /// Shirley–Chiu concentric map of [0,1)² onto the unit disk.

@@ -37,13 +37,8 @@ impl Camera {
         width: u32,
         height: u32,
     ) -> Result<Self, CameraError> {
-        let forward = (target - eye)
-            .try_normalize()
-            .ok_or(CameraError::EyeAtTarget)?;
-        let right = forward
-            .cross(up)
-            .try_normalize()
-            .ok_or(CameraError::UpParallelToView)?;
+        let forward = (target - eye).try_normalize().ok_or(CameraError::EyeAtTarget)?;
+        let right = forward.cross(up).try_normalize().ok_or(CameraError::UpParallelToView)?;
         if !(fov_degrees > 0.0 && fov_degrees < 180.0) {
             return Err(CameraError::FieldOfView(fov_degrees));
         }
@@ -98,14 +93,8 @@ mod tests {
 
     #[test]
     fn degenerate_cameras_are_errors() {
-        assert_eq!(
-            Camera::new(Vec3::ONE, Vec3::ONE, Vec3::Y, 40.0, 8, 8),
-            Err(CameraError::EyeAtTarget)
-        );
-        assert_eq!(
-            Camera::new(Vec3::ZERO, Vec3::Y, Vec3::Y, 40.0, 8, 8),
-            Err(CameraError::UpParallelToView)
-        );
+        assert_eq!(Camera::new(Vec3::ONE, Vec3::ONE, Vec3::Y, 40.0, 8, 8), Err(CameraError::EyeAtTarget));
+        assert_eq!(Camera::new(Vec3::ZERO, Vec3::Y, Vec3::Y, 40.0, 8, 8), Err(CameraError::UpParallelToView));
         assert_eq!(
             Camera::new(Vec3::ZERO, Vec3::X, Vec3::Y, 180.0, 8, 8),
             Err(CameraError::FieldOfView(180.0))

@@ -12,18 +12,11 @@ pub struct SceneError {
 
 impl SceneError {
     pub fn new(path: &Path, message: impl Into<String>) -> Self {
-        SceneError {
-            path: path.to_path_buf(),
-            line: None,
-            message: message.into(),
-        }
+        SceneError { path: path.to_path_buf(), line: None, message: message.into() }
     }
 
     pub fn at_line(path: &Path, line: usize, message: impl Into<String>) -> Self {
-        SceneError {
-            line: Some(line),
-            ..SceneError::new(path, message)
-        }
+        SceneError { line: Some(line), ..SceneError::new(path, message) }
     }
 }
 
@@ -40,11 +33,7 @@ impl std::error::Error for SceneError {}
 
 impl From<super::MeshError> for SceneError {
     fn from(e: super::MeshError) -> Self {
-        SceneError {
-            path: e.path,
-            line: e.line,
-            message: e.message,
-        }
+        SceneError { path: e.path, line: e.line, message: e.message }
     }
 }
 

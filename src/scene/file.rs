@@ -19,6 +19,18 @@ pub struct SceneFile {
     pub mesh: Vec<Spanned<MeshSection>>,
     #[serde(default)]
     pub light: Vec<Spanned<LightSection>>,
+    pub environment: Option<Spanned<EnvironmentSection>>,
+}
+
+/// A lat-long EXR map (`file`) or a constant sky (`radiance`), times `scale`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSection {
+    pub file: Option<String>,
+    pub radiance: Option<[f32; 3]>,
+    pub scale: Option<f32>,
+    /// MIS compensation when BSDF sampling is also used; default true.
+    pub compensation: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -63,21 +75,9 @@ pub struct RenderSection {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
 pub enum MaterialSection {
-    Diffuse {
-        name: String,
-        albedo: [f32; 3],
-    },
-    Ward {
-        name: String,
-        diffuse: [f32; 3],
-        specular: [f32; 3],
-        alpha: f32,
-    },
-    Ggx {
-        name: String,
-        reflectance: [f32; 3],
-        alpha: f32,
-    },
+    Diffuse { name: String, albedo: [f32; 3] },
+    Ward { name: String, diffuse: [f32; 3], specular: [f32; 3], alpha: f32 },
+    Ggx { name: String, reflectance: [f32; 3], alpha: f32 },
 }
 
 impl MaterialSection {
@@ -101,13 +101,6 @@ pub struct MeshSection {
 #[derive(Debug, Deserialize)]
 #[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
 pub enum LightSection {
-    Sphere {
-        center: [f32; 3],
-        radius: f32,
-        radiance: [f32; 3],
-    },
-    Point {
-        position: [f32; 3],
-        intensity: [f32; 3],
-    },
+    Sphere { center: [f32; 3], radius: f32, radiance: [f32; 3] },
+    Point { position: [f32; 3], intensity: [f32; 3] },
 }

@@ -6,12 +6,16 @@ use glam::Vec3;
 use toml::Spanned;
 
 use super::error::{line_of, SceneError};
-use super::file::{LightSection, MaterialSection, MeshSection, RenderSection, SceneFile};
+use super::file::{EnvironmentSection, LightSection, MaterialSection, MeshSection, RenderSection, SceneFile};
 use super::mesh::{load_obj_file, ObjModel};
 use super::{Camera, MeshShape, Scene, Shape, SphereShape};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::embree::{Device, SceneBuilder, Sphere};
-use crate::light::{Emitter, LightSet, PointLight, SphereLight, TriangleLight};
+use crate::light::{
+    Emitter, EnvironmentLight, EnvironmentMap, LightSet, PointLight, SphereLight, TriangleLight,
+};
+use crate::output::read_exr;
+use crate::settings::RenderSettings;
 
 /// Used by meshes with neither a `material` key nor an MTL material (as pbrt and Mitsuba do).
 const DEFAULT_ALBEDO: f32 = 0.5;
@@ -25,6 +29,14 @@ struct Loader<'a> {
     material_names: Vec<String>,
     shapes: Vec<Shape>,
     emitters: Vec<Emitter>,
+    environment: Option<Environment>,
+}
+
+/// The `[environment]` table, read and checked; it becomes an emitter once the scene's size is known.
+struct Environment {
+    map: EnvironmentMap,
+    scale: f32,
+    compensation: bool,
 }
 
 impl Scene {
@@ -46,13 +58,15 @@ impl Scene {
             material_names: Vec::new(),
             shapes: Vec::new(),
             emitters: Vec::new(),
+            environment: None,
         };
         let camera = loader.camera(&file)?;
-        file.material
-            .iter()
-            .try_for_each(|m| loader.add_material(m))?;
+        file.material.iter().try_for_each(|m| loader.add_material(m))?;
         file.mesh.iter().try_for_each(|m| loader.add_mesh(m))?;
         loader.add_lights(&file.light)?;
+        if let Some(section) = &file.environment {
+            loader.environment = Some(loader.environment(section)?);
+        }
         let render = file.render.overridden_by(overrides);
         loader.finish(camera, render)
     }
@@ -88,22 +102,15 @@ impl Loader<'_> {
             return Err(at(format!("material {name:?} is defined twice")));
         }
         let built = match material {
-            MaterialSection::Diffuse { albedo, .. } => Material::Diffuse(Diffuse {
-                albedo: color(albedo, "albedo").map_err(at)?,
-            }),
-            MaterialSection::Ward {
-                diffuse,
-                specular,
-                alpha,
-                ..
-            } => Material::Ward(Ward {
+            MaterialSection::Diffuse { albedo, .. } => {
+                Material::Diffuse(Diffuse { albedo: color(albedo, "albedo").map_err(at)? })
+            }
+            MaterialSection::Ward { diffuse, specular, alpha, .. } => Material::Ward(Ward {
                 diffuse: color(diffuse, "diffuse").map_err(at)?,
                 specular: color(specular, "specular").map_err(at)?,
                 alpha: roughness(*alpha).map_err(at)?,
             }),
-            MaterialSection::Ggx {
-                reflectance, alpha, ..
-            } => Material::Ggx(Ggx {
+            MaterialSection::Ggx { reflectance, alpha, .. } => Material::Ggx(Ggx {
                 reflectance: color(reflectance, "reflectance").map_err(at)?,
                 alpha: roughness(*alpha).map_err(at)?,
             }),
@@ -125,36 +132,21 @@ impl Loader<'_> {
             ),
             None => None,
         };
-        let emission = mesh
-            .emission
-            .as_ref()
-            .map(|e| color(e, "emission"))
-            .transpose()
-            .map_err(at)?;
-        let obj_path = self
-            .path
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join(&mesh.file);
+        let emission = mesh.emission.as_ref().map(|e| color(e, "emission")).transpose().map_err(at)?;
+        let obj_path = self.path.parent().unwrap_or(Path::new(".")).join(&mesh.file);
         let obj = load_obj_file(&obj_path)?;
         let mtl_base = self.materials.len();
         let mtl_materials: Vec<Material> = obj.materials.iter().map(material_from_mtl).collect();
         self.materials.extend(mtl_materials);
-        for model in obj
-            .models
-            .into_iter()
-            .filter(|m| !m.mesh.triangles.is_empty())
-        {
+        for model in obj.models.into_iter().filter(|m| !m.mesh.triangles.is_empty()) {
             let mtl = model.material.and_then(|i| obj.materials.get(i));
             let material = match (override_material, model.material) {
                 (Some(index), _) => index,
                 (None, Some(index)) if index < obj.materials.len() => mtl_base + index,
                 _ => self.default_material(),
             };
-            let mtl_emission = mtl
-                .and_then(|m| m.emissive)
-                .map(Vec3::from_array)
-                .filter(|e| e.max_element() > 0.0);
+            let mtl_emission =
+                mtl.and_then(|m| m.emissive).map(Vec3::from_array).filter(|e| e.max_element() > 0.0);
             let model_emission = emission.or(mtl_emission);
             self.add_model(model, material, model_emission, &obj_path)?;
         }
@@ -162,9 +154,7 @@ impl Loader<'_> {
     }
 
     fn default_material(&mut self) -> usize {
-        let default = Material::Diffuse(Diffuse {
-            albedo: Vec3::splat(DEFAULT_ALBEDO),
-        });
+        let default = Material::Diffuse(Diffuse { albedo: Vec3::splat(DEFAULT_ALBEDO) });
         if let Some(index) = self.materials.iter().position(|m| *m == default) {
             return index;
         }
@@ -183,14 +173,11 @@ impl Loader<'_> {
             Some(radiance) if radiance.max_element() > 0.0 => {
                 let first = self.emitters.len();
                 for index in 0..model.mesh.triangles.len() {
-                    let light = TriangleLight::new(model.mesh.triangle(index), radiance)
-                        .ok_or_else(|| {
+                    let light =
+                        TriangleLight::new(model.mesh.triangle(index), radiance).ok_or_else(|| {
                             SceneError::new(
                                 obj_path,
-                                format!(
-                                    "emissive triangle {index} of object {:?} has zero area",
-                                    model.name
-                                ),
+                                format!("emissive triangle {index} of object {:?} has zero area", model.name),
                             )
                         })?;
                     self.emitters.push(Emitter::Triangle(light));
@@ -199,11 +186,7 @@ impl Loader<'_> {
             }
             _ => None,
         };
-        self.shapes.push(Shape::Mesh(MeshShape {
-            mesh: model.mesh,
-            material,
-            first_emitter,
-        }));
+        self.shapes.push(Shape::Mesh(MeshShape { mesh: model.mesh, material, first_emitter }));
         Ok(())
     }
 
@@ -212,42 +195,46 @@ impl Loader<'_> {
         let first_emitter = self.emitters.len();
         let mut spheres = Vec::new();
         for section in lights {
-            if let LightSection::Sphere {
-                center,
-                radius,
-                radiance,
-            } = section.get_ref()
-            {
-                let light = sphere_light(center, *radius, radiance)
-                    .map_err(|m| self.error_at(section.span(), m))?;
-                spheres.push(Sphere {
-                    center: light.center,
-                    radius: light.radius,
-                });
+            if let LightSection::Sphere { center, radius, radiance } = section.get_ref() {
+                let light =
+                    sphere_light(center, *radius, radiance).map_err(|m| self.error_at(section.span(), m))?;
+                spheres.push(Sphere { center: light.center, radius: light.radius });
                 self.emitters.push(Emitter::Sphere(light));
             }
         }
         if !spheres.is_empty() {
-            self.shapes.push(Shape::Spheres(SphereShape {
-                spheres,
-                first_emitter,
-            }));
+            self.shapes.push(Shape::Spheres(SphereShape { spheres, first_emitter }));
         }
         for section in lights {
-            if let LightSection::Point {
-                position,
-                intensity,
-            } = section.get_ref()
-            {
-                let light = point_light(position, intensity)
-                    .map_err(|m| self.error_at(section.span(), m))?;
+            if let LightSection::Point { position, intensity } = section.get_ref() {
+                let light = point_light(position, intensity).map_err(|m| self.error_at(section.span(), m))?;
                 self.emitters.push(Emitter::Point(light));
             }
         }
         Ok(())
     }
 
-    fn finish(self, camera: Camera, render: RenderSection) -> Result<Scene, SceneError> {
+    fn environment(&self, section: &Spanned<EnvironmentSection>) -> Result<Environment, SceneError> {
+        let at = |message: String| self.error_at(section.span(), message);
+        let env = section.get_ref();
+        let map = match (&env.file, &env.radiance) {
+            (Some(file), None) => {
+                let path = self.path.parent().unwrap_or(Path::new(".")).join(file);
+                let (width, height, texels) = read_exr(&path).map_err(|m| SceneError::new(&path, m))?;
+                EnvironmentMap::from_texels(width as usize, height as usize, texels)
+                    .map_err(|m| SceneError::new(&path, m))?
+            }
+            (None, Some(radiance)) => EnvironmentMap::constant(color(radiance, "radiance").map_err(at)?),
+            _ => return Err(at("[environment] needs exactly one of `file` and `radiance`".into())),
+        };
+        let scale = env.scale.unwrap_or(1.0);
+        if !(scale.is_finite() && scale >= 0.0) {
+            return Err(at(format!("scale must be finite and non-negative, not {scale}")));
+        }
+        Ok(Environment { map, scale, compensation: env.compensation.unwrap_or(true) })
+    }
+
+    fn finish(mut self, camera: Camera, render: RenderSection) -> Result<Scene, SceneError> {
         let embree_error = |e: crate::embree::EmbreeError| {
             SceneError::new(self.path, format!("cannot build the Embree scene: {e}"))
         };
@@ -258,13 +245,8 @@ impl Loader<'_> {
         for shape in &self.shapes {
             match shape {
                 Shape::Mesh(m) => {
-                    builder
-                        .add_triangle_mesh(&m.mesh.positions, &m.mesh.triangles)
-                        .map_err(embree_error)?;
-                    let (lo, hi) = m
-                        .mesh
-                        .bounds()
-                        .expect("meshes with triangles have vertices");
+                    builder.add_triangle_mesh(&m.mesh.positions, &m.mesh.triangles).map_err(embree_error)?;
+                    let (lo, hi) = m.mesh.bounds().expect("meshes with triangles have vertices");
                     bounds = (bounds.0.min(lo), bounds.1.max(hi));
                     triangle_count += m.mesh.triangles.len();
                 }
@@ -283,15 +265,19 @@ impl Loader<'_> {
             return Err(SceneError::new(self.path, "the scene has no geometry"));
         }
         let accel = builder.commit().map_err(embree_error)?;
-        let lights = LightSet::new(
-            self.emitters,
-            render.light_selection.unwrap_or_default(),
-            render.triangle_sampling.unwrap_or_default(),
-        );
+        let settings = RenderSettings::from_section(&render).map_err(|m| SceneError::new(self.path, m))?;
+        if let Some(env) = self.environment.take() {
+            // Compensation would be biased without BSDF sampling to find the map's dim parts.
+            let compensated = env.compensation && settings.estimator.counts.bsdf > 0;
+            let scene_radius = 0.5 * (bounds.1 - bounds.0).length();
+            let light = EnvironmentLight::new(env.map, env.scale, compensated, scene_radius);
+            self.emitters.push(Emitter::Environment(light));
+        }
+        let lights = LightSet::new(self.emitters, settings.light_selection, settings.triangle_sampling);
         Ok(Scene {
             path: self.path.to_path_buf(),
             camera,
-            render,
+            settings,
             materials: self.materials,
             shapes: self.shapes,
             lights,
@@ -302,23 +288,13 @@ impl Loader<'_> {
     }
 }
 
-fn sphere_light(
-    center: &[f32; 3],
-    radius: f32,
-    radiance: &[f32; 3],
-) -> Result<SphereLight, String> {
+fn sphere_light(center: &[f32; 3], radius: f32, radiance: &[f32; 3]) -> Result<SphereLight, String> {
     let center = Vec3::from_array(*center);
     if !(radius.is_finite() && radius > 0.0 && center.is_finite()) {
-        return Err(format!(
-            "sphere light radius must be positive and finite, not {radius}"
-        ));
+        return Err(format!("sphere light radius must be positive and finite, not {radius}"));
     }
     let radiance = color(radiance, "radiance")?;
-    Ok(SphereLight {
-        center,
-        radius,
-        radiance,
-    })
+    Ok(SphereLight { center, radius, radiance })
 }
 
 fn point_light(position: &[f32; 3], intensity: &[f32; 3]) -> Result<PointLight, String> {
@@ -327,10 +303,7 @@ fn point_light(position: &[f32; 3], intensity: &[f32; 3]) -> Result<PointLight, 
         return Err("point light position must be finite".into());
     }
     let intensity = color(intensity, "intensity")?;
-    Ok(PointLight {
-        position,
-        intensity,
-    })
+    Ok(PointLight { position, intensity })
 }
 
 /// A non-negative, finite RGB triple.
@@ -339,9 +312,7 @@ fn color(value: &[f32; 3], what: &str) -> Result<Vec3, String> {
     if v.is_finite() && v.min_element() >= 0.0 {
         Ok(v)
     } else {
-        Err(format!(
-            "{what} must be finite and non-negative, not {value:?}"
-        ))
+        Err(format!("{what} must be finite and non-negative, not {value:?}"))
     }
 }
 
@@ -355,31 +326,17 @@ fn roughness(alpha: f32) -> Result<f32, String> {
 
 /// MTL: `Pr` → GGX (α = Pr²); `Ks` with `Ns` → Ward (α = √(2 / (Ns + 2))); else `Kd` → diffuse.
 fn material_from_mtl(mtl: &tobj::Material) -> Material {
-    let diffuse = mtl
-        .diffuse
-        .map(Vec3::from_array)
-        .unwrap_or(Vec3::splat(DEFAULT_ALBEDO));
-    let specular = mtl
-        .specular
-        .map(Vec3::from_array)
-        .filter(|s| s.max_element() > 0.0);
-    let pr = mtl
-        .unknown_param
-        .get("Pr")
-        .and_then(|v| v.trim().parse::<f32>().ok());
+    let diffuse = mtl.diffuse.map(Vec3::from_array).unwrap_or(Vec3::splat(DEFAULT_ALBEDO));
+    let specular = mtl.specular.map(Vec3::from_array).filter(|s| s.max_element() > 0.0);
+    let pr = mtl.unknown_param.get("Pr").and_then(|v| v.trim().parse::<f32>().ok());
     if let Some(pr) = pr.filter(|p| *p > 0.0) {
         let alpha = (pr * pr).clamp(1e-4, 1.0);
-        return Material::Ggx(Ggx {
-            reflectance: specular.unwrap_or(diffuse),
-            alpha,
-        });
+        return Material::Ggx(Ggx { reflectance: specular.unwrap_or(diffuse), alpha });
     }
     match (specular, mtl.shininess) {
-        (Some(specular), Some(ns)) if ns >= 0.0 => Material::Ward(Ward {
-            diffuse,
-            specular,
-            alpha: (2.0 / (ns + 2.0)).sqrt(),
-        }),
+        (Some(specular), Some(ns)) if ns >= 0.0 => {
+            Material::Ward(Ward { diffuse, specular, alpha: (2.0 / (ns + 2.0)).sqrt() })
+        }
         _ => Material::Diffuse(Diffuse { albedo: diffuse }),
     }
 }

@@ -16,11 +16,7 @@ impl TriangleMesh {
     /// Axis-aligned bounds as (min, max); `None` for a mesh without vertices.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
         let first = *self.positions.first()?;
-        Some(
-            self.positions
-                .iter()
-                .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p))),
-        )
+        Some(self.positions.iter().fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p))))
     }
 
     /// One mesh holding all of `meshes`; normals are kept only if every mesh has them.
@@ -30,9 +26,7 @@ impl TriangleMesh {
         for mesh in meshes {
             let base = merged.positions.len() as u32;
             merged.positions.extend(&mesh.positions);
-            merged
-                .triangles
-                .extend(mesh.triangles.iter().map(|t| t.map(|v| v + base)));
+            merged.triangles.extend(mesh.triangles.iter().map(|t| t.map(|v| v + base)));
             normals = normals.zip(mesh.normals.as_ref()).map(|(mut all, n)| {
                 all.extend(n);
                 all
@@ -72,17 +66,9 @@ pub struct ObjFile {
 
 /// Loads every object of an OBJ file (polygons triangulated) with its MTL materials.
 pub fn load_obj_file(path: &Path) -> Result<ObjFile, MeshError> {
-    let error = |line: Option<usize>, message: String| MeshError {
-        path: path.to_path_buf(),
-        line,
-        message,
-    };
-    let options = tobj::LoadOptions {
-        single_index: true,
-        triangulate: true,
-        ignore_points: true,
-        ignore_lines: true,
-    };
+    let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
+    let options =
+        tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
     let (models, materials) = tobj::load_obj(path, &options).map_err(|e| {
         let text = std::fs::read_to_string(path).unwrap_or_default();
         match first_bad_face(&text) {
@@ -106,16 +92,8 @@ fn obj_model(model: tobj::Model) -> ObjModel {
         name: model.name,
         material: mesh.material_id,
         mesh: TriangleMesh {
-            positions: mesh
-                .positions
-                .chunks_exact(3)
-                .map(Vec3::from_slice)
-                .collect(),
-            triangles: mesh
-                .indices
-                .chunks_exact(3)
-                .map(|t| [t[0], t[1], t[2]])
-                .collect(),
+            positions: mesh.positions.chunks_exact(3).map(Vec3::from_slice).collect(),
+            triangles: mesh.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
             normals,
         },
     }
@@ -141,12 +119,7 @@ fn first_bad_face(text: &str) -> Option<BadFace> {
             Some("v") => vertices += 1,
             Some("f") => {
                 let corners: Vec<&str> = words.collect();
-                let bad = |reason: String| {
-                    Some(BadFace {
-                        line: number + 1,
-                        reason,
-                    })
-                };
+                let bad = |reason: String| Some(BadFace { line: number + 1, reason });
                 if corners.len() < 3 {
                     return bad(format!("{} corners, a face needs 3", corners.len()));
                 }
@@ -155,9 +128,7 @@ fn first_bad_face(text: &str) -> Option<BadFace> {
                     match index.parse::<i64>() {
                         Ok(i) if i > 0 && i <= vertices => {}
                         Ok(i) if i < 0 && -i <= vertices => {}
-                        Ok(i) => {
-                            return bad(format!("vertex {i} does not exist ({vertices} so far)"))
-                        }
+                        Ok(i) => return bad(format!("vertex {i} does not exist ({vertices} so far)")),
                         Err(_) => return bad(format!("{corner:?} is not a vertex index")),
                     }
                 }

@@ -18,6 +18,7 @@ pub use surface::SurfacePoint;
 use crate::bsdf::Material;
 use crate::embree::{self, Sphere};
 use crate::light::LightSet;
+use crate::settings::RenderSettings;
 
 /// A triangle mesh with one material; emissive meshes know their first emitter index.
 #[derive(Debug, Clone)]
@@ -45,8 +46,8 @@ pub enum Shape {
 pub struct Scene {
     pub path: PathBuf,
     pub camera: Camera,
-    /// The file's `[render]` values; the command line overrides them.
-    pub render: file::RenderSection,
+    /// The file's `[render]` values, overridden by the command line, with defaults filled in.
+    pub settings: RenderSettings,
     pub materials: Vec<Material>,
     pub shapes: Vec<Shape>,
     pub lights: LightSet,

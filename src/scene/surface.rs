@@ -65,12 +65,22 @@ impl Scene {
         point.position + (self.offset_distance(point.position) * side) * point.geometric_normal
     }
 
-    /// A shadow ray from `origin` toward `target`, ending just before it.
-    pub fn shadow_ray(&self, origin: Vec3, target: Vec3) -> Ray {
-        let offset = target - origin;
-        let distance = offset.length();
+    /// A shadow ray from `origin` along `direction`, ending just before the light at
+    /// `distance` (an infinite distance reaches the environment).
+    pub fn shadow_ray(&self, origin: Vec3, direction: Vec3, distance: f32) -> Ray {
+        if distance.is_infinite() {
+            return Ray::new(origin, direction);
+        }
+        let target = origin + distance * direction;
         let short_of_target = self.offset_distance(target) + 1e-4 * distance;
-        Ray::segment(origin, offset / distance, 0.0, distance - short_of_target)
+        Ray::segment(origin, direction, 0.0, distance - short_of_target)
+    }
+
+    /// Radiance from the environment seen along `direction` (zero without one).
+    pub fn environment_radiance(&self, direction: Vec3) -> crate::color::Rgb {
+        self.lights
+            .environment
+            .map_or(crate::color::Rgb::ZERO, |env| self.lights.emitters[env].radiance(direction))
     }
 
     /// How far rays keep from surfaces near `p`: a few hundred ulps of its coordinates (and

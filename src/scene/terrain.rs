@@ -25,11 +25,7 @@ pub fn terrain(min_triangles: usize) -> TriangleMesh {
             triangles.push([b, c, d]);
         }
     }
-    TriangleMesh {
-        positions,
-        triangles,
-        normals: None,
-    }
+    TriangleMesh { positions, triangles, normals: None }
 }
 
 /// Octaves of rotated sine ridges: smooth hills with detail down to small scales.

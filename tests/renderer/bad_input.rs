@@ -16,25 +16,14 @@ const TRIANGLE: &str = "v -1 0 -1\nv -1 0 1\nv 1 0 1\nf 1 2 3\n";
 fn render_error(scene: &Path) -> String {
     let out = scene.with_extension("exr");
     let run = Command::new(env!("CARGO_BIN_EXE_veach"))
-        .args([
-            "render",
-            scene.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-        ])
+        .args(["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()])
         .output()
         .unwrap();
     assert!(!run.status.success(), "{scene:?} should fail");
-    assert!(
-        !out.exists() && !out.with_extension("png").exists(),
-        "no output on failure"
-    );
+    assert!(!out.exists() && !out.with_extension("png").exists(), "no output on failure");
     let stderr = String::from_utf8_lossy(&run.stderr).trim_end().to_string();
     assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
-    assert!(
-        stderr.starts_with("veach: ") && !stderr.contains("panicked"),
-        "{stderr}"
-    );
+    assert!(stderr.starts_with("veach: ") && !stderr.contains("panicked"), "{stderr}");
     stderr
 }
 
@@ -42,11 +31,7 @@ fn render_error(scene: &Path) -> String {
 fn each_kind_of_bad_scene_names_its_file_and_line() {
     let dir = scratch("bad");
     write(&dir, "tri.obj", TRIANGLE);
-    write(
-        &dir,
-        "broken.obj",
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 7\n",
-    );
+    write(&dir, "broken.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 7\n");
     write(&dir, "flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
     let cases: Vec<(&str, String, &str)> = vec![
         ("syntax", format!("{GOOD_HEADER}\n[render\nspp = 4\n"), ":10:"),
@@ -77,22 +62,10 @@ fn each_kind_of_bad_scene_names_its_file_and_line() {
 #[test]
 fn grazing_lights_lights_behind_and_back_faces_give_no_nan() {
     let dir = scratch("hostile");
-    write(
-        &dir,
-        "plane.obj",
-        "v -2 0 -2\nv -2 0 2\nv 2 0 2\nv 2 0 -2\nf 1 2 3\nf 1 3 4\n",
-    );
+    write(&dir, "plane.obj", "v -2 0 -2\nv -2 0 2\nv 2 0 2\nv 2 0 -2\nf 1 2 3\nf 1 3 4\n");
     // A plate seen from behind, a quad light below the plane facing away from it.
-    write(
-        &dir,
-        "plate.obj",
-        "v -0.5 0.2 0.5\nv 0.5 0.2 0.5\nv 0.5 0.8 0.0\nf 1 2 3\n",
-    );
-    write(
-        &dir,
-        "under.obj",
-        "v -1 -0.5 -1\nv -1 -0.5 1\nv 1 -0.5 1\nf 1 2 3\n",
-    );
+    write(&dir, "plate.obj", "v -0.5 0.2 0.5\nv 0.5 0.2 0.5\nv 0.5 0.8 0.0\nf 1 2 3\n");
+    write(&dir, "under.obj", "v -1 -0.5 -1\nv -1 -0.5 1\nv 1 -0.5 1\nf 1 2 3\n");
     let text = format!(
         "{}\n[[material]]\nname = \"m\"\ntype = \"ward\"\ndiffuse = [0.3, 0.3, 0.3]\nspecular = [0.5, 0.5, 0.5]\nalpha = 0.01\n\n\
          [[material]]\nname = \"g\"\ntype = \"ggx\"\nreflectance = [1.0, 1.0, 1.0]\nalpha = 0.001\n\n\
@@ -104,11 +77,7 @@ fn grazing_lights_lights_behind_and_back_faces_give_no_nan() {
     );
     let scene = write(&dir, "hostile.toml", &text);
     for method in [Method::Bsdf, Method::Light, Method::Mis, Method::OneSample] {
-        let overrides = RenderSection {
-            method: Some(method),
-            spp: Some(16),
-            ..Default::default()
-        };
+        let overrides = RenderSection { method: Some(method), spp: Some(16), ..Default::default() };
         let result = render_with(&scene, &overrides, 2);
         assert_all_finite(&result, &format!("{method:?}"));
     }

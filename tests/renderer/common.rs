@@ -6,7 +6,6 @@ use glam::Vec3;
 use veach::render::{render, RenderControl, RenderResult};
 use veach::scene::file::RenderSection;
 use veach::scene::Scene;
-use veach::settings::RenderSettings;
 
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("veach-test-{}-{name}", std::process::id()));
@@ -23,18 +22,13 @@ pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 
 /// A bundled scene rewritten with a smaller film and absolute mesh paths, in `dir`.
 pub fn bundled_scene(name: &str, dir: &Path, width: u32, height: u32) -> PathBuf {
-    let folder = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes")
-        .join(name);
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name);
     let text = std::fs::read_to_string(folder.join("scene.toml")).unwrap();
     let rewritten: Vec<String> = text
         .lines()
         .map(|line| {
             if let Some(file) = line.strip_prefix("file = \"") {
-                format!(
-                    "file = \"{}\"",
-                    folder.join(file.trim_end_matches('"')).display()
-                )
+                format!("file = \"{}\"", folder.join(file.trim_end_matches('"')).display())
             } else if line.starts_with("width = ") {
                 format!("width = {width}")
             } else if line.starts_with("height = ") {
@@ -49,12 +43,8 @@ pub fn bundled_scene(name: &str, dir: &Path, width: u32, height: u32) -> PathBuf
 
 pub fn render_with(path: &Path, overrides: &RenderSection, threads: usize) -> RenderResult {
     let scene = Scene::load(path, overrides).unwrap_or_else(|e| panic!("{e}"));
-    let settings = RenderSettings::from_section(&scene.render).unwrap();
-    let control = RenderControl {
-        threads,
-        ..Default::default()
-    };
-    render(&scene, &settings, &control).unwrap()
+    let control = RenderControl { threads, ..Default::default() };
+    render(&scene, &scene.settings, &control).unwrap()
 }
 
 /// A pixel's mean and the standard error of that mean, per channel.
@@ -73,9 +63,6 @@ pub fn pixel(result: &RenderResult, x: u32, y: u32) -> PixelEstimate {
 
 pub fn assert_all_finite(result: &RenderResult, what: &str) {
     for (i, p) in result.film.means().iter().enumerate() {
-        assert!(
-            p.is_finite() && p.min_element() >= 0.0,
-            "{what}: pixel {i} is {p}"
-        );
+        assert!(p.is_finite() && p.min_element() >= 0.0, "{what}: pixel {i} is {p}");
     }
 }

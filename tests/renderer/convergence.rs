@@ -21,9 +21,8 @@ fn block_estimates(result: &RenderResult) -> Vec<(DVec3, DVec3)> {
             for y in by..by + BLOCK {
                 for x in bx..bx + BLOCK {
                     mean += film.mean(x, y).as_dvec3() / pixels;
-                    variance += film.sample_variance(x, y).as_dvec3()
-                        / film.samples as f64
-                        / (pixels * pixels);
+                    variance +=
+                        film.sample_variance(x, y).as_dvec3() / film.samples as f64 / (pixels * pixels);
                 }
             }
             blocks.push((mean, variance.powf(0.5)));
@@ -73,9 +72,6 @@ fn every_method_converges_to_the_same_image_on_veach_mis() {
             }
         }
         println!("{method:?} {heuristic:?}: worst block differs by {worst:.2} σ");
-        assert!(
-            worst < 5.0,
-            "{method:?} {heuristic:?}: a block differs by {worst:.2} σ"
-        );
+        assert!(worst < 5.0, "{method:?} {heuristic:?}: a block differs by {worst:.2} σ");
     }
 }

@@ -8,10 +8,7 @@ use veach::output::read_exr;
 use crate::common::{bundled_scene, scratch};
 
 fn veach(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_veach"))
-        .args(args)
-        .output()
-        .expect("veach runs")
+    Command::new(env!("CARGO_BIN_EXE_veach")).args(args).output().expect("veach runs")
 }
 
 #[test]
@@ -37,15 +34,9 @@ fn one_and_two_threads_give_bit_identical_exr_data() {
     }
     let (w, h, pixels) = &images[0];
     assert_eq!((*w, *h), (64, 40));
-    assert!(
-        pixels.iter().any(|p| p.max_element() > 0.0),
-        "the image is not black"
-    );
+    assert!(pixels.iter().any(|p| p.max_element() > 0.0), "the image is not black");
     let bits = |pixels: &[glam::Vec3]| {
-        pixels
-            .iter()
-            .flat_map(|p| p.to_array().map(f32::to_bits))
-            .collect::<Vec<u32>>()
+        pixels.iter().flat_map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<u32>>()
     };
     assert_eq!(bits(pixels), bits(&images[1].2));
 }
@@ -71,17 +62,10 @@ fn time_budget_renders_whole_passes_and_stats_say_so() {
     assert!(run.status.success(), "{run:?}");
     let summary = String::from_utf8_lossy(&run.stdout);
     assert_eq!(summary.lines().count(), 1, "one summary line: {summary}");
-    assert!(
-        summary.contains("Msamples/s") && summary.contains("Mrays/s"),
-        "{summary}"
-    );
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    assert!(summary.contains("Msamples/s") && summary.contains("Mrays/s"), "{summary}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
     let passes = json["passes"].as_u64().unwrap();
-    assert!(
-        passes >= 2,
-        "a 0.5 s budget fits several 1-spp passes of 32 x 32: {json}"
-    );
+    assert!(passes >= 2, "a 0.5 s budget fits several 1-spp passes of 32 x 32: {json}");
     assert_eq!(json["spp"].as_u64().unwrap(), passes);
     assert!(json["seconds"].as_f64().unwrap() <= 0.5 + 0.25, "{json}");
     let rays = &json["rays"];

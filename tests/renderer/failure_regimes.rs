@@ -31,12 +31,8 @@ fn variances(scene: &str) -> Variances {
     let dir = scratch(scene);
     let path = bundled_scene(scene, &dir, 48, 48);
     let run = |method, heuristic| {
-        let overrides = RenderSection {
-            method: Some(method),
-            heuristic,
-            spp: Some(128),
-            ..Default::default()
-        };
+        let overrides =
+            RenderSection { method: Some(method), heuristic, spp: Some(128), ..Default::default() };
         let result = render_with(&path, &overrides, 2);
         assert_all_finite(&result, scene);
         mean_pixel_variance(&result)
@@ -57,12 +53,7 @@ fn variances(scene: &str) -> Variances {
 #[test]
 fn tiny_light_defeats_bsdf_sampling_but_not_mis() {
     let v = variances("tiny-light");
-    assert!(
-        v.bsdf > 50.0 * v.light,
-        "bsdf {} vs light {}",
-        v.bsdf,
-        v.light
-    );
+    assert!(v.bsdf > 50.0 * v.light, "bsdf {} vs light {}", v.bsdf, v.light);
     for mis in [v.balance, v.power] {
         assert!(mis < 2.5 * v.light, "mis {mis} vs light {}", v.light);
     }
@@ -71,12 +62,7 @@ fn tiny_light_defeats_bsdf_sampling_but_not_mis() {
 #[test]
 fn big_light_defeats_light_sampling_but_not_mis() {
     let v = variances("big-light");
-    assert!(
-        v.light > 20.0 * v.bsdf,
-        "light {} vs bsdf {}",
-        v.light,
-        v.bsdf
-    );
+    assert!(v.light > 20.0 * v.bsdf, "light {} vs bsdf {}", v.light, v.bsdf);
     for mis in [v.balance, v.power] {
         assert!(mis < 2.5 * v.bsdf, "mis {mis} vs bsdf {}", v.bsdf);
     }

@@ -30,34 +30,21 @@ fn mtl_materials_map_as_specified() {
         quad(3.0)
     );
     write(&dir, "m.obj", &obj);
-    let scene = write(
-        &dir,
-        "scene.toml",
-        &format!("{HEADER}\n[[mesh]]\nfile = \"m.obj\"\n"),
-    );
+    let scene = write(&dir, "scene.toml", &format!("{HEADER}\n[[mesh]]\nfile = \"m.obj\"\n"));
     let scene = Scene::load(&scene, &RenderSection::default()).unwrap();
     let has = |m: &Material| scene.materials.contains(m);
-    assert!(has(&Material::Diffuse(Diffuse {
-        albedo: Vec3::new(0.2, 0.3, 0.4)
-    })));
+    assert!(has(&Material::Diffuse(Diffuse { albedo: Vec3::new(0.2, 0.3, 0.4) })));
     assert!(has(&Material::Ward(Ward {
         diffuse: Vec3::splat(0.1),
         specular: Vec3::splat(0.5),
         alpha: (2.0f32 / 50.0).sqrt()
     })));
-    assert!(has(&Material::Ggx(Ggx {
-        reflectance: Vec3::new(0.9, 0.8, 0.7),
-        alpha: 0.3 * 0.3
-    })));
+    assert!(has(&Material::Ggx(Ggx { reflectance: Vec3::new(0.9, 0.8, 0.7), alpha: 0.3 * 0.3 })));
     // The lamp quad (wound to face +y) is two emissive triangles of radiance Ke, seen from above.
     let lamps: Vec<&Emitter> = scene.lights.emitters.iter().collect();
     assert_eq!(lamps.len(), 2);
     for lamp in lamps {
-        assert_eq!(
-            lamp.radiance(-Vec3::Y),
-            Vec3::new(4.0, 5.0, 6.0),
-            "a ray going down sees the front"
-        );
+        assert_eq!(lamp.radiance(-Vec3::Y), Vec3::new(4.0, 5.0, 6.0), "a ray going down sees the front");
         assert_eq!(lamp.radiance(Vec3::Y), Vec3::ZERO, "the back emits nothing");
     }
 }
@@ -69,22 +56,17 @@ fn obj_vertex_normals_are_the_shading_normals() {
     write(
         &dir,
         "n.obj",
-        &format!("v -1 0 -1\nv -1 0 1\nv 1 0 1\nvn {0} {1} 0\nvn {0} {1} 0\nvn {0} {1} 0\nf 1//1 2//2 3//3\n", tilted.x, tilted.y),
+        &format!(
+            "v -1 0 -1\nv -1 0 1\nv 1 0 1\nvn {0} {1} 0\nvn {0} {1} 0\nvn {0} {1} 0\nf 1//1 2//2 3//3\n",
+            tilted.x, tilted.y
+        ),
     );
-    let path = write(
-        &dir,
-        "scene.toml",
-        &format!("{HEADER}\n[[mesh]]\nfile = \"n.obj\"\n"),
-    );
+    let path = write(&dir, "scene.toml", &format!("{HEADER}\n[[mesh]]\nfile = \"n.obj\"\n"));
     let scene = Scene::load(&path, &RenderSection::default()).unwrap();
     let ray = Ray::new(Vec3::new(-0.5, 1.0, 0.5), -Vec3::Y);
     let hit = scene.accel.intersect(&ray).expect("the triangle is hit");
     let point = scene.surface(&ray, &hit);
-    assert!(
-        (point.shading.normal - tilted).length() < 1e-5,
-        "{}",
-        point.shading.normal
-    );
+    assert!((point.shading.normal - tilted).length() < 1e-5, "{}", point.shading.normal);
     assert!((point.geometric_normal - Vec3::Y).length() < 1e-5);
     assert!((point.position - Vec3::new(-0.5, 0.0, 0.5)).length() < 1e-5);
 }
@@ -93,45 +75,21 @@ fn obj_vertex_normals_are_the_shading_normals() {
 fn command_line_values_override_the_file_and_defaults_fill_the_rest() {
     let dir = scratch("overrides");
     write(&dir, "t.obj", "v -1 0 -1\nv -1 0 1\nv 1 0 1\nf 1 2 3\n");
-    let text = format!("{HEADER}\n[render]\nspp = 16\nmethod = \"light\"\nseed = 7\n\n[[mesh]]\nfile = \"t.obj\"\n");
+    let text =
+        format!("{HEADER}\n[render]\nspp = 16\nmethod = \"light\"\nseed = 7\n\n[[mesh]]\nfile = \"t.obj\"\n");
     let path = write(&dir, "scene.toml", &text);
-    let from_file = RenderSettings::from_section(
-        &Scene::load(&path, &RenderSection::default())
-            .unwrap()
-            .render,
-    )
-    .unwrap();
-    assert_eq!(
-        (from_file.spp, from_file.estimator.method, from_file.seed),
-        (16, Method::Light, 7)
-    );
-    assert_eq!(
-        (
-            from_file.estimator.counts.light,
-            from_file.estimator.counts.bsdf
-        ),
-        (1, 0)
-    );
+    let from_file = Scene::load(&path, &RenderSection::default()).unwrap().settings;
+    assert_eq!((from_file.spp, from_file.estimator.method, from_file.seed), (16, Method::Light, 7));
+    assert_eq!((from_file.estimator.counts.light, from_file.estimator.counts.bsdf), (1, 0));
     let overrides = RenderSection {
         spp: Some(4),
         method: Some(Method::Mis),
         bsdf_samples: Some(3),
         ..Default::default()
     };
-    let merged =
-        RenderSettings::from_section(&Scene::load(&path, &overrides).unwrap().render).unwrap();
-    assert_eq!(
-        (merged.spp, merged.estimator.method, merged.seed),
-        (4, Method::Mis, 7)
-    );
-    assert_eq!(
-        (merged.estimator.counts.light, merged.estimator.counts.bsdf),
-        (1, 3)
-    );
-    let nothing = RenderSection {
-        method: Some(Method::Bsdf),
-        bsdf_samples: Some(0),
-        ..Default::default()
-    };
+    let merged = Scene::load(&path, &overrides).unwrap().settings;
+    assert_eq!((merged.spp, merged.estimator.method, merged.seed), (4, Method::Mis, 7));
+    assert_eq!((merged.estimator.counts.light, merged.estimator.counts.bsdf), (1, 3));
+    let nothing = RenderSection { method: Some(Method::Bsdf), bsdf_samples: Some(0), ..Default::default() };
     assert!(RenderSettings::from_section(&nothing).is_err());
 }

@@ -11,12 +11,7 @@ use crate::common::{pixel, render_with, scratch, write};
 const ALBEDO: f64 = 0.6;
 /// The shading point the single pixel sees.
 const POINT: [f32; 3] = [0.2, 0.0, 0.1];
-const QUAD: [[f32; 3]; 4] = [
-    [-0.5, 1.0, -0.3],
-    [0.5, 1.0, -0.3],
-    [0.5, 1.0, 0.4],
-    [-0.5, 1.0, 0.4],
-];
+const QUAD: [[f32; 3]; 4] = [[-0.5, 1.0, -0.3], [0.5, 1.0, -0.3], [0.5, 1.0, 0.4], [-0.5, 1.0, 0.4]];
 const QUAD_RADIANCE: f64 = 2.0;
 const SPHERE_CENTER: [f32; 3] = [0.9, 1.2, -0.6];
 const SPHERE_RADIUS: f32 = 0.4;
@@ -36,10 +31,7 @@ fn expected_radiance(with_quad: bool, with_sphere: bool) -> f64 {
     let x = Vec3::from_array(POINT).as_dvec3();
     let mut irradiance = 0.0;
     if with_quad {
-        let polygon: Vec<DVec3> = QUAD
-            .iter()
-            .map(|p| Vec3::from_array(*p).as_dvec3())
-            .collect();
+        let polygon: Vec<DVec3> = QUAD.iter().map(|p| Vec3::from_array(*p).as_dvec3()).collect();
         irradiance += QUAD_RADIANCE * lambert_irradiance(x, DVec3::Y, &polygon);
     }
     if with_sphere {
@@ -57,10 +49,7 @@ struct Placement {
     offset: Vec3,
 }
 
-const AT_ORIGIN: Placement = Placement {
-    scale: 1.0,
-    offset: Vec3::ZERO,
-};
+const AT_ORIGIN: Placement = Placement { scale: 1.0, offset: Vec3::ZERO };
 
 impl Placement {
     fn point(&self, p: [f32; 3]) -> String {
@@ -69,10 +58,7 @@ impl Placement {
     }
 
     fn vertices(&self, points: &[[f32; 3]]) -> String {
-        points
-            .iter()
-            .map(|p| format!("v {}\n", self.point(*p).replace(',', "")))
-            .collect()
+        points.iter().map(|p| format!("v {}\n", self.point(*p).replace(',', ""))).collect()
     }
 }
 
@@ -83,23 +69,10 @@ fn closed_form_scene(
     with_sphere: bool,
     place: Placement,
 ) -> std::path::PathBuf {
-    let plane = [
-        [-5.0, 0.0, -5.0],
-        [-5.0, 0.0, 5.0],
-        [5.0, 0.0, 5.0],
-        [5.0, 0.0, -5.0],
-    ];
-    write(
-        dir,
-        "plane.obj",
-        &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&plane)),
-    );
+    let plane = [[-5.0, 0.0, -5.0], [-5.0, 0.0, 5.0], [5.0, 0.0, 5.0], [5.0, 0.0, -5.0]];
+    write(dir, "plane.obj", &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&plane)));
     // Counter-clockwise from below: the quad emits downward.
-    write(
-        dir,
-        "quad.obj",
-        &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&QUAD)),
-    );
+    write(dir, "quad.obj", &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&QUAD)));
     let eye = [POINT[0] + 1.5, POINT[1] + 1.0, POINT[2] + 1.5];
     let mut text = format!(
         "[camera]\neye = [{}]\ntarget = [{}]\nup = [0.0, 1.0, 0.0]\nfov = 0.01\n\n\
@@ -138,17 +111,10 @@ fn configurations() -> Vec<RenderSection> {
             ..Default::default()
         };
         for method in [Method::Bsdf, Method::Light, Method::OneSample] {
-            all.push(RenderSection {
-                method: Some(method),
-                ..base
-            });
+            all.push(RenderSection { method: Some(method), ..base });
         }
         for heuristic in heuristics {
-            all.push(RenderSection {
-                method: Some(Method::Mis),
-                heuristic: Some(heuristic),
-                ..base
-            });
+            all.push(RenderSection { method: Some(Method::Mis), heuristic: Some(heuristic), ..base });
         }
         all.push(RenderSection {
             method: Some(Method::Mis),
@@ -172,16 +138,10 @@ fn check_against_closed_form(name: &str, with_quad: bool, with_sphere: bool, pla
     let scene = closed_form_scene(&dir, with_quad, with_sphere, place);
     let expected = expected_radiance(with_quad, with_sphere);
     for (index, overrides) in configurations().iter().enumerate() {
-        let overrides = RenderSection {
-            seed: Some(index as u64),
-            ..*overrides
-        };
+        let overrides = RenderSection { seed: Some(index as u64), ..*overrides };
         let estimate = pixel(&render_with(&scene, &overrides, 2), 0, 0);
         let (mean, error) = (estimate.mean.x as f64, estimate.standard_error.x as f64);
-        assert!(
-            error > 0.0 && error < 0.05 * expected,
-            "{name} {overrides:?}: σ = {error}"
-        );
+        assert!(error > 0.0 && error < 0.05 * expected, "{name} {overrides:?}: σ = {error}");
         assert!(
             (mean - expected).abs() < 4.0 * error,
             "{name} {overrides:?}: {mean} ± {error}, expected {expected} ({:.1} σ)",
@@ -208,27 +168,9 @@ fn quad_and_sphere_together_match_the_sum() {
 #[test]
 fn ray_offsets_work_for_tiny_huge_and_far_away_scenes() {
     let placements = [
-        (
-            "tiny",
-            Placement {
-                scale: 1e-3,
-                offset: Vec3::ZERO,
-            },
-        ),
-        (
-            "huge",
-            Placement {
-                scale: 1e3,
-                offset: Vec3::ZERO,
-            },
-        ),
-        (
-            "far",
-            Placement {
-                scale: 1.0,
-                offset: Vec3::new(1e3, -7e2, 4e2),
-            },
-        ),
+        ("tiny", Placement { scale: 1e-3, offset: Vec3::ZERO }),
+        ("huge", Placement { scale: 1e3, offset: Vec3::ZERO }),
+        ("far", Placement { scale: 1.0, offset: Vec3::new(1e3, -7e2, 4e2) }),
     ];
     for (name, place) in placements {
         check_against_closed_form(name, true, true, place);
