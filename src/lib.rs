@@ -13,4 +13,5 @@ pub mod render;
 pub mod sampling;
 pub mod scene;
 pub mod settings;
+pub mod sky;
 pub mod stats;

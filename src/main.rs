@@ -12,7 +12,8 @@ use veach::light::{LightSelection, TriangleSampling};
 use veach::render::{render as render_scene, RenderControl};
 use veach::scene::file::RenderSection;
 use veach::scene::Scene;
-use veach::scene::{load_obj, mesh::save_obj, terrain::terrain};
+use veach::scene::{load_obj, mesh::save_obj, sphere_mesh::uv_sphere, terrain::terrain};
+use veach::sky::SkyOptions;
 use veach::stats::RenderStats;
 
 #[derive(Parser)]
@@ -50,8 +51,34 @@ enum Command {
         /// Least number of triangles.
         #[arg(long, default_value_t = 1_000_000)]
         triangles: usize,
+        /// Sphere centre, as x,y,z.
+        #[arg(long, value_parser = parse_point, default_value = "0,0,0", allow_hyphen_values = true)]
+        center: [f32; 3],
+        /// Sphere radius.
+        #[arg(long, default_value_t = 1.0)]
+        radius: f32,
         #[arg(short, long)]
         output: PathBuf,
+    },
+    /// Write a procedural lat-long sky (gradient, ground, small bright sun) as EXR.
+    GenSky {
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Width in texels; the height is half of it.
+        #[arg(long, default_value_t = 512)]
+        width: usize,
+        /// Sun elevation above the horizon, degrees.
+        #[arg(long, default_value_t = 35.0, allow_negative_numbers = true)]
+        sun_elevation: f32,
+        /// Sun azimuth from −z toward +x, degrees.
+        #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+        sun_azimuth: f32,
+        /// Angular diameter of the sun, degrees.
+        #[arg(long, default_value_t = 3.0)]
+        sun_size: f32,
+        /// Radiance of the sun disc (the sky is about 1).
+        #[arg(long, default_value_t = 20_000.0)]
+        sun_radiance: f32,
     },
 }
 
@@ -101,6 +128,8 @@ struct RenderArgs {
 enum MeshKind {
     /// A height field over [-1, 1]² with hills and detail at every scale.
     Terrain,
+    /// A UV sphere with smooth normals, at --center with --radius.
+    Sphere,
 }
 
 fn main() {
@@ -127,8 +156,16 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 .with_context(|| format!("{}: cannot build the Embree scene", mesh.display()))?;
             print_report(&mesh, load_seconds, &options, &report);
         }
-        Command::GenMesh { kind: MeshKind::Terrain, triangles, output } => {
-            let mesh = terrain(triangles);
+        Command::GenMesh { kind, triangles, center, radius, output } => {
+            let mesh = match kind {
+                MeshKind::Terrain => terrain(triangles),
+                MeshKind::Sphere => {
+                    if !(radius.is_finite() && radius > 0.0) {
+                        anyhow::bail!("--radius must be positive, not {radius}");
+                    }
+                    uv_sphere(glam::Vec3::from_array(center), radius, triangles)
+                }
+            };
             save_obj(&mesh, &output).with_context(|| format!("{}: cannot write", output.display()))?;
             println!(
                 "wrote {} ({} triangles, {} vertices)",
@@ -136,6 +173,16 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 mesh.triangles.len(),
                 mesh.positions.len()
             );
+        }
+        Command::GenSky { output, width, sun_elevation, sun_azimuth, sun_size, sun_radiance } => {
+            if width < 2 || width > 1 << 15 {
+                anyhow::bail!("--width must be between 2 and 32768, not {width}");
+            }
+            let options = SkyOptions { width, sun_elevation, sun_azimuth, sun_size, sun_radiance };
+            let map = options.map();
+            veach::output::write_exr(&output, map.width as u32, map.height as u32, &map.texels)
+                .with_context(|| format!("{}: cannot write", output.display()))?;
+            println!("wrote {} ({} x {} texels)", output.display(), map.width, map.height);
         }
     }
     Ok(())
@@ -214,4 +261,13 @@ fn benchmark_mesh(path: &std::path::Path) -> anyhow::Result<veach::scene::Triang
         return Ok(veach::scene::TriangleMesh::merged(scene.triangle_meshes()));
     }
     Ok(load_obj(path)?)
+}
+
+/// "x,y,z" as three numbers.
+fn parse_point(text: &str) -> Result<[f32; 3], String> {
+    let numbers: Result<Vec<f32>, _> = text.split(',').map(|part| part.trim().parse::<f32>()).collect();
+    match numbers.as_deref() {
+        Ok(&[x, y, z]) if [x, y, z].iter().all(|c| c.is_finite()) => Ok([x, y, z]),
+        _ => Err(format!("expected three finite numbers x,y,z, not {text:?}")),
+    }
 }

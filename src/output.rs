@@ -32,12 +32,13 @@ fn temporary_path(path: &Path) -> PathBuf {
 
 /// Writes linear RGB as an OpenEXR file of 32-bit float R, G, B channels (row 0 at the top).
 pub fn write_exr(path: &Path, width: u32, height: u32, pixels: &[glam::Vec3]) -> io::Result<()> {
-    use exr::prelude::{Image, SpecificChannels, WritableImage};
+    use exr::prelude::{Encoding, Image, SpecificChannels, WritableImage};
     let channels = SpecificChannels::rgb(|position: exr::math::Vec2<usize>| {
         let p = pixels[position.y() * width as usize + position.x()];
         (p.x, p.y, p.z)
     });
-    let image = Image::from_channels((width as usize, height as usize), channels);
+    let image =
+        Image::from_encoded_channels((width as usize, height as usize), Encoding::SMALL_LOSSLESS, channels);
     write_atomically(path, |out| image.write().to_buffered(out).map_err(|e| io::Error::other(e.to_string())))
 }
 

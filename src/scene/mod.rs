@@ -5,6 +5,7 @@ mod error;
 pub mod file;
 mod load;
 pub mod mesh;
+pub mod sphere_mesh;
 mod surface;
 pub mod terrain;
 
