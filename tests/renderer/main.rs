@@ -4,6 +4,7 @@ mod bad_input;
 mod common;
 mod convergence;
 mod determinism;
+mod environment;
 mod failure_regimes;
 mod scene_loading;
 mod unbiased;

@@ -1,0 +1,126 @@
+//! The environment sampler draws from exactly the density its pdf reports, for a map with a
+//! small sun, with and without MIS compensation; the pdf integrates to 1 over the sphere.
+
+use glam::{Vec2, Vec3};
+use std::f64::consts::PI;
+use veach::light::{direction_to_uv, uv_to_direction, EnvironmentLight, EnvironmentMap};
+use veach::sampling::Rng;
+use veach::sky::SkyOptions;
+
+/// Bins over (u, v) at half the texel size of the 64 × 32 test map, so that the chi-square
+/// also sees how samples spread inside a texel.
+const U_BINS: usize = 128;
+const V_BINS: usize = 64;
+const SUB: usize = 8;
+const SAMPLES: usize = 2_000_000;
+
+fn sky() -> EnvironmentMap {
+    SkyOptions { width: 64, sun_size: 6.0, sun_radiance: 3000.0, ..Default::default() }.map()
+}
+
+fn bin_of(w: Vec3) -> usize {
+    let uv = direction_to_uv(w);
+    let u = ((uv.x * U_BINS as f32) as usize).min(U_BINS - 1);
+    let v = ((uv.y * V_BINS as f32) as usize).min(V_BINS - 1);
+    v * U_BINS + u
+}
+
+/// ∫ pdf dω over each bin, as ∫∫ pdf(ω(u, v)) · 2π² sin θ du dv by the midpoint rule.
+fn integrated_bins(light: &EnvironmentLight) -> Vec<f64> {
+    let (du, dv) = (1.0 / (U_BINS * SUB) as f64, 1.0 / (V_BINS * SUB) as f64);
+    let mut bins = vec![0.0; U_BINS * V_BINS];
+    for i in 0..V_BINS * SUB {
+        let v = (i as f64 + 0.5) * dv;
+        let jacobian = 2.0 * PI * PI * (PI * v).sin();
+        for j in 0..U_BINS * SUB {
+            let u = (j as f64 + 0.5) * du;
+            let w = uv_to_direction(Vec2::new(u as f32, v as f32));
+            bins[(i / SUB) * U_BINS + j / SUB] += light.pdf_solid_angle(w) as f64 * jacobian * du * dv;
+        }
+    }
+    bins
+}
+
+fn chi_square_threshold(dof: f64) -> f64 {
+    let z = 4.75; // tail 1e-6, Wilson–Hilferty
+    let a = 2.0 / (9.0 * dof);
+    dof * (1.0 - a + z * a.sqrt()).powi(3)
+}
+
+#[test]
+fn sampler_matches_pdf_with_and_without_compensation() {
+    for compensated in [false, true] {
+        let light = EnvironmentLight::new(sky(), 1.0, compensated, 1.0);
+        let expected: Vec<f64> = integrated_bins(&light).iter().map(|p| p * SAMPLES as f64).collect();
+        let integral: f64 = expected.iter().sum::<f64>() / SAMPLES as f64;
+        assert!((integral - 1.0).abs() < 1e-4, "compensated {compensated}: ∫ pdf = {integral}");
+
+        let mut observed = vec![0.0f64; U_BINS * V_BINS];
+        let mut rng = Rng::new(21, 0);
+        let (mut sun_hits, mut at_poles) = (0, 0);
+        for _ in 0..SAMPLES {
+            // Exactly at a pole sin θ = 0 and the density is undefined: no sample.
+            let Some(s) = light.sample(rng.next_vec2()) else {
+                at_poles += 1;
+                continue;
+            };
+            assert!(
+                (s.pdf_solid_angle - light.pdf_solid_angle(s.direction)).abs() <= 1e-3 * s.pdf_solid_angle
+            );
+            assert!(s.distance.is_infinite());
+            observed[bin_of(s.direction)] += 1.0;
+            sun_hits += usize::from(s.radiance.x > 100.0);
+        }
+        assert!(at_poles <= SAMPLES / 100_000, "{at_poles} samples without a density");
+        let (mut chi2, mut dof, mut pooled_obs, mut pooled_exp) = (0.0, 0usize, 0.0, 0.0);
+        for (o, e) in observed.iter().zip(&expected) {
+            if *e < 5.0 {
+                pooled_obs += o;
+                pooled_exp += e;
+            } else {
+                chi2 += (o - e) * (o - e) / e;
+                dof += 1;
+            }
+        }
+        if pooled_exp >= 5.0 {
+            chi2 += (pooled_obs - pooled_exp).powi(2) / pooled_exp;
+            dof += 1;
+        }
+        let threshold = chi_square_threshold((dof - 1) as f64);
+        assert!(
+            chi2 < threshold,
+            "compensated {compensated}: chi2 {chi2:.1} over {dof} bins > {threshold:.1}"
+        );
+        // Most samples go to the sun; compensation sends even more there.
+        assert!(sun_hits > SAMPLES / 2, "compensated {compensated}: {sun_hits} sun samples");
+    }
+}
+
+#[test]
+fn compensation_never_samples_below_the_mean_and_constant_maps_are_uniform() {
+    let light = EnvironmentLight::new(sky(), 1.0, true, 1.0);
+    // The ground (luminance 0.16) is below the sky's mean: compensated sampling skips it.
+    assert_eq!(light.pdf_solid_angle(-Vec3::Y), 0.0);
+    assert!(light.pdf_solid_angle(Vec3::new(0.0, -0.5, 0.8).normalize()) == 0.0);
+    let plain = EnvironmentLight::new(sky(), 1.0, false, 1.0);
+    assert!(plain.pdf_solid_angle(Vec3::new(0.0, -0.5, 0.8).normalize()) > 0.0);
+    for compensated in [false, true] {
+        let constant =
+            EnvironmentLight::new(EnvironmentMap::constant(Vec3::splat(2.0)), 1.0, compensated, 1.0);
+        for w in [Vec3::Y, -Vec3::Y, Vec3::new(0.3, 0.1, -0.9).normalize()] {
+            assert!((constant.pdf_solid_angle(w) as f64 - 1.0 / (4.0 * PI)).abs() < 1e-7);
+        }
+        let s = constant.sample(Vec2::new(0.3, 0.8)).unwrap();
+        assert_eq!(s.radiance, Vec3::splat(2.0));
+    }
+}
+
+#[test]
+fn map_texels_are_checked() {
+    assert!(EnvironmentMap::from_texels(0, 4, vec![]).unwrap_err().contains("no texels"));
+    assert!(EnvironmentMap::from_texels(2, 1, vec![Vec3::ONE]).is_err());
+    let inf = EnvironmentMap::from_texels(2, 1, vec![Vec3::ONE, Vec3::splat(f32::INFINITY)]);
+    assert!(inf.unwrap_err().contains("texel (1, 0)"));
+    let clamped = EnvironmentMap::from_texels(1, 1, vec![Vec3::new(-1.0, 0.5, -0.0)]).unwrap();
+    assert_eq!(clamped.texels[0], Vec3::new(0.0, 0.5, 0.0), "negative components become 0");
+}
