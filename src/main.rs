@@ -111,6 +111,9 @@ struct RenderArgs {
     triangle_sampling: Option<TriangleSampling>,
     #[arg(long, value_enum)]
     light_selection: Option<LightSelection>,
+    /// MIS compensation of environment sampling (only applies while BSDF sampling is used).
+    #[arg(long)]
+    compensation: Option<bool>,
     /// Render threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -223,6 +226,7 @@ fn render(args: RenderArgs) -> anyhow::Result<()> {
         seed: args.seed,
         triangle_sampling: args.triangle_sampling,
         light_selection: args.light_selection,
+        compensation: args.compensation,
     };
     let scene = Scene::load(&args.scene, &overrides)?;
     let settings = &scene.settings;

@@ -15,6 +15,9 @@ pub struct RenderSettings {
     pub seed: u64,
     pub triangle_sampling: TriangleSampling,
     pub light_selection: LightSelection,
+    /// Compensate the environment's sampling (Karlík et al. 2019); only while BSDF sampling
+    /// is used too, since compensated sampling never draws the map's dimmer parts.
+    pub compensation: bool,
 }
 
 impl RenderSection {
@@ -31,6 +34,7 @@ impl RenderSection {
             seed: overrides.seed.or(self.seed),
             triangle_sampling: overrides.triangle_sampling.or(self.triangle_sampling),
             light_selection: overrides.light_selection.or(self.light_selection),
+            compensation: overrides.compensation.or(self.compensation),
         }
     }
 }
@@ -66,6 +70,7 @@ impl RenderSettings {
             seed: section.seed.unwrap_or(0),
             triangle_sampling: section.triangle_sampling.unwrap_or_default(),
             light_selection: section.light_selection.unwrap_or_default(),
+            compensation: section.compensation.unwrap_or(true) && counts.bsdf > 0,
         })
     }
 }

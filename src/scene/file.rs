@@ -29,8 +29,6 @@ pub struct EnvironmentSection {
     pub file: Option<String>,
     pub radiance: Option<[f32; 3]>,
     pub scale: Option<f32>,
-    /// MIS compensation when BSDF sampling is also used; default true.
-    pub compensation: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -70,6 +68,8 @@ pub struct RenderSection {
     pub seed: Option<u64>,
     pub triangle_sampling: Option<TriangleSampling>,
     pub light_selection: Option<LightSelection>,
+    /// MIS compensation of the environment's sampling when BSDF sampling is also used.
+    pub compensation: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -36,7 +36,6 @@ struct Loader<'a> {
 struct Environment {
     map: EnvironmentMap,
     scale: f32,
-    compensation: bool,
 }
 
 impl Scene {
@@ -231,7 +230,7 @@ impl Loader<'_> {
         if !(scale.is_finite() && scale >= 0.0) {
             return Err(at(format!("scale must be finite and non-negative, not {scale}")));
         }
-        Ok(Environment { map, scale, compensation: env.compensation.unwrap_or(true) })
+        Ok(Environment { map, scale })
     }
 
     fn finish(mut self, camera: Camera, render: RenderSection) -> Result<Scene, SceneError> {
@@ -267,10 +266,8 @@ impl Loader<'_> {
         let accel = builder.commit().map_err(embree_error)?;
         let settings = RenderSettings::from_section(&render).map_err(|m| SceneError::new(self.path, m))?;
         if let Some(env) = self.environment.take() {
-            // Compensation would be biased without BSDF sampling to find the map's dim parts.
-            let compensated = env.compensation && settings.estimator.counts.bsdf > 0;
             let scene_radius = 0.5 * (bounds.1 - bounds.0).length();
-            let light = EnvironmentLight::new(env.map, env.scale, compensated, scene_radius);
+            let light = EnvironmentLight::new(env.map, env.scale, settings.compensation, scene_radius);
             self.emitters.push(Emitter::Environment(light));
         }
         let lights = LightSet::new(self.emitters, settings.light_selection, settings.triangle_sampling);

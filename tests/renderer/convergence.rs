@@ -1,69 +1,96 @@
-//! Every method converges to the same image: on `veach-mis`, the means of 8 × 8 pixel blocks
-//! agree with the power heuristic's within a tolerance set by both renders' noise.
+//! Every method converges to the same image: on `veach-mis` and `env-spheres`, the means of
+//! 8 × 8 pixel blocks agree with the power heuristic's within a tolerance set by both renders'
+//! noise.
 
-use glam::DVec3;
+use glam::{DVec3, Vec2};
+use veach::bsdf::Material;
 use veach::integrator::{HeuristicName, Method};
 use veach::render::RenderResult;
 use veach::scene::file::RenderSection;
+use veach::scene::Scene;
 
 use crate::common::{assert_all_finite, bundled_scene, render_with, scratch};
 
 const BLOCK: u32 = 8;
 
-/// Mean and standard error (per channel) of each block.
-fn block_estimates(result: &RenderResult) -> Vec<(DVec3, DVec3)> {
+/// Mean and standard error (per channel) of each block, over the pixels `counted` keeps;
+/// `None` for a block without any.
+fn block_estimates(result: &RenderResult, counted: &dyn Fn(u32, u32) -> bool) -> Vec<Option<(DVec3, DVec3)>> {
     let film = &result.film;
     let mut blocks = Vec::new();
     for by in (0..film.height).step_by(BLOCK as usize) {
         for bx in (0..film.width).step_by(BLOCK as usize) {
-            let (mut mean, mut variance) = (DVec3::ZERO, DVec3::ZERO);
-            let pixels = (BLOCK * BLOCK) as f64;
-            for y in by..by + BLOCK {
-                for x in bx..bx + BLOCK {
-                    mean += film.mean(x, y).as_dvec3() / pixels;
-                    variance +=
-                        film.sample_variance(x, y).as_dvec3() / film.samples as f64 / (pixels * pixels);
-                }
-            }
-            blocks.push((mean, variance.powf(0.5)));
+            let pixels: Vec<(u32, u32)> = (by..by + BLOCK)
+                .flat_map(|y| (bx..bx + BLOCK).map(move |x| (x, y)))
+                .filter(|&(x, y)| counted(x, y))
+                .collect();
+            let n = pixels.len() as f64;
+            let mean: DVec3 = pixels.iter().map(|&(x, y)| film.mean(x, y).as_dvec3()).sum::<DVec3>() / n;
+            let variance: DVec3 =
+                pixels.iter().map(|&(x, y)| film.sample_variance(x, y).as_dvec3()).sum::<DVec3>()
+                    / (film.samples as f64 * n * n);
+            blocks.push((!pixels.is_empty()).then(|| (mean, variance.powf(0.5))));
         }
     }
     blocks
 }
 
-#[test]
-fn every_method_converges_to_the_same_image_on_veach_mis() {
-    let dir = scratch("converge");
-    let path = bundled_scene("veach-mis", &dir, 48, 32);
-    let render = |method, heuristic, seed, spp| {
+/// Whether any of a pixel's centre and corners sees a Ward surface with α ≤ `alpha`.
+fn sees_sharp_ward(scene: &Scene, x: u32, y: u32, alpha: f32) -> bool {
+    [(0.5, 0.5), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().any(|&(dx, dy)| {
+        let ray = scene.camera.ray(Vec2::new(x as f32 + dx, y as f32 + dy));
+        scene
+            .accel
+            .intersect(&ray)
+            .and_then(|hit| scene.surface(&ray, &hit).material)
+            .is_some_and(|m| matches!(&scene.materials[m], Material::Ward(ward) if ward.alpha <= alpha))
+    })
+}
+
+/// Renders `scene` at `width` × `height` with every method and compares block means. Light
+/// sampling alone skips the pixels of Ward surfaces with α ≤ `light_blind_alpha`: there it finds
+/// the sky's reflection with a probability of about 10⁻⁵ per sample, so no affordable sample
+/// count shows its variance (the furnace and hemisphere tests cover it instead).
+fn every_method_converges(scene_name: &str, width: u32, height: u32, light_blind_alpha: f32) {
+    let dir = scratch(&format!("converge-{scene_name}"));
+    let path = bundled_scene(scene_name, &dir, width, height);
+    let scene = Scene::load(&path, &RenderSection::default()).unwrap();
+    let render = |method, heuristic, seed, spp, compensation| {
         let overrides = RenderSection {
             method: Some(method),
             heuristic,
             spp: Some(spp),
             seed: Some(seed),
+            compensation: Some(compensation),
             ..Default::default()
         };
         let result = render_with(&path, &overrides, 2);
         assert_all_finite(&result, &format!("{method:?} {heuristic:?}"));
         result
     };
-    let reference = block_estimates(&render(Method::Mis, Some(HeuristicName::Power), 100, 1024));
-    // The techniques that fail somewhere in this scene get more samples: there their error
-    // comes from rare, huge samples (a BSDF ray finding the smallest light), and the sample
-    // variance is only trustworthy once each block has seen a few dozen of them.
+    let reference = render(Method::Mis, Some(HeuristicName::Power), 100, 1024, true);
+    // The techniques that fail somewhere get more samples: there their error comes from rare,
+    // huge samples (a BSDF ray finding a small light), and the sample variance is only
+    // trustworthy once each block has seen a few dozen of them.
     let others = [
-        (Method::Bsdf, None, 8192),
-        (Method::Light, None, 8192),
-        (Method::Mis, Some(HeuristicName::Average), 8192),
-        (Method::OneSample, None, 256),
-        (Method::Mis, Some(HeuristicName::Balance), 256),
-        (Method::Mis, Some(HeuristicName::Maximum), 256),
-        (Method::Mis, Some(HeuristicName::Cutoff), 256),
+        (Method::Bsdf, None, 8192, true),
+        (Method::Light, None, 8192, true),
+        (Method::Mis, Some(HeuristicName::Average), 8192, true),
+        (Method::OneSample, None, 256, true),
+        (Method::Mis, Some(HeuristicName::Balance), 256, true),
+        (Method::Mis, Some(HeuristicName::Maximum), 256, true),
+        (Method::Mis, Some(HeuristicName::Cutoff), 256, true),
+        (Method::Mis, Some(HeuristicName::Power), 256, false),
     ];
-    for (seed, (method, heuristic, spp)) in others.into_iter().enumerate() {
-        let blocks = block_estimates(&render(method, heuristic, seed as u64, spp));
+    for (seed, (method, heuristic, spp, compensation)) in others.into_iter().enumerate() {
+        let counted = |x, y| method != Method::Light || !sees_sharp_ward(&scene, x, y, light_blind_alpha);
+        let blocks = block_estimates(&render(method, heuristic, seed as u64, spp, compensation), &counted);
+        let reference_blocks = block_estimates(&reference, &counted);
         let mut worst: f64 = 0.0;
-        for ((mean, error), (ref_mean, ref_error)) in blocks.iter().zip(&reference) {
+        for (block, reference_block) in blocks.iter().zip(&reference_blocks) {
+            let (Some((mean, error)), Some((ref_mean, ref_error))) = (block, reference_block) else {
+                continue;
+            };
             let sigma = (*error * *error + *ref_error * *ref_error).powf(0.5);
             for c in 0..3 {
                 if sigma[c] > 0.0 {
@@ -71,7 +98,19 @@ fn every_method_converges_to_the_same_image_on_veach_mis() {
                 }
             }
         }
-        println!("{method:?} {heuristic:?}: worst block differs by {worst:.2} σ");
-        assert!(worst < 5.0, "{method:?} {heuristic:?}: a block differs by {worst:.2} σ");
+        let what = format!("{scene_name}, {method:?} {heuristic:?}, compensation {compensation}");
+        println!("{what}: worst block differs by {worst:.2} σ");
+        assert!(worst < 5.0, "{what}: a block differs by {worst:.2} σ");
     }
+}
+
+#[test]
+fn every_method_converges_to_the_same_image_on_veach_mis() {
+    // Light sampling covers every plate here: the sharpest reflects lights, not a sky.
+    every_method_converges("veach-mis", 48, 32, 0.0);
+}
+
+#[test]
+fn every_method_converges_to_the_same_image_on_env_spheres() {
+    every_method_converges("env-spheres", 64, 24, 0.01);
 }

@@ -33,7 +33,7 @@ fn every_method(spp: u32) -> Vec<RenderSection> {
 }
 
 fn environment_table(map: &str, compensation: bool) -> String {
-    format!("\n[environment]\n{map}\ncompensation = {compensation}\n")
+    format!("\n[render]\ncompensation = {compensation}\n\n[environment]\n{map}\n")
 }
 
 #[test]
