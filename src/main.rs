@@ -178,7 +178,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             );
         }
         Command::GenSky { output, width, sun_elevation, sun_azimuth, sun_size, sun_radiance } => {
-            if width < 2 || width > 1 << 15 {
+            if !(2..=1 << 15).contains(&width) {
                 anyhow::bail!("--width must be between 2 and 32768, not {width}");
             }
             let options = SkyOptions { width, sun_elevation, sun_azimuth, sun_size, sun_radiance };
