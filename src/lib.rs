@@ -8,6 +8,7 @@ pub mod film;
 pub mod frame;
 pub mod integrator;
 pub mod light;
+pub mod metrics;
 pub mod output;
 pub mod render;
 pub mod sampling;

@@ -60,6 +60,12 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+    /// Print the error of an EXR image against a reference EXR (relMSE with ε = 0.01, RMSE, MAPE).
+    Metrics {
+        image: PathBuf,
+        #[arg(long)]
+        reference: PathBuf,
+    },
     /// Write a procedural lat-long sky (gradient, ground, small bright sun) as EXR.
     GenSky {
         #[arg(short, long)]
@@ -175,6 +181,24 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 output.display(),
                 mesh.triangles.len(),
                 mesh.positions.len()
+            );
+        }
+        Command::Metrics { image, reference } => {
+            let (width, height, pixels) = veach::output::read_exr(&image).map_err(anyhow::Error::msg)?;
+            let (ref_width, ref_height, ref_pixels) =
+                veach::output::read_exr(&reference).map_err(anyhow::Error::msg)?;
+            let error = veach::metrics::image_error(&pixels, &ref_pixels).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "{}: {width} x {height} does not match the reference's {ref_width} x {ref_height}",
+                    image.display()
+                )
+            })?;
+            println!(
+                "{}: relMSE {:.6}  RMSE {:.6}  MAPE {:.6}",
+                image.display(),
+                error.relmse,
+                error.rmse,
+                error.mape
             );
         }
         Command::GenSky { output, width, sun_elevation, sun_azimuth, sun_size, sun_radiance } => {
