@@ -177,3 +177,41 @@ fn bad_maps_are_clear_errors() {
         assert!(line.contains(expected) && !line.contains('\n'), "{name}: {line}");
     }
 }
+
+#[test]
+fn gen_sky_puts_a_small_bright_sun_where_asked_over_a_darker_ground() {
+    let dir = scratch("gen-sky");
+    let path = dir.join("sky.exr");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_veach"))
+        .args(["gen-sky", "-o", path.to_str().unwrap(), "--width", "256", "--sun-elevation", "30"])
+        .args(["--sun-azimuth", "90", "--sun-size", "4", "--sun-radiance", "5000"])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{run:?}");
+    let (width, height, texels) = veach::output::read_exr(&path).unwrap();
+    assert_eq!((width, height), (256, 128));
+    let brightest = (0..texels.len()).max_by(|&a, &b| texels[a].x.total_cmp(&texels[b].x)).unwrap();
+    let uv = glam::Vec2::new((brightest % 256) as f32 + 0.5, (brightest / 256) as f32 + 0.5)
+        / glam::Vec2::new(256.0, 128.0);
+    let toward = veach::light::uv_to_direction(uv);
+    let sun = Vec3::new(30f32.to_radians().cos(), 30f32.to_radians().sin(), 0.0);
+    assert!(toward.angle_between(sun) < 2f32.to_radians(), "brightest texel looks along {toward}");
+    assert!(texels[brightest].x >= 1000.0, "the sun is thousands of times the sky");
+    let sky = texels[256 * 10 + 17].x;
+    let ground = texels[256 * 120 + 17].x;
+    assert!(sky > 0.2 && sky < 2.0 && ground < sky, "sky {sky}, ground {ground}");
+    // The sun's total: 5000 × the solid angle of a 4° disc, within the texels' resolution.
+    let solid_angle = |row: usize| {
+        let (v0, v1) = (row as f64 / 128.0, (row + 1) as f64 / 128.0);
+        2.0 * std::f64::consts::PI / 256.0
+            * ((std::f64::consts::PI * v0).cos() - (std::f64::consts::PI * v1).cos())
+    };
+    let sun_power: f64 = texels
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| t.x > 10.0)
+        .map(|(i, t)| (t.x as f64 - 1.0) * solid_angle(i / 256))
+        .sum();
+    let expected = 5000.0 * 2.0 * std::f64::consts::PI * (1.0 - 2f64.to_radians().cos());
+    assert!((sun_power / expected - 1.0).abs() < 0.03, "sun {sun_power} vs {expected}");
+}
