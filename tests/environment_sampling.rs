@@ -124,3 +124,18 @@ fn map_texels_are_checked() {
     let clamped = EnvironmentMap::from_texels(1, 1, vec![Vec3::new(-1.0, 0.5, -0.0)]).unwrap();
     assert_eq!(clamped.texels[0], Vec3::new(0.0, 0.5, 0.0), "negative components become 0");
 }
+
+#[test]
+fn half_float_rgba_maps_are_read() {
+    use exr::prelude::{f16, Image, SpecificChannels, WritableImage};
+    let path = std::env::temp_dir().join(format!("veach-half-{}.exr", std::process::id()));
+    let channels = SpecificChannels::rgba(|p: exr::math::Vec2<usize>| {
+        let value = f16::from_f32(if p.y() == 0 { 2.0 } else { 0.5 });
+        (value, value, value, f16::ONE)
+    });
+    Image::from_channels((4, 2), channels).write().to_file(&path).unwrap();
+    let (width, height, texels) = veach::output::read_exr(&path).unwrap();
+    assert_eq!((width, height), (4, 2));
+    assert_eq!(texels[0], Vec3::splat(2.0));
+    assert_eq!(texels[7], Vec3::splat(0.5));
+}
