@@ -1,6 +1,9 @@
 //! Each material's sampler draws from exactly the density its pdf reports (a chi-square test
 //! over a binned hemisphere), and the pdf integrates to the fraction of samples it keeps.
 
+#[path = "support/chi_square.rs"]
+mod chi_square;
+
 use glam::{Vec2, Vec3};
 use std::f64::consts::TAU;
 use veach::bsdf::{Diffuse, Ggx, Material, Ward};
@@ -66,13 +69,6 @@ fn integrated_bins(material: &Material, wo: Vec3) -> Vec<f64> {
     bins
 }
 
-/// Upper quantile of χ²(dof) for a tail of 1e-6 (Wilson–Hilferty).
-fn chi_square_threshold(dof: f64) -> f64 {
-    let z = 4.75;
-    let a = 2.0 / (9.0 * dof);
-    dof * (1.0 - a + z * a.sqrt()).powi(3)
-}
-
 #[test]
 fn samplers_match_their_pdfs() {
     for (name, material) in materials() {
@@ -102,26 +98,7 @@ fn samplers_match_their_pdfs() {
                 "{name} wo={wo}: ∫pdf {integral} vs kept {fraction}"
             );
 
-            // Chi-square over bins, pooling those expected to hold fewer than 5 samples.
-            let (mut chi2, mut dof, mut pooled_obs, mut pooled_exp) = (0.0, 0usize, 0.0, 0.0);
-            for (o, e) in observed.iter().zip(&expected) {
-                if *e < 5.0 {
-                    pooled_obs += o;
-                    pooled_exp += e;
-                } else {
-                    chi2 += (o - e) * (o - e) / e;
-                    dof += 1;
-                }
-            }
-            if pooled_exp >= 5.0 {
-                chi2 += (pooled_obs - pooled_exp) * (pooled_obs - pooled_exp) / pooled_exp;
-                dof += 1;
-            }
-            let threshold = chi_square_threshold((dof - 1) as f64);
-            assert!(
-                chi2 < threshold,
-                "{name} wo={wo}: chi2 {chi2:.1} over {dof} bins, threshold {threshold:.1}"
-            );
+            chi_square::assert_fits(&observed, &expected, &format!("{name} wo={wo}"));
         }
     }
 }

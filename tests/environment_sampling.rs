@@ -1,6 +1,9 @@
 //! The environment sampler draws from exactly the density its pdf reports, for a map with a
 //! small sun, with and without MIS compensation; the pdf integrates to 1 over the sphere.
 
+#[path = "support/chi_square.rs"]
+mod chi_square;
+
 use glam::{Vec2, Vec3};
 use std::f64::consts::PI;
 use veach::light::{direction_to_uv, uv_to_direction, EnvironmentLight, EnvironmentMap};
@@ -41,12 +44,6 @@ fn integrated_bins(light: &EnvironmentLight) -> Vec<f64> {
     bins
 }
 
-fn chi_square_threshold(dof: f64) -> f64 {
-    let z = 4.75; // tail 1e-6, Wilson–Hilferty
-    let a = 2.0 / (9.0 * dof);
-    dof * (1.0 - a + z * a.sqrt()).powi(3)
-}
-
 #[test]
 fn sampler_matches_pdf_with_and_without_compensation() {
     for compensated in [false, true] {
@@ -72,25 +69,7 @@ fn sampler_matches_pdf_with_and_without_compensation() {
             sun_hits += usize::from(s.radiance.x > 100.0);
         }
         assert!(at_poles <= SAMPLES / 100_000, "{at_poles} samples without a density");
-        let (mut chi2, mut dof, mut pooled_obs, mut pooled_exp) = (0.0, 0usize, 0.0, 0.0);
-        for (o, e) in observed.iter().zip(&expected) {
-            if *e < 5.0 {
-                pooled_obs += o;
-                pooled_exp += e;
-            } else {
-                chi2 += (o - e) * (o - e) / e;
-                dof += 1;
-            }
-        }
-        if pooled_exp >= 5.0 {
-            chi2 += (pooled_obs - pooled_exp).powi(2) / pooled_exp;
-            dof += 1;
-        }
-        let threshold = chi_square_threshold((dof - 1) as f64);
-        assert!(
-            chi2 < threshold,
-            "compensated {compensated}: chi2 {chi2:.1} over {dof} bins > {threshold:.1}"
-        );
+        chi_square::assert_fits(&observed, &expected, &format!("compensated {compensated}"));
         // Most samples go to the sun; compensation sends even more there.
         assert!(sun_hits > SAMPLES / 2, "compensated {compensated}: {sun_hits} sun samples");
     }
