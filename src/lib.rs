@@ -3,6 +3,7 @@
 pub mod bench_rays;
 pub mod bsdf;
 pub mod color;
+pub mod compare;
 pub mod embree;
 pub mod film;
 pub mod frame;

@@ -31,6 +31,8 @@ struct Cli {
 enum Command {
     /// Render a scene file to OUT.exr and OUT.png.
     Render(RenderArgs),
+    /// Compare configurations on a scene: error against time and spp, charts and an HTML report.
+    Compare(CompareArgs),
     /// Measure Embree build time and ray throughput on an OBJ mesh or a scene's meshes.
     BenchRays {
         /// An OBJ file, or a scene file (.toml) whose triangle meshes are merged.
@@ -86,6 +88,35 @@ enum Command {
         #[arg(long, default_value_t = 20_000.0)]
         sun_radiance: f32,
     },
+}
+
+#[derive(clap::Args)]
+struct CompareArgs {
+    scene: PathBuf,
+    /// Report folder (made if missing); the reference is cached here too.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Configurations: METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING], comma-separated.
+    #[arg(long, default_value = veach::compare::configuration::DEFAULT_CONFIGURATIONS)]
+    methods: String,
+    /// Equal-time ladder: runs of 1/8, 1/4, 1/2 and all of this many seconds.
+    #[arg(long, conflicts_with = "spp")]
+    time: Option<f64>,
+    /// Equal-sample ladder instead, e.g. 1,4,16,64.
+    #[arg(long, value_delimiter = ',')]
+    spp: Option<Vec<u32>>,
+    /// Independent runs (seeds) per configuration and budget.
+    #[arg(long, default_value_t = 3)]
+    runs: usize,
+    /// Measure against this EXR instead of rendering a reference.
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// Samples per pixel of the rendered reference (mis:power).
+    #[arg(long, default_value_t = 4096)]
+    reference_spp: u32,
+    /// Render threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
 }
 
 #[derive(clap::Args)]
@@ -151,6 +182,7 @@ fn main() {
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Render(args) => render(args)?,
+        Command::Compare(args) => compare(args)?,
         Command::BenchRays { mesh, threads, image_side, repeats } => {
             let start = Instant::now();
             let loaded = benchmark_mesh(&mesh)?;
@@ -298,4 +330,51 @@ fn parse_point(text: &str) -> Result<[f32; 3], String> {
         Ok(&[x, y, z]) if [x, y, z].iter().all(|c| c.is_finite()) => Ok([x, y, z]),
         _ => Err(format!("expected three finite numbers x,y,z, not {text:?}")),
     }
+}
+
+fn compare(args: CompareArgs) -> anyhow::Result<()> {
+    use veach::compare::{self, Budget, CompareOptions, Configuration, ReferenceSource};
+    let configurations = Configuration::parse_list(&args.methods).map_err(anyhow::Error::msg)?;
+    let budgets = match (args.time, &args.spp) {
+        (_, Some(list)) if list.is_empty() || list.contains(&0) => {
+            anyhow::bail!("--spp needs counts of at least 1")
+        }
+        (_, Some(list)) => list.iter().map(|&spp| Budget::Spp(spp)).collect(),
+        (Some(seconds), None) if !(seconds.is_finite() && seconds > 0.0) => {
+            anyhow::bail!("--time must be a positive number of seconds, not {seconds}")
+        }
+        (seconds, None) => compare::time_ladder(seconds.unwrap_or(10.0)),
+    };
+    let reference = match args.reference {
+        Some(path) => ReferenceSource::Given(path),
+        None => ReferenceSource::Render { spp: args.reference_spp.max(1) },
+    };
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("{}: cannot create", args.output.display()))?;
+    let options = CompareOptions {
+        configurations,
+        budgets,
+        runs: args.runs.max(1),
+        threads: args.threads.unwrap_or(0),
+        reference,
+    };
+    let comparison = compare::compare(&args.scene, &options, &args.output)?;
+    let slugs: Vec<String> = options.configurations.iter().map(Configuration::slug).collect();
+    compare::report::write_report(&comparison, &args.output, &slugs)?;
+    for result in &comparison.results {
+        if let Some(last) = result.budgets.last() {
+            println!(
+                "{:<24} relMSE {:.3e} [{:.2e} – {:.2e}]  {:.2} s  {:.0} spp  efficiency {:.3e}",
+                result.label,
+                last.relmse.mean,
+                last.relmse.min,
+                last.relmse.max,
+                last.seconds.mean,
+                last.spp.mean,
+                last.efficiency.mean
+            );
+        }
+    }
+    println!("report: {}", args.output.join("index.html").display());
+    Ok(())
 }

@@ -44,18 +44,27 @@ pub fn write_exr(path: &Path, width: u32, height: u32, pixels: &[glam::Vec3]) ->
 
 /// Writes an 8-bit sRGB PNG preview: values clamped to [0, 1], then the sRGB curve.
 pub fn write_png(path: &Path, width: u32, height: u32, pixels: &[glam::Vec3]) -> io::Result<()> {
-    let bytes: Vec<u8> = pixels
+    write_rgb8_png(path, width, height, &srgb8(pixels))
+}
+
+/// Linear RGB to 8-bit sRGB bytes, clamped to [0, 1].
+pub fn srgb8(pixels: &[glam::Vec3]) -> Vec<u8> {
+    pixels
         .iter()
         .flat_map(|p| p.to_array())
         .map(|c| (255.0 * srgb_encode(c.clamp(0.0, 1.0)) + 0.5) as u8)
-        .collect();
+        .collect()
+}
+
+/// Writes 8-bit RGB bytes (already sRGB) as a PNG.
+pub fn write_rgb8_png(path: &Path, width: u32, height: u32, bytes: &[u8]) -> io::Result<()> {
     write_atomically(path, |out| {
         let mut encoder = png::Encoder::new(out, width, height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
         encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
         let mut writer = encoder.write_header().map_err(io::Error::other)?;
-        writer.write_image_data(&bytes).map_err(io::Error::other)?;
+        writer.write_image_data(bytes).map_err(io::Error::other)?;
         writer.finish().map_err(io::Error::other)
     })
 }

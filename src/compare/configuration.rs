@@ -1,0 +1,113 @@
+//! A configuration to compare, named as on the command line:
+//! `METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING]`, e.g. `mis:power:2+1@solid-angle`.
+
+use clap::ValueEnum;
+
+use crate::integrator::{HeuristicName, Method};
+use crate::light::TriangleSampling;
+use crate::scene::file::RenderSection;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Configuration {
+    /// The name as given, used in charts, tables and file names.
+    pub label: String,
+    pub method: Method,
+    pub heuristic: Option<HeuristicName>,
+    pub light_samples: Option<u32>,
+    pub bsdf_samples: Option<u32>,
+    pub triangle_sampling: Option<TriangleSampling>,
+}
+
+/// The configurations `veach compare` runs when none are named.
+pub const DEFAULT_CONFIGURATIONS: &str = "bsdf,light,mis:balance,mis:power,one-sample";
+
+impl Configuration {
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let label = text.trim().to_string();
+        let bad = |why: String| format!("configuration {label:?}: {why}");
+        let (body, triangle_sampling) = match label.split_once('@') {
+            Some((body, mode)) => (
+                body,
+                Some(
+                    TriangleSampling::from_str(mode, false)
+                        .map_err(|_| bad(format!("unknown triangle sampling {mode:?}")))?,
+                ),
+            ),
+            None => (label.as_str(), None),
+        };
+        let mut parts = body.split(':');
+        let method_name = parts.next().unwrap_or_default();
+        let method = Method::from_str(method_name, false)
+            .map_err(|_| bad(format!("unknown method {method_name:?}")))?;
+        let mut configuration = Configuration {
+            label: label.clone(),
+            method,
+            heuristic: None,
+            light_samples: None,
+            bsdf_samples: None,
+            triangle_sampling,
+        };
+        for part in parts {
+            if let Some((light, bsdf)) = part.split_once('+') {
+                let count = |n: &str| n.parse::<u32>().map_err(|_| bad(format!("{part:?} is not NL+NB")));
+                configuration.light_samples = Some(count(light)?);
+                configuration.bsdf_samples = Some(count(bsdf)?);
+            } else {
+                let heuristic = HeuristicName::from_str(part, false)
+                    .map_err(|_| bad(format!("unknown heuristic {part:?}")))?;
+                configuration.heuristic = Some(heuristic);
+            }
+        }
+        Ok(configuration)
+    }
+
+    /// Comma-separated configurations; at least one.
+    pub fn parse_list(text: &str) -> Result<Vec<Self>, String> {
+        let list: Vec<Self> =
+            text.split(',').filter(|t| !t.trim().is_empty()).map(Self::parse).collect::<Result<_, _>>()?;
+        if list.is_empty() {
+            return Err("no configurations to compare".into());
+        }
+        Ok(list)
+    }
+
+    /// The render settings this configuration sets; the rest come from the scene file.
+    pub fn overrides(&self, seed: u64) -> RenderSection {
+        RenderSection {
+            method: Some(self.method),
+            heuristic: self.heuristic,
+            light_samples: self.light_samples,
+            bsdf_samples: self.bsdf_samples,
+            triangle_sampling: self.triangle_sampling,
+            seed: Some(seed),
+            ..Default::default()
+        }
+    }
+
+    /// A file-name-safe version of the label.
+    pub fn slug(&self) -> String {
+        self.label.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' }).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_parse_as_documented() {
+        let c = Configuration::parse("mis:power:2+1@solid-angle").unwrap();
+        assert_eq!(
+            (c.method, c.heuristic, c.light_samples, c.bsdf_samples, c.triangle_sampling),
+            (Method::Mis, Some(HeuristicName::Power), Some(2), Some(1), Some(TriangleSampling::SolidAngle))
+        );
+        assert_eq!(c.slug(), "mis_power_2_1_solid-angle");
+        let one = Configuration::parse("one-sample:1+3").unwrap();
+        assert_eq!((one.method, one.light_samples, one.bsdf_samples), (Method::OneSample, Some(1), Some(3)));
+        assert_eq!(Configuration::parse_list(DEFAULT_CONFIGURATIONS).unwrap().len(), 5);
+        for bad in ["best", "mis:strong", "mis:2+x", "light@nowhere"] {
+            assert!(Configuration::parse(bad).is_err(), "{bad}");
+        }
+        assert!(Configuration::parse_list(" , ").is_err());
+    }
+}

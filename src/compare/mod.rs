@@ -1,0 +1,217 @@
+//! `veach compare`: renders a scene with several configurations at a ladder of budgets, several
+//! runs each, and measures every image against a reference.
+
+mod charts;
+pub mod configuration;
+mod images;
+pub mod reference;
+pub mod report;
+
+use std::path::Path;
+use std::time::Duration;
+
+use glam::Vec3;
+use serde::Serialize;
+
+use crate::color::luminance;
+use crate::metrics::{image_error, ImageError};
+use crate::render::{render, RenderControl};
+use crate::scene::{Scene, SceneError};
+pub use configuration::Configuration;
+pub use reference::{Reference, ReferenceSource};
+
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error("{0}")]
+    Message(String),
+}
+
+impl CompareError {
+    pub fn io(path: &Path, error: std::io::Error) -> Self {
+        CompareError::Message(format!("{}: {error}", path.display()))
+    }
+}
+
+/// How much one run may spend: wall time (rendering 1-spp passes until it is spent) or samples.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Budget {
+    Seconds(f64),
+    Spp(u32),
+}
+
+/// The equal-time ladder: 1/8, 1/4, 1/2 and all of `seconds`.
+pub fn time_ladder(seconds: f64) -> Vec<Budget> {
+    [0.125, 0.25, 0.5, 1.0].iter().map(|f| Budget::Seconds(f * seconds)).collect()
+}
+
+#[derive(Debug, Clone)]
+pub struct CompareOptions {
+    pub configurations: Vec<Configuration>,
+    pub budgets: Vec<Budget>,
+    pub runs: usize,
+    pub threads: usize,
+    pub reference: ReferenceSource,
+}
+
+/// One render of one configuration at one budget.
+#[derive(Debug, Clone, Serialize)]
+pub struct Run {
+    pub seed: u64,
+    pub seconds: f64,
+    pub spp: u32,
+    #[serde(flatten)]
+    pub error: ImageError,
+    /// Mean over pixels of the estimated variance of each pixel's value (luminance).
+    pub pixel_variance: f64,
+    /// 1 / (relMSE × seconds).
+    pub efficiency: f64,
+}
+
+/// Mean and spread (smallest, largest) of one figure over the runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Spread {
+    pub mean: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Spread {
+    pub fn of(values: impl Iterator<Item = f64> + Clone) -> Self {
+        let n = values.clone().count().max(1) as f64;
+        Spread {
+            mean: values.clone().sum::<f64>() / n,
+            min: values.clone().fold(f64::INFINITY, f64::min),
+            max: values.fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BudgetResult {
+    pub budget: Budget,
+    pub runs: Vec<Run>,
+    pub relmse: Spread,
+    pub seconds: Spread,
+    pub spp: Spread,
+    pub efficiency: Spread,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ConfigurationResult {
+    pub label: String,
+    pub budgets: Vec<BudgetResult>,
+    /// The first run's image at the largest budget.
+    #[serde(skip)]
+    pub image: Vec<Vec3>,
+}
+
+pub struct Comparison {
+    pub scene: String,
+    pub width: u32,
+    pub height: u32,
+    pub reference: Reference,
+    pub results: Vec<ConfigurationResult>,
+}
+
+/// Runs every configuration at every budget `runs` times; `report_dir` holds the reference cache.
+pub fn compare(
+    scene_path: &Path,
+    options: &CompareOptions,
+    report_dir: &Path,
+) -> Result<Comparison, CompareError> {
+    let reference = reference::obtain(scene_path, &options.reference, report_dir, options.threads)?;
+    let mut results = Vec::new();
+    for configuration in &options.configurations {
+        results.push(compare_one(scene_path, configuration, options, &reference)?);
+    }
+    Ok(Comparison {
+        scene: scene_path.display().to_string(),
+        width: reference.info.width,
+        height: reference.info.height,
+        reference,
+        results,
+    })
+}
+
+fn compare_one(
+    scene_path: &Path,
+    configuration: &Configuration,
+    options: &CompareOptions,
+    reference: &Reference,
+) -> Result<ConfigurationResult, CompareError> {
+    let mut budgets = Vec::new();
+    let mut image = Vec::new();
+    for (budget_index, &budget) in options.budgets.iter().enumerate() {
+        let mut runs = Vec::new();
+        for run_index in 0..options.runs.max(1) {
+            let seed = 1 + (budget_index * 1000 + run_index) as u64;
+            let (run, pixels) =
+                render_run(scene_path, configuration, budget, seed, options.threads, reference)?;
+            if run_index == 0 {
+                image = pixels;
+            }
+            runs.push(run);
+        }
+        budgets.push(BudgetResult {
+            budget,
+            relmse: Spread::of(runs.iter().map(|r| r.error.relmse)),
+            seconds: Spread::of(runs.iter().map(|r| r.seconds)),
+            spp: Spread::of(runs.iter().map(|r| r.spp as f64)),
+            efficiency: Spread::of(runs.iter().map(|r| r.efficiency)),
+            runs,
+        });
+    }
+    Ok(ConfigurationResult { label: configuration.label.clone(), budgets, image })
+}
+
+fn render_run(
+    scene_path: &Path,
+    configuration: &Configuration,
+    budget: Budget,
+    seed: u64,
+    threads: usize,
+    reference: &Reference,
+) -> Result<(Run, Vec<Vec3>), CompareError> {
+    let mut overrides = configuration.overrides(seed);
+    let mut control = RenderControl { threads, ..Default::default() };
+    match budget {
+        Budget::Seconds(seconds) => {
+            overrides.spp = Some(1);
+            control.time_budget = Some(Duration::from_secs_f64(seconds));
+        }
+        Budget::Spp(spp) => overrides.spp = Some(spp),
+    }
+    let scene = Scene::load(scene_path, &overrides)?;
+    let result =
+        render(&scene, &scene.settings, &control).map_err(|e| CompareError::Message(e.to_string()))?;
+    let pixels = result.film.means();
+    let error = image_error(&pixels, &reference.pixels).ok_or_else(|| {
+        CompareError::Message(format!(
+            "{}: the film is {} x {}, the reference {} x {}",
+            scene_path.display(),
+            result.film.width,
+            result.film.height,
+            reference.info.width,
+            reference.info.height
+        ))
+    })?;
+    let film = &result.film;
+    let samples = film.samples.max(1) as f64;
+    let pixel_variance = (0..film.height)
+        .flat_map(|y| (0..film.width).map(move |x| (x, y)))
+        .map(|(x, y)| luminance(film.sample_variance(x, y)) as f64 / samples)
+        .sum::<f64>()
+        / (film.width * film.height) as f64;
+    let run = Run {
+        seed,
+        seconds: result.seconds,
+        spp: film.samples,
+        error,
+        pixel_variance,
+        efficiency: 1.0 / (error.relmse * result.seconds).max(1e-300),
+    };
+    Ok((run, pixels))
+}

@@ -1,0 +1,111 @@
+//! The reference image a comparison measures against: rendered once with the most robust
+//! configuration and cached beside the report with the settings that made it, or given.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use super::configuration::Configuration;
+use super::CompareError;
+use crate::output::{read_exr, write_atomically, write_exr};
+use crate::render::{render, RenderControl};
+use crate::scene::Scene;
+
+/// Configuration and seed of rendered references.
+pub const REFERENCE_CONFIGURATION: &str = "mis:power";
+const REFERENCE_SEED: u64 = 0x5eed_f4ef;
+
+#[derive(Debug, Clone)]
+pub enum ReferenceSource {
+    /// Render (or reuse the cached render) at this many samples per pixel.
+    Render { spp: u32 },
+    /// An EXR of the scene's film size, e.g. from another renderer.
+    Given(PathBuf),
+}
+
+/// What made a reference; a cached one is reused only when all of it matches.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ReferenceInfo {
+    pub source: String,
+    pub scene_hash: String,
+    pub width: u32,
+    pub height: u32,
+    pub spp: Option<u32>,
+    pub configuration: Option<String>,
+}
+
+pub struct Reference {
+    pub info: ReferenceInfo,
+    pub pixels: Vec<Vec3>,
+}
+
+/// FNV-1a over the scene file's bytes: a changed scene makes a new reference.
+fn scene_hash(path: &Path) -> Result<String, CompareError> {
+    let bytes = std::fs::read(path).map_err(|e| CompareError::io(path, e))?;
+    let hash =
+        bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
+    Ok(format!("{hash:016x}"))
+}
+
+pub fn obtain(
+    scene_path: &Path,
+    source: &ReferenceSource,
+    report_dir: &Path,
+    threads: usize,
+) -> Result<Reference, CompareError> {
+    let scene_hash = scene_hash(scene_path)?;
+    match source {
+        ReferenceSource::Given(path) => {
+            let (width, height, pixels) = read_exr(path).map_err(CompareError::Message)?;
+            let info = ReferenceInfo {
+                source: path.display().to_string(),
+                scene_hash,
+                width,
+                height,
+                spp: None,
+                configuration: None,
+            };
+            Ok(Reference { info, pixels })
+        }
+        ReferenceSource::Render { spp } => render_cached(scene_path, scene_hash, *spp, report_dir, threads),
+    }
+}
+
+fn render_cached(
+    scene_path: &Path,
+    scene_hash: String,
+    spp: u32,
+    report_dir: &Path,
+    threads: usize,
+) -> Result<Reference, CompareError> {
+    let (image_path, info_path) = (report_dir.join("reference.exr"), report_dir.join("reference.json"));
+    let configuration = Configuration::parse(REFERENCE_CONFIGURATION).map_err(CompareError::Message)?;
+    let mut overrides = configuration.overrides(REFERENCE_SEED);
+    overrides.spp = Some(spp);
+    let scene = Scene::load(scene_path, &overrides)?;
+    let info = ReferenceInfo {
+        source: "rendered".into(),
+        scene_hash,
+        width: scene.camera.width(),
+        height: scene.camera.height(),
+        spp: Some(spp),
+        configuration: Some(REFERENCE_CONFIGURATION.into()),
+    };
+    let cached: Option<ReferenceInfo> =
+        std::fs::read_to_string(&info_path).ok().and_then(|text| serde_json::from_str(&text).ok());
+    if cached.as_ref() == Some(&info) {
+        if let Ok((_, _, pixels)) = read_exr(&image_path) {
+            return Ok(Reference { info, pixels });
+        }
+    }
+    let control = RenderControl { threads, ..Default::default() };
+    let result =
+        render(&scene, &scene.settings, &control).map_err(|e| CompareError::Message(e.to_string()))?;
+    let pixels = result.film.means();
+    write_exr(&image_path, info.width, info.height, &pixels).map_err(|e| CompareError::io(&image_path, e))?;
+    let json = serde_json::to_string_pretty(&info).expect("reference info serialises");
+    write_atomically(&info_path, |out| std::io::Write::write_all(out, json.as_bytes()))
+        .map_err(|e| CompareError::io(&info_path, e))?;
+    Ok(Reference { info, pixels })
+}
