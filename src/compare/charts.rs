@@ -152,7 +152,8 @@ fn line_chart<DB: DrawingBackend>(
         .margin(16)
         .x_label_area_size(48)
         .y_label_area_size(80)
-        .build_cartesian_2d(x_range.log_scale(), y_range.log_scale())
+        // Base 2 on x: the ladders halve their budgets, so every rung gets a label.
+        .build_cartesian_2d(x_range.log_scale().base(2.0), y_range.log_scale())
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()

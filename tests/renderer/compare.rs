@@ -103,7 +103,7 @@ fn the_report_folder_holds_every_promised_file_and_the_page_links_only_those() {
     }
     let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
     let links = linked_files(&html);
-    assert!(links.len() >= 3 + 2 * 3 + 1, "{links:?}");
+    assert!(links.len() > 3 + 2 * 3, "{links:?}");
     for link in &links {
         assert!(Path::new(&dir.join(link)).is_file(), "index.html links {link}, which does not exist");
     }
