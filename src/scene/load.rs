@@ -79,8 +79,11 @@ impl Loader<'_> {
     fn camera(&self, file: &SceneFile) -> Result<Camera, SceneError> {
         let c = file.camera.get_ref();
         let film = file.film.get_ref();
-        if film.width > 1 << 15 || film.height > 1 << 15 {
-            return Err(self.error_at(file.film.span(), "film sides are limited to 32768 pixels"));
+        // The film keeps two f64 RGB sums per pixel: 48 bytes, so 2^26 pixels take 3 GiB.
+        if film.width > 1 << 15 || film.height > 1 << 15 || film.width as u64 * film.height as u64 > 1 << 26 {
+            return Err(
+                self.error_at(file.film.span(), "the film is limited to 32768 pixels a side and 2^26 in all")
+            );
         }
         let [eye, target, up] = [c.eye, c.target, c.up].map(Vec3::from_array);
         Camera::new(eye, target, up, c.fov, film.width, film.height).map_err(|e| {

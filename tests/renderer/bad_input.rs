@@ -47,6 +47,7 @@ fn each_kind_of_bad_scene_names_its_file_and_line() {
             ":13:",
         ),
         ("fov", GOOD_HEADER.replace("fov = 40.0", "fov = 0.0"), ":1:"),
+        ("huge-film", GOOD_HEADER.replace("width = 8\nheight = 8", "width = 20000\nheight = 20000"), ":6:"),
     ];
     for (name, text, expected) in cases {
         let path = write(&dir, &format!("{name}.toml"), &text);
