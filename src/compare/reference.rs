@@ -40,11 +40,13 @@ pub struct Reference {
     pub pixels: Vec<Vec3>,
 }
 
-/// FNV-1a over the scene file's bytes: a changed scene makes a new reference.
-fn scene_hash(path: &Path) -> Result<String, CompareError> {
-    let bytes = std::fs::read(path).map_err(|e| CompareError::io(path, e))?;
-    let hash =
-        bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
+/// FNV-1a over the bytes of every file the scene was made from: any change makes a new reference.
+fn scene_hash(inputs: &[PathBuf]) -> Result<String, CompareError> {
+    let mut hash = 0xcbf2_9ce4_8422_2325u64;
+    for path in inputs {
+        let bytes = std::fs::read(path).map_err(|e| CompareError::io(path, e))?;
+        hash = bytes.iter().fold(hash, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
+    }
     Ok(format!("{hash:016x}"))
 }
 
@@ -54,13 +56,13 @@ pub fn obtain(
     report_dir: &Path,
     threads: usize,
 ) -> Result<Reference, CompareError> {
-    let scene_hash = scene_hash(scene_path)?;
     match source {
         ReferenceSource::Given(path) => {
             let (width, height, pixels) = read_exr(path).map_err(CompareError::Message)?;
+            let inputs = Scene::load(scene_path, &Default::default())?.inputs;
             let info = ReferenceInfo {
                 source: path.display().to_string(),
-                scene_hash,
+                scene_hash: scene_hash(&inputs)?,
                 width,
                 height,
                 spp: None,
@@ -68,13 +70,12 @@ pub fn obtain(
             };
             Ok(Reference { info, pixels })
         }
-        ReferenceSource::Render { spp } => render_cached(scene_path, scene_hash, *spp, report_dir, threads),
+        ReferenceSource::Render { spp } => render_cached(scene_path, *spp, report_dir, threads),
     }
 }
 
 fn render_cached(
     scene_path: &Path,
-    scene_hash: String,
     spp: u32,
     report_dir: &Path,
     threads: usize,
@@ -86,7 +87,7 @@ fn render_cached(
     let scene = Scene::load(scene_path, &overrides)?;
     let info = ReferenceInfo {
         source: "rendered".into(),
-        scene_hash,
+        scene_hash: scene_hash(&scene.inputs)?,
         width: scene.camera.width(),
         height: scene.camera.height(),
         spp: Some(spp),

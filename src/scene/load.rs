@@ -30,6 +30,7 @@ struct Loader<'a> {
     shapes: Vec<Shape>,
     emitters: Vec<Emitter>,
     environment: Option<Environment>,
+    inputs: Vec<std::path::PathBuf>,
 }
 
 /// The `[environment]` table, read and checked; it becomes an emitter once the scene's size is known.
@@ -58,6 +59,7 @@ impl Scene {
             shapes: Vec::new(),
             emitters: Vec::new(),
             environment: None,
+            inputs: vec![path.to_path_buf()],
         };
         let camera = loader.camera(&file)?;
         file.material.iter().try_for_each(|m| loader.add_material(m))?;
@@ -65,6 +67,8 @@ impl Scene {
         loader.add_lights(&file.light)?;
         if let Some(section) = &file.environment {
             loader.environment = Some(loader.environment(section)?);
+            let map_file = section.get_ref().file.as_ref();
+            loader.inputs.extend(map_file.map(|f| path.parent().unwrap_or(Path::new(".")).join(f)));
         }
         let render = file.render.overridden_by(overrides);
         loader.finish(camera, render)
@@ -136,6 +140,7 @@ impl Loader<'_> {
         };
         let emission = mesh.emission.as_ref().map(|e| color(e, "emission")).transpose().map_err(at)?;
         let obj_path = self.path.parent().unwrap_or(Path::new(".")).join(&mesh.file);
+        self.inputs.push(obj_path.clone());
         let obj = load_obj_file(&obj_path)?;
         let mtl_base = self.materials.len();
         let mtl_materials: Vec<Material> = obj.materials.iter().map(material_from_mtl).collect();
@@ -284,6 +289,7 @@ impl Loader<'_> {
             accel,
             extent: (bounds.1 - bounds.0).max_element(),
             triangle_count,
+            inputs: self.inputs,
         })
     }
 }

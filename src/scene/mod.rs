@@ -56,6 +56,8 @@ pub struct Scene {
     /// Largest side of the scene's bounding box.
     pub extent: f32,
     pub triangle_count: usize,
+    /// The files the scene was made from: the scene file, its OBJ files and its map.
+    pub inputs: Vec<PathBuf>,
 }
 
 impl Scene {

@@ -166,3 +166,28 @@ fn compare_command_makes_a_report_and_reuses_its_reference() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown heuristic"));
 }
+
+#[test]
+fn a_changed_mesh_makes_a_new_reference() {
+    let dir = scratch("reference-key");
+    let plane = |y: f32| format!("v -2 {y} -2\nv -2 {y} 2\nv 2 {y} 2\nv 2 {y} -2\nf 1 2 3\nf 1 3 4\n");
+    std::fs::write(dir.join("plane.obj"), plane(0.0)).unwrap();
+    let scene = crate::common::write(
+        &dir,
+        "scene.toml",
+        "[camera]\neye = [0.0, 2.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\nfov = 40.0\n\n[film]\nwidth = 8\nheight = 8\n\n\
+         [[mesh]]\nfile = \"plane.obj\"\n\n[[light]]\ntype = \"point\"\nposition = [0.0, 1.0, 0.0]\nintensity = [1.0, 1.0, 1.0]\n",
+    );
+    let options = CompareOptions {
+        configurations: Configuration::parse_list("light").unwrap(),
+        budgets: vec![Budget::Spp(2)],
+        runs: 1,
+        threads: 1,
+        reference: ReferenceSource::Render { spp: 8 },
+    };
+    let key = || compare(&scene, &options, &dir).unwrap().reference.info.scene_hash;
+    let first = key();
+    assert_eq!(key(), first, "an unchanged scene keeps its reference");
+    std::fs::write(dir.join("plane.obj"), plane(0.1)).unwrap();
+    assert_ne!(key(), first, "a moved plane needs a new reference");
+}
