@@ -1,22 +1,13 @@
 //! Light samplers against closed forms: Lambert's polygon formula and the sphere's cap.
 
+#[path = "support/lambert.rs"]
+mod lambert;
+
 use glam::{Vec2, Vec3};
 use veach::light::{
     Emitter, LightSelection, LightSet, PointLight, SphereLight, TriangleLight, TriangleSampling,
 };
 use veach::sampling::Rng;
-
-/// Irradiance at `x` with normal `n` from a polygon of uniform radiance 1 (Lambert 1760).
-fn lambert_irradiance(x: Vec3, n: Vec3, polygon: &[Vec3]) -> f64 {
-    let mut sum = 0.0;
-    for i in 0..polygon.len() {
-        let a = (polygon[i] - x).as_dvec3().normalize();
-        let b = (polygon[(i + 1) % polygon.len()] - x).as_dvec3().normalize();
-        let theta = a.dot(b).clamp(-1.0, 1.0).acos();
-        sum += theta * n.as_dvec3().dot(a.cross(b).normalize());
-    }
-    (sum / 2.0).abs()
-}
 
 struct Estimate {
     mean: f64,
@@ -70,7 +61,8 @@ fn triangle_light_irradiance_matches_lambert_in_both_modes() {
         if (x - vertices[0]).dot((vertices[1] - vertices[0]).cross(vertices[2] - vertices[0])) < 0.0 {
             light = TriangleLight::new([vertices[0], vertices[2], vertices[1]], Vec3::ONE).unwrap();
         }
-        let expected = lambert_irradiance(x, n, &vertices);
+        let polygon = vertices.map(|v| v.as_dvec3());
+        let expected = lambert::polygon_irradiance(x.as_dvec3(), n.as_dvec3(), &polygon);
         for mode in [TriangleSampling::Area, TriangleSampling::SolidAngle] {
             let estimate = irradiance_estimate(&Emitter::Triangle(light.clone()), x, n, mode, 200_000);
             assert!(

@@ -92,8 +92,8 @@ impl<'a> ShadingPoint<'a> {
         // The hit is used twice: for the emitter's radiance and, through its pdf, for the weight.
         let (emitter, point) = match self.scene.accel.intersect(&ray) {
             Some(hit) => {
-                let reached = self.scene.surface(&ray, &hit);
-                (reached.emitter?, reached.position)
+                let reached = self.scene.emitter_hit(&ray, &hit)?;
+                (reached.emitter, reached.position)
             }
             None => (self.scene.lights.environment?, Vec3::INFINITY),
         };

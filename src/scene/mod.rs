@@ -14,7 +14,7 @@ use std::path::PathBuf;
 pub use camera::{Camera, CameraError};
 pub use error::SceneError;
 pub use mesh::{load_obj, MeshError, TriangleMesh};
-pub use surface::SurfacePoint;
+pub use surface::{EmitterHit, SurfacePoint};
 
 use crate::bsdf::Material;
 use crate::embree::{self, Sphere};

@@ -18,15 +18,44 @@ pub struct SurfacePoint {
     pub emitter: Option<usize>,
 }
 
+/// An emitter a ray reached, and where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EmitterHit {
+    pub emitter: usize,
+    pub position: Vec3,
+}
+
 impl Scene {
+    /// The emitter at `hit`, if it is one: the light-sampling pdf needs no shading frame.
+    pub fn emitter_hit(&self, ray: &Ray, hit: &Hit) -> Option<EmitterHit> {
+        let emitter = match &self.shapes[hit.geometry.0 as usize] {
+            Shape::Mesh(shape) => shape.first_emitter? + hit.primitive as usize,
+            Shape::Spheres(shape) => shape.first_emitter + hit.primitive as usize,
+        };
+        Some(EmitterHit { emitter, position: self.hit_position(ray, hit) })
+    }
+
+    /// Where `hit` lies: from the barycentrics on triangles (accurate to the vertices'
+    /// precision, unlike ray.at(t)), projected onto the surface on spheres.
+    fn hit_position(&self, ray: &Ray, hit: &Hit) -> Vec3 {
+        match &self.shapes[hit.geometry.0 as usize] {
+            Shape::Mesh(shape) => {
+                let [p0, p1, p2] = shape.mesh.triangle(hit.primitive as usize);
+                (1.0 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2
+            }
+            Shape::Spheres(shape) => {
+                let sphere = shape.spheres[hit.primitive as usize];
+                sphere.center + sphere.radius * (ray.at(hit.t) - sphere.center).normalize()
+            }
+        }
+    }
+
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
+        let position = self.hit_position(ray, hit);
         match &self.shapes[hit.geometry.0 as usize] {
             Shape::Mesh(shape) => {
                 let triangle = hit.primitive as usize;
-                let [p0, p1, p2] = shape.mesh.triangle(triangle);
                 let (u, v) = (hit.u, hit.v);
-                // From the barycentrics rather than ray.at(t): accurate to the vertices' precision.
-                let position = (1.0 - u - v) * p0 + u * p1 + v * p2;
                 let geometric_normal = hit.geometric_normal;
                 let shading_normal = shape
                     .mesh
@@ -46,10 +75,9 @@ impl Scene {
                 }
             }
             Shape::Spheres(shape) => {
-                let sphere = shape.spheres[hit.primitive as usize];
-                let normal = (ray.at(hit.t) - sphere.center).normalize();
+                let normal = (position - shape.spheres[hit.primitive as usize].center).normalize();
                 SurfacePoint {
-                    position: sphere.center + sphere.radius * normal,
+                    position,
                     geometric_normal: normal,
                     shading: Frame::from_normal(normal),
                     material: None,

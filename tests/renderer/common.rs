@@ -66,3 +66,13 @@ pub fn assert_all_finite(result: &RenderResult, what: &str) {
         assert!(p.is_finite() && p.min_element() >= 0.0, "{what}: pixel {i} is {p}");
     }
 }
+
+/// The red channel of a pixel is within 4 standard errors of `expected`.
+pub fn assert_within_four_sigma(estimate: &PixelEstimate, expected: f64, what: &str) {
+    let (mean, error) = (estimate.mean.x as f64, estimate.standard_error.x as f64);
+    assert!(
+        (mean - expected).abs() < 4.0 * error,
+        "{what}: {mean} ± {error}, expected {expected} ({:.1} σ)",
+        (mean - expected) / error
+    );
+}

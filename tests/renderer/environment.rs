@@ -10,7 +10,7 @@ use veach::scene::mesh::save_obj;
 use veach::scene::sphere_mesh::uv_sphere;
 use veach::scene::Scene;
 
-use crate::common::{pixel, render_with, scratch, write};
+use crate::common::{assert_within_four_sigma, pixel, render_with, scratch, write};
 
 /// Every estimator the renderer offers, at `spp` pixel samples.
 fn every_method(spp: u32) -> Vec<RenderSection> {
@@ -103,11 +103,12 @@ fn tilted_plane_under_two_hemispheres_matches_the_closed_form() {
         for (index, overrides) in every_method(20_000).into_iter().enumerate() {
             let overrides = RenderSection { seed: Some(index as u64), ..overrides };
             let estimate = pixel(&render_with(&scene, &overrides, 2), 0, 0);
-            let (mean, error) = (estimate.mean.x as f64, estimate.standard_error.x as f64);
+            let error = estimate.standard_error.x as f64;
             assert!(error < 0.02 * expected, "{overrides:?}: σ = {error}");
-            assert!(
-                (mean - expected).abs() < 4.0 * error,
-                "compensation {compensation}, {overrides:?}: {mean} ± {error}, expected {expected}"
+            assert_within_four_sigma(
+                &estimate,
+                expected,
+                &format!("compensation {compensation}, {overrides:?}"),
             );
         }
     }
@@ -143,12 +144,7 @@ fn environment_and_sphere_light_together_match_the_sum() {
             let overrides =
                 RenderSection { seed: Some(index as u64), light_selection: Some(selection), ..overrides };
             let estimate = pixel(&render_with(&scene, &overrides, 2), 0, 0);
-            let (mean, error) = (estimate.mean.x as f64, estimate.standard_error.x as f64);
-            assert!(
-                (mean - expected).abs() < 4.0 * error,
-                "{overrides:?}: {mean} ± {error}, expected {expected} ({:.1} σ)",
-                (mean - expected) / error
-            );
+            assert_within_four_sigma(&estimate, expected, &format!("{overrides:?}"));
         }
     }
 }

@@ -7,5 +7,7 @@ mod convergence;
 mod determinism;
 mod environment;
 mod failure_regimes;
+#[path = "../support/lambert.rs"]
+mod lambert;
 mod scene_loading;
 mod unbiased;

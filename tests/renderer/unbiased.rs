@@ -6,7 +6,8 @@ use veach::integrator::{HeuristicName, Method};
 use veach::light::{LightSelection, TriangleSampling};
 use veach::scene::file::RenderSection;
 
-use crate::common::{pixel, render_with, scratch, write};
+use crate::common::{assert_within_four_sigma, pixel, render_with, scratch, write};
+use crate::lambert::polygon_irradiance;
 
 const ALBEDO: f64 = 0.6;
 /// The shading point the single pixel sees.
@@ -17,22 +18,12 @@ const SPHERE_CENTER: [f32; 3] = [0.9, 1.2, -0.6];
 const SPHERE_RADIUS: f32 = 0.4;
 const SPHERE_RADIANCE: f64 = 3.0;
 
-fn lambert_irradiance(x: DVec3, n: DVec3, polygon: &[DVec3]) -> f64 {
-    let mut sum = 0.0;
-    for i in 0..polygon.len() {
-        let a = (polygon[i] - x).normalize();
-        let b = (polygon[(i + 1) % polygon.len()] - x).normalize();
-        sum += a.dot(b).clamp(-1.0, 1.0).acos() * n.dot(a.cross(b).normalize());
-    }
-    (sum / 2.0).abs()
-}
-
 fn expected_radiance(with_quad: bool, with_sphere: bool) -> f64 {
     let x = Vec3::from_array(POINT).as_dvec3();
     let mut irradiance = 0.0;
     if with_quad {
         let polygon: Vec<DVec3> = QUAD.iter().map(|p| Vec3::from_array(*p).as_dvec3()).collect();
-        irradiance += QUAD_RADIANCE * lambert_irradiance(x, DVec3::Y, &polygon);
+        irradiance += QUAD_RADIANCE * polygon_irradiance(x, DVec3::Y, &polygon);
     }
     if with_sphere {
         let offset = Vec3::from_array(SPHERE_CENTER).as_dvec3() - x;
@@ -140,13 +131,9 @@ fn check_against_closed_form(name: &str, with_quad: bool, with_sphere: bool, pla
     for (index, overrides) in configurations().iter().enumerate() {
         let overrides = RenderSection { seed: Some(index as u64), ..*overrides };
         let estimate = pixel(&render_with(&scene, &overrides, 2), 0, 0);
-        let (mean, error) = (estimate.mean.x as f64, estimate.standard_error.x as f64);
+        let error = estimate.standard_error.x as f64;
         assert!(error > 0.0 && error < 0.05 * expected, "{name} {overrides:?}: σ = {error}");
-        assert!(
-            (mean - expected).abs() < 4.0 * error,
-            "{name} {overrides:?}: {mean} ± {error}, expected {expected} ({:.1} σ)",
-            (mean - expected) / error
-        );
+        assert_within_four_sigma(&estimate, expected, &format!("{name} {overrides:?}"));
     }
 }
 
