@@ -28,6 +28,9 @@ pub enum QueryForm {
     Packet16,
 }
 
+/// Memory per primary ray: the ray and its secondary and shadow rays.
+pub const BYTES_PER_RAY: f64 = 3.0 * std::mem::size_of::<Ray>() as f64;
+
 #[derive(Debug, Clone)]
 pub struct BenchOptions {
     /// Thread counts to measure, e.g. `[1, 2]`.
@@ -84,7 +87,10 @@ fn measure(
     let mut answered = 0;
     let mut mrays_per_second = Vec::new();
     for &threads in &options.thread_counts {
-        let pool = tracing_thread_pool(threads).expect("a rayon pool can be built");
+        let Ok(pool) = tracing_thread_pool(threads) else {
+            mrays_per_second.push(f64::NAN);
+            continue;
+        };
         let pass =
             || pool.install(|| rays.par_chunks(1024).map(|chunk| answer(scene, kind, form, chunk)).sum());
         answered = pass(); // untimed: starts the pool's threads and warms the caches
@@ -145,9 +151,9 @@ impl RaySets {
         let centre = (lo + hi) / 2.0;
         let extent = (hi - lo).max_element().max(1e-6);
         let eye = centre + Vec3::new(0.0, 0.55, 0.7) * extent;
-        let camera = Camera::new(eye, centre, Vec3::Y, 50.0, image_side, image_side)
-            .expect("the benchmark camera is well formed");
-        let primary = primary_rays(&camera);
+        let primary = Camera::new(eye, centre, Vec3::Y, 50.0, image_side.max(1), image_side.max(1))
+            .map(|camera| primary_rays(&camera))
+            .unwrap_or_default();
 
         let offset = 1e-4 * extent;
         let light_height = hi.y + 0.5 * extent;

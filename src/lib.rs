@@ -1,4 +1,6 @@
 //! veach: direct illumination with multiple importance sampling over Intel Embree.
+#![deny(unsafe_code)]
+#![warn(clippy::undocumented_unsafe_blocks)]
 
 pub mod bench_rays;
 pub mod bsdf;
@@ -7,8 +9,11 @@ pub mod compare;
 pub mod embree;
 pub mod film;
 pub mod frame;
+pub mod input;
 pub mod integrator;
+pub mod interrupt;
 pub mod light;
+pub mod memory;
 pub mod metrics;
 pub mod output;
 pub mod render;

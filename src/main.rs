@@ -1,4 +1,5 @@
 //! The `veach` command line.
+#![forbid(unsafe_code)]
 
 mod commands;
 
@@ -34,6 +35,7 @@ enum Command {
 }
 
 fn main() {
+    veach::interrupt::install();
     let result = match Cli::parse().command {
         Command::Render(args) => render::render(args),
         Command::Compare(args) => compare::compare(args),
@@ -44,6 +46,7 @@ fn main() {
     };
     if let Err(error) = result {
         eprintln!("veach: {error:#}");
-        std::process::exit(1);
+        let interrupted = veach::interrupt::requested();
+        std::process::exit(if interrupted { veach::interrupt::EXIT_CODE } else { 1 });
     }
 }

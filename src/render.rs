@@ -9,10 +9,9 @@ use rayon::prelude::*;
 
 use crate::embree::tracing_thread_pool;
 use crate::film::{Film, PixelSums};
-use crate::integrator::RayCounts;
+use crate::integrator::{Integrator, RayCounts};
 use crate::sampling::Rng;
 use crate::scene::Scene;
-use crate::settings::RenderSettings;
 
 const TILE: u32 = 16;
 
@@ -51,11 +50,19 @@ fn tiles(width: u32, height: u32) -> Vec<Tile> {
     tiles
 }
 
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error("cannot start the render threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+    #[error("interrupted")]
+    Interrupted,
+}
+
 pub fn render(
     scene: &Scene,
-    settings: &RenderSettings,
+    integrator: &Integrator,
     control: &RenderControl,
-) -> Result<RenderResult, rayon::ThreadPoolBuildError> {
+) -> Result<RenderResult, RenderError> {
     let pool = tracing_thread_pool(control.threads)?;
     let (width, height) = (scene.camera.width(), scene.camera.height());
     let tiles = tiles(width, height);
@@ -65,30 +72,32 @@ pub fn render(
     let start = Instant::now();
     let mut passes = 0;
     loop {
-        let first_sample = passes * settings.spp;
+        let first_sample = passes * integrator.settings.spp;
         bar.set_message(format!("pass {}", passes + 1));
         bar.set_position(0);
-        let results: Vec<(Vec<PixelSums>, RayCounts)> = pool.install(|| {
+        let results: Option<Vec<(Vec<PixelSums>, RayCounts)>> = pool.install(|| {
             tiles
                 .par_iter()
                 .map(|tile| {
-                    let result = render_tile(scene, settings, tile, first_sample);
+                    let result = render_tile(scene, integrator, tile, first_sample);
                     bar.inc(1);
                     result
                 })
                 .collect()
         });
+        let results = results.ok_or(RenderError::Interrupted)?;
         for (tile, (sums, tile_rays)) in tiles.iter().zip(&results) {
             let pixels = (tile.y0..tile.y1).flat_map(|y| (tile.x0..tile.x1).map(move |x| (x, y)));
             pixels.zip(sums).for_each(|((x, y), s)| film.add(x, y, s));
             rays.add(tile_rays);
         }
         passes += 1;
-        film.samples = passes * settings.spp;
+        film.samples = passes * integrator.settings.spp;
         let elapsed = start.elapsed();
         let per_pass = elapsed / passes;
+        let next_fits_counter = (passes + 1).checked_mul(integrator.settings.spp).is_some();
         match control.time_budget {
-            Some(budget) if elapsed + per_pass <= budget => continue,
+            Some(budget) if elapsed + per_pass <= budget && next_fits_counter => continue,
             _ => break,
         }
     }
@@ -98,29 +107,32 @@ pub fn render(
 
 fn render_tile(
     scene: &Scene,
-    settings: &RenderSettings,
+    integrator: &Integrator,
     tile: &Tile,
     first_sample: u32,
-) -> (Vec<PixelSums>, RayCounts) {
+) -> Option<(Vec<PixelSums>, RayCounts)> {
     let width = scene.camera.width() as u64;
     let mut rays = RayCounts::default();
     let mut sums = Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
     for y in tile.y0..tile.y1 {
         for x in tile.x0..tile.x1 {
+            if crate::interrupt::requested() {
+                return None;
+            }
             let pixel = y as u64 * width + x as u64;
             let mut pixel_sums = PixelSums::default();
-            for sample in first_sample..first_sample + settings.spp {
-                let mut rng = Rng::new(settings.seed, (pixel << 32) | sample as u64);
+            for sample in first_sample..first_sample + integrator.settings.spp {
+                let mut rng = Rng::new(integrator.settings.seed, (pixel << 32) | sample as u64);
                 let film_position = glam::Vec2::new(x as f32, y as f32) + rng.next_vec2();
                 let ray = scene.camera.ray(film_position);
-                let value = settings.estimator.radiance(scene, &ray, &mut rng, &mut rays).as_dvec3();
+                let value = integrator.radiance(scene, &ray, &mut rng, &mut rays).as_dvec3();
                 pixel_sums.sum += value;
                 pixel_sums.sum_squares += value * value;
             }
             sums.push(pixel_sums);
         }
     }
-    (sums, rays)
+    Some((sums, rays))
 }
 
 fn progress_bar(visible: bool, tiles: usize) -> ProgressBar {

@@ -1,76 +1,196 @@
-//! Render settings: the scene file's `[render]` table, overridden by the command line.
+//! Render settings, each declared once below: its scene-file key in `[render]` (the field
+//! name), its command-line flag (the same name in kebab case), its help, its default, its valid
+//! range and its field in `--stats`.
 
-use crate::integrator::{
-    Estimator, Heuristic, HeuristicName, Method, DEFAULT_CUTOFF_ALPHA, DEFAULT_POWER_BETA,
-};
+use clap::ValueEnum;
+
+use crate::integrator::{HeuristicName, Method};
 use crate::light::{LightSelection, TriangleSampling};
-use crate::scene::file::RenderSection;
 
-#[derive(Debug, Clone, PartialEq)]
-pub struct RenderSettings {
-    /// Pixel samples per pass.
-    pub spp: u32,
-    pub estimator: Estimator,
-    pub heuristic_name: HeuristicName,
-    pub seed: u64,
-    pub triangle_sampling: TriangleSampling,
-    pub light_selection: LightSelection,
-    /// Compensate the environment's sampling (Karlík et al. 2019); only while BSDF sampling
-    /// is used too, since compensated sampling never draws the map's dimmer parts.
-    pub compensation: bool,
+/// A value out of its range: the key (or flag) it came from and why.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SettingError {
+    pub key: &'static str,
+    pub message: String,
 }
 
-impl RenderSection {
-    /// Each key of `overrides` that is set replaces this one's.
-    pub fn overridden_by(&self, overrides: &RenderSection) -> RenderSection {
-        RenderSection {
-            spp: overrides.spp.or(self.spp),
-            light_samples: overrides.light_samples.or(self.light_samples),
-            bsdf_samples: overrides.bsdf_samples.or(self.bsdf_samples),
-            method: overrides.method.or(self.method),
-            heuristic: overrides.heuristic.or(self.heuristic),
-            power: overrides.power.or(self.power),
-            cutoff: overrides.cutoff.or(self.cutoff),
-            seed: overrides.seed.or(self.seed),
-            triangle_sampling: overrides.triangle_sampling.or(self.triangle_sampling),
-            light_selection: overrides.light_selection.or(self.light_selection),
-            compensation: overrides.compensation.or(self.compensation),
+impl SettingError {
+    /// The key as a command-line flag, `--light-samples`.
+    pub fn flag(&self) -> String {
+        format!("--{}", self.key.replace('_', "-"))
+    }
+}
+
+macro_rules! render_settings {
+    ($( $(#[doc = $doc:literal])* $key:ident : $type:ty = $default:expr, $check:expr; )*) => {
+        /// The `[render]` table of a scene file, or the command-line flags that override it:
+        /// every key optional.
+        #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Deserialize, clap::Args)]
+        #[serde(deny_unknown_fields)]
+        pub struct RenderSection {
+            $( $(#[doc = $doc])* #[arg(long, allow_negative_numbers = true)] pub $key: Option<$type>, )*
         }
+
+        /// Every render setting with the defaults filled in.
+        #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+        pub struct RenderSettings {
+            $( $(#[doc = $doc])* pub $key: $type, )*
+        }
+
+        impl Default for RenderSettings {
+            fn default() -> Self {
+                RenderSettings { $( $key: $default, )* }
+            }
+        }
+
+        impl RenderSection {
+            /// Each key of `overrides` that is set replaces this one's.
+            pub fn overridden_by(&self, overrides: &RenderSection) -> RenderSection {
+                RenderSection { $( $key: overrides.$key.or(self.$key), )* }
+            }
+
+            /// The first key whose value is out of its range.
+            pub fn check(&self) -> Result<(), SettingError> {
+                $(
+                    if let Some(value) = self.$key {
+                        let check: fn($type) -> Result<(), String> = $check;
+                        check(value).map_err(|message| SettingError { key: stringify!($key), message })?;
+                    }
+                )*
+                Ok(())
+            }
+
+            /// The keys that are set, as the scene file spells them.
+            pub fn keys_set(&self) -> Vec<&'static str> {
+                let mut keys = Vec::new();
+                $( if self.$key.is_some() { keys.push(stringify!($key)); } )*
+                keys
+            }
+
+            fn with_defaults(&self) -> RenderSettings {
+                let defaults = RenderSettings::default();
+                RenderSettings { $( $key: self.$key.unwrap_or(defaults.$key), )* }
+            }
+        }
+    };
+}
+
+render_settings! {
+    /// Pixel samples (per pass with --time-budget) [default: 64]
+    spp: u32 = 64, |n| in_range(n, 1, MAX_SPP);
+    /// Light samples per pixel sample, n_l [default: 1]
+    light_samples: u32 = 1, |n| in_range(n, 0, MAX_TECHNIQUE_SAMPLES);
+    /// BSDF samples per pixel sample, n_b [default: 1]
+    bsdf_samples: u32 = 1, |n| in_range(n, 0, MAX_TECHNIQUE_SAMPLES);
+    /// Estimator [default: mis]
+    method: Method = Method::Mis, |_| Ok(());
+    /// MIS weights (for mis) [default: power]
+    heuristic: HeuristicName = HeuristicName::Power, |_| Ok(());
+    /// Exponent β of the power heuristic, in (0, 100] [default: 2]
+    power: f32 = 2.0, |beta| if beta > 0.0 && beta <= 100.0 { Ok(()) } else { Err(format!("must be in (0, 100], not {beta}")) };
+    /// α of the cutoff heuristic, in [0, 1] [default: 0.1]
+    cutoff: f32 = 0.1, |alpha| if (0.0..=1.0).contains(&alpha) { Ok(()) } else { Err(format!("must be in [0, 1], not {alpha}")) };
+    /// Seed of every pixel sample's random stream [default: 0]
+    seed: u64 = 0, |_| Ok(());
+    /// How emissive triangles are sampled [default: area]
+    triangle_sampling: TriangleSampling = TriangleSampling::Area, |_| Ok(());
+    /// How a light sample picks its emitter [default: power]
+    light_selection: LightSelection = LightSelection::Power, |_| Ok(());
+    /// MIS compensation of environment sampling, while BSDF sampling is used too [default: true]
+    compensation: bool = true, |_| Ok(());
+}
+
+/// More would overflow the film's sample counter within a few passes.
+pub const MAX_SPP: u32 = 1 << 24;
+/// Per pixel sample and technique; beyond this a render of even one pixel takes hours.
+pub const MAX_TECHNIQUE_SAMPLES: u32 = 1 << 16;
+
+fn in_range(value: u32, low: u32, high: u32) -> Result<(), String> {
+    if (low..=high).contains(&value) {
+        Ok(())
+    } else {
+        Err(format!("must be between {low} and {high}, not {value}"))
     }
 }
 
 impl RenderSettings {
-    /// Fills in the defaults (64 spp, 1 + 1 samples, MIS with the power heuristic, β = 2).
-    pub fn from_section(section: &RenderSection) -> Result<Self, String> {
-        let spp = section.spp.unwrap_or(64);
-        let light_samples = section.light_samples.unwrap_or(1);
-        let bsdf_samples = section.bsdf_samples.unwrap_or(1);
-        let method = section.method.unwrap_or(Method::Mis);
-        let heuristic_name = section.heuristic.unwrap_or(HeuristicName::Power);
-        let power = section.power.unwrap_or(DEFAULT_POWER_BETA);
-        let cutoff = section.cutoff.unwrap_or(DEFAULT_CUTOFF_ALPHA);
-        if spp == 0 {
-            return Err("spp must be at least 1".into());
-        }
-        let counts = method.sample_counts(light_samples, bsdf_samples);
+    /// `section` with the defaults filled in, its values and their combination checked.
+    pub fn new(section: &RenderSection) -> Result<Self, SettingError> {
+        section.check()?;
+        let settings = section.with_defaults();
+        let counts = settings.method.sample_counts(settings.light_samples, settings.bsdf_samples);
         if counts.light + counts.bsdf == 0 {
-            return Err(format!("method {method:?} needs at least one sample (light_samples = {light_samples}, bsdf_samples = {bsdf_samples})").to_lowercase());
+            let key = if settings.method == Method::Light { "light_samples" } else { "bsdf_samples" };
+            let method = value_name(settings.method);
+            return Err(SettingError { key, message: format!("must be at least 1 for method {method}") });
         }
-        if !(power.is_finite() && power > 0.0) {
-            return Err(format!("power must be positive, not {power}"));
-        }
-        if !(cutoff.is_finite() && (0.0..=1.0).contains(&cutoff)) {
-            return Err(format!("cutoff must be in [0, 1], not {cutoff}"));
-        }
-        let heuristic = Heuristic::new(heuristic_name, power, cutoff);
-        Ok(RenderSettings {
-            spp,
-            estimator: Estimator::new(method, heuristic, light_samples, bsdf_samples),
-            heuristic_name,
-            seed: section.seed.unwrap_or(0),
-            triangle_sampling: section.triangle_sampling.unwrap_or_default(),
-            light_selection: section.light_selection.unwrap_or_default(),
-            compensation: section.compensation.unwrap_or(true) && counts.bsdf > 0,
+        Ok(settings)
+    }
+
+    /// Compensation applies only while BSDF sampling is used too: alone, compensated
+    /// sampling never draws the map's dimmer parts.
+    pub fn compensates(&self) -> bool {
+        self.compensation && self.method.sample_counts(self.light_samples, self.bsdf_samples).bsdf > 0
+    }
+}
+
+/// An enum value as the user types it: `one-sample`, `solid-angle`.
+pub fn value_name(value: impl ValueEnum) -> String {
+    value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+}
+
+/// A scene file's `[render]` table, checked, with the line of each key for messages.
+#[derive(Debug, Clone, Default)]
+pub struct FileSettings {
+    pub path: std::path::PathBuf,
+    pub section: RenderSection,
+    key_lines: Vec<(&'static str, usize)>,
+}
+
+impl FileSettings {
+    pub fn new(
+        path: &std::path::Path,
+        text: &str,
+        table: Option<&toml::Spanned<RenderSection>>,
+    ) -> Result<Self, crate::scene::SceneError> {
+        let Some(table) = table else {
+            return Ok(FileSettings { path: path.to_path_buf(), ..Default::default() });
+        };
+        let section = *table.get_ref();
+        let span = table.span();
+        let start_line = text[..span.start].matches('\n').count() + 1;
+        let table_text = &text[span.start..span.end.min(text.len())];
+        let key_line = |key: &str| {
+            let offset = table_text.lines().position(|line| {
+                line.trim_start().strip_prefix(key).is_some_and(|rest| rest.trim_start().starts_with('='))
+            });
+            start_line + offset.unwrap_or(0)
+        };
+        let key_lines = section.keys_set().into_iter().map(|key| (key, key_line(key))).collect();
+        let settings = FileSettings { path: path.to_path_buf(), section, key_lines };
+        section.check().map_err(|e| settings.blame(&e))?;
+        Ok(settings)
+    }
+
+    /// The file's settings overridden by `overrides` (the command line, a configuration), with
+    /// the defaults filled in; a bad value is blamed on its flag, or on its file and line.
+    pub fn resolve(&self, overrides: &RenderSection) -> Result<RenderSettings, String> {
+        let blame_flag = |e: &SettingError| format!("{} {}", e.flag(), e.message);
+        overrides.check().map_err(|e| blame_flag(&e))?;
+        RenderSettings::new(&self.section.overridden_by(overrides)).map_err(|e| {
+            if overrides.keys_set().contains(&e.key) {
+                blame_flag(&e)
+            } else {
+                self.blame(&e).to_string()
+            }
         })
+    }
+
+    fn blame(&self, e: &SettingError) -> crate::scene::SceneError {
+        let message = format!("{} {}", e.key, e.message);
+        match self.key_lines.iter().find(|(key, _)| *key == e.key) {
+            Some(&(_, line)) => crate::scene::SceneError::at_line(&self.path, line, message),
+            None => crate::scene::SceneError::new(&self.path, message),
+        }
     }
 }

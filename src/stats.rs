@@ -1,29 +1,29 @@
-//! The `--stats` JSON record of one render.
+//! The `--stats` JSON record of one render: the settings it used and what it measured.
 
 use std::path::Path;
 
 use serde::Serialize;
 
-use crate::integrator::RayCounts;
+use crate::integrator::{Integrator, RayCounts};
 use crate::render::RenderResult;
 use crate::scene::Scene;
-use crate::settings::RenderSettings;
+use crate::settings::{value_name, RenderSettings};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct RenderStats {
     pub scene: String,
     pub triangles: usize,
-    pub method: crate::integrator::Method,
-    pub heuristic: crate::integrator::HeuristicName,
+    /// As given, with the defaults filled in.
+    pub settings: RenderSettings,
+    /// Samples of each technique per pixel sample, once the method has dropped unused ones.
     pub light_samples: u32,
     pub bsdf_samples: u32,
-    pub triangle_sampling: crate::light::TriangleSampling,
-    pub light_selection: crate::light::LightSelection,
-    pub compensation: bool,
-    pub seed: u64,
+    /// Whether the environment's sampling was compensated (only while BSDF sampling is used).
+    pub compensated: bool,
     pub threads: usize,
     pub width: u32,
     pub height: u32,
+    /// Pixel samples in all passes.
     pub spp: u32,
     pub passes: u32,
     pub seconds: f64,
@@ -34,20 +34,16 @@ pub struct RenderStats {
 }
 
 impl RenderStats {
-    pub fn new(scene: &Scene, settings: &RenderSettings, threads: usize, result: &RenderResult) -> Self {
+    pub fn new(scene: &Scene, integrator: &Integrator, threads: usize, result: &RenderResult) -> Self {
         let samples = result.film.samples as f64 * result.film.width as f64 * result.film.height as f64;
         let seconds = result.seconds.max(1e-9);
         RenderStats {
             scene: scene.path.display().to_string(),
             triangles: scene.triangle_count,
-            method: settings.estimator.method,
-            heuristic: settings.heuristic_name,
-            light_samples: settings.estimator.counts.light,
-            bsdf_samples: settings.estimator.counts.bsdf,
-            triangle_sampling: settings.triangle_sampling,
-            light_selection: settings.light_selection,
-            compensation: settings.compensation,
-            seed: settings.seed,
+            settings: integrator.settings,
+            light_samples: integrator.estimator.counts.light,
+            bsdf_samples: integrator.estimator.counts.bsdf,
+            compensated: integrator.lights.mode.compensated,
             threads,
             width: result.film.width,
             height: result.film.height,
@@ -69,8 +65,8 @@ impl RenderStats {
             self.width,
             self.height,
             self.spp,
-            format!("{:?}", self.method).to_lowercase(),
-            format!("{:?}", self.heuristic).to_lowercase(),
+            value_name(self.settings.method),
+            value_name(self.settings.heuristic),
             self.light_samples,
             self.bsdf_samples,
             self.threads,

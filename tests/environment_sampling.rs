@@ -29,7 +29,7 @@ fn bin_of(w: Vec3) -> usize {
 }
 
 /// ∫ pdf dω over each bin, as ∫∫ pdf(ω(u, v)) · 2π² sin θ du dv by the midpoint rule.
-fn integrated_bins(light: &EnvironmentLight) -> Vec<f64> {
+fn integrated_bins(light: &EnvironmentLight, compensated: bool) -> Vec<f64> {
     let (du, dv) = (1.0 / (U_BINS * SUB) as f64, 1.0 / (V_BINS * SUB) as f64);
     let mut bins = vec![0.0; U_BINS * V_BINS];
     for i in 0..V_BINS * SUB {
@@ -38,7 +38,8 @@ fn integrated_bins(light: &EnvironmentLight) -> Vec<f64> {
         for j in 0..U_BINS * SUB {
             let u = (j as f64 + 0.5) * du;
             let w = uv_to_direction(Vec2::new(u as f32, v as f32));
-            bins[(i / SUB) * U_BINS + j / SUB] += light.pdf_solid_angle(w) as f64 * jacobian * du * dv;
+            bins[(i / SUB) * U_BINS + j / SUB] +=
+                light.pdf_solid_angle(w, compensated) as f64 * jacobian * du * dv;
         }
     }
     bins
@@ -47,8 +48,9 @@ fn integrated_bins(light: &EnvironmentLight) -> Vec<f64> {
 #[test]
 fn sampler_matches_pdf_with_and_without_compensation() {
     for compensated in [false, true] {
-        let light = EnvironmentLight::new(sky(), 1.0, compensated, 1.0);
-        let expected: Vec<f64> = integrated_bins(&light).iter().map(|p| p * SAMPLES as f64).collect();
+        let light = EnvironmentLight::new(sky(), 1.0, 1.0);
+        let expected: Vec<f64> =
+            integrated_bins(&light, compensated).iter().map(|p| p * SAMPLES as f64).collect();
         let integral: f64 = expected.iter().sum::<f64>() / SAMPLES as f64;
         assert!((integral - 1.0).abs() < 1e-4, "compensated {compensated}: ∫ pdf = {integral}");
 
@@ -57,12 +59,13 @@ fn sampler_matches_pdf_with_and_without_compensation() {
         let (mut sun_hits, mut at_poles) = (0, 0);
         for _ in 0..SAMPLES {
             // Exactly at a pole sin θ = 0 and the density is undefined: no sample.
-            let Some(s) = light.sample(rng.next_vec2()) else {
+            let Some(s) = light.sample(rng.next_vec2(), compensated) else {
                 at_poles += 1;
                 continue;
             };
             assert!(
-                (s.pdf_solid_angle - light.pdf_solid_angle(s.direction)).abs() <= 1e-3 * s.pdf_solid_angle
+                (s.pdf_solid_angle - light.pdf_solid_angle(s.direction, compensated)).abs()
+                    <= 1e-3 * s.pdf_solid_angle
             );
             assert!(s.distance.is_infinite());
             observed[bin_of(s.direction)] += 1.0;
@@ -77,19 +80,17 @@ fn sampler_matches_pdf_with_and_without_compensation() {
 
 #[test]
 fn compensation_never_samples_below_the_mean_and_constant_maps_are_uniform() {
-    let light = EnvironmentLight::new(sky(), 1.0, true, 1.0);
+    let light = EnvironmentLight::new(sky(), 1.0, 1.0);
     // The ground (luminance 0.16) is below the sky's mean: compensated sampling skips it.
-    assert_eq!(light.pdf_solid_angle(-Vec3::Y), 0.0);
-    assert!(light.pdf_solid_angle(Vec3::new(0.0, -0.5, 0.8).normalize()) == 0.0);
-    let plain = EnvironmentLight::new(sky(), 1.0, false, 1.0);
-    assert!(plain.pdf_solid_angle(Vec3::new(0.0, -0.5, 0.8).normalize()) > 0.0);
+    assert_eq!(light.pdf_solid_angle(-Vec3::Y, true), 0.0);
+    assert!(light.pdf_solid_angle(Vec3::new(0.0, -0.5, 0.8).normalize(), true) == 0.0);
+    assert!(light.pdf_solid_angle(Vec3::new(0.0, -0.5, 0.8).normalize(), false) > 0.0);
     for compensated in [false, true] {
-        let constant =
-            EnvironmentLight::new(EnvironmentMap::constant(Vec3::splat(2.0)), 1.0, compensated, 1.0);
+        let constant = EnvironmentLight::new(EnvironmentMap::constant(Vec3::splat(2.0)), 1.0, 1.0);
         for w in [Vec3::Y, -Vec3::Y, Vec3::new(0.3, 0.1, -0.9).normalize()] {
-            assert!((constant.pdf_solid_angle(w) as f64 - 1.0 / (4.0 * PI)).abs() < 1e-7);
+            assert!((constant.pdf_solid_angle(w, compensated) as f64 - 1.0 / (4.0 * PI)).abs() < 1e-7);
         }
-        let s = constant.sample(Vec2::new(0.3, 0.8)).unwrap();
+        let s = constant.sample(Vec2::new(0.3, 0.8), compensated).unwrap();
         assert_eq!(s.radiance, Vec3::splat(2.0));
     }
 }

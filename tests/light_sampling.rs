@@ -5,7 +5,8 @@ mod lambert;
 
 use glam::{Vec2, Vec3};
 use veach::light::{
-    Emitter, LightSelection, LightSet, PointLight, SphereLight, TriangleLight, TriangleSampling,
+    Emitter, LightSampler, LightSelection, PointLight, SamplingMode, SphereLight, TriangleLight,
+    TriangleSampling,
 };
 use veach::sampling::Rng;
 
@@ -21,6 +22,7 @@ fn irradiance_estimate(
     mode: TriangleSampling,
     samples: usize,
 ) -> Estimate {
+    let mode = SamplingMode { triangles: mode, ..Default::default() };
     let mut rng = Rng::new(99, 1);
     let (mut sum, mut sum2) = (0.0f64, 0.0f64);
     for _ in 0..samples {
@@ -94,7 +96,8 @@ fn lights_behind_give_nothing() {
     let light = Emitter::Triangle(TriangleLight::new([Vec3::ZERO, Vec3::X, Vec3::Z], Vec3::ONE).unwrap());
     // The normal of (0, X, Z) is −y: a point above sees the back.
     let above = Vec3::new(0.2, 1.0, 0.2);
-    for mode in [TriangleSampling::Area, TriangleSampling::SolidAngle] {
+    for triangles in [TriangleSampling::Area, TriangleSampling::SolidAngle] {
+        let mode = SamplingMode { triangles, ..Default::default() };
         assert!(light.sample(above, Vec2::splat(0.3), mode).is_none());
         assert_eq!(light.pdf_solid_angle(above, -Vec3::Y, Vec3::new(0.2, 0.0, 0.2), mode), 0.0);
         assert!(light.sample(-above, Vec2::splat(0.3), mode).is_some());
@@ -117,11 +120,11 @@ fn sphere_light_irradiance_matches_the_cap_formula() {
             estimate.standard_error
         );
         // Sampled points lie on the sphere.
-        let s = light.sample(Vec3::ZERO, Vec2::new(0.7, 0.2), TriangleSampling::Area).unwrap();
+        let s = light.sample(Vec3::ZERO, Vec2::new(0.7, 0.2), SamplingMode::default()).unwrap();
         assert!(((s.distance * s.direction - center).length() - radius).abs() < 1e-4 * center.length());
     }
     let inside = Emitter::Sphere(SphereLight { center: Vec3::ZERO, radius: 1.0, radiance: Vec3::ONE });
-    assert!(inside.sample(Vec3::new(0.1, 0.0, 0.0), Vec2::splat(0.5), TriangleSampling::Area).is_none());
+    assert!(inside.sample(Vec3::new(0.1, 0.0, 0.0), Vec2::splat(0.5), SamplingMode::default()).is_none());
 }
 
 #[test]
@@ -130,12 +133,13 @@ fn selection_probability_is_part_of_the_pdf() {
     let sphere =
         Emitter::Sphere(SphereLight { center: Vec3::new(0.0, 5.0, 0.0), radius: 0.5, radiance: Vec3::ONE });
     let powers = [point.power() as f64, sphere.power() as f64];
-    let set = LightSet::new(vec![point, sphere], LightSelection::Power, TriangleSampling::Area);
+    let emitters = vec![point, sphere];
+    let set = LightSampler::new(&emitters, LightSelection::Power, SamplingMode::default());
     let mut rng = Rng::new(1, 2);
     let mut point_count = 0;
     let n = 20_000;
     for _ in 0..n {
-        let selected = set.sample(Vec3::ZERO, rng.next_f32(), rng.next_vec2()).unwrap();
+        let selected = set.sample(&emitters, Vec3::ZERO, rng.next_f32(), rng.next_vec2()).unwrap();
         let p_select = (powers[selected.emitter] / (powers[0] + powers[1])) as f32;
         if selected.emitter == 0 {
             point_count += 1;
@@ -143,13 +147,17 @@ fn selection_probability_is_part_of_the_pdf() {
             assert!((selected.sample.pdf_solid_angle - p_select).abs() < 1e-6);
         } else {
             let s = selected.sample;
-            let pdf = set.pdf_solid_angle(1, Vec3::ZERO, s.direction, s.distance * s.direction);
+            let pdf = set.pdf_solid_angle(&emitters, 1, Vec3::ZERO, s.direction, s.distance * s.direction);
             assert!((s.pdf_solid_angle - pdf).abs() < 1e-3 * pdf);
         }
     }
     let p = powers[0] / (powers[0] + powers[1]);
     let sigma = (p * (1.0 - p) / n as f64).sqrt();
     assert!((point_count as f64 / n as f64 - p).abs() < 4.0 * sigma);
-    let uniform = LightSet::new(set.emitters.clone(), LightSelection::Uniform, TriangleSampling::Area);
-    assert_eq!(uniform.pdf_solid_angle(0, Vec3::ZERO, Vec3::Y, Vec3::Y), 0.0, "a point light is never hit");
+    let uniform = LightSampler::new(&emitters, LightSelection::Uniform, SamplingMode::default());
+    assert_eq!(
+        uniform.pdf_solid_angle(&emitters, 0, Vec3::ZERO, Vec3::Y, Vec3::Y),
+        0.0,
+        "a point light is never hit"
+    );
 }

@@ -6,30 +6,38 @@ use std::time::Instant;
 use anyhow::Context;
 
 use veach::bench_rays::{self, BenchOptions, BenchReport};
-use veach::scene::file::RenderSection;
 use veach::scene::{load_obj, Scene};
 
 #[derive(clap::Args)]
 pub struct BenchArgs {
     /// An OBJ file, or a scene file (.toml) whose triangle meshes are merged.
     pub mesh: PathBuf,
-    /// Threads for the many-thread column (default: one per core).
-    #[arg(long)]
+    /// Threads for the many-thread column, at most 4 per core (default: one per core).
+    #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
-    /// Side of the primary-ray image; rays per set = side².
-    #[arg(long, default_value_t = 1024)]
+    /// Side of the primary-ray image, 1 to 4096; rays per set = side².
+    #[arg(long, default_value_t = 1024, allow_negative_numbers = true)]
     pub image_side: u32,
-    /// Timed passes per figure (the median is printed).
-    #[arg(long, default_value_t = 3)]
+    /// Timed passes per figure (the median is printed), 1 to 1000.
+    #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
     pub repeats: usize,
 }
 
 pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
     let BenchArgs { mesh, threads, image_side, repeats } = args;
+    if !(1..=MAX_IMAGE_SIDE).contains(&image_side) {
+        anyhow::bail!("--image-side must be between 1 and {MAX_IMAGE_SIDE}, not {image_side}");
+    }
+    if !(1..=1000).contains(&repeats) {
+        anyhow::bail!("--repeats must be between 1 and 1000, not {repeats}");
+    }
+    let rays = image_side as f64 * image_side as f64;
+    veach::memory::check_fits(rays * bench_rays::BYTES_PER_RAY, "--image-side")
+        .map_err(anyhow::Error::msg)?;
+    let all = super::thread_count(threads)?;
     let start = Instant::now();
     let loaded = benchmark_mesh(&mesh)?;
     let load_seconds = start.elapsed().as_secs_f64();
-    let all = threads.unwrap_or_else(rayon::current_num_threads).max(1);
     let mut thread_counts = vec![1];
     if all > 1 {
         thread_counts.push(all);
@@ -41,11 +49,14 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// 16 M rays per set: the three sets then take about 2.5 GB.
+const MAX_IMAGE_SIDE: u32 = 4096;
+
 /// The triangles of an OBJ file, or of every mesh of a scene file.
 fn benchmark_mesh(path: &std::path::Path) -> anyhow::Result<veach::scene::TriangleMesh> {
     if path.extension().is_some_and(|e| e == "toml") {
-        let scene = Scene::load(path, &RenderSection::default())?;
-        return Ok(veach::scene::TriangleMesh::merged(scene.triangle_meshes()));
+        let loaded = Scene::load(path)?;
+        return Ok(veach::scene::TriangleMesh::merged(loaded.scene.triangle_meshes()));
     }
     Ok(load_obj(path)?)
 }
@@ -55,7 +66,7 @@ fn print_report(mesh: &std::path::Path, load_seconds: f64, options: &BenchOption
     println!(
         "OBJ load {load_seconds:.2} s, Embree build {:.3} s (Embree {})",
         report.build_seconds,
-        veach::embree::sys::EMBREE_MAJOR
+        veach::embree::EMBREE_MAJOR
     );
     let columns: Vec<String> = options.thread_counts.iter().map(|t| format!("{t} thr Mrays/s")).collect();
     println!("{:<10} {:<9} {:>9} {:>7} {}", "rays", "form", "count", "hit %", columns.join("  "));

@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
+use veach::settings::MAX_SPP;
+
 #[derive(clap::Args)]
 pub struct CompareArgs {
     pub scene: PathBuf,
@@ -14,22 +16,22 @@ pub struct CompareArgs {
     #[arg(long, default_value = veach::compare::configuration::DEFAULT_CONFIGURATIONS)]
     pub methods: String,
     /// Equal-time ladder: runs of 1/8, 1/4, 1/2 and all of this many seconds.
-    #[arg(long, conflicts_with = "spp")]
+    #[arg(long, conflicts_with = "spp", allow_negative_numbers = true)]
     pub time: Option<f64>,
     /// Equal-sample ladder instead, e.g. 1,4,16,64.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub spp: Option<Vec<u32>>,
-    /// Independent runs (seeds) per configuration and budget.
-    #[arg(long, default_value_t = 3)]
+    /// Independent runs (seeds) per configuration and budget, 1 to 1000.
+    #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
     pub runs: usize,
     /// Measure against this EXR instead of rendering a reference.
     #[arg(long)]
     pub reference: Option<PathBuf>,
     /// Samples per pixel of the rendered reference (mis:power).
-    #[arg(long, default_value_t = 4096)]
+    #[arg(long, default_value_t = 4096, allow_negative_numbers = true)]
     pub reference_spp: u32,
-    /// Render threads (default: one per core).
-    #[arg(long)]
+    /// Render threads, at most 4 per core (default: one per core).
+    #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
 }
 
@@ -37,31 +39,47 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     use veach::compare::{self, Budget, CompareOptions, Configuration, ReferenceSource};
     let configurations = Configuration::parse_list(&args.methods).map_err(anyhow::Error::msg)?;
     let budgets = match (args.time, &args.spp) {
-        (_, Some(list)) if list.is_empty() || list.contains(&0) => {
-            anyhow::bail!("--spp needs counts of at least 1")
+        (_, Some(list)) if list.is_empty() || list.iter().any(|&n| !(1..=MAX_SPP).contains(&n)) => {
+            anyhow::bail!("--spp needs counts between 1 and {MAX_SPP}")
         }
         (_, Some(list)) => list.iter().map(|&spp| Budget::Spp(spp)).collect(),
-        (Some(seconds), None) if !(seconds.is_finite() && seconds > 0.0) => {
-            anyhow::bail!("--time must be a positive number of seconds, not {seconds}")
+        (Some(seconds), None) if !(seconds.is_finite() && seconds > 0.0 && seconds < 1e9) => {
+            anyhow::bail!("--time must be a positive number of seconds below 1e9, not {seconds}")
         }
         (seconds, None) => compare::time_ladder(seconds.unwrap_or(10.0)),
     };
+    if !(1..=1000).contains(&args.runs) {
+        anyhow::bail!("--runs must be between 1 and 1000, not {}", args.runs);
+    }
     let reference = match args.reference {
         Some(path) => ReferenceSource::Given(path),
-        None => ReferenceSource::Render { spp: args.reference_spp.max(1) },
+        None if !(1..=MAX_SPP).contains(&args.reference_spp) => {
+            anyhow::bail!("--reference-spp must be between 1 and {MAX_SPP}, not {}", args.reference_spp)
+        }
+        None => ReferenceSource::Render { spp: args.reference_spp },
     };
+    let threads = super::thread_count(args.threads)?;
+    let options = CompareOptions { configurations, budgets, runs: args.runs, threads, reference };
+    let created = !args.output.exists();
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("{}: cannot create", args.output.display()))?;
-    let options = CompareOptions {
-        configurations,
-        budgets,
-        runs: args.runs.max(1),
-        threads: args.threads.unwrap_or(0),
-        reference,
-    };
-    let comparison = compare::compare(&args.scene, &options, &args.output)?;
+    let result = run(&args.scene, &options, &args.output);
+    if result.is_err() && created {
+        // A failed comparison leaves nothing behind in a folder it made.
+        let _ = std::fs::remove_dir_all(&args.output);
+    }
+    result
+}
+
+fn run(
+    scene: &std::path::Path,
+    options: &veach::compare::CompareOptions,
+    output: &std::path::Path,
+) -> anyhow::Result<()> {
+    use veach::compare::{self, Configuration};
+    let comparison = compare::compare(scene, options, output)?;
     let slugs: Vec<String> = options.configurations.iter().map(Configuration::slug).collect();
-    compare::report::write_report(&comparison, &args.output, &slugs)?;
+    compare::report::write_report(&comparison, output, &slugs)?;
     for result in &comparison.results {
         if let Some(last) = result.budgets.last() {
             println!(
@@ -76,6 +94,6 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
             );
         }
     }
-    println!("report: {}", args.output.join("index.html").display());
+    println!("report: {}", output.join("index.html").display());
     Ok(())
 }

@@ -5,20 +5,20 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::ValueEnum;
 
-use veach::scene::{mesh::save_obj, sphere_mesh::uv_sphere, terrain::terrain};
+use veach::scene::{limits, mesh::save_obj, sphere_mesh::uv_sphere, terrain::terrain};
 use veach::sky::SkyOptions;
 
 #[derive(clap::Args)]
 pub struct GenMeshArgs {
     pub kind: MeshKind,
-    /// Least number of triangles.
-    #[arg(long, default_value_t = 1_000_000)]
+    /// Least number of triangles, at most 2^31.
+    #[arg(long, default_value_t = 1_000_000, allow_negative_numbers = true)]
     pub triangles: usize,
     /// Sphere centre, as x,y,z.
     #[arg(long, value_parser = parse_point, default_value = "0,0,0", allow_hyphen_values = true)]
     pub center: [f32; 3],
     /// Sphere radius.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub radius: f32,
     #[arg(short, long)]
     pub output: PathBuf,
@@ -36,32 +36,45 @@ pub enum MeshKind {
 pub struct GenSkyArgs {
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Width in texels; the height is half of it.
-    #[arg(long, default_value_t = 512)]
+    /// Width in texels, 2 to 32768; the height is half of it.
+    #[arg(long, default_value_t = 512, allow_negative_numbers = true)]
     pub width: usize,
-    /// Sun elevation above the horizon, degrees.
+    /// Sun elevation above the horizon, degrees in [−90, 90].
     #[arg(long, default_value_t = 35.0, allow_negative_numbers = true)]
     pub sun_elevation: f32,
     /// Sun azimuth from −z toward +x, degrees.
     #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
     pub sun_azimuth: f32,
-    /// Angular diameter of the sun, degrees.
-    #[arg(long, default_value_t = 3.0)]
+    /// Angular diameter of the sun, degrees in (0, 180].
+    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
     pub sun_size: f32,
-    /// Radiance of the sun disc (the sky is about 1).
-    #[arg(long, default_value_t = 20_000.0)]
+    /// Radiance of the sun disc (the sky is about 1), in [0, 1e10].
+    #[arg(long, default_value_t = 20_000.0, allow_negative_numbers = true)]
     pub sun_radiance: f32,
 }
 
+/// Indices are u32, and an OBJ of more triangles would take hundreds of GB.
+const MAX_TRIANGLES: usize = 1 << 31;
+/// Memory per triangle while the mesh is made: indices, and about half a vertex with its normal.
+const BYTES_PER_TRIANGLE: f64 = 24.0;
+
 pub fn gen_mesh(args: GenMeshArgs) -> anyhow::Result<()> {
     let GenMeshArgs { kind, triangles, center, radius, output } = args;
+    if !(1..=MAX_TRIANGLES).contains(&triangles) {
+        anyhow::bail!("--triangles must be between 1 and {MAX_TRIANGLES}, not {triangles}");
+    }
+    veach::memory::check_fits(
+        triangles as f64 * BYTES_PER_TRIANGLE,
+        &format!("a mesh of {triangles} triangles"),
+    )
+    .map_err(anyhow::Error::msg)?;
+    veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
     let mesh = match kind {
         MeshKind::Terrain => terrain(triangles),
         MeshKind::Sphere => {
-            if !(radius.is_finite() && radius > 0.0) {
-                anyhow::bail!("--radius must be positive, not {radius}");
-            }
-            uv_sphere(glam::Vec3::from_array(center), radius, triangles)
+            let radius = limits::radius(radius).map_err(|m| anyhow::anyhow!("--{m}"))?;
+            let center = limits::point(center, "--center").map_err(anyhow::Error::msg)?;
+            uv_sphere(center, radius, triangles)
         }
     };
     save_obj(&mesh, &output).with_context(|| format!("{}: cannot write", output.display()))?;
@@ -79,6 +92,22 @@ pub fn gen_sky(args: GenSkyArgs) -> anyhow::Result<()> {
     if !(2..=1 << 15).contains(&width) {
         anyhow::bail!("--width must be between 2 and 32768, not {width}");
     }
+    if !(-90.0..=90.0).contains(&sun_elevation) {
+        anyhow::bail!("--sun-elevation must be in [-90, 90] degrees, not {sun_elevation}");
+    }
+    if !sun_azimuth.is_finite() {
+        anyhow::bail!("--sun-azimuth must be a finite angle, not {sun_azimuth}");
+    }
+    if !(sun_size > 0.0 && sun_size <= 180.0) {
+        anyhow::bail!("--sun-size must be in (0, 180] degrees, not {sun_size}");
+    }
+    if !(0.0..=limits::MAX_RADIANCE).contains(&sun_radiance) {
+        anyhow::bail!("--sun-radiance must be in [0, {:e}], not {sun_radiance}", limits::MAX_RADIANCE);
+    }
+    let texels = width as f64 * (width / 2) as f64;
+    veach::memory::check_fits(texels * 2.0 * 12.0, &format!("a sky {width} texels wide"))
+        .map_err(anyhow::Error::msg)?;
+    veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
     let options = SkyOptions { width, sun_elevation, sun_azimuth, sun_size, sun_radiance };
     let map = options.map();
     veach::output::write_exr(&output, map.width as u32, map.height as u32, &map.texels)

@@ -11,10 +11,20 @@ pub struct MetricsArgs {
 
 pub fn metrics(args: MetricsArgs) -> anyhow::Result<()> {
     let MetricsArgs { image, reference } = args;
-    let (width, height, pixels) = veach::output::read_exr(&image).map_err(anyhow::Error::msg)?;
-    let (ref_width, ref_height, ref_pixels) =
-        veach::output::read_exr(&reference).map_err(anyhow::Error::msg)?;
-    let error = veach::metrics::image_error(&pixels, &ref_pixels).ok_or_else(|| {
+    let read = |path: &PathBuf| {
+        veach::output::read_exr(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))
+    };
+    let (width, height, pixels) = read(&image)?;
+    let (ref_width, ref_height, ref_pixels) = read(&reference)?;
+    if let Some(index) = ref_pixels.iter().position(|p| !p.is_finite()) {
+        let (x, y) = (index % ref_width.max(1) as usize, index / ref_width.max(1) as usize);
+        anyhow::bail!(
+            "{}: pixel ({x}, {y}) is {}, not a finite radiance",
+            reference.display(),
+            ref_pixels[index]
+        );
+    }
+    let error = veach::metrics::image_error(&pixels, width, &ref_pixels, ref_width).ok_or_else(|| {
         anyhow::anyhow!(
             "{}: {width} x {height} does not match the reference's {ref_width} x {ref_height}",
             image.display()

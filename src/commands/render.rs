@@ -1,102 +1,117 @@
 //! `veach render`: one scene to OUT.exr, OUT.png and optional stats.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use anyhow::Context;
+use anyhow::{bail, Context};
 
-use veach::integrator::{HeuristicName, Method};
-use veach::light::{LightSelection, TriangleSampling};
+use veach::integrator::Integrator;
+use veach::output::{is_special_file, Outputs};
 use veach::render::{render as render_scene, RenderControl};
-use veach::scene::file::RenderSection;
 use veach::scene::Scene;
+use veach::settings::RenderSection;
 use veach::stats::RenderStats;
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
     pub scene: PathBuf,
-    /// Output EXR; the PNG preview goes beside it (default: the scene path with .exr).
+    /// Output: NAME.exr (the PNG preview goes beside it as NAME.png) or NAME.png (the EXR
+    /// beside it); an existing device or FIFO gets the EXR alone, written in place [default:
+    /// the scene path with .exr]
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// Pixel samples (per pass, with --time-budget).
-    #[arg(long)]
-    pub spp: Option<u32>,
-    #[arg(long, value_enum)]
-    pub method: Option<Method>,
-    #[arg(long, value_enum)]
-    pub heuristic: Option<HeuristicName>,
-    /// Exponent β of the power heuristic.
-    #[arg(long)]
-    pub power: Option<f32>,
-    /// α of the cutoff heuristic.
-    #[arg(long)]
-    pub cutoff: Option<f32>,
-    /// Light samples per pixel sample (n_l).
-    #[arg(long)]
-    pub light_samples: Option<u32>,
-    /// BSDF samples per pixel sample (n_b).
-    #[arg(long)]
-    pub bsdf_samples: Option<u32>,
-    #[arg(long, value_enum)]
-    pub triangle_sampling: Option<TriangleSampling>,
-    #[arg(long, value_enum)]
-    pub light_selection: Option<LightSelection>,
-    /// MIS compensation of environment sampling (only applies while BSDF sampling is used).
-    #[arg(long)]
-    pub compensation: Option<bool>,
-    /// Render threads (default: one per core).
-    #[arg(long)]
+    #[command(flatten)]
+    pub settings: RenderSection,
+    /// Render threads, at most 4 per core [default: one per core]
+    #[arg(long, allow_negative_numbers = true)]
     pub threads: Option<usize>,
-    #[arg(long)]
-    pub seed: Option<u64>,
     /// Render passes of --spp samples while another fits in this many seconds.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub time_budget: Option<f64>,
     /// Write a JSON record of the render here.
     #[arg(long)]
     pub stats: Option<PathBuf>,
 }
 
+/// The files a render writes.
+struct OutputPaths {
+    exr: PathBuf,
+    png: Option<PathBuf>,
+    stats: Option<PathBuf>,
+}
+
+impl OutputPaths {
+    fn new(args: &RenderArgs) -> anyhow::Result<Self> {
+        let output = args.output.clone().unwrap_or_else(|| args.scene.with_extension("exr"));
+        let extension = output.extension().map(|e| e.to_string_lossy().to_lowercase());
+        let (exr, png) = match extension.as_deref() {
+            _ if is_special_file(&output) => (output, None),
+            Some("exr") => (output.clone(), Some(output.with_extension("png"))),
+            Some("png") => (output.with_extension("exr"), Some(output)),
+            _ => bail!("{}: the output must be named .exr or .png", output.display()),
+        };
+        let paths = OutputPaths { exr, png, stats: args.stats.clone() };
+        for path in paths.all() {
+            veach::output::check_writable(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;
+        }
+        let all: Vec<&Path> = paths.all().collect();
+        for (i, a) in all.iter().enumerate() {
+            if let Some(b) = all[i + 1..].iter().find(|b| veach::output::same_file(a, b)) {
+                bail!("{}: named for two outputs (with {})", a.display(), b.display());
+            }
+        }
+        Ok(paths)
+    }
+
+    fn all(&self) -> impl Iterator<Item = &Path> {
+        std::iter::once(self.exr.as_path()).chain(self.png.as_deref()).chain(self.stats.as_deref())
+    }
+
+    /// Outputs must not overwrite what the scene was made from.
+    fn check_against_inputs(&self, inputs: &[PathBuf]) -> anyhow::Result<()> {
+        for output in self.all().filter(|o| !is_special_file(o)) {
+            if let Some(input) = inputs.iter().find(|input| veach::output::same_file(output, input)) {
+                bail!("{}: is an input of the scene, not an output", input.display());
+            }
+        }
+        Ok(())
+    }
+}
+
 pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     use std::io::IsTerminal;
-    let overrides = RenderSection {
-        spp: args.spp,
-        light_samples: args.light_samples,
-        bsdf_samples: args.bsdf_samples,
-        method: args.method,
-        heuristic: args.heuristic,
-        power: args.power,
-        cutoff: args.cutoff,
-        seed: args.seed,
-        triangle_sampling: args.triangle_sampling,
-        light_selection: args.light_selection,
-        compensation: args.compensation,
-    };
-    let scene = Scene::load(&args.scene, &overrides)?;
-    let settings = &scene.settings;
+    let paths = OutputPaths::new(&args)?;
+    paths.check_against_inputs(std::slice::from_ref(&args.scene))?;
     let budget = match args.time_budget {
-        Some(seconds) if !(seconds.is_finite() && seconds > 0.0) => {
-            anyhow::bail!("--time-budget must be a positive number of seconds, not {seconds}")
+        Some(seconds) if !(seconds.is_finite() && seconds > 0.0 && seconds < 1e9) => {
+            bail!("--time-budget must be a positive number of seconds below 1e9, not {seconds}")
         }
         other => other.map(std::time::Duration::from_secs_f64),
     };
-    let threads = args.threads.unwrap_or(0);
+    let threads = super::thread_count(args.threads)?;
+    let loaded = Scene::load(&args.scene)?;
+    let scene = &loaded.scene;
+    paths.check_against_inputs(&scene.inputs)?;
+    let settings = loaded.settings.resolve(&args.settings).map_err(anyhow::Error::msg)?;
+    let integrator = Integrator::new(scene, settings);
     let control =
         RenderControl { threads, time_budget: budget, progress_bar: std::io::stderr().is_terminal() };
-    let result = render_scene(&scene, settings, &control)?;
-    let output = args.output.unwrap_or_else(|| args.scene.with_extension("exr"));
+    let result = render_scene(scene, &integrator, &control)?;
     let pixels = result.film.means();
     let (width, height) = (result.film.width, result.film.height);
-    let write_error = |path: &std::path::Path| format!("{}: cannot write", path.display());
-    veach::output::write_exr(&output, width, height, &pixels).with_context(|| write_error(&output))?;
-    let preview = output.with_extension("png");
-    veach::output::write_png(&preview, width, height, &pixels).with_context(|| write_error(&preview))?;
-    let used_threads = if threads == 0 { rayon::current_num_threads() } else { threads };
-    let stats = RenderStats::new(&scene, settings, used_threads, &result);
-    if let Some(path) = &args.stats {
-        let json = serde_json::to_string_pretty(&stats)?;
-        veach::output::write_atomically(path, |out| std::io::Write::write_all(out, json.as_bytes()))
-            .with_context(|| write_error(path))?;
+    let stats = RenderStats::new(scene, &integrator, threads, &result);
+    let mut outputs = Outputs::new();
+    let write_error = |path: &Path| format!("{}: cannot write", path.display());
+    let exr = veach::output::exr_bytes(width, height, &pixels)?;
+    outputs.write(&paths.exr, &exr).with_context(|| write_error(&paths.exr))?;
+    if let Some(png) = &paths.png {
+        let bytes = veach::output::png_bytes(width, height, &pixels)?;
+        outputs.write(png, &bytes).with_context(|| write_error(png))?;
     }
-    println!("{}", stats.summary(&output));
+    if let Some(path) = &paths.stats {
+        let json = serde_json::to_string_pretty(&stats)?;
+        outputs.write(path, json.as_bytes()).with_context(|| write_error(path))?;
+    }
+    outputs.commit().context("cannot move the outputs into place")?;
+    println!("{}", stats.summary(&paths.exr));
     Ok(())
 }

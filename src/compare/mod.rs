@@ -14,9 +14,11 @@ use glam::Vec3;
 use serde::Serialize;
 
 use crate::color::luminance;
+use crate::integrator::Integrator;
 use crate::metrics::{image_error, ImageError};
 use crate::render::{render, RenderControl};
-use crate::scene::{Scene, SceneError};
+use crate::scene::{LoadedScene, Scene, SceneError};
+use crate::settings::RenderSettings;
 pub use configuration::Configuration;
 pub use reference::{Reference, ReferenceSource};
 
@@ -116,16 +118,24 @@ pub struct Comparison {
     pub results: Vec<ConfigurationResult>,
 }
 
-/// Runs every configuration at every budget `runs` times; `report_dir` holds the reference cache.
+/// Runs every configuration at every budget `runs` times; `report_dir` holds the reference
+/// cache. The scene is loaded (and its Embree scene built) once for all of them, and every
+/// configuration's settings are checked before anything is rendered.
 pub fn compare(
     scene_path: &Path,
     options: &CompareOptions,
     report_dir: &Path,
 ) -> Result<Comparison, CompareError> {
-    let reference = reference::obtain(scene_path, &options.reference, report_dir, options.threads)?;
+    let loaded = Scene::load(scene_path)?;
+    for configuration in &options.configurations {
+        for &budget in &options.budgets {
+            run_settings(&loaded, configuration, budget, 0)?;
+        }
+    }
+    let reference = reference::obtain(&loaded, &options.reference, report_dir, options.threads)?;
     let mut results = Vec::new();
     for configuration in &options.configurations {
-        results.push(compare_one(scene_path, configuration, options, &reference)?);
+        results.push(compare_one(&loaded, configuration, options, &reference)?);
     }
     Ok(Comparison {
         scene: scene_path.display().to_string(),
@@ -137,7 +147,7 @@ pub fn compare(
 }
 
 fn compare_one(
-    scene_path: &Path,
+    loaded: &LoadedScene,
     configuration: &Configuration,
     options: &CompareOptions,
     reference: &Reference,
@@ -146,10 +156,9 @@ fn compare_one(
     let mut image = Vec::new();
     for (budget_index, &budget) in options.budgets.iter().enumerate() {
         let mut runs = Vec::new();
-        for run_index in 0..options.runs.max(1) {
+        for run_index in 0..options.runs {
             let seed = 1 + (budget_index * 1000 + run_index) as u64;
-            let (run, pixels) =
-                render_run(scene_path, configuration, budget, seed, options.threads, reference)?;
+            let (run, pixels) = render_run(loaded, configuration, budget, seed, options.threads, reference)?;
             if run_index == 0 {
                 image = pixels;
             }
@@ -167,38 +176,53 @@ fn compare_one(
     Ok(ConfigurationResult { label: configuration.label.clone(), budgets, image })
 }
 
+/// The scene file's settings with the configuration's, the budget's spp and the seed.
+fn run_settings(
+    loaded: &LoadedScene,
+    configuration: &Configuration,
+    budget: Budget,
+    seed: u64,
+) -> Result<RenderSettings, CompareError> {
+    let mut overrides = configuration.overrides(seed);
+    overrides.spp = Some(match budget {
+        Budget::Seconds(_) => 1,
+        Budget::Spp(spp) => spp,
+    });
+    loaded
+        .settings
+        .resolve(&overrides)
+        .map_err(|m| CompareError::Message(format!("configuration {:?}: {m}", configuration.label)))
+}
+
 fn render_run(
-    scene_path: &Path,
+    loaded: &LoadedScene,
     configuration: &Configuration,
     budget: Budget,
     seed: u64,
     threads: usize,
     reference: &Reference,
 ) -> Result<(Run, Vec<Vec3>), CompareError> {
-    let mut overrides = configuration.overrides(seed);
-    let mut control = RenderControl { threads, ..Default::default() };
-    match budget {
-        Budget::Seconds(seconds) => {
-            overrides.spp = Some(1);
-            control.time_budget = Some(Duration::from_secs_f64(seconds));
-        }
-        Budget::Spp(spp) => overrides.spp = Some(spp),
-    }
-    let scene = Scene::load(scene_path, &overrides)?;
-    let result =
-        render(&scene, &scene.settings, &control).map_err(|e| CompareError::Message(e.to_string()))?;
+    let scene = &loaded.scene;
+    let integrator = Integrator::new(scene, run_settings(loaded, configuration, budget, seed)?);
+    let time_budget = match budget {
+        Budget::Seconds(seconds) => Some(Duration::from_secs_f64(seconds)),
+        Budget::Spp(_) => None,
+    };
+    let control = RenderControl { threads, time_budget, ..Default::default() };
+    let result = render(scene, &integrator, &control).map_err(|e| CompareError::Message(e.to_string()))?;
     let pixels = result.film.means();
-    let error = image_error(&pixels, &reference.pixels).ok_or_else(|| {
-        CompareError::Message(format!(
-            "{}: the film is {} x {}, the reference {} x {}",
-            scene_path.display(),
-            result.film.width,
-            result.film.height,
-            reference.info.width,
-            reference.info.height
-        ))
-    })?;
     let film = &result.film;
+    let error =
+        image_error(&pixels, film.width, &reference.pixels, reference.info.width).ok_or_else(|| {
+            CompareError::Message(format!(
+                "{}: the film is {} x {}, the reference {} x {}",
+                scene.path.display(),
+                film.width,
+                film.height,
+                reference.info.width,
+                reference.info.height
+            ))
+        })?;
     let samples = film.samples.max(1) as f64;
     let pixel_variance = (0..film.height)
         .flat_map(|y| (0..film.width).map(move |x| (x, y)))

@@ -8,9 +8,10 @@ use serde::{Deserialize, Serialize};
 
 use super::configuration::Configuration;
 use super::CompareError;
+use crate::integrator::Integrator;
 use crate::output::{read_exr, write_atomically, write_exr};
 use crate::render::{render, RenderControl};
-use crate::scene::Scene;
+use crate::scene::LoadedScene;
 
 /// Configuration and seed of rendered references.
 pub const REFERENCE_CONFIGURATION: &str = "mis:power";
@@ -51,31 +52,42 @@ fn scene_hash(inputs: &[PathBuf]) -> Result<String, CompareError> {
 }
 
 pub fn obtain(
-    scene_path: &Path,
+    loaded: &LoadedScene,
     source: &ReferenceSource,
     report_dir: &Path,
     threads: usize,
 ) -> Result<Reference, CompareError> {
-    match source {
+    let reference = match source {
         ReferenceSource::Given(path) => {
-            let (width, height, pixels) = read_exr(path).map_err(CompareError::Message)?;
-            let inputs = Scene::load(scene_path, &Default::default())?.inputs;
+            let (width, height, pixels) =
+                read_exr(path).map_err(|m| CompareError::Message(format!("{}: {m}", path.display())))?;
             let info = ReferenceInfo {
                 source: path.display().to_string(),
-                scene_hash: scene_hash(&inputs)?,
+                scene_hash: scene_hash(&loaded.scene.inputs)?,
                 width,
                 height,
                 spp: None,
                 configuration: None,
             };
-            Ok(Reference { info, pixels })
+            Reference { info, pixels }
         }
-        ReferenceSource::Render { spp } => render_cached(scene_path, *spp, report_dir, threads),
+        ReferenceSource::Render { spp } => render_cached(loaded, *spp, report_dir, threads)?,
+    };
+    if let Some(index) = reference.pixels.iter().position(|p| !p.is_finite()) {
+        let width = reference.info.width.max(1) as usize;
+        return Err(CompareError::Message(format!(
+            "{}: reference pixel ({}, {}) is {}, not a finite radiance",
+            reference.info.source,
+            index % width,
+            index / width,
+            reference.pixels[index]
+        )));
     }
+    Ok(reference)
 }
 
 fn render_cached(
-    scene_path: &Path,
+    loaded: &LoadedScene,
     spp: u32,
     report_dir: &Path,
     threads: usize,
@@ -84,7 +96,8 @@ fn render_cached(
     let configuration = Configuration::parse(REFERENCE_CONFIGURATION).map_err(CompareError::Message)?;
     let mut overrides = configuration.overrides(REFERENCE_SEED);
     overrides.spp = Some(spp);
-    let scene = Scene::load(scene_path, &overrides)?;
+    let settings = loaded.settings.resolve(&overrides).map_err(CompareError::Message)?;
+    let scene = &loaded.scene;
     let info = ReferenceInfo {
         source: "rendered".into(),
         scene_hash: scene_hash(&scene.inputs)?,
@@ -101,11 +114,11 @@ fn render_cached(
         }
     }
     let control = RenderControl { threads, ..Default::default() };
-    let result =
-        render(&scene, &scene.settings, &control).map_err(|e| CompareError::Message(e.to_string()))?;
+    let integrator = Integrator::new(scene, settings);
+    let result = render(scene, &integrator, &control).map_err(|e| CompareError::Message(e.to_string()))?;
     let pixels = result.film.means();
     write_exr(&image_path, info.width, info.height, &pixels).map_err(|e| CompareError::io(&image_path, e))?;
-    let json = serde_json::to_string_pretty(&info).expect("reference info serialises");
+    let json = serde_json::to_string_pretty(&info).map_err(|e| CompareError::Message(e.to_string()))?;
     write_atomically(&info_path, |out| std::io::Write::write_all(out, json.as_bytes()))
         .map_err(|e| CompareError::io(&info_path, e))?;
     Ok(Reference { info, pixels })

@@ -1,4 +1,5 @@
 //! Safe wrappers over Embree; the only module of veach with `unsafe`.
+#![allow(unsafe_code)]
 
 mod device;
 mod error;
@@ -6,7 +7,7 @@ mod geometry;
 mod query;
 mod ray;
 mod scene;
-pub mod sys;
+pub(crate) mod sys;
 mod thread;
 
 pub use device::Device;
@@ -15,4 +16,5 @@ pub use geometry::Sphere;
 pub use query::BATCH_PACKET_WIDTH;
 pub use ray::{GeometryId, Hit, Ray, RAY_MASK};
 pub use scene::{Scene, SceneBuilder};
+pub use sys::EMBREE_MAJOR;
 pub use thread::{enable_flush_to_zero, tracing_thread_pool};

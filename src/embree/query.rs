@@ -8,8 +8,15 @@ use super::ray::{hit_from_parts, hit_from_single, raw_ray, raw_ray_hit, Hit, Raw
 use super::scene::Scene;
 use super::sys;
 
+/// The packet layout the batch queries trace.
+type BatchPacket = Packet8;
 /// Lanes per packet used by the batch queries.
-pub const BATCH_PACKET_WIDTH: usize = 8;
+pub const BATCH_PACKET_WIDTH: usize = <BatchPacket as Packet>::WIDTH;
+
+/// The lane count of a packet layout, read off the type of one of its fields.
+const fn lanes<T, const N: usize>(_field: fn(&T) -> &[f32; N]) -> usize {
+    N
+}
 
 /// Embree's per-lane validity flags, aligned for the widest packet.
 #[repr(C, align(64))]
@@ -27,6 +34,7 @@ impl ValidMask {
 
 /// One of Embree's struct-of-arrays packet layouts.
 trait Packet {
+    const WIDTH: usize;
     type RayHit: Default;
     type Ray: Default;
     fn set_ray(packet: &mut Self::Ray, lane: usize, ray: &Ray);
@@ -42,6 +50,7 @@ macro_rules! packet_layout {
         struct $name;
 
         impl Packet for $name {
+            const WIDTH: usize = lanes(|packet: &$ray| &packet.org_x);
             type RayHit = $ray_hit;
             type Ray = $ray;
 
@@ -149,7 +158,7 @@ impl Scene {
         let active = [true; BATCH_PACKET_WIDTH];
         for (ray_chunk, hit_chunk) in rays.chunks(BATCH_PACKET_WIDTH).zip(hits.chunks_mut(BATCH_PACKET_WIDTH))
         {
-            intersect_packet::<Packet8>(self, ray_chunk, &active[..ray_chunk.len()], hit_chunk);
+            intersect_packet::<BatchPacket>(self, ray_chunk, &active[..ray_chunk.len()], hit_chunk);
         }
     }
 
@@ -160,7 +169,7 @@ impl Scene {
         for (ray_chunk, out_chunk) in
             rays.chunks(BATCH_PACKET_WIDTH).zip(occluded.chunks_mut(BATCH_PACKET_WIDTH))
         {
-            occluded_packet::<Packet8>(self, ray_chunk, &active[..ray_chunk.len()], out_chunk);
+            occluded_packet::<BatchPacket>(self, ray_chunk, &active[..ray_chunk.len()], out_chunk);
         }
     }
 }

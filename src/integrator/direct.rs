@@ -8,6 +8,7 @@ use super::technique::{RayCounts, ShadingPoint, TechniqueSample};
 use super::{Heuristic, Method, SampleCounts};
 use crate::color::Rgb;
 use crate::embree::Ray;
+use crate::light::LightSampler;
 use crate::sampling::Rng;
 use crate::scene::Scene;
 
@@ -24,7 +25,14 @@ impl Estimator {
     }
 
     /// Radiance arriving along a camera ray.
-    pub fn radiance(&self, scene: &Scene, ray: &Ray, rng: &mut Rng, rays: &mut RayCounts) -> Rgb {
+    pub fn radiance(
+        &self,
+        scene: &Scene,
+        lights: &LightSampler,
+        ray: &Ray,
+        rng: &mut Rng,
+        rays: &mut RayCounts,
+    ) -> Rgb {
         rays.camera += 1;
         let Some(hit) = scene.accel.intersect(ray) else {
             return scene.environment_radiance(ray.direction);
@@ -33,12 +41,12 @@ impl Estimator {
 
         // 1. Emitters seen directly (the environment, above, behind everything); they reflect nothing.
         if let Some(emitter) = point.emitter {
-            return scene.lights.emitters[emitter].radiance(ray.direction);
+            return scene.emitters[emitter].radiance(point.position, ray.direction);
         }
         let Some(material) = point.material.map(|m| &scene.materials[m]) else {
             return Rgb::ZERO;
         };
-        let shading = ShadingPoint::new(scene, point, material, -ray.direction);
+        let shading = ShadingPoint::new(scene, lights, point, material, -ray.direction);
         match self.method {
             Method::OneSample => self.one_sample(&shading, rng, rays),
             Method::Bsdf | Method::Light | Method::Mis => self.multi_sample(&shading, rng, rays),

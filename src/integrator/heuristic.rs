@@ -11,9 +11,6 @@ pub enum HeuristicName {
     Average,
 }
 
-pub const DEFAULT_POWER_BETA: f32 = 2.0;
-pub const DEFAULT_CUTOFF_ALPHA: f32 = 0.1;
-
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Heuristic {
     Balance,

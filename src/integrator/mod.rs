@@ -6,6 +6,39 @@ mod method;
 mod technique;
 
 pub use direct::Estimator;
-pub use heuristic::{Heuristic, HeuristicName, DEFAULT_CUTOFF_ALPHA, DEFAULT_POWER_BETA};
+pub use heuristic::{Heuristic, HeuristicName};
 pub use method::{Method, SampleCounts};
 pub use technique::{RayCounts, ShadingPoint, TechniqueSample};
+
+use crate::color::Rgb;
+use crate::embree::Ray;
+use crate::light::{LightSampler, SamplingMode};
+use crate::sampling::Rng;
+use crate::scene::Scene;
+use crate::settings::RenderSettings;
+
+/// How a scene is rendered: the estimator and the light sampler, built from the settings
+/// over one scene's emitters (as pbrt-v4's integrators build their light samplers).
+#[derive(Debug, Clone)]
+pub struct Integrator {
+    pub settings: RenderSettings,
+    pub estimator: Estimator,
+    pub lights: LightSampler,
+}
+
+impl Integrator {
+    pub fn new(scene: &Scene, settings: RenderSettings) -> Self {
+        let heuristic = Heuristic::new(settings.heuristic, settings.power, settings.cutoff);
+        let estimator =
+            Estimator::new(settings.method, heuristic, settings.light_samples, settings.bsdf_samples);
+        let mode =
+            SamplingMode { triangles: settings.triangle_sampling, compensated: settings.compensates() };
+        let lights = LightSampler::new(&scene.emitters, settings.light_selection, mode);
+        Integrator { settings, estimator, lights }
+    }
+
+    /// Radiance arriving along a camera ray.
+    pub fn radiance(&self, scene: &Scene, ray: &Ray, rng: &mut Rng, rays: &mut RayCounts) -> Rgb {
+        self.estimator.radiance(scene, &self.lights, ray, rng, rays)
+    }
+}

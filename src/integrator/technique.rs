@@ -6,6 +6,7 @@ use glam::Vec3;
 use crate::bsdf::Material;
 use crate::color::Rgb;
 use crate::embree::Ray;
+use crate::light::LightSampler;
 use crate::sampling::Rng;
 use crate::scene::{Scene, SurfacePoint};
 
@@ -40,6 +41,7 @@ impl RayCounts {
 /// A shading point with its material and outgoing direction (local frame).
 pub struct ShadingPoint<'a> {
     pub scene: &'a Scene,
+    pub lights: &'a LightSampler,
     pub point: SurfacePoint,
     /// Where every ray from this point starts, just off the surface on the side of ωo; both
     /// techniques sample directions from here, so their densities describe the same rays.
@@ -50,9 +52,16 @@ pub struct ShadingPoint<'a> {
 
 impl<'a> ShadingPoint<'a> {
     /// `wo_world` points away from the surface, toward the viewer.
-    pub fn new(scene: &'a Scene, point: SurfacePoint, material: &'a Material, wo_world: Vec3) -> Self {
+    pub fn new(
+        scene: &'a Scene,
+        lights: &'a LightSampler,
+        point: SurfacePoint,
+        material: &'a Material,
+        wo_world: Vec3,
+    ) -> Self {
         ShadingPoint {
             scene,
+            lights,
             origin: scene.spawn_origin(&point, wo_world),
             wo: point.shading.to_local(wo_world),
             point,
@@ -62,8 +71,8 @@ impl<'a> ShadingPoint<'a> {
 
     /// Picks an emitter and a point on it, then traces a shadow ray to it.
     pub fn sample_light(&self, rng: &mut Rng, rays: &mut RayCounts) -> Option<TechniqueSample> {
-        let lights = &self.scene.lights;
-        let selected = lights.sample(self.origin, rng.next_f32(), rng.next_vec2())?;
+        let emitters = &self.scene.emitters;
+        let selected = self.lights.sample(emitters, self.origin, rng.next_f32(), rng.next_vec2())?;
         let light = selected.sample;
         let wi = self.point.shading.to_local(light.direction);
         let f = self.material.eval(self.wo, wi);
@@ -71,7 +80,8 @@ impl<'a> ShadingPoint<'a> {
             return None;
         }
         rays.shadow += 1;
-        let shadow_ray = self.scene.shadow_ray(self.origin, light.direction, light.distance);
+        let shadow_ray =
+            self.scene.shadow_ray(self.origin, light.direction, light.distance, light.point_error);
         if self.scene.accel.occluded(&shadow_ray) {
             return None;
         }
@@ -95,13 +105,14 @@ impl<'a> ShadingPoint<'a> {
                 let reached = self.scene.emitter_hit(&ray, &hit)?;
                 (reached.emitter, reached.position)
             }
-            None => (self.scene.lights.environment?, Vec3::INFINITY),
+            None => (self.scene.environment?, Vec3::INFINITY),
         };
-        let radiance = self.scene.lights.emitters[emitter].radiance(direction);
+        let emitters = &self.scene.emitters;
+        let radiance = emitters[emitter].radiance(point, direction);
         if radiance == Rgb::ZERO {
             return None;
         }
-        let pdf_light = self.scene.lights.pdf_solid_angle(emitter, self.origin, direction, point);
+        let pdf_light = self.lights.pdf_solid_angle(emitters, emitter, self.origin, direction, point);
         Some(TechniqueSample {
             integrand: sample.f * radiance * sample.wi.z.abs(),
             pdf_light,

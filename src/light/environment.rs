@@ -84,33 +84,49 @@ enum EnvironmentSampling {
     Map(Distribution2D),
 }
 
+impl EnvironmentSampling {
+    /// Texels weighted by max(0, luminance − `floor`) × sin θ; uniform for constant maps.
+    fn new(map: &EnvironmentMap, floor: f64) -> Self {
+        if map.is_constant() {
+            return EnvironmentSampling::Uniform;
+        }
+        let weights: Vec<f64> = map
+            .texels
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (luminance(*t) as f64 - floor).max(0.0) * map.row_sin_theta(i / map.width))
+            .collect();
+        Distribution2D::new(map.width, map.height, &weights)
+            .map_or(EnvironmentSampling::Uniform, EnvironmentSampling::Map)
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvironmentLight {
     map: EnvironmentMap,
     scale: f32,
-    sampling: EnvironmentSampling,
+    /// ∝ luminance × sin θ.
+    plain: EnvironmentSampling,
+    /// ∝ max(0, luminance − mean) × sin θ (Karlík et al. 2019), unbiased only together with
+    /// BSDF sampling, since it never draws the map's dimmer parts.
+    compensated: EnvironmentSampling,
     /// Radius of the scene's bounding sphere, for the emitted power.
     scene_radius: f32,
 }
 
 impl EnvironmentLight {
-    /// `compensated`: sample ∝ max(0, luminance − mean) (Karlík et al. 2019), which is unbiased
-    /// only together with BSDF sampling, since it never draws the map's dimmer parts.
-    pub fn new(map: EnvironmentMap, scale: f32, compensated: bool, scene_radius: f32) -> Self {
-        let sampling = if map.is_constant() {
-            EnvironmentSampling::Uniform
+    pub fn new(map: EnvironmentMap, scale: f32, scene_radius: f32) -> Self {
+        let plain = EnvironmentSampling::new(&map, 0.0);
+        let compensated = EnvironmentSampling::new(&map, map.mean_luminance());
+        EnvironmentLight { map, scale, plain, compensated, scene_radius }
+    }
+
+    fn sampling(&self, compensated: bool) -> &EnvironmentSampling {
+        if compensated {
+            &self.compensated
         } else {
-            let floor = if compensated { map.mean_luminance() } else { 0.0 };
-            let weights: Vec<f64> = map
-                .texels
-                .iter()
-                .enumerate()
-                .map(|(i, t)| (luminance(*t) as f64 - floor).max(0.0) * map.row_sin_theta(i / map.width))
-                .collect();
-            Distribution2D::new(map.width, map.height, &weights)
-                .map_or(EnvironmentSampling::Uniform, EnvironmentSampling::Map)
-        };
-        EnvironmentLight { map, scale, sampling, scene_radius }
+            &self.plain
+        }
     }
 
     /// Radiance arriving along −`direction`, i.e. seen looking along `direction`.
@@ -118,8 +134,8 @@ impl EnvironmentLight {
         self.scale * self.map.texel(direction_to_uv(direction))
     }
 
-    pub fn sample(&self, u: Vec2) -> Option<LightSample> {
-        let direction = match &self.sampling {
+    pub fn sample(&self, u: Vec2, compensated: bool) -> Option<LightSample> {
+        let direction = match self.sampling(compensated) {
             EnvironmentSampling::Uniform => {
                 let z = 1.0 - 2.0 * u.y;
                 let radius = (1.0 - z * z).max(0.0).sqrt();
@@ -128,19 +144,20 @@ impl EnvironmentLight {
             }
             EnvironmentSampling::Map(distribution) => uv_to_direction(distribution.sample(u).point),
         };
-        let pdf_solid_angle = self.pdf_solid_angle(direction);
+        let pdf_solid_angle = self.pdf_solid_angle(direction, compensated);
         (pdf_solid_angle > 0.0).then(|| LightSample {
             direction,
             distance: f32::INFINITY,
             radiance: self.radiance(direction),
             pdf_solid_angle,
             is_delta: false,
+            point_error: 0.0,
         })
     }
 
     /// Density per steradian: the planar density over (u, v) divided by 2π² sin θ.
-    pub fn pdf_solid_angle(&self, direction: Vec3) -> f32 {
-        match &self.sampling {
+    pub fn pdf_solid_angle(&self, direction: Vec3, compensated: bool) -> f32 {
+        match self.sampling(compensated) {
             EnvironmentSampling::Uniform => 1.0 / (4.0 * PI),
             EnvironmentSampling::Map(distribution) => {
                 let uv = direction_to_uv(direction);

@@ -10,7 +10,7 @@ mod triangle;
 
 pub use environment::{direction_to_uv, uv_to_direction, EnvironmentLight, EnvironmentMap};
 pub use point::PointLight;
-pub use selection::{LightSelection, LightSet, SelectedLight};
+pub use selection::{LightSampler, LightSelection, SelectedLight};
 pub use sphere::SphereLight;
 pub use triangle::{TriangleLight, TriangleSampling};
 
@@ -30,6 +30,16 @@ pub struct LightSample {
     /// Density per steradian of this emitter's sampler; 1 for a delta light.
     pub pdf_solid_angle: f32,
     pub is_delta: bool,
+    /// Bound on the rounding error of the sampled point, so that shadow rays stop short of it.
+    pub point_error: f32,
+}
+
+/// How emitters draw their samples: chosen by the integrator, passed with every call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SamplingMode {
+    pub triangles: TriangleSampling,
+    /// MIS compensation of the environment (Karlík et al. 2019).
+    pub compensated: bool,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -41,37 +51,32 @@ pub enum Emitter {
 }
 
 impl Emitter {
-    pub fn sample(&self, reference: Vec3, u: Vec2, mode: TriangleSampling) -> Option<LightSample> {
+    pub fn sample(&self, reference: Vec3, u: Vec2, mode: SamplingMode) -> Option<LightSample> {
         match self {
-            Emitter::Triangle(light) => light.sample(reference, u, mode),
+            Emitter::Triangle(light) => light.sample(reference, u, mode.triangles),
             Emitter::Sphere(light) => light.sample(reference, u),
             Emitter::Point(light) => light.sample(reference),
-            Emitter::Environment(light) => light.sample(u),
+            Emitter::Environment(light) => light.sample(u, mode.compensated),
         }
     }
 
     /// Density with which `sample` would produce `direction`, which reaches the emitter at
     /// `point` (ignored by the environment, which is reached at infinity).
-    pub fn pdf_solid_angle(
-        &self,
-        reference: Vec3,
-        direction: Vec3,
-        point: Vec3,
-        mode: TriangleSampling,
-    ) -> f32 {
+    pub fn pdf_solid_angle(&self, reference: Vec3, direction: Vec3, point: Vec3, mode: SamplingMode) -> f32 {
         match self {
-            Emitter::Triangle(light) => light.pdf_solid_angle(reference, direction, point, mode),
+            Emitter::Triangle(light) => light.pdf_solid_angle(reference, direction, point, mode.triangles),
             Emitter::Sphere(light) => light.pdf_solid_angle(reference),
             Emitter::Point(_) => 0.0,
-            Emitter::Environment(light) => light.pdf_solid_angle(direction),
+            Emitter::Environment(light) => light.pdf_solid_angle(direction, mode.compensated),
         }
     }
 
-    /// Radiance leaving the emitter toward −`direction` when a ray along `direction` hits it.
-    pub fn radiance(&self, direction: Vec3) -> Rgb {
+    /// Radiance leaving the emitter toward −`direction` when a ray along `direction` hits it
+    /// at `point` (ignored by the environment).
+    pub fn radiance(&self, point: Vec3, direction: Vec3) -> Rgb {
         match self {
             Emitter::Triangle(light) => light.radiance(direction),
-            Emitter::Sphere(light) => light.radiance,
+            Emitter::Sphere(light) => light.radiance(point, direction),
             Emitter::Point(_) => Rgb::ZERO,
             Emitter::Environment(light) => light.radiance(direction),
         }

@@ -26,6 +26,7 @@ impl PointLight {
             radiance: self.intensity / distance2,
             pdf_solid_angle: 1.0,
             is_delta: true,
+            point_error: 0.0,
         })
     }
 

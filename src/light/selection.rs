@@ -1,8 +1,9 @@
-//! The scene's emitters and how one is chosen per light sample (by power or uniformly).
+//! How a light sample picks its emitter (by power or uniformly) and samples it: the light
+//! sampler the integrator builds from the render settings over the scene's emitters.
 
 use glam::{Vec2, Vec3};
 
-use super::{Emitter, LightSample, TriangleSampling};
+use super::{Emitter, LightSample, SamplingMode};
 use crate::sampling::Discrete;
 
 #[derive(
@@ -24,20 +25,14 @@ pub struct SelectedLight {
 }
 
 #[derive(Debug, Clone)]
-pub struct LightSet {
-    pub emitters: Vec<Emitter>,
-    /// Index of the environment among `emitters`, if the scene has one.
-    pub environment: Option<usize>,
+pub struct LightSampler {
+    /// Over the emitters' indices; `None` without emitters.
     selection: Option<Discrete>,
-    pub triangle_sampling: TriangleSampling,
+    pub mode: SamplingMode,
 }
 
-impl LightSet {
-    pub fn new(
-        emitters: Vec<Emitter>,
-        selection: LightSelection,
-        triangle_sampling: TriangleSampling,
-    ) -> Self {
+impl LightSampler {
+    pub fn new(emitters: &[Emitter], selection: LightSelection, mode: SamplingMode) -> Self {
         let weights: Vec<f64> = emitters
             .iter()
             .map(|e| match selection {
@@ -45,28 +40,37 @@ impl LightSet {
                 LightSelection::Uniform => 1.0,
             })
             .collect();
-        LightSet {
-            selection: Discrete::new(&weights),
-            environment: emitters.iter().position(|e| matches!(e, Emitter::Environment(_))),
-            emitters,
-            triangle_sampling,
-        }
+        LightSampler { selection: Discrete::new(&weights), mode }
     }
 
-    pub fn sample(&self, reference: Vec3, u_select: f32, u: Vec2) -> Option<SelectedLight> {
+    /// `emitters` are the ones the sampler was built over.
+    pub fn sample(
+        &self,
+        emitters: &[Emitter],
+        reference: Vec3,
+        u_select: f32,
+        u: Vec2,
+    ) -> Option<SelectedLight> {
         let chosen = self.selection.as_ref()?.sample(u_select);
-        let mut sample = self.emitters[chosen.index].sample(reference, u, self.triangle_sampling)?;
+        let mut sample = emitters[chosen.index].sample(reference, u, self.mode)?;
         // For a delta light (pdf 1) this leaves the discrete probability of choosing it.
         sample.pdf_solid_angle *= chosen.probability;
         Some(SelectedLight { emitter: chosen.index, sample })
     }
 
-    /// p_light of a direction from `reference` that reached `emitter` at `point`.
-    pub fn pdf_solid_angle(&self, emitter: usize, reference: Vec3, direction: Vec3, point: Vec3) -> f32 {
+    /// p_light of a direction from `reference` that reached `emitters[emitter]` at `point`.
+    pub fn pdf_solid_angle(
+        &self,
+        emitters: &[Emitter],
+        emitter: usize,
+        reference: Vec3,
+        direction: Vec3,
+        point: Vec3,
+    ) -> f32 {
         let Some(selection) = &self.selection else {
             return 0.0;
         };
         selection.probability(emitter)
-            * self.emitters[emitter].pdf_solid_angle(reference, direction, point, self.triangle_sampling)
+            * emitters[emitter].pdf_solid_angle(reference, direction, point, self.mode)
     }
 }

@@ -59,7 +59,23 @@ impl SphereLight {
             radiance: self.radiance,
             pdf_solid_angle: 1.0 / (TAU * cone.one_minus_cos_max),
             is_delta: false,
+            point_error: self.point_error(),
         })
+    }
+
+    /// Emission is outward only: a ray from inside the sphere sees none, as light sampling,
+    /// which never samples it from inside, agrees.
+    pub fn radiance(&self, point: Vec3, direction: Vec3) -> Rgb {
+        if direction.dot(point - self.center) < 0.0 {
+            self.radiance
+        } else {
+            Rgb::ZERO
+        }
+    }
+
+    /// Bound on the rounding error of a point on the sphere.
+    fn point_error(&self) -> f32 {
+        crate::scene::offset::gamma(5) * (self.center.abs().max_element() + self.radius)
     }
 
     pub fn pdf_solid_angle(&self, reference: Vec3) -> f32 {

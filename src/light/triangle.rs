@@ -54,6 +54,12 @@ impl TriangleLight {
         }
     }
 
+    /// Bound on the rounding error of a point interpolated from the vertices.
+    fn point_error(&self) -> f32 {
+        let magnitude = self.vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max);
+        crate::scene::offset::gamma(7) * magnitude
+    }
+
     pub fn power(&self) -> f32 {
         std::f32::consts::PI * self.area * luminance(self.radiance)
     }
@@ -100,6 +106,7 @@ impl TriangleLight {
             radiance: self.radiance,
             pdf_solid_angle: distance2 / (self.area * cos_light),
             is_delta: false,
+            point_error: self.point_error(),
         })
     }
 
@@ -121,6 +128,7 @@ impl TriangleLight {
             radiance: self.radiance,
             pdf_solid_angle: (1.0 / spherical.solid_angle) as f32,
             is_delta: false,
+            point_error: self.point_error(),
         })
     }
 

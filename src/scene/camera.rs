@@ -8,12 +8,23 @@ use crate::embree::Ray;
 pub enum CameraError {
     #[error("camera eye and target coincide")]
     EyeAtTarget,
+    #[error("camera up is zero")]
+    UpIsZero,
     #[error("camera up is parallel to the viewing direction")]
     UpParallelToView,
     #[error("camera fov must be in (0, 180) degrees, not {0}")]
     FieldOfView(f32),
     #[error("film size must be positive, not {0} x {1}")]
     FilmSize(u32, u32),
+}
+
+/// `v` / |v|, scaled first so that neither tiny nor huge vectors under- or overflow.
+fn normalize(v: Vec3) -> Option<Vec3> {
+    let largest = v.abs().max_element();
+    if !(largest > 0.0 && largest.is_finite()) {
+        return None;
+    }
+    (v / largest).try_normalize()
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,8 +48,9 @@ impl Camera {
         width: u32,
         height: u32,
     ) -> Result<Self, CameraError> {
-        let forward = (target - eye).try_normalize().ok_or(CameraError::EyeAtTarget)?;
-        let right = forward.cross(up).try_normalize().ok_or(CameraError::UpParallelToView)?;
+        let forward = normalize(target - eye).ok_or(CameraError::EyeAtTarget)?;
+        let up = normalize(up).ok_or(CameraError::UpIsZero)?;
+        let right = normalize(forward.cross(up)).ok_or(CameraError::UpParallelToView)?;
         if !(fov_degrees > 0.0 && fov_degrees < 180.0) {
             return Err(CameraError::FieldOfView(fov_degrees));
         }

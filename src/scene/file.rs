@@ -1,18 +1,17 @@
-//! The TOML scene file, exactly as written: unknown keys are rejected by serde.
+//! The TOML scene file, exactly as written: unknown keys are rejected by serde, and every
+//! value that can be out of range keeps its span, so that its error names its own line.
 
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
 use toml::Spanned;
 
-use crate::integrator::{HeuristicName, Method};
-use crate::light::{LightSelection, TriangleSampling};
+pub use crate::settings::RenderSection;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
     pub camera: Spanned<CameraSection>,
     pub film: Spanned<FilmSection>,
-    #[serde(default)]
-    pub render: RenderSection,
+    pub render: Option<Spanned<RenderSection>>,
     #[serde(default)]
     pub material: Vec<Spanned<MaterialSection>>,
     #[serde(default)]
@@ -22,85 +21,90 @@ pub struct SceneFile {
     pub environment: Option<Spanned<EnvironmentSection>>,
 }
 
+/// Exactly three numbers: `[x, y, z]` or `[r, g, b]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Triple(pub [f32; 3]);
+
+impl<'de> Deserialize<'de> for Triple {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let numbers = Vec::<f32>::deserialize(deserializer)?;
+        <[f32; 3]>::try_from(numbers.as_slice())
+            .map(Triple)
+            .map_err(|_| serde::de::Error::invalid_length(numbers.len(), &"three numbers"))
+    }
+}
+
 /// A lat-long EXR map (`file`) or a constant sky (`radiance`), times `scale`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentSection {
-    pub file: Option<String>,
-    pub radiance: Option<[f32; 3]>,
-    pub scale: Option<f32>,
+    pub file: Option<Spanned<String>>,
+    pub radiance: Option<Spanned<Triple>>,
+    pub scale: Option<Spanned<f32>>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CameraSection {
-    pub eye: [f32; 3],
-    pub target: [f32; 3],
-    #[serde(default = "default_up")]
-    pub up: [f32; 3],
-    pub fov: f32,
-}
-
-fn default_up() -> [f32; 3] {
-    [0.0, 1.0, 0.0]
+    pub eye: Spanned<Triple>,
+    pub target: Spanned<Triple>,
+    pub up: Option<Spanned<Triple>>,
+    pub fov: Spanned<f32>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FilmSection {
-    pub width: u32,
-    pub height: u32,
+    pub width: Spanned<u32>,
+    pub height: Spanned<u32>,
 }
 
-/// Every key optional; the command line overrides them.
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RenderSection {
-    pub spp: Option<u32>,
-    pub light_samples: Option<u32>,
-    pub bsdf_samples: Option<u32>,
-    pub method: Option<Method>,
-    pub heuristic: Option<HeuristicName>,
-    /// β of the power heuristic.
-    pub power: Option<f32>,
-    /// α of the cutoff heuristic.
-    pub cutoff: Option<f32>,
-    pub seed: Option<u64>,
-    pub triangle_sampling: Option<TriangleSampling>,
-    pub light_selection: Option<LightSelection>,
-    /// MIS compensation of the environment's sampling when BSDF sampling is also used.
-    pub compensation: Option<bool>,
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MaterialKind {
+    Diffuse,
+    Ward,
+    Ggx,
 }
 
+/// diffuse: `albedo`; ward: `diffuse`, `specular`, `alpha`; ggx: `reflectance`, `alpha`.
 #[derive(Debug, Deserialize)]
-#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
-pub enum MaterialSection {
-    Diffuse { name: String, albedo: [f32; 3] },
-    Ward { name: String, diffuse: [f32; 3], specular: [f32; 3], alpha: f32 },
-    Ggx { name: String, reflectance: [f32; 3], alpha: f32 },
-}
-
-impl MaterialSection {
-    pub fn name(&self) -> &str {
-        match self {
-            MaterialSection::Diffuse { name, .. }
-            | MaterialSection::Ward { name, .. }
-            | MaterialSection::Ggx { name, .. } => name,
-        }
-    }
+#[serde(deny_unknown_fields)]
+pub struct MaterialSection {
+    pub name: String,
+    #[serde(rename = "type")]
+    pub kind: MaterialKind,
+    pub albedo: Option<Spanned<Triple>>,
+    pub diffuse: Option<Spanned<Triple>>,
+    pub specular: Option<Spanned<Triple>>,
+    pub reflectance: Option<Spanned<Triple>>,
+    pub alpha: Option<Spanned<f32>>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MeshSection {
-    pub file: String,
-    pub material: Option<String>,
-    pub emission: Option<[f32; 3]>,
+    pub file: Spanned<String>,
+    pub material: Option<Spanned<String>>,
+    pub emission: Option<Spanned<Triple>>,
 }
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LightKind {
+    Sphere,
+    Point,
+}
+
+/// sphere: `center`, `radius`, `radiance`; point: `position`, `intensity` (W/sr).
 #[derive(Debug, Deserialize)]
-#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
-pub enum LightSection {
-    Sphere { center: [f32; 3], radius: f32, radiance: [f32; 3] },
-    Point { position: [f32; 3], intensity: [f32; 3] },
+#[serde(deny_unknown_fields)]
+pub struct LightSection {
+    #[serde(rename = "type")]
+    pub kind: LightKind,
+    pub center: Option<Spanned<Triple>>,
+    pub radius: Option<Spanned<f32>>,
+    pub radiance: Option<Spanned<Triple>>,
+    pub position: Option<Spanned<Triple>>,
+    pub intensity: Option<Spanned<Triple>>,
 }

@@ -1,24 +1,34 @@
 //! From a scene file to a render-ready `Scene`: materials, meshes, lights, one Embree scene.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::Vec3;
 use toml::Spanned;
 
 use super::error::{line_of, SceneError};
-use super::file::{EnvironmentSection, LightSection, MaterialSection, MeshSection, RenderSection, SceneFile};
+use super::file::{
+    CameraSection, EnvironmentSection, LightKind, LightSection, MaterialKind, MaterialSection, MeshSection,
+    SceneFile, Triple,
+};
+use super::limits::{self, MIN_SCENE_EXTENT};
 use super::mesh::{load_obj_file, ObjModel};
-use super::{Camera, MeshShape, Scene, Shape, SphereShape};
+use super::{Camera, LoadedScene, MeshShape, Scene, Shape, SphereShape};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::embree::{Device, SceneBuilder, Sphere};
-use crate::light::{
-    Emitter, EnvironmentLight, EnvironmentMap, LightSet, PointLight, SphereLight, TriangleLight,
-};
+use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
 use crate::output::read_exr;
-use crate::settings::RenderSettings;
+use crate::settings::FileSettings;
 
 /// Used by meshes with neither a `material` key nor an MTL material (as pbrt and Mitsuba do).
 const DEFAULT_ALBEDO: f32 = 0.5;
+
+/// Scene files loaded by this process, so that tests can check that a scene is loaded once.
+static LOADS: AtomicUsize = AtomicUsize::new(0);
+
+pub fn scene_loads() -> usize {
+    LOADS.load(Ordering::Relaxed)
+}
 
 /// Collects what the file describes before it goes into Embree.
 struct Loader<'a> {
@@ -40,10 +50,13 @@ struct Environment {
 }
 
 impl Scene {
-    /// Loads a scene file; set keys of `overrides` replace the file's `[render]` values.
-    pub fn load(path: &Path, overrides: &RenderSection) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SceneError::new(path, format!("cannot read the scene file: {e}")))?;
+    /// Loads a scene file: what it renders, and its `[render]` table (checked, not yet applied).
+    pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
+        LOADS.fetch_add(1, Ordering::Relaxed);
+        let bytes = crate::input::read_regular_file(path)
+            .map_err(|m| SceneError::new(path, format!("the scene file {m}")))?;
+        let text =
+            String::from_utf8(bytes).map_err(|_| SceneError::new(path, "the scene file is not UTF-8"))?;
         let file: SceneFile = toml::from_str(&text).map_err(|e| {
             let message = e.message().trim().to_string();
             match e.span() {
@@ -51,6 +64,7 @@ impl Scene {
                 None => SceneError::new(path, message),
             }
         })?;
+        let settings = FileSettings::new(path, &text, file.render.as_ref())?;
         let mut loader = Loader {
             path,
             text: &text,
@@ -67,11 +81,8 @@ impl Scene {
         loader.add_lights(&file.light)?;
         if let Some(section) = &file.environment {
             loader.environment = Some(loader.environment(section)?);
-            let map_file = section.get_ref().file.as_ref();
-            loader.inputs.extend(map_file.map(|f| path.parent().unwrap_or(Path::new(".")).join(f)));
         }
-        let render = file.render.overridden_by(overrides);
-        loader.finish(camera, render)
+        Ok(LoadedScene { scene: loader.finish(camera)?, settings })
     }
 }
 
@@ -80,46 +91,92 @@ impl Loader<'_> {
         SceneError::at_line(self.path, line_of(self.text, span.start), message)
     }
 
+    fn line_error(&self, span: std::ops::Range<usize>) -> impl Fn(String) -> SceneError + '_ {
+        move |message| self.error_at(span.clone(), message)
+    }
+
     fn camera(&self, file: &SceneFile) -> Result<Camera, SceneError> {
-        let c = file.camera.get_ref();
         let film = file.film.get_ref();
+        let (width, height) = (*film.width.get_ref(), *film.height.get_ref());
         // The film keeps two f64 RGB sums per pixel: 48 bytes, so 2^26 pixels take 3 GiB.
-        if film.width > 1 << 15 || film.height > 1 << 15 || film.width as u64 * film.height as u64 > 1 << 26 {
-            return Err(
-                self.error_at(file.film.span(), "the film is limited to 32768 pixels a side and 2^26 in all")
-            );
+        if width > 1 << 15 || height > 1 << 15 || width as u64 * height as u64 > 1 << 26 {
+            let span =
+                if width > 1 << 15 || height <= 1 << 15 { film.width.span() } else { film.height.span() };
+            return Err(self.error_at(span, "the film is limited to 32768 pixels a side and 2^26 in all"));
         }
-        let [eye, target, up] = [c.eye, c.target, c.up].map(Vec3::from_array);
-        Camera::new(eye, target, up, c.fov, film.width, film.height).map_err(|e| {
-            let span = if matches!(e, super::CameraError::FilmSize(..)) {
-                file.film.span()
-            } else {
-                file.camera.span()
+        let c: &CameraSection = file.camera.get_ref();
+        let point = |value: &Spanned<Triple>, what: &str| {
+            limits::point(value.get_ref().0, what).map_err(self.line_error(value.span()))
+        };
+        let (eye, target) = (point(&c.eye, "eye")?, point(&c.target, "target")?);
+        let up = c.up.as_ref().map(|up| point(up, "up")).transpose()?.unwrap_or(Vec3::Y);
+        Camera::new(eye, target, up, *c.fov.get_ref(), width, height).map_err(|e| {
+            let span = match e {
+                super::CameraError::EyeAtTarget => c.target.span(),
+                super::CameraError::UpParallelToView | super::CameraError::UpIsZero => {
+                    c.up.as_ref().map_or(file.camera.span(), |up| up.span())
+                }
+                super::CameraError::FieldOfView(_) => c.fov.span(),
+                super::CameraError::FilmSize(..) => {
+                    if width == 0 {
+                        film.width.span()
+                    } else {
+                        film.height.span()
+                    }
+                }
             };
             self.error_at(span, e.to_string())
         })
     }
 
     fn add_material(&mut self, section: &Spanned<MaterialSection>) -> Result<(), SceneError> {
-        let at = |message: String| self.error_at(section.span(), message);
-        let material = section.get_ref();
-        let name = material.name().to_string();
+        let m = section.get_ref();
+        let name = m.name.clone();
         if self.material_names.contains(&name) {
-            return Err(at(format!("material {name:?} is defined twice")));
+            return Err(self.error_at(section.span(), format!("material {name:?} is defined twice")));
         }
-        let built = match material {
-            MaterialSection::Diffuse { albedo, .. } => {
-                Material::Diffuse(Diffuse { albedo: color(albedo, "albedo").map_err(at)? })
+        let kind = format!("{:?}", m.kind).to_lowercase();
+        let keys = [
+            ("albedo", m.albedo.as_ref().map(Spanned::span)),
+            ("diffuse", m.diffuse.as_ref().map(Spanned::span)),
+            ("specular", m.specular.as_ref().map(Spanned::span)),
+            ("reflectance", m.reflectance.as_ref().map(Spanned::span)),
+            ("alpha", m.alpha.as_ref().map(Spanned::span)),
+        ];
+        let needed: &[&str] = match m.kind {
+            MaterialKind::Diffuse => &["albedo"],
+            MaterialKind::Ward => &["diffuse", "specular", "alpha"],
+            MaterialKind::Ggx => &["reflectance", "alpha"],
+        };
+        for (key, span) in keys {
+            match (needed.contains(&key), span) {
+                (true, None) => {
+                    return Err(self.error_at(section.span(), format!("a {kind} material needs `{key}`")))
+                }
+                (false, Some(span)) => {
+                    return Err(self.error_at(span, format!("`{key}` is not a key of a {kind} material")))
+                }
+                _ => {}
             }
-            MaterialSection::Ward { diffuse, specular, alpha, .. } => Material::Ward(Ward {
-                diffuse: color(diffuse, "diffuse").map_err(at)?,
-                specular: color(specular, "specular").map_err(at)?,
-                alpha: roughness(*alpha).map_err(at)?,
+        }
+        let color = |value: &Option<Spanned<Triple>>, what: &str| match value {
+            Some(v) => limits::color(v.get_ref().0, what).map_err(self.line_error(v.span())),
+            None => Ok(Vec3::ZERO),
+        };
+        let alpha = || match &m.alpha {
+            Some(a) => limits::roughness(*a.get_ref()).map_err(self.line_error(a.span())),
+            None => Ok(1.0),
+        };
+        let built = match m.kind {
+            MaterialKind::Diffuse => Material::Diffuse(Diffuse { albedo: color(&m.albedo, "albedo")? }),
+            MaterialKind::Ward => Material::Ward(Ward {
+                diffuse: color(&m.diffuse, "diffuse")?,
+                specular: color(&m.specular, "specular")?,
+                alpha: alpha()?,
             }),
-            MaterialSection::Ggx { reflectance, alpha, .. } => Material::Ggx(Ggx {
-                reflectance: color(reflectance, "reflectance").map_err(at)?,
-                alpha: roughness(*alpha).map_err(at)?,
-            }),
+            MaterialKind::Ggx => {
+                Material::Ggx(Ggx { reflectance: color(&m.reflectance, "reflectance")?, alpha: alpha()? })
+            }
         };
         self.material_names.push(name);
         self.materials.push(built);
@@ -127,19 +184,20 @@ impl Loader<'_> {
     }
 
     fn add_mesh(&mut self, section: &Spanned<MeshSection>) -> Result<(), SceneError> {
-        let at = |message: String| self.error_at(section.span(), message);
         let mesh = section.get_ref();
         let override_material = match &mesh.material {
-            Some(name) => Some(
-                self.material_names
-                    .iter()
-                    .position(|n| n == name)
-                    .ok_or_else(|| at(format!("material {name:?} does not exist")))?,
-            ),
+            Some(name) => {
+                Some(self.material_names.iter().position(|n| n == name.get_ref()).ok_or_else(|| {
+                    self.error_at(name.span(), format!("material {:?} does not exist", name.get_ref()))
+                })?)
+            }
             None => None,
         };
-        let emission = mesh.emission.as_ref().map(|e| color(e, "emission")).transpose().map_err(at)?;
-        let obj_path = self.path.parent().unwrap_or(Path::new(".")).join(&mesh.file);
+        let emission = match &mesh.emission {
+            Some(e) => Some(limits::color(e.get_ref().0, "emission").map_err(self.line_error(e.span()))?),
+            None => None,
+        };
+        let obj_path = self.relative(mesh.file.get_ref());
         self.inputs.push(obj_path.clone());
         let obj = load_obj_file(&obj_path)?;
         let mtl_base = self.materials.len();
@@ -180,13 +238,10 @@ impl Loader<'_> {
             Some(radiance) if radiance.max_element() > 0.0 => {
                 let first = self.emitters.len();
                 for index in 0..model.mesh.triangles.len() {
-                    let light =
-                        TriangleLight::new(model.mesh.triangle(index), radiance).ok_or_else(|| {
-                            SceneError::new(
-                                obj_path,
-                                format!("emissive triangle {index} of object {:?} has zero area", model.name),
-                            )
-                        })?;
+                    let vertices = model.mesh.triangle(index);
+                    let light = TriangleLight::new(vertices, radiance).ok_or_else(|| {
+                        SceneError::new(obj_path, zero_area_message(index, &model.name, vertices))
+                    })?;
                     self.emitters.push(Emitter::Triangle(light));
                 }
                 Some(first)
@@ -201,50 +256,117 @@ impl Loader<'_> {
     fn add_lights(&mut self, lights: &[Spanned<LightSection>]) -> Result<(), SceneError> {
         let first_emitter = self.emitters.len();
         let mut spheres = Vec::new();
-        for section in lights {
-            if let LightSection::Sphere { center, radius, radiance } = section.get_ref() {
-                let light =
-                    sphere_light(center, *radius, radiance).map_err(|m| self.error_at(section.span(), m))?;
-                spheres.push(Sphere { center: light.center, radius: light.radius });
-                self.emitters.push(Emitter::Sphere(light));
-            }
+        for section in lights.iter().filter(|l| l.get_ref().kind == LightKind::Sphere) {
+            let light = self.sphere_light(section)?;
+            spheres.push(Sphere { center: light.center, radius: light.radius });
+            self.emitters.push(Emitter::Sphere(light));
         }
         if !spheres.is_empty() {
             self.shapes.push(Shape::Spheres(SphereShape { spheres, first_emitter }));
         }
-        for section in lights {
-            if let LightSection::Point { position, intensity } = section.get_ref() {
-                let light = point_light(position, intensity).map_err(|m| self.error_at(section.span(), m))?;
-                self.emitters.push(Emitter::Point(light));
-            }
+        for section in lights.iter().filter(|l| l.get_ref().kind == LightKind::Point) {
+            let light = self.point_light(section)?;
+            self.emitters.push(Emitter::Point(light));
         }
         Ok(())
     }
 
-    fn environment(&self, section: &Spanned<EnvironmentSection>) -> Result<Environment, SceneError> {
-        let at = |message: String| self.error_at(section.span(), message);
+    /// The value of a key its light kind needs, with its span; keys of the other kind are errors.
+    fn light_keys<'s>(
+        &self,
+        section: &'s Spanned<LightSection>,
+    ) -> Result<[Option<&'s Spanned<Triple>>; 4], SceneError> {
+        let l = section.get_ref();
+        let (kind, foreign) = match l.kind {
+            LightKind::Sphere => ("sphere", [("position", &l.position), ("intensity", &l.intensity)]),
+            LightKind::Point => ("point", [("center", &l.center), ("radiance", &l.radiance)]),
+        };
+        if let Some((key, Some(value))) = foreign.iter().find(|(_, v)| v.is_some()) {
+            return Err(self.error_at(value.span(), format!("`{key}` is not a key of a {kind} light")));
+        }
+        if let (LightKind::Point, Some(radius)) = (l.kind, &l.radius) {
+            return Err(self.error_at(radius.span(), "`radius` is not a key of a point light"));
+        }
+        Ok([l.center.as_ref(), l.radiance.as_ref(), l.position.as_ref(), l.intensity.as_ref()])
+    }
+
+    fn required<'s, T>(
+        &self,
+        section: &Spanned<LightSection>,
+        value: Option<&'s T>,
+        key: &str,
+    ) -> Result<&'s T, SceneError> {
+        let kind = format!("{:?}", section.get_ref().kind).to_lowercase();
+        value.ok_or_else(|| self.error_at(section.span(), format!("a {kind} light needs `{key}`")))
+    }
+
+    fn sphere_light(&self, section: &Spanned<LightSection>) -> Result<SphereLight, SceneError> {
+        let [center, radiance, ..] = self.light_keys(section)?;
+        let (center, radiance) =
+            (self.required(section, center, "center")?, self.required(section, radiance, "radiance")?);
+        let radius = self.required(section, section.get_ref().radius.as_ref(), "radius")?;
+        Ok(SphereLight {
+            center: limits::point(center.get_ref().0, "center").map_err(self.line_error(center.span()))?,
+            radius: limits::radius(*radius.get_ref()).map_err(self.line_error(radius.span()))?,
+            radiance: limits::color(radiance.get_ref().0, "radiance")
+                .map_err(self.line_error(radiance.span()))?,
+        })
+    }
+
+    fn point_light(&self, section: &Spanned<LightSection>) -> Result<PointLight, SceneError> {
+        let [_, _, position, intensity] = self.light_keys(section)?;
+        let position = self.required(section, position, "position")?;
+        let intensity = self.required(section, intensity, "intensity")?;
+        Ok(PointLight {
+            position: limits::point(position.get_ref().0, "position")
+                .map_err(self.line_error(position.span()))?,
+            intensity: limits::color(intensity.get_ref().0, "intensity")
+                .map_err(self.line_error(intensity.span()))?,
+        })
+    }
+
+    /// A path of the scene file, relative to its folder.
+    fn relative(&self, file: &str) -> std::path::PathBuf {
+        self.path.parent().unwrap_or(Path::new(".")).join(file)
+    }
+
+    fn environment(&mut self, section: &Spanned<EnvironmentSection>) -> Result<Environment, SceneError> {
         let env = section.get_ref();
         let map = match (&env.file, &env.radiance) {
             (Some(file), None) => {
-                let path = self.path.parent().unwrap_or(Path::new(".")).join(file);
+                let path = self.relative(file.get_ref());
+                self.inputs.push(path.clone());
                 let (width, height, texels) = read_exr(&path).map_err(|m| SceneError::new(&path, m))?;
                 EnvironmentMap::from_texels(width as usize, height as usize, texels)
                     .map_err(|m| SceneError::new(&path, m))?
             }
-            (None, Some(radiance)) => EnvironmentMap::constant(color(radiance, "radiance").map_err(at)?),
-            _ => return Err(at("[environment] needs exactly one of `file` and `radiance`".into())),
+            (None, Some(radiance)) => EnvironmentMap::constant(
+                limits::color(radiance.get_ref().0, "radiance").map_err(self.line_error(radiance.span()))?,
+            ),
+            _ => {
+                let message = "[environment] needs exactly one of `file` and `radiance`";
+                return Err(self.error_at(section.span(), message));
+            }
         };
-        let scale = env.scale.unwrap_or(1.0);
-        if !(scale.is_finite() && scale >= 0.0) {
-            return Err(at(format!("scale must be finite and non-negative, not {scale}")));
-        }
+        let scale = match &env.scale {
+            Some(scale) if !(0.0..=limits::MAX_RADIANCE).contains(scale.get_ref()) => {
+                let message =
+                    format!("scale must be in [0, {:e}], not {}", limits::MAX_RADIANCE, scale.get_ref());
+                return Err(self.error_at(scale.span(), message));
+            }
+            Some(scale) => *scale.get_ref(),
+            None => 1.0,
+        };
         Ok(Environment { map, scale })
     }
 
-    fn finish(mut self, camera: Camera, render: RenderSection) -> Result<Scene, SceneError> {
+    fn finish(mut self, camera: Camera) -> Result<Scene, SceneError> {
         let embree_error = |e: crate::embree::EmbreeError| {
             SceneError::new(self.path, format!("cannot build the Embree scene: {e}"))
         };
+        if self.shapes.is_empty() {
+            return Err(SceneError::new(self.path, "the scene has no geometry"));
+        }
         let device = Device::new().map_err(embree_error)?;
         let mut builder = SceneBuilder::new(&device).map_err(embree_error)?;
         let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
@@ -253,8 +375,9 @@ impl Loader<'_> {
             match shape {
                 Shape::Mesh(m) => {
                     builder.add_triangle_mesh(&m.mesh.positions, &m.mesh.triangles).map_err(embree_error)?;
-                    let (lo, hi) = m.mesh.bounds().expect("meshes with triangles have vertices");
-                    bounds = (bounds.0.min(lo), bounds.1.max(hi));
+                    if let Some((lo, hi)) = m.mesh.bounds() {
+                        bounds = (bounds.0.min(lo), bounds.1.max(hi));
+                    }
                     triangle_count += m.mesh.triangles.len();
                 }
                 Shape::Spheres(s) => {
@@ -268,65 +391,38 @@ impl Loader<'_> {
                 }
             }
         }
-        if self.shapes.is_empty() {
-            return Err(SceneError::new(self.path, "the scene has no geometry"));
+        let extent = (bounds.1 - bounds.0).max_element();
+        if extent.is_nan() || extent < MIN_SCENE_EXTENT {
+            let message = format!("the scene is {extent:e} across, below {MIN_SCENE_EXTENT:e}: scale it up");
+            return Err(SceneError::new(self.path, message));
         }
         let accel = builder.commit().map_err(embree_error)?;
-        let settings = RenderSettings::from_section(&render).map_err(|m| SceneError::new(self.path, m))?;
         if let Some(env) = self.environment.take() {
             let scene_radius = 0.5 * (bounds.1 - bounds.0).length();
-            let light = EnvironmentLight::new(env.map, env.scale, settings.compensation, scene_radius);
-            self.emitters.push(Emitter::Environment(light));
+            self.emitters.push(Emitter::Environment(EnvironmentLight::new(env.map, env.scale, scene_radius)));
         }
-        let lights = LightSet::new(self.emitters, settings.light_selection, settings.triangle_sampling);
         Ok(Scene {
             path: self.path.to_path_buf(),
             camera,
-            settings,
             materials: self.materials,
             shapes: self.shapes,
-            lights,
+            environment: self.emitters.iter().position(|e| matches!(e, Emitter::Environment(_))),
+            emitters: self.emitters,
             accel,
-            extent: (bounds.1 - bounds.0).max_element(),
             triangle_count,
             inputs: self.inputs,
         })
     }
 }
 
-fn sphere_light(center: &[f32; 3], radius: f32, radiance: &[f32; 3]) -> Result<SphereLight, String> {
-    let center = Vec3::from_array(*center);
-    if !(radius.is_finite() && radius > 0.0 && center.is_finite()) {
-        return Err(format!("sphere light radius must be positive and finite, not {radius}"));
-    }
-    let radiance = color(radiance, "radiance")?;
-    Ok(SphereLight { center, radius, radiance })
-}
-
-fn point_light(position: &[f32; 3], intensity: &[f32; 3]) -> Result<PointLight, String> {
-    let position = Vec3::from_array(*position);
-    if !position.is_finite() {
-        return Err("point light position must be finite".into());
-    }
-    let intensity = color(intensity, "intensity")?;
-    Ok(PointLight { position, intensity })
-}
-
-/// A non-negative, finite RGB triple.
-fn color(value: &[f32; 3], what: &str) -> Result<Vec3, String> {
-    let v = Vec3::from_array(*value);
-    if v.is_finite() && v.min_element() >= 0.0 {
-        Ok(v)
+/// Zero area, or an area too small for f32 (a scene scaled far down).
+fn zero_area_message(index: usize, object: &str, [a, b, c]: [Vec3; 3]) -> String {
+    let [a, b, c] = [a, b, c].map(|p| p.as_dvec3());
+    let size = (b - a).abs().max((c - a).abs()).max_element();
+    if (b - a).cross(c - a).length() > 0.0 {
+        format!("emissive triangle {index} of object {object:?} is {size:e} across, too small for its area to be represented")
     } else {
-        Err(format!("{what} must be finite and non-negative, not {value:?}"))
-    }
-}
-
-fn roughness(alpha: f32) -> Result<f32, String> {
-    if alpha.is_finite() && alpha > 0.0 && alpha <= 1.0 {
-        Ok(alpha)
-    } else {
-        Err(format!("alpha must be in (0, 1], not {alpha}"))
+        format!("emissive triangle {index} of object {object:?} has zero area")
     }
 }
 

@@ -4,6 +4,9 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
+use super::obj_check::{check_mtl, check_obj};
+use crate::input::read_regular_file;
+
 /// Positions and counter-clockwise triangles, with optional per-vertex shading normals.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TriangleMesh {
@@ -64,24 +67,44 @@ pub struct ObjFile {
     pub materials: Vec<tobj::Material>,
 }
 
-/// Loads every object of an OBJ file (polygons triangulated) with its MTL materials.
+/// Loads every object of an OBJ file (polygons triangulated) with its MTL materials. Both
+/// are checked line by line first, so that a bad value is reported with its file and line.
 pub fn load_obj_file(path: &Path) -> Result<ObjFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
+    let bytes = read_regular_file(path).map_err(|m| error(None, m))?;
+    check_obj(&bytes).map_err(|bad| error(Some(bad.line), bad.message))?;
+    // Bytes that are not UTF-8 (a Latin-1 comment, say) become U+FFFD; the data lines were checked.
+    let text = String::from_utf8_lossy(&bytes);
     let options =
         tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
-    let (models, materials) = tobj::load_obj(path, &options).map_err(|e| {
-        let text = std::fs::read_to_string(path).unwrap_or_default();
-        match first_bad_face(&text) {
-            Some(bad) => error(Some(bad.line), format!("bad face: {}", bad.reason)),
-            None => error(None, format!("cannot load OBJ: {e}")),
-        }
-    })?;
+    let mtl_error = std::cell::RefCell::new(None);
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let load_mtl = |name: &Path| {
+        load_mtl_file(&folder.join(name)).unwrap_or_else(|e| {
+            mtl_error.borrow_mut().get_or_insert(e);
+            Err(tobj::LoadError::OpenFileFailed)
+        })
+    };
+    let (models, materials) = tobj::load_obj_buf(&mut text.as_bytes(), &options, load_mtl)
+        .map_err(|e| error(None, format!("cannot load OBJ: {e}")))?;
+    if let Some(e) = mtl_error.into_inner() {
+        return Err(e);
+    }
     let materials = materials.map_err(|e| error(None, format!("cannot load its MTL: {e}")))?;
     let models: Vec<ObjModel> = models.into_iter().map(obj_model).collect();
     if models.iter().all(|m| m.mesh.triangles.is_empty()) {
         return Err(error(None, "the OBJ file has no faces".into()));
     }
     Ok(ObjFile { models, materials })
+}
+
+/// The MTL file checked, then tobj's reading of it.
+fn load_mtl_file(path: &Path) -> Result<tobj::MTLLoadResult, MeshError> {
+    let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
+    let bytes = read_regular_file(path).map_err(|m| error(None, m))?;
+    check_mtl(&bytes).map_err(|bad| error(Some(bad.line), bad.message))?;
+    let text = String::from_utf8_lossy(&bytes);
+    Ok(tobj::load_mtl_buf(&mut text.as_bytes()))
 }
 
 fn obj_model(model: tobj::Model) -> ObjModel {
@@ -105,40 +128,6 @@ pub fn load_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
     Ok(TriangleMesh::merged(file.models.iter().map(|m| &m.mesh)))
 }
 
-/// A face line that tobj cannot use, found again to name its line.
-struct BadFace {
-    line: usize,
-    reason: String,
-}
-
-fn first_bad_face(text: &str) -> Option<BadFace> {
-    let mut vertices = 0i64;
-    for (number, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => vertices += 1,
-            Some("f") => {
-                let corners: Vec<&str> = words.collect();
-                let bad = |reason: String| Some(BadFace { line: number + 1, reason });
-                if corners.len() < 3 {
-                    return bad(format!("{} corners, a face needs 3", corners.len()));
-                }
-                for corner in corners {
-                    let index = corner.split('/').next().unwrap_or("");
-                    match index.parse::<i64>() {
-                        Ok(i) if i > 0 && i <= vertices => {}
-                        Ok(i) if i < 0 && -i <= vertices => {}
-                        Ok(i) => return bad(format!("vertex {i} does not exist ({vertices} so far)")),
-                        Err(_) => return bad(format!("{corner:?} is not a vertex index")),
-                    }
-                }
-            }
-            _ => {}
-        }
-    }
-    None
-}
-
 /// Writes `mesh` as OBJ; a failed write leaves no partial file.
 pub fn save_obj(mesh: &TriangleMesh, path: &Path) -> std::io::Result<()> {
     use std::io::Write;
@@ -149,7 +138,10 @@ pub fn save_obj(mesh: &TriangleMesh, path: &Path) -> std::io::Result<()> {
         for n in mesh.normals.iter().flatten() {
             writeln!(out, "vn {} {} {}", n.x, n.y, n.z)?;
         }
-        for t in &mesh.triangles {
+        for (index, t) in mesh.triangles.iter().enumerate() {
+            if index % 4096 == 0 && crate::interrupt::requested() {
+                return Err(crate::interrupt::interrupted());
+            }
             let [a, b, c] = t.map(|i| i + 1);
             match mesh.normals {
                 Some(_) => writeln!(out, "f {a}//{a} {b}//{b} {c}//{c}")?,

@@ -3,8 +3,11 @@
 pub mod camera;
 mod error;
 pub mod file;
+pub mod limits;
 mod load;
 pub mod mesh;
+mod obj_check;
+pub mod offset;
 pub mod sphere_mesh;
 mod surface;
 pub mod terrain;
@@ -13,13 +16,14 @@ use std::path::PathBuf;
 
 pub use camera::{Camera, CameraError};
 pub use error::SceneError;
+pub use load::scene_loads;
 pub use mesh::{load_obj, MeshError, TriangleMesh};
 pub use surface::{EmitterHit, SurfacePoint};
 
 use crate::bsdf::Material;
 use crate::embree::{self, Sphere};
-use crate::light::LightSet;
-use crate::settings::RenderSettings;
+use crate::light::Emitter;
+use crate::settings::FileSettings;
 
 /// A triangle mesh with one material; emissive meshes know their first emitter index.
 #[derive(Debug, Clone)]
@@ -44,20 +48,26 @@ pub enum Shape {
     Spheres(SphereShape),
 }
 
+/// What is rendered: geometry, materials, emitters and camera. How it is rendered is the
+/// integrator's, built from the render settings.
 pub struct Scene {
     pub path: PathBuf,
     pub camera: Camera,
-    /// The file's `[render]` values, overridden by the command line, with defaults filled in.
-    pub settings: RenderSettings,
     pub materials: Vec<Material>,
     pub shapes: Vec<Shape>,
-    pub lights: LightSet,
+    pub emitters: Vec<Emitter>,
+    /// Index of the environment among `emitters`, if the scene has one.
+    pub environment: Option<usize>,
     pub accel: embree::Scene,
-    /// Largest side of the scene's bounding box.
-    pub extent: f32,
     pub triangle_count: usize,
     /// The files the scene was made from: the scene file, its OBJ files and its map.
     pub inputs: Vec<PathBuf>,
+}
+
+/// A scene file's contents: the scene, and its `[render]` table for the integrator.
+pub struct LoadedScene {
+    pub scene: Scene,
+    pub settings: FileSettings,
 }
 
 impl Scene {

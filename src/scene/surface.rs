@@ -2,6 +2,7 @@
 
 use glam::Vec3;
 
+use super::offset::{offset_origin, sphere_point_error, triangle_point_error};
 use super::{Scene, Shape};
 use crate::embree::{Hit, Ray};
 use crate::frame::Frame;
@@ -12,6 +13,8 @@ pub struct SurfacePoint {
     pub position: Vec3,
     /// Unit geometric normal (front side for emitters, as wound).
     pub geometric_normal: Vec3,
+    /// Bound on the rounding error of `position`, per coordinate.
+    pub error: Vec3,
     /// Shading frame; its normal is on the same side as the geometric normal.
     pub shading: Frame,
     pub material: Option<usize>,
@@ -32,26 +35,30 @@ impl Scene {
             Shape::Mesh(shape) => shape.first_emitter? + hit.primitive as usize,
             Shape::Spheres(shape) => shape.first_emitter + hit.primitive as usize,
         };
-        Some(EmitterHit { emitter, position: self.hit_position(ray, hit) })
+        Some(EmitterHit { emitter, position: self.hit_position(ray, hit).0 })
     }
 
-    /// Where `hit` lies: from the barycentrics on triangles (accurate to the vertices'
-    /// precision, unlike ray.at(t)), projected onto the surface on spheres.
-    fn hit_position(&self, ray: &Ray, hit: &Hit) -> Vec3 {
+    /// Where `hit` lies, and the bound on its error: from the barycentrics on triangles
+    /// (accurate to the vertices' precision, unlike ray.at(t)), projected onto spheres.
+    fn hit_position(&self, ray: &Ray, hit: &Hit) -> (Vec3, Vec3) {
         match &self.shapes[hit.geometry.0 as usize] {
             Shape::Mesh(shape) => {
-                let [p0, p1, p2] = shape.mesh.triangle(hit.primitive as usize);
-                (1.0 - hit.u - hit.v) * p0 + hit.u * p1 + hit.v * p2
+                let vertices = shape.mesh.triangle(hit.primitive as usize);
+                let barycentrics = [1.0 - hit.u - hit.v, hit.u, hit.v];
+                let [p0, p1, p2] = vertices;
+                let position = barycentrics[0] * p0 + barycentrics[1] * p1 + barycentrics[2] * p2;
+                (position, triangle_point_error(vertices, barycentrics))
             }
             Shape::Spheres(shape) => {
                 let sphere = shape.spheres[hit.primitive as usize];
-                sphere.center + sphere.radius * (ray.at(hit.t) - sphere.center).normalize()
+                let position = sphere.center + sphere.radius * (ray.at(hit.t) - sphere.center).normalize();
+                (position, sphere_point_error(position))
             }
         }
     }
 
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
-        let position = self.hit_position(ray, hit);
+        let (position, error) = self.hit_position(ray, hit);
         match &self.shapes[hit.geometry.0 as usize] {
             Shape::Mesh(shape) => {
                 let triangle = hit.primitive as usize;
@@ -69,6 +76,7 @@ impl Scene {
                 SurfacePoint {
                     position,
                     geometric_normal,
+                    error,
                     shading: Frame::from_normal(shading_normal),
                     material: Some(shape.material),
                     emitter: shape.first_emitter.map(|first| first + triangle),
@@ -79,6 +87,7 @@ impl Scene {
                 SurfacePoint {
                     position,
                     geometric_normal: normal,
+                    error,
                     shading: Frame::from_normal(normal),
                     material: None,
                     emitter: Some(shape.first_emitter + hit.primitive as usize),
@@ -89,31 +98,23 @@ impl Scene {
 
     /// A ray origin just off `point` on the side `direction` points to.
     pub fn spawn_origin(&self, point: &SurfacePoint, direction: Vec3) -> Vec3 {
-        let side = point.geometric_normal.dot(direction).signum();
-        point.position + (self.offset_distance(point.position) * side) * point.geometric_normal
+        offset_origin(point.position, point.error, point.geometric_normal, direction)
     }
 
-    /// A shadow ray from `origin` along `direction`, ending just before the light at
-    /// `distance` (an infinite distance reaches the environment).
-    pub fn shadow_ray(&self, origin: Vec3, direction: Vec3, distance: f32) -> Ray {
+    /// A shadow ray from `origin` along `direction`, ending short of the light at `distance`
+    /// by its point's error bound (`target_error`) and a 10⁻⁴ share of the distance (an
+    /// infinite distance reaches the environment).
+    pub fn shadow_ray(&self, origin: Vec3, direction: Vec3, distance: f32, target_error: f32) -> Ray {
         if distance.is_infinite() {
             return Ray::new(origin, direction);
         }
-        let target = origin + distance * direction;
-        let short_of_target = self.offset_distance(target) + 1e-4 * distance;
+        let short_of_target = 2.0 * target_error + 1e-4 * distance;
         Ray::segment(origin, direction, 0.0, distance - short_of_target)
     }
 
     /// Radiance from the environment seen along `direction` (zero without one).
     pub fn environment_radiance(&self, direction: Vec3) -> crate::color::Rgb {
-        self.lights
-            .environment
-            .map_or(crate::color::Rgb::ZERO, |env| self.lights.emitters[env].radiance(direction))
-    }
-
-    /// How far rays keep from surfaces near `p`: a few hundred ulps of its coordinates (and
-    /// of the scene's size), so that scenes far from the origin and of any size work alike.
-    fn offset_distance(&self, p: Vec3) -> f32 {
-        2e-6 * p.abs().max_element().max(1e-1 * self.extent)
+        self.environment
+            .map_or(crate::color::Rgb::ZERO, |env| self.emitters[env].radiance(Vec3::INFINITY, direction))
     }
 }

@@ -44,10 +44,10 @@ fn each_kind_of_bad_scene_names_its_file_and_line() {
         (
             "zero-radius",
             format!("{GOOD_HEADER}\n[[mesh]]\nfile = \"tri.obj\"\n\n[[light]]\ntype = \"sphere\"\ncenter = [0.0, 1.0, 0.0]\nradius = 0.0\nradiance = [1.0, 1.0, 1.0]\n"),
-            ":13:",
+            ":16:",
         ),
-        ("fov", GOOD_HEADER.replace("fov = 40.0", "fov = 0.0"), ":1:"),
-        ("huge-film", GOOD_HEADER.replace("width = 8\nheight = 8", "width = 20000\nheight = 20000"), ":6:"),
+        ("fov", GOOD_HEADER.replace("fov = 40.0", "fov = 0.0"), ":4:"),
+        ("huge-film", GOOD_HEADER.replace("width = 8\nheight = 8", "width = 20000\nheight = 20000"), ":7:"),
     ];
     for (name, text, expected) in cases {
         let path = write(&dir, &format!("{name}.toml"), &text);

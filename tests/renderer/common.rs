@@ -3,9 +3,10 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
+use veach::integrator::Integrator;
 use veach::render::{render, RenderControl, RenderResult};
-use veach::scene::file::RenderSection;
-use veach::scene::Scene;
+use veach::scene::{LoadedScene, Scene};
+use veach::settings::RenderSection;
 
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("veach-test-{}-{name}", std::process::id()));
@@ -42,9 +43,16 @@ pub fn bundled_scene(name: &str, dir: &Path, width: u32, height: u32) -> PathBuf
 }
 
 pub fn render_with(path: &Path, overrides: &RenderSection, threads: usize) -> RenderResult {
-    let scene = Scene::load(path, overrides).unwrap_or_else(|e| panic!("{e}"));
+    let loaded = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+    render_loaded(&loaded, overrides, threads)
+}
+
+/// Renders a scene loaded once with the file's settings overridden by `overrides`.
+pub fn render_loaded(loaded: &LoadedScene, overrides: &RenderSection, threads: usize) -> RenderResult {
+    let settings = loaded.settings.resolve(overrides).unwrap_or_else(|e| panic!("{e}"));
+    let integrator = Integrator::new(&loaded.scene, settings);
     let control = RenderControl { threads, ..Default::default() };
-    render(&scene, &scene.settings, &control).unwrap()
+    render(&loaded.scene, &integrator, &control).unwrap()
 }
 
 /// A pixel's mean and the standard error of that mean, per channel.

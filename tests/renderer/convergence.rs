@@ -9,7 +9,7 @@ use veach::render::RenderResult;
 use veach::scene::file::RenderSection;
 use veach::scene::Scene;
 
-use crate::common::{assert_all_finite, bundled_scene, render_with, scratch};
+use crate::common::{assert_all_finite, bundled_scene, render_loaded, scratch};
 
 const BLOCK: u32 = 8;
 
@@ -54,7 +54,8 @@ fn sees_sharp_ward(scene: &Scene, x: u32, y: u32, alpha: f32) -> bool {
 fn every_method_converges(scene_name: &str, width: u32, height: u32, light_blind_alpha: f32) {
     let dir = scratch(&format!("converge-{scene_name}"));
     let path = bundled_scene(scene_name, &dir, width, height);
-    let scene = Scene::load(&path, &RenderSection::default()).unwrap();
+    let loaded = Scene::load(&path).unwrap();
+    let scene = &loaded.scene;
     let render = |method, heuristic, seed, spp, compensation| {
         let overrides = RenderSection {
             method: Some(method),
@@ -64,7 +65,7 @@ fn every_method_converges(scene_name: &str, width: u32, height: u32, light_blind
             compensation: Some(compensation),
             ..Default::default()
         };
-        let result = render_with(&path, &overrides, 2);
+        let result = render_loaded(&loaded, &overrides, 2);
         assert_all_finite(&result, &format!("{method:?} {heuristic:?}"));
         result
     };
@@ -83,7 +84,7 @@ fn every_method_converges(scene_name: &str, width: u32, height: u32, light_blind
         (Method::Mis, Some(HeuristicName::Power), 256, false),
     ];
     for (seed, (method, heuristic, spp, compensation)) in others.into_iter().enumerate() {
-        let counted = |x, y| method != Method::Light || !sees_sharp_ward(&scene, x, y, light_blind_alpha);
+        let counted = |x, y| method != Method::Light || !sees_sharp_ward(scene, x, y, light_blind_alpha);
         let blocks = block_estimates(&render(method, heuristic, seed as u64, spp, compensation), &counted);
         let reference_blocks = block_estimates(&reference, &counted);
         let mut worst: f64 = 0.0;

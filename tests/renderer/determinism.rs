@@ -71,8 +71,8 @@ fn time_budget_renders_whole_passes_and_stats_say_so() {
     let rays = &json["rays"];
     assert_eq!(rays["camera"].as_u64().unwrap(), 32 * 32 * passes);
     assert!(rays["shadow"].as_u64().unwrap() > 0 && rays["bsdf"].as_u64().unwrap() > 0);
-    assert_eq!(json["method"], "mis");
-    assert_eq!(json["heuristic"], "power");
+    assert_eq!(json["settings"]["method"], "mis");
+    assert_eq!(json["settings"]["heuristic"], "power");
 }
 
 #[test]

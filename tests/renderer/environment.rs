@@ -167,8 +167,7 @@ fn bad_maps_are_clear_errors() {
     ];
     for (name, table, expected) in cases {
         let path = write(&dir, &format!("{name}.toml"), &format!("{header}\n[environment]\n{table}\n"));
-        let error =
-            Scene::load(&path, &RenderSection::default()).err().unwrap_or_else(|| panic!("{name} loads"));
+        let error = Scene::load(&path).err().unwrap_or_else(|| panic!("{name} loads"));
         let line = error.to_string();
         assert!(line.contains(expected) && !line.contains('\n'), "{name}: {line}");
     }

@@ -3,10 +3,11 @@
 use glam::Vec3;
 use veach::bsdf::{Diffuse, Ggx, Material, Ward};
 use veach::embree::Ray;
+use veach::integrator::Integrator;
 use veach::integrator::Method;
 use veach::light::Emitter;
-use veach::scene::file::RenderSection;
 use veach::scene::Scene;
+use veach::settings::RenderSection;
 use veach::settings::RenderSettings;
 
 use crate::common::{scratch, write};
@@ -31,7 +32,7 @@ fn mtl_materials_map_as_specified() {
     );
     write(&dir, "m.obj", &obj);
     let scene = write(&dir, "scene.toml", &format!("{HEADER}\n[[mesh]]\nfile = \"m.obj\"\n"));
-    let scene = Scene::load(&scene, &RenderSection::default()).unwrap();
+    let scene = Scene::load(&scene).unwrap().scene;
     let has = |m: &Material| scene.materials.contains(m);
     assert!(has(&Material::Diffuse(Diffuse { albedo: Vec3::new(0.2, 0.3, 0.4) })));
     assert!(has(&Material::Ward(Ward {
@@ -41,11 +42,15 @@ fn mtl_materials_map_as_specified() {
     })));
     assert!(has(&Material::Ggx(Ggx { reflectance: Vec3::new(0.9, 0.8, 0.7), alpha: 0.3 * 0.3 })));
     // The lamp quad (wound to face +y) is two emissive triangles of radiance Ke, seen from above.
-    let lamps: Vec<&Emitter> = scene.lights.emitters.iter().collect();
+    let lamps: Vec<&Emitter> = scene.emitters.iter().collect();
     assert_eq!(lamps.len(), 2);
     for lamp in lamps {
-        assert_eq!(lamp.radiance(-Vec3::Y), Vec3::new(4.0, 5.0, 6.0), "a ray going down sees the front");
-        assert_eq!(lamp.radiance(Vec3::Y), Vec3::ZERO, "the back emits nothing");
+        assert_eq!(
+            lamp.radiance(Vec3::ZERO, -Vec3::Y),
+            Vec3::new(4.0, 5.0, 6.0),
+            "a ray going down sees the front"
+        );
+        assert_eq!(lamp.radiance(Vec3::ZERO, Vec3::Y), Vec3::ZERO, "the back emits nothing");
     }
 }
 
@@ -62,7 +67,7 @@ fn obj_vertex_normals_are_the_shading_normals() {
         ),
     );
     let path = write(&dir, "scene.toml", &format!("{HEADER}\n[[mesh]]\nfile = \"n.obj\"\n"));
-    let scene = Scene::load(&path, &RenderSection::default()).unwrap();
+    let scene = Scene::load(&path).unwrap().scene;
     let ray = Ray::new(Vec3::new(-0.5, 1.0, 0.5), -Vec3::Y);
     let hit = scene.accel.intersect(&ray).expect("the triangle is hit");
     let point = scene.surface(&ray, &hit);
@@ -78,18 +83,23 @@ fn command_line_values_override_the_file_and_defaults_fill_the_rest() {
     let text =
         format!("{HEADER}\n[render]\nspp = 16\nmethod = \"light\"\nseed = 7\n\n[[mesh]]\nfile = \"t.obj\"\n");
     let path = write(&dir, "scene.toml", &text);
-    let from_file = Scene::load(&path, &RenderSection::default()).unwrap().settings;
-    assert_eq!((from_file.spp, from_file.estimator.method, from_file.seed), (16, Method::Light, 7));
-    assert_eq!((from_file.estimator.counts.light, from_file.estimator.counts.bsdf), (1, 0));
+    let loaded = Scene::load(&path).unwrap();
+    let from_file = loaded.settings.resolve(&RenderSection::default()).unwrap();
+    assert_eq!((from_file.spp, from_file.method, from_file.seed), (16, Method::Light, 7));
+    let counts = Integrator::new(&loaded.scene, from_file).estimator.counts;
+    assert_eq!((counts.light, counts.bsdf), (1, 0));
     let overrides = RenderSection {
         spp: Some(4),
         method: Some(Method::Mis),
         bsdf_samples: Some(3),
         ..Default::default()
     };
-    let merged = Scene::load(&path, &overrides).unwrap().settings;
-    assert_eq!((merged.spp, merged.estimator.method, merged.seed), (4, Method::Mis, 7));
-    assert_eq!((merged.estimator.counts.light, merged.estimator.counts.bsdf), (1, 3));
+    let merged = loaded.settings.resolve(&overrides).unwrap();
+    assert_eq!((merged.spp, merged.method, merged.seed), (4, Method::Mis, 7));
+    let counts = Integrator::new(&loaded.scene, merged).estimator.counts;
+    assert_eq!((counts.light, counts.bsdf), (1, 3));
     let nothing = RenderSection { method: Some(Method::Bsdf), bsdf_samples: Some(0), ..Default::default() };
-    assert!(RenderSettings::from_section(&nothing).is_err());
+    assert!(RenderSettings::new(&nothing).is_err());
+    let error = loaded.settings.resolve(&nothing).unwrap_err();
+    assert_eq!(error, "--bsdf-samples must be at least 1 for method bsdf");
 }

@@ -1,0 +1,13 @@
+//! An OBJ file and the MTL library it names, from the fuzz input.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+// Each target calls one of the harness's entry points.
+#[allow(dead_code)]
+#[path = "../../tests/support/fuzz_harness.rs"]
+mod harness;
+
+fuzz_target!(|data: &[u8]| {
+    harness::obj_mtl(data);
+});

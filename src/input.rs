@@ -1,0 +1,19 @@
+//! Input files are read only when they are regular files: a device such as /dev/zero, a FIFO
+//! or a directory would hang or never end.
+
+use std::path::Path;
+
+/// The bytes of a regular file, or a message saying why it cannot be read.
+pub fn read_regular_file(path: &Path) -> Result<Vec<u8>, String> {
+    check_regular_file(path)?;
+    std::fs::read(path).map_err(|e| format!("cannot read: {e}"))
+}
+
+pub fn check_regular_file(path: &Path) -> Result<(), String> {
+    let metadata = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
+    if metadata.is_file() {
+        Ok(())
+    } else {
+        Err("is not a regular file".into())
+    }
+}

@@ -1,0 +1,28 @@
+//! Refusing sizes that cannot fit: an allocation beyond the machine's memory would otherwise
+//! grow until the process is killed.
+
+/// Bytes of memory available now (MemAvailable in /proc/meminfo), if the system says.
+fn available_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+/// Ok when `bytes` fit in the available memory; else a message naming `what` and both sizes.
+pub fn check_fits(bytes: f64, what: &str) -> Result<(), String> {
+    match available_bytes() {
+        Some(available) if bytes > available as f64 => Err(format!(
+            "{what} needs about {} of memory, more than the {} available",
+            human(bytes),
+            human(available as f64)
+        )),
+        _ => Ok(()),
+    }
+}
+
+fn human(bytes: f64) -> String {
+    let units = ["bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"];
+    let exponent = ((bytes.max(1.0).log2() / 10.0).floor() as usize).min(units.len() - 1);
+    format!("{:.1} {}", bytes / 1024f64.powi(exponent as i32), units[exponent])
+}

@@ -1,0 +1,47 @@
+//! The ranges scene values must lie in, checked before anything reaches Embree: beyond them
+//! squared distances, areas and powers overflow f32, and Embree rejects the rays.
+
+use glam::Vec3;
+
+/// Largest magnitude of a coordinate or a radius.
+pub const MAX_COORDINATE: f32 = 1e12;
+/// Largest colour component: reflectances, radiances and intensities.
+pub const MAX_RADIANCE: f32 = 1e10;
+/// Smallest extent of a whole scene: below it squared distances fall out of f32's normal range.
+pub const MIN_SCENE_EXTENT: f32 = 1e-12;
+
+/// A point with every coordinate finite and within ±`MAX_COORDINATE`.
+pub fn point(value: [f32; 3], what: &str) -> Result<Vec3, String> {
+    if value.iter().all(|c| c.is_finite() && c.abs() <= MAX_COORDINATE) {
+        Ok(Vec3::from_array(value))
+    } else {
+        Err(format!("{what} must have finite coordinates within ±{MAX_COORDINATE:e}, not {value:?}"))
+    }
+}
+
+/// A colour with every component finite, in [0, `MAX_RADIANCE`].
+pub fn color(value: [f32; 3], what: &str) -> Result<Vec3, String> {
+    if value.iter().all(|c| (0.0..=MAX_RADIANCE).contains(c)) {
+        Ok(Vec3::from_array(value))
+    } else {
+        Err(format!("{what} must be finite and in [0, {MAX_RADIANCE:e}], not {value:?}"))
+    }
+}
+
+/// A radius in (0, `MAX_COORDINATE`].
+pub fn radius(value: f32) -> Result<f32, String> {
+    if value > 0.0 && value <= MAX_COORDINATE {
+        Ok(value)
+    } else {
+        Err(format!("radius must be in (0, {MAX_COORDINATE:e}], not {value}"))
+    }
+}
+
+/// A microfacet roughness in (0, 1].
+pub fn roughness(value: f32) -> Result<f32, String> {
+    if value > 0.0 && value <= 1.0 {
+        Ok(value)
+    } else {
+        Err(format!("alpha must be in (0, 1], not {value}"))
+    }
+}

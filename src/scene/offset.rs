@@ -1,0 +1,70 @@
+//! Ray origins kept off surfaces by the rounding error of each hit point itself (pbrt-v4's
+//! error bounds, Pharr et al. 2023, §6.8): a far-away object does not move a nearby one's rays.
+
+use glam::Vec3;
+
+/// γ(n) = n ε / (1 − n ε), the bound on n rounded f32 operations (ε = half an ulp of 1).
+pub fn gamma(n: u32) -> f32 {
+    let n_epsilon = n as f32 * f32::EPSILON * 0.5;
+    n_epsilon / (1.0 - n_epsilon)
+}
+
+/// The error bound of a point interpolated from triangle vertices by barycentrics.
+pub fn triangle_point_error(vertices: [Vec3; 3], barycentrics: [f32; 3]) -> Vec3 {
+    let sum: Vec3 = vertices.iter().zip(barycentrics).map(|(p, b)| (b * *p).abs()).sum();
+    gamma(7) * sum
+}
+
+/// The error bound of a point projected onto a sphere.
+pub fn sphere_point_error(point: Vec3) -> Vec3 {
+    gamma(5) * point.abs()
+}
+
+/// `point` moved along ±`normal` (toward `direction`) past its error bound, then rounded
+/// away from the surface, so that a ray from it cannot hit the surface it left.
+pub fn offset_origin(point: Vec3, error: Vec3, normal: Vec3, direction: Vec3) -> Vec3 {
+    let distance = normal.abs().dot(error);
+    let offset = if normal.dot(direction) < 0.0 { -distance * normal } else { distance * normal };
+    let moved = point + offset;
+    let round = |p: f32, o: f32| {
+        if o > 0.0 {
+            next_up(p)
+        } else if o < 0.0 {
+            next_down(p)
+        } else {
+            p
+        }
+    };
+    Vec3::new(round(moved.x, offset.x), round(moved.y, offset.y), round(moved.z, offset.z))
+}
+
+fn next_up(x: f32) -> f32 {
+    match x {
+        _ if x.is_infinite() && x > 0.0 => x,
+        _ if x == 0.0 => f32::from_bits(1),
+        _ if x > 0.0 => f32::from_bits(x.to_bits() + 1),
+        _ => f32::from_bits(x.to_bits() - 1),
+    }
+}
+
+fn next_down(x: f32) -> f32 {
+    -next_up(-x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn neighbours_and_offsets_leave_the_surface_by_the_error_bound() {
+        assert_eq!(next_up(1.0), 1.0 + f32::EPSILON);
+        assert_eq!(next_down(1.0), 1.0 - f32::EPSILON / 2.0);
+        assert_eq!(next_up(-1.0), -1.0 + f32::EPSILON / 2.0);
+        assert!(next_up(0.0) > 0.0 && next_down(0.0) < 0.0);
+        let point = Vec3::new(1e6, 0.0, 0.0);
+        let error = Vec3::new(1.0, 0.0, 0.0);
+        let off = offset_origin(point, error, Vec3::X, -Vec3::X);
+        assert!(off.x < 1e6 - 1.0 + 0.1, "{off}");
+        assert_eq!((off.y, off.z), (0.0, 0.0));
+    }
+}

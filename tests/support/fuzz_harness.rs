@@ -1,0 +1,102 @@
+//! What the fuzz targets do with an input, shared with `tests/fuzz_corpus.rs`, which replays
+//! the committed corpus on the stable toolchain. Each function panics only on a real defect:
+//! a panic inside veach, an error of more than one line, or a non-finite pixel.
+
+use std::path::PathBuf;
+
+use veach::integrator::Integrator;
+use veach::light::EnvironmentLight;
+use veach::render::{render, RenderControl};
+use veach::scene::Scene;
+use veach::settings::RenderSection;
+
+/// The two files of an input, split at its first line `----`.
+fn split(data: &[u8]) -> (&[u8], &[u8]) {
+    let marker = b"\n----\n";
+    match data.windows(marker.len()).position(|w| w == marker) {
+        Some(at) => (&data[..at + 1], &data[at + marker.len()..]),
+        None => (data, &[]),
+    }
+}
+
+/// A folder of this process's own for the input's files.
+fn scratch() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("veach-fuzz-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("the temporary folder is writable");
+    dir
+}
+
+fn assert_one_line(error: &impl std::fmt::Display) {
+    let text = error.to_string();
+    assert!(!text.contains('\n') && !text.is_empty(), "an error is one line: {text:?}");
+}
+
+/// A scene file (before `----`) naming `mesh.obj` (after it).
+pub fn scene_file(data: &[u8]) {
+    let (scene_text, obj) = split(data);
+    let dir = scratch();
+    std::fs::write(dir.join("mesh.obj"), obj).expect("writable");
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, scene_text).expect("writable");
+    let loaded = match Scene::load(&path) {
+        Ok(loaded) => loaded,
+        Err(error) => return assert_one_line(&error),
+    };
+    let settings = match loaded.settings.resolve(&RenderSection { spp: Some(1), ..Default::default() }) {
+        Ok(settings) => settings,
+        Err(error) => return assert_one_line(&error),
+    };
+    let camera = &loaded.scene.camera;
+    let small = camera.width() * camera.height() <= 64 && settings.light_samples + settings.bsdf_samples <= 8;
+    if small {
+        let integrator = Integrator::new(&loaded.scene, settings);
+        let control = RenderControl { threads: 1, ..Default::default() };
+        let result = render(&loaded.scene, &integrator, &control).expect("one thread starts");
+        for pixel in result.film.means() {
+            assert!(pixel.is_finite() && pixel.min_element() >= 0.0, "pixel {pixel}");
+        }
+    }
+}
+
+/// An OBJ file (before `----`) and `m.mtl` (after it).
+pub fn obj_mtl(data: &[u8]) {
+    let (obj, mtl) = split(data);
+    let dir = scratch();
+    std::fs::write(dir.join("m.mtl"), mtl).expect("writable");
+    let path = dir.join("mesh.obj");
+    std::fs::write(&path, obj).expect("writable");
+    match veach::scene::mesh::load_obj_file(&path) {
+        Ok(file) => {
+            for model in &file.models {
+                let count = model.mesh.positions.len();
+                assert!(model.mesh.triangles.iter().flatten().all(|&v| (v as usize) < count));
+                assert!(model.mesh.positions.iter().all(|p| p.is_finite()));
+            }
+        }
+        Err(error) => assert_one_line(&error),
+    }
+}
+
+/// An EXR file read as an environment map and sampled.
+pub fn environment_map(data: &[u8]) {
+    let path = scratch().join("map.exr");
+    std::fs::write(&path, data).expect("writable");
+    let (width, height, texels) = match veach::output::read_exr(&path) {
+        Ok(image) => image,
+        Err(error) => return assert_one_line(&error),
+    };
+    let map = match veach::light::EnvironmentMap::from_texels(width as usize, height as usize, texels) {
+        Ok(map) => map,
+        Err(error) => return assert_one_line(&error),
+    };
+    let light = EnvironmentLight::new(map, 1.0, 1.0);
+    assert!(light.power().is_finite());
+    for compensated in [false, true] {
+        for u in [glam::Vec2::new(0.1, 0.3), glam::Vec2::new(0.7, 0.9)] {
+            if let Some(sample) = light.sample(u, compensated) {
+                assert!(sample.pdf_solid_angle.is_finite() && sample.pdf_solid_angle > 0.0);
+                assert!(sample.radiance.is_finite());
+            }
+        }
+    }
+}
