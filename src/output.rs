@@ -182,9 +182,22 @@ fn srgb_encode(linear: f32) -> f32 {
 }
 
 /// Reads the R, G, B channels of an EXR file as linear RGB, row 0 at the top.
-/// Errors do not repeat the path: callers name it.
+/// Largest image `read_exr` decodes: 2^28 pixels (16384 × 16384).
+pub const MAX_READ_PIXELS: usize = 1 << 28;
+/// Memory per pixel while reading a map and building its sampling distributions.
+const BYTES_PER_READ_PIXEL: f64 = 64.0;
+
+/// Errors do not repeat the path: callers name it. The header is read first, so that a file
+/// that claims a huge size is refused before anything is allocated for it.
 pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), String> {
     crate::input::check_regular_file(path)?;
+    let meta =
+        exr::meta::MetaData::read_from_file(path, false).map_err(|e| format!("cannot read EXR: {e}"))?;
+    let pixels: usize = meta.headers.iter().map(|h| h.layer_size.area()).fold(0, usize::saturating_add);
+    if pixels > MAX_READ_PIXELS {
+        return Err(format!("the EXR has {pixels} pixels, more than the {MAX_READ_PIXELS} veach reads"));
+    }
+    crate::memory::check_fits(pixels as f64 * BYTES_PER_READ_PIXEL, "the EXR")?;
     struct Pixels {
         width: usize,
         data: Vec<glam::Vec3>,

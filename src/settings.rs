@@ -139,6 +139,25 @@ pub fn value_name(value: impl ValueEnum) -> String {
     value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
 }
 
+/// Where the overrides of a scene file's settings come from, for messages.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Origin {
+    CommandLine,
+    /// A configuration of `veach compare`, by its label.
+    Configuration(String),
+}
+
+impl Origin {
+    fn blame(&self, error: &SettingError) -> String {
+        match self {
+            Origin::CommandLine => format!("{} {}", error.flag(), error.message),
+            Origin::Configuration(label) => {
+                format!("configuration {label:?}: {} {}", error.key, error.message)
+            }
+        }
+    }
+}
+
 /// A scene file's `[render]` table, checked, with the line of each key for messages.
 #[derive(Debug, Clone, Default)]
 pub struct FileSettings {
@@ -172,14 +191,13 @@ impl FileSettings {
         Ok(settings)
     }
 
-    /// The file's settings overridden by `overrides` (the command line, a configuration), with
-    /// the defaults filled in; a bad value is blamed on its flag, or on its file and line.
-    pub fn resolve(&self, overrides: &RenderSection) -> Result<RenderSettings, String> {
-        let blame_flag = |e: &SettingError| format!("{} {}", e.flag(), e.message);
-        overrides.check().map_err(|e| blame_flag(&e))?;
+    /// The file's settings overridden by `overrides`, with the defaults filled in; a bad value
+    /// is blamed on where it came from: `origin`, or the file and line.
+    pub fn resolve(&self, overrides: &RenderSection, origin: &Origin) -> Result<RenderSettings, String> {
+        overrides.check().map_err(|e| origin.blame(&e))?;
         RenderSettings::new(&self.section.overridden_by(overrides)).map_err(|e| {
             if overrides.keys_set().contains(&e.key) {
-                blame_flag(&e)
+                origin.blame(&e)
             } else {
                 self.blame(&e).to_string()
             }

@@ -8,7 +8,7 @@ use veach::integrator::Integrator;
 use veach::output::{is_special_file, Outputs};
 use veach::render::{render as render_scene, RenderControl};
 use veach::scene::Scene;
-use veach::settings::RenderSection;
+use veach::settings::{Origin, RenderSection};
 use veach::stats::RenderStats;
 
 #[derive(clap::Args)]
@@ -42,6 +42,7 @@ struct OutputPaths {
 impl OutputPaths {
     fn new(args: &RenderArgs) -> anyhow::Result<Self> {
         let output = args.output.clone().unwrap_or_else(|| args.scene.with_extension("exr"));
+        veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
         let extension = output.extension().map(|e| e.to_string_lossy().to_lowercase());
         let (exr, png) = match extension.as_deref() {
             _ if is_special_file(&output) => (output, None),
@@ -55,8 +56,8 @@ impl OutputPaths {
         }
         let all: Vec<&Path> = paths.all().collect();
         for (i, a) in all.iter().enumerate() {
-            if let Some(b) = all[i + 1..].iter().find(|b| veach::output::same_file(a, b)) {
-                bail!("{}: named for two outputs (with {})", a.display(), b.display());
+            if all[i + 1..].iter().any(|b| veach::output::same_file(a, b)) {
+                bail!("{}: named for two outputs", a.display());
             }
         }
         Ok(paths)
@@ -91,7 +92,8 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let loaded = Scene::load(&args.scene)?;
     let scene = &loaded.scene;
     paths.check_against_inputs(&scene.inputs)?;
-    let settings = loaded.settings.resolve(&args.settings).map_err(anyhow::Error::msg)?;
+    let settings =
+        loaded.settings.resolve(&args.settings, &Origin::CommandLine).map_err(anyhow::Error::msg)?;
     let integrator = Integrator::new(scene, settings);
     let control =
         RenderControl { threads, time_budget: budget, progress_bar: std::io::stderr().is_terminal() };

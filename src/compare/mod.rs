@@ -18,7 +18,7 @@ use crate::integrator::Integrator;
 use crate::metrics::{image_error, ImageError};
 use crate::render::{render, RenderControl};
 use crate::scene::{LoadedScene, Scene, SceneError};
-use crate::settings::RenderSettings;
+use crate::settings::{Origin, RenderSettings};
 pub use configuration::Configuration;
 pub use reference::{Reference, ReferenceSource};
 
@@ -188,10 +188,8 @@ fn run_settings(
         Budget::Seconds(_) => 1,
         Budget::Spp(spp) => spp,
     });
-    loaded
-        .settings
-        .resolve(&overrides)
-        .map_err(|m| CompareError::Message(format!("configuration {:?}: {m}", configuration.label)))
+    let origin = Origin::Configuration(configuration.label.clone());
+    loaded.settings.resolve(&overrides, &origin).map_err(CompareError::Message)
 }
 
 fn render_run(

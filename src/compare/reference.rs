@@ -12,6 +12,7 @@ use crate::integrator::Integrator;
 use crate::output::{read_exr, write_atomically, write_exr};
 use crate::render::{render, RenderControl};
 use crate::scene::LoadedScene;
+use crate::settings::Origin;
 
 /// Configuration and seed of rendered references.
 pub const REFERENCE_CONFIGURATION: &str = "mis:power";
@@ -96,7 +97,8 @@ fn render_cached(
     let configuration = Configuration::parse(REFERENCE_CONFIGURATION).map_err(CompareError::Message)?;
     let mut overrides = configuration.overrides(REFERENCE_SEED);
     overrides.spp = Some(spp);
-    let settings = loaded.settings.resolve(&overrides).map_err(CompareError::Message)?;
+    let origin = Origin::Configuration(REFERENCE_CONFIGURATION.into());
+    let settings = loaded.settings.resolve(&overrides, &origin).map_err(CompareError::Message)?;
     let scene = &loaded.scene;
     let info = ReferenceInfo {
         source: "rendered".into(),

@@ -33,7 +33,7 @@ pub fn radius(value: f32) -> Result<f32, String> {
     if value > 0.0 && value <= MAX_COORDINATE {
         Ok(value)
     } else {
-        Err(format!("radius must be in (0, {MAX_COORDINATE:e}], not {value}"))
+        Err(format!("radius must be in (0, {MAX_COORDINATE:e}], not {value:?}"))
     }
 }
 
@@ -42,6 +42,6 @@ pub fn roughness(value: f32) -> Result<f32, String> {
     if value > 0.0 && value <= 1.0 {
         Ok(value)
     } else {
-        Err(format!("alpha must be in (0, 1], not {value}"))
+        Err(format!("alpha must be in (0, 1], not {value:?}"))
     }
 }

@@ -109,7 +109,14 @@ impl Loader<'_> {
             limits::point(value.get_ref().0, what).map_err(self.line_error(value.span()))
         };
         let (eye, target) = (point(&c.eye, "eye")?, point(&c.target, "target")?);
-        let up = c.up.as_ref().map(|up| point(up, "up")).transpose()?.unwrap_or(Vec3::Y);
+        // A direction: any finite length will do, the camera normalises it.
+        let up = match &c.up {
+            Some(up) if up.get_ref().0.iter().all(|c| c.is_finite()) => Vec3::from_array(up.get_ref().0),
+            Some(up) => {
+                return Err(self.error_at(up.span(), format!("up must be finite, not {:?}", up.get_ref().0)))
+            }
+            None => Vec3::Y,
+        };
         Camera::new(eye, target, up, *c.fov.get_ref(), width, height).map_err(|e| {
             let span = match e {
                 super::CameraError::EyeAtTarget => c.target.span(),

@@ -72,9 +72,9 @@ pub struct ObjFile {
 pub fn load_obj_file(path: &Path) -> Result<ObjFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
     let bytes = read_regular_file(path).map_err(|m| error(None, m))?;
-    check_obj(&bytes).map_err(|bad| error(Some(bad.line), bad.message))?;
-    // Bytes that are not UTF-8 (a Latin-1 comment, say) become U+FFFD; the data lines were checked.
+    // Bytes that are not UTF-8 (a Latin-1 comment, say) become U+FFFD.
     let text = String::from_utf8_lossy(&bytes);
+    check_obj(&text).map_err(|bad| error(Some(bad.line), bad.message))?;
     let options =
         tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
     let mtl_error = std::cell::RefCell::new(None);
@@ -102,8 +102,8 @@ pub fn load_obj_file(path: &Path) -> Result<ObjFile, MeshError> {
 fn load_mtl_file(path: &Path) -> Result<tobj::MTLLoadResult, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
     let bytes = read_regular_file(path).map_err(|m| error(None, m))?;
-    check_mtl(&bytes).map_err(|bad| error(Some(bad.line), bad.message))?;
     let text = String::from_utf8_lossy(&bytes);
+    check_mtl(&text).map_err(|bad| error(Some(bad.line), bad.message))?;
     Ok(tobj::load_mtl_buf(&mut text.as_bytes()))
 }
 

@@ -6,7 +6,7 @@ use glam::Vec3;
 use veach::integrator::Integrator;
 use veach::render::{render, RenderControl, RenderResult};
 use veach::scene::{LoadedScene, Scene};
-use veach::settings::RenderSection;
+use veach::settings::{Origin, RenderSection};
 
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("veach-test-{}-{name}", std::process::id()));
@@ -49,7 +49,7 @@ pub fn render_with(path: &Path, overrides: &RenderSection, threads: usize) -> Re
 
 /// Renders a scene loaded once with the file's settings overridden by `overrides`.
 pub fn render_loaded(loaded: &LoadedScene, overrides: &RenderSection, threads: usize) -> RenderResult {
-    let settings = loaded.settings.resolve(overrides).unwrap_or_else(|e| panic!("{e}"));
+    let settings = loaded.settings.resolve(overrides, &Origin::CommandLine).unwrap_or_else(|e| panic!("{e}"));
     let integrator = Integrator::new(&loaded.scene, settings);
     let control = RenderControl { threads, ..Default::default() };
     render(&loaded.scene, &integrator, &control).unwrap()

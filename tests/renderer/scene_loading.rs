@@ -7,8 +7,8 @@ use veach::integrator::Integrator;
 use veach::integrator::Method;
 use veach::light::Emitter;
 use veach::scene::Scene;
-use veach::settings::RenderSection;
 use veach::settings::RenderSettings;
+use veach::settings::{Origin, RenderSection};
 
 use crate::common::{scratch, write};
 
@@ -84,7 +84,7 @@ fn command_line_values_override_the_file_and_defaults_fill_the_rest() {
         format!("{HEADER}\n[render]\nspp = 16\nmethod = \"light\"\nseed = 7\n\n[[mesh]]\nfile = \"t.obj\"\n");
     let path = write(&dir, "scene.toml", &text);
     let loaded = Scene::load(&path).unwrap();
-    let from_file = loaded.settings.resolve(&RenderSection::default()).unwrap();
+    let from_file = loaded.settings.resolve(&RenderSection::default(), &Origin::CommandLine).unwrap();
     assert_eq!((from_file.spp, from_file.method, from_file.seed), (16, Method::Light, 7));
     let counts = Integrator::new(&loaded.scene, from_file).estimator.counts;
     assert_eq!((counts.light, counts.bsdf), (1, 0));
@@ -94,12 +94,12 @@ fn command_line_values_override_the_file_and_defaults_fill_the_rest() {
         bsdf_samples: Some(3),
         ..Default::default()
     };
-    let merged = loaded.settings.resolve(&overrides).unwrap();
+    let merged = loaded.settings.resolve(&overrides, &Origin::CommandLine).unwrap();
     assert_eq!((merged.spp, merged.method, merged.seed), (4, Method::Mis, 7));
     let counts = Integrator::new(&loaded.scene, merged).estimator.counts;
     assert_eq!((counts.light, counts.bsdf), (1, 3));
     let nothing = RenderSection { method: Some(Method::Bsdf), bsdf_samples: Some(0), ..Default::default() };
     assert!(RenderSettings::new(&nothing).is_err());
-    let error = loaded.settings.resolve(&nothing).unwrap_err();
+    let error = loaded.settings.resolve(&nothing, &Origin::CommandLine).unwrap_err();
     assert_eq!(error, "--bsdf-samples must be at least 1 for method bsdf");
 }

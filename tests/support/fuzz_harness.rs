@@ -8,7 +8,7 @@ use veach::integrator::Integrator;
 use veach::light::EnvironmentLight;
 use veach::render::{render, RenderControl};
 use veach::scene::Scene;
-use veach::settings::RenderSection;
+use veach::settings::{Origin, RenderSection};
 
 /// The two files of an input, split at its first line `----`.
 fn split(data: &[u8]) -> (&[u8], &[u8]) {
@@ -42,7 +42,10 @@ pub fn scene_file(data: &[u8]) {
         Ok(loaded) => loaded,
         Err(error) => return assert_one_line(&error),
     };
-    let settings = match loaded.settings.resolve(&RenderSection { spp: Some(1), ..Default::default() }) {
+    let settings = match loaded
+        .settings
+        .resolve(&RenderSection { spp: Some(1), ..Default::default() }, &Origin::CommandLine)
+    {
         Ok(settings) => settings,
         Err(error) => return assert_one_line(&error),
     };
