@@ -182,13 +182,21 @@ fn bad_geometry_is_an_error_before_embree_sees_it() {
     let nan = [Vec3::ZERO, Vec3::new(f32::NAN, 0.0, 0.0), Vec3::Y];
     assert!(matches!(
         builder.add_triangle_mesh(&nan, &[[0, 1, 2]]),
-        Err(EmbreeError::NonFinitePosition { index: 1, .. })
+        Err(EmbreeError::PositionOutOfRange { index: 1, .. })
     ));
     let inf = [Vec3::ZERO, Vec3::X, Vec3::new(0.0, f32::INFINITY, 0.0)];
     assert!(matches!(
         builder.add_triangle_mesh(&inf, &[[0, 1, 2]]),
-        Err(EmbreeError::NonFinitePosition { index: 2, .. })
+        Err(EmbreeError::PositionOutOfRange { index: 2, .. })
     ));
+    // Finite but beyond Embree's ray range: Embree itself would abort on it.
+    let huge = [Vec3::ZERO, Vec3::new(1e25, 0.0, 0.0), Vec3::Y];
+    assert!(matches!(
+        builder.add_triangle_mesh(&huge, &[[0, 1, 2]]),
+        Err(EmbreeError::PositionOutOfRange { index: 1, .. })
+    ));
+    let huge_sphere = Sphere { center: Vec3::new(0.0, 1e20, 0.0), radius: 1.0 };
+    assert!(matches!(builder.add_spheres(&[huge_sphere]), Err(EmbreeError::InvalidSphere { index: 0, .. })));
     let good = [Vec3::ZERO, Vec3::X, Vec3::Y];
     assert_eq!(
         builder.add_triangle_mesh(&good, &[[0, 1, 2], [0, 3, 1]]),

@@ -34,7 +34,7 @@ pub fn write_report(
         relative_epsilon: crate::metrics::RELATIVE_EPSILON,
         configurations: &comparison.results,
     };
-    let json = serde_json::to_string_pretty(&results).expect("results serialise");
+    let json = serde_json::to_string_pretty(&results).map_err(|e| CompareError::Message(e.to_string()))?;
     write_text(&dir.join("results.json"), &json)?;
     let charts = charts::write_charts(comparison, dir)?;
     images::write_images(comparison, dir, slugs)?;

@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::device::Device;
-use super::error::EmbreeError;
+use super::error::{EmbreeError, MAX_EMBREE_COORDINATE};
 use super::ray::RAY_MASK;
 use super::sys;
 
@@ -14,12 +14,16 @@ pub struct Sphere {
     pub radius: f32,
 }
 
+fn within_range(p: Vec3) -> bool {
+    p.is_finite() && p.abs().max_element() <= MAX_EMBREE_COORDINATE
+}
+
 pub(crate) fn validate_triangle_mesh(positions: &[Vec3], triangles: &[[u32; 3]]) -> Result<(), EmbreeError> {
     if positions.is_empty() || triangles.is_empty() {
         return Err(EmbreeError::EmptyMesh);
     }
-    if let Some(index) = positions.iter().position(|p| !p.is_finite()) {
-        return Err(EmbreeError::NonFinitePosition { index, position: positions[index].to_array() });
+    if let Some(index) = positions.iter().position(|p| !within_range(*p)) {
+        return Err(EmbreeError::PositionOutOfRange { index, position: positions[index].to_array() });
     }
     for (triangle, vertices) in triangles.iter().enumerate() {
         if let Some(&vertex) = vertices.iter().find(|&&v| v as usize >= positions.len()) {
@@ -33,7 +37,9 @@ pub(crate) fn validate_spheres(spheres: &[Sphere]) -> Result<(), EmbreeError> {
     if spheres.is_empty() {
         return Err(EmbreeError::NoSpheres);
     }
-    let invalid = |s: &Sphere| !s.center.is_finite() || !s.radius.is_finite() || s.radius <= 0.0;
+    let invalid = |s: &Sphere| {
+        !within_range(s.center + s.radius) || !within_range(s.center - s.radius) || !(s.radius > 0.0)
+    };
     match spheres.iter().position(invalid) {
         Some(index) => Err(EmbreeError::InvalidSphere {
             index,
