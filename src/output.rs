@@ -202,17 +202,25 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), String> {
         width: usize,
         data: Vec<glam::Vec3>,
     }
-    let image = exr::prelude::read_first_rgba_layer_from_file(
-        path,
-        |resolution, _| Pixels {
-            width: resolution.width(),
-            data: vec![glam::Vec3::ZERO; resolution.width() * resolution.height()],
-        },
-        |pixels: &mut Pixels, position, (r, g, b, _a): (f32, f32, f32, f32)| {
-            pixels.data[position.y() * pixels.width + position.x()] = glam::Vec3::new(r, g, b);
-        },
-    )
-    .map_err(|e| format!("cannot read EXR: {e}"))?;
+    use exr::prelude::{ReadChannels, ReadLayers};
+    // One thread: a parallel decoder that fails leaves its other blocks decoding in the pool.
+    let image = exr::prelude::read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgba_channels(
+            |resolution, _| Pixels {
+                width: resolution.width(),
+                data: vec![glam::Vec3::ZERO; resolution.width() * resolution.height()],
+            },
+            |pixels: &mut Pixels, position, (r, g, b, _a): (f32, f32, f32, f32)| {
+                pixels.data[position.y() * pixels.width + position.x()] = glam::Vec3::new(r, g, b);
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .non_parallel()
+        .from_file(path)
+        .map_err(|e| format!("cannot read EXR: {e}"))?;
     let size = image.layer_data.size;
     Ok((size.width() as u32, size.height() as u32, image.layer_data.channel_data.pixels.data))
 }

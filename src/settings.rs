@@ -28,7 +28,10 @@ macro_rules! render_settings {
         #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Deserialize, clap::Args)]
         #[serde(deny_unknown_fields)]
         pub struct RenderSection {
-            $( $(#[doc = $doc])* #[arg(long, allow_negative_numbers = true)] pub $key: Option<$type>, )*
+            $(
+                #[arg(long, allow_negative_numbers = true, help = help_with_default(concat!($($doc),*), RenderSettings::default().$key))]
+                pub $key: Option<$type>,
+            )*
         }
 
         /// Every render setting with the defaults filled in.
@@ -76,27 +79,27 @@ macro_rules! render_settings {
 }
 
 render_settings! {
-    /// Pixel samples (per pass with --time-budget) [default: 64]
+    /// Pixel samples (per pass with --time-budget)
     spp: u32 = 64, |n| in_range(n, 1, MAX_SPP);
-    /// Light samples per pixel sample, n_l [default: 1]
+    /// Light samples per pixel sample, n_l
     light_samples: u32 = 1, |n| in_range(n, 0, MAX_TECHNIQUE_SAMPLES);
-    /// BSDF samples per pixel sample, n_b [default: 1]
+    /// BSDF samples per pixel sample, n_b
     bsdf_samples: u32 = 1, |n| in_range(n, 0, MAX_TECHNIQUE_SAMPLES);
-    /// Estimator [default: mis]
+    /// Estimator
     method: Method = Method::Mis, |_| Ok(());
-    /// MIS weights (for mis) [default: power]
+    /// MIS weights (for mis)
     heuristic: HeuristicName = HeuristicName::Power, |_| Ok(());
-    /// Exponent β of the power heuristic, in (0, 100] [default: 2]
+    /// Exponent β of the power heuristic, in (0, 100]
     power: f32 = 2.0, |beta| if beta > 0.0 && beta <= 100.0 { Ok(()) } else { Err(format!("must be in (0, 100], not {beta}")) };
-    /// α of the cutoff heuristic, in [0, 1] [default: 0.1]
+    /// α of the cutoff heuristic, in [0, 1]
     cutoff: f32 = 0.1, |alpha| if (0.0..=1.0).contains(&alpha) { Ok(()) } else { Err(format!("must be in [0, 1], not {alpha}")) };
-    /// Seed of every pixel sample's random stream [default: 0]
+    /// Seed of every pixel sample's random stream
     seed: u64 = 0, |_| Ok(());
-    /// How emissive triangles are sampled [default: area]
+    /// How emissive triangles are sampled
     triangle_sampling: TriangleSampling = TriangleSampling::Area, |_| Ok(());
-    /// How a light sample picks its emitter [default: power]
+    /// How a light sample picks its emitter
     light_selection: LightSelection = LightSelection::Power, |_| Ok(());
-    /// MIS compensation of environment sampling, while BSDF sampling is used too [default: true]
+    /// MIS compensation of environment sampling, while BSDF sampling is used too
     compensation: bool = true, |_| Ok(());
 }
 
@@ -133,6 +136,25 @@ impl RenderSettings {
         self.compensation && self.method.sample_counts(self.light_samples, self.bsdf_samples).bsdf > 0
     }
 }
+
+/// A setting's help line with its default, as the user would type it.
+fn help_with_default(doc: &str, default: impl SettingValue) -> String {
+    format!("{} [default: {}]", doc.trim(), default.as_typed())
+}
+
+/// A setting's value as typed on the command line.
+trait SettingValue {
+    fn as_typed(&self) -> String;
+}
+
+macro_rules! typed_by_display {
+    ($($type:ty),*) => { $( impl SettingValue for $type { fn as_typed(&self) -> String { self.to_string() } } )* };
+}
+macro_rules! typed_by_name {
+    ($($type:ty),*) => { $( impl SettingValue for $type { fn as_typed(&self) -> String { value_name(*self) } } )* };
+}
+typed_by_display!(u32, u64, f32, bool);
+typed_by_name!(Method, HeuristicName, TriangleSampling, LightSelection);
 
 /// An enum value as the user types it: `one-sample`, `solid-angle`.
 pub fn value_name(value: impl ValueEnum) -> String {

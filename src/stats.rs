@@ -43,7 +43,7 @@ impl RenderStats {
             settings: integrator.settings,
             light_samples: integrator.estimator.counts.light,
             bsdf_samples: integrator.estimator.counts.bsdf,
-            compensated: integrator.lights.mode.compensated,
+            compensated: integrator.lights.mode.compensated && scene.environment.is_some(),
             threads,
             width: result.film.width,
             height: result.film.height,

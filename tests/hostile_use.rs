@@ -138,7 +138,8 @@ fn interrupt_when(mut child: std::process::Child, ready: impl Fn() -> bool) -> (
         std::thread::sleep(Duration::from_millis(20));
     }
     let sent = Instant::now();
-    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    // The shell's own kill: a minimal system has no /bin/kill.
+    let kill = Command::new("sh").args(["-c", &format!("kill -INT {}", child.id())]).status().unwrap();
     assert!(kill.success());
     let _ = child.stdin.take();
     let output = child.wait_with_output().unwrap();

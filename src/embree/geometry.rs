@@ -38,7 +38,10 @@ pub(crate) fn validate_spheres(spheres: &[Sphere]) -> Result<(), EmbreeError> {
         return Err(EmbreeError::NoSpheres);
     }
     let invalid = |s: &Sphere| {
-        !within_range(s.center + s.radius) || !within_range(s.center - s.radius) || !(s.radius > 0.0)
+        s.radius.is_nan()
+            || s.radius <= 0.0
+            || !within_range(s.center + s.radius)
+            || !within_range(s.center - s.radius)
     };
     match spheres.iter().position(invalid) {
         Some(index) => Err(EmbreeError::InvalidSphere {
