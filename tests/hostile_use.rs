@@ -9,8 +9,9 @@ use std::time::{Duration, Instant};
 use glam::Vec3;
 use veach::integrator::{Integrator, Method};
 use veach::render::{render, RenderControl, RenderResult};
+use veach::scene::Origin;
 use veach::scene::Scene;
-use veach::settings::{Origin, RenderSection};
+use veach::settings::RenderSection;
 
 const HEADER: &str =
     "[camera]\neye = [0.0, 1.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\nfov = 40.0\n\n[film]\nwidth = 8\nheight = 8\n";

@@ -7,8 +7,9 @@ use anyhow::{bail, Context};
 use veach::integrator::Integrator;
 use veach::output::{is_special_file, Outputs};
 use veach::render::{render as render_scene, RenderControl};
+use veach::scene::Origin;
 use veach::scene::Scene;
-use veach::settings::{Origin, RenderSection};
+use veach::settings::RenderSection;
 use veach::stats::RenderStats;
 
 #[derive(clap::Args)]

@@ -17,8 +17,9 @@ use crate::color::luminance;
 use crate::integrator::Integrator;
 use crate::metrics::{image_error, ImageError};
 use crate::render::{render, RenderControl};
+use crate::scene::Origin;
 use crate::scene::{LoadedScene, Scene, SceneError};
-use crate::settings::{Origin, RenderSettings};
+use crate::settings::RenderSettings;
 pub use configuration::Configuration;
 pub use reference::{Reference, ReferenceSource};
 

@@ -12,7 +12,7 @@ use crate::integrator::Integrator;
 use crate::output::{read_exr, write_atomically, write_exr};
 use crate::render::{render, RenderControl};
 use crate::scene::LoadedScene;
-use crate::settings::Origin;
+use crate::scene::Origin;
 
 /// Configuration and seed of rendered references.
 pub const REFERENCE_CONFIGURATION: &str = "mis:power";

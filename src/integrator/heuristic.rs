@@ -1,15 +1,6 @@
 //! MIS weights for two techniques (Veach & Guibas 1995), from each one's n_i · p_i.
 
-/// A heuristic as named in scene files and on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum HeuristicName {
-    Balance,
-    Power,
-    Maximum,
-    Cutoff,
-    Average,
-}
+use crate::settings::HeuristicName;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Heuristic {

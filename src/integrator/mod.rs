@@ -2,12 +2,12 @@
 
 mod direct;
 mod heuristic;
-mod method;
 mod technique;
 
 pub use direct::Estimator;
-pub use heuristic::{Heuristic, HeuristicName};
-pub use method::{Method, SampleCounts};
+pub use heuristic::Heuristic;
+// The names the estimator is chosen by, where users of the integrator look for them.
+pub use crate::settings::{HeuristicName, Method, SampleCounts};
 pub use technique::{RayCounts, ShadingPoint, TechniqueSample};
 
 use crate::color::Rgb;

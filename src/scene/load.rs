@@ -13,12 +13,11 @@ use super::file::{
 };
 use super::limits::{self, MIN_SCENE_EXTENT};
 use super::mesh::{load_obj_file, ObjModel};
-use super::{Camera, LoadedScene, MeshShape, Scene, Shape, SphereShape};
+use super::{Camera, FileSettings, LoadedScene, MeshShape, Scene, Shape, SphereShape};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::embree::{Device, SceneBuilder, Sphere};
 use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
 use crate::output::read_exr;
-use crate::settings::FileSettings;
 
 /// Used by meshes with neither a `material` key nor an MTL material (as pbrt and Mitsuba do).
 const DEFAULT_ALBEDO: f32 = 0.5;

@@ -3,6 +3,7 @@
 pub mod camera;
 mod error;
 pub mod file;
+mod file_settings;
 pub mod limits;
 mod load;
 pub mod mesh;
@@ -16,6 +17,7 @@ use std::path::PathBuf;
 
 pub use camera::{Camera, CameraError};
 pub use error::SceneError;
+pub use file_settings::{FileSettings, Origin};
 pub use load::scene_loads;
 pub use mesh::{load_obj, MeshError, TriangleMesh};
 pub use surface::{EmitterHit, SurfacePoint};
@@ -23,7 +25,6 @@ pub use surface::{EmitterHit, SurfacePoint};
 use crate::bsdf::Material;
 use crate::embree::{self, Sphere};
 use crate::light::Emitter;
-use crate::settings::FileSettings;
 
 /// A triangle mesh with one material; emissive meshes know their first emitter index.
 #[derive(Debug, Clone)]

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 use veach::integrator::Integrator;
 use veach::render::{render, RenderControl, RenderResult};
+use veach::scene::Origin;
 use veach::scene::{LoadedScene, Scene};
-use veach::settings::{Origin, RenderSection};
+use veach::settings::RenderSection;
 
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("veach-test-{}-{name}", std::process::id()));

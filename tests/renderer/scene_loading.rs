@@ -6,9 +6,10 @@ use veach::embree::Ray;
 use veach::integrator::Integrator;
 use veach::integrator::Method;
 use veach::light::Emitter;
+use veach::scene::Origin;
 use veach::scene::Scene;
+use veach::settings::RenderSection;
 use veach::settings::RenderSettings;
-use veach::settings::{Origin, RenderSection};
 
 use crate::common::{scratch, write};
 

@@ -7,8 +7,9 @@ use std::path::PathBuf;
 use veach::integrator::Integrator;
 use veach::light::EnvironmentLight;
 use veach::render::{render, RenderControl};
+use veach::scene::Origin;
 use veach::scene::Scene;
-use veach::settings::{Origin, RenderSection};
+use veach::settings::RenderSection;
 
 /// The two files of an input, split at its first line `----`.
 fn split(data: &[u8]) -> (&[u8], &[u8]) {

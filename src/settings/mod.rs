@@ -2,9 +2,14 @@
 //! name), its command-line flag (the same name in kebab case), its help, its default, its valid
 //! range and its field in `--stats`.
 
+mod heuristic_name;
+mod method;
+
+pub use heuristic_name::HeuristicName;
+pub use method::{Method, SampleCounts};
+
 use clap::ValueEnum;
 
-use crate::integrator::{HeuristicName, Method};
 use crate::light::{LightSelection, TriangleSampling};
 
 /// A value out of its range: the key (or flag) it came from and why.
@@ -159,78 +164,4 @@ typed_by_name!(Method, HeuristicName, TriangleSampling, LightSelection);
 /// An enum value as the user types it: `one-sample`, `solid-angle`.
 pub fn value_name(value: impl ValueEnum) -> String {
     value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
-}
-
-/// Where the overrides of a scene file's settings come from, for messages.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Origin {
-    CommandLine,
-    /// A configuration of `veach compare`, by its label.
-    Configuration(String),
-}
-
-impl Origin {
-    fn blame(&self, error: &SettingError) -> String {
-        match self {
-            Origin::CommandLine => format!("{} {}", error.flag(), error.message),
-            Origin::Configuration(label) => {
-                format!("configuration {label:?}: {} {}", error.key, error.message)
-            }
-        }
-    }
-}
-
-/// A scene file's `[render]` table, checked, with the line of each key for messages.
-#[derive(Debug, Clone, Default)]
-pub struct FileSettings {
-    pub path: std::path::PathBuf,
-    pub section: RenderSection,
-    key_lines: Vec<(&'static str, usize)>,
-}
-
-impl FileSettings {
-    pub fn new(
-        path: &std::path::Path,
-        text: &str,
-        table: Option<&toml::Spanned<RenderSection>>,
-    ) -> Result<Self, crate::scene::SceneError> {
-        let Some(table) = table else {
-            return Ok(FileSettings { path: path.to_path_buf(), ..Default::default() });
-        };
-        let section = *table.get_ref();
-        let span = table.span();
-        let start_line = text[..span.start].matches('\n').count() + 1;
-        let table_text = &text[span.start..span.end.min(text.len())];
-        let key_line = |key: &str| {
-            let offset = table_text.lines().position(|line| {
-                line.trim_start().strip_prefix(key).is_some_and(|rest| rest.trim_start().starts_with('='))
-            });
-            start_line + offset.unwrap_or(0)
-        };
-        let key_lines = section.keys_set().into_iter().map(|key| (key, key_line(key))).collect();
-        let settings = FileSettings { path: path.to_path_buf(), section, key_lines };
-        section.check().map_err(|e| settings.blame(&e))?;
-        Ok(settings)
-    }
-
-    /// The file's settings overridden by `overrides`, with the defaults filled in; a bad value
-    /// is blamed on where it came from: `origin`, or the file and line.
-    pub fn resolve(&self, overrides: &RenderSection, origin: &Origin) -> Result<RenderSettings, String> {
-        overrides.check().map_err(|e| origin.blame(&e))?;
-        RenderSettings::new(&self.section.overridden_by(overrides)).map_err(|e| {
-            if overrides.keys_set().contains(&e.key) {
-                origin.blame(&e)
-            } else {
-                self.blame(&e).to_string()
-            }
-        })
-    }
-
-    fn blame(&self, e: &SettingError) -> crate::scene::SceneError {
-        let message = format!("{} {}", e.key, e.message);
-        match self.key_lines.iter().find(|(key, _)| *key == e.key) {
-            Some(&(_, line)) => crate::scene::SceneError::at_line(&self.path, line, message),
-            None => crate::scene::SceneError::new(&self.path, message),
-        }
-    }
 }

@@ -1,0 +1,80 @@
+//! A scene file's `[render]` table: how the file would have itself rendered, checked when the
+//! file is loaded and applied, with the command line's or a configuration's overrides, by
+//! whoever renders it.
+
+use std::path::{Path, PathBuf};
+
+use toml::Spanned;
+
+use super::SceneError;
+use crate::settings::{RenderSection, RenderSettings, SettingError};
+
+/// Where the overrides of a scene file's settings come from, for messages.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Origin {
+    CommandLine,
+    /// A configuration of `veach compare`, by its label.
+    Configuration(String),
+}
+
+impl Origin {
+    fn blame(&self, error: &SettingError) -> String {
+        match self {
+            Origin::CommandLine => format!("{} {}", error.flag(), error.message),
+            Origin::Configuration(label) => {
+                format!("configuration {label:?}: {} {}", error.key, error.message)
+            }
+        }
+    }
+}
+
+/// A scene file's `[render]` table, checked, with the line of each key for messages.
+#[derive(Debug, Clone, Default)]
+pub struct FileSettings {
+    pub path: PathBuf,
+    pub section: RenderSection,
+    key_lines: Vec<(&'static str, usize)>,
+}
+
+impl FileSettings {
+    pub fn new(path: &Path, text: &str, table: Option<&Spanned<RenderSection>>) -> Result<Self, SceneError> {
+        let Some(table) = table else {
+            return Ok(FileSettings { path: path.to_path_buf(), ..Default::default() });
+        };
+        let section = *table.get_ref();
+        let span = table.span();
+        let start_line = text[..span.start].matches('\n').count() + 1;
+        let table_text = &text[span.start..span.end.min(text.len())];
+        let key_line = |key: &str| {
+            let offset = table_text.lines().position(|line| {
+                line.trim_start().strip_prefix(key).is_some_and(|rest| rest.trim_start().starts_with('='))
+            });
+            start_line + offset.unwrap_or(0)
+        };
+        let key_lines = section.keys_set().into_iter().map(|key| (key, key_line(key))).collect();
+        let settings = FileSettings { path: path.to_path_buf(), section, key_lines };
+        section.check().map_err(|e| settings.blame(&e))?;
+        Ok(settings)
+    }
+
+    /// The file's settings overridden by `overrides`, with the defaults filled in; a bad value
+    /// is blamed on where it came from: `origin`, or the file and line.
+    pub fn resolve(&self, overrides: &RenderSection, origin: &Origin) -> Result<RenderSettings, String> {
+        overrides.check().map_err(|e| origin.blame(&e))?;
+        RenderSettings::new(&self.section.overridden_by(overrides)).map_err(|e| {
+            if overrides.keys_set().contains(&e.key) {
+                origin.blame(&e)
+            } else {
+                self.blame(&e).to_string()
+            }
+        })
+    }
+
+    fn blame(&self, e: &SettingError) -> SceneError {
+        let message = format!("{} {}", e.key, e.message);
+        match self.key_lines.iter().find(|(key, _)| *key == e.key) {
+            Some(&(_, line)) => SceneError::at_line(&self.path, line, message),
+            None => SceneError::new(&self.path, message),
+        }
+    }
+}
