@@ -1,5 +1,6 @@
-//! Replays every committed fuzz input (seeds and the inputs that once crashed) through the
-//! fuzz targets' harness on the stable toolchain, so a regression fails `cargo test`.
+//! Replays every committed fuzz input (the fuzzers' corpus, merged to the inputs that add
+//! coverage, and the inputs that once failed) through the fuzz targets' harness on the stable
+//! toolchain, so a regression fails `cargo test`.
 
 #[path = "support/fuzz_harness.rs"]
 mod harness;
@@ -8,7 +9,7 @@ use std::path::Path;
 
 fn replay(target: &str, run: fn(&[u8])) {
     let mut count = 0;
-    for folder in ["seeds", "regressions"] {
+    for folder in ["corpus", "regressions"] {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz").join(folder).join(target);
         let Ok(entries) = std::fs::read_dir(&dir) else { continue };
         for entry in entries {
