@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use crate::embree::tracing_thread_pool;
 use crate::film::{Film, PixelSums};
-use crate::integrator::{Integrator, RayCounts};
+use crate::integrator::{Integrator, RayCounts, Wave};
 use crate::sampling::Rng;
 use crate::scene::Scene;
 
@@ -78,8 +78,11 @@ pub fn render(
         let results: Option<Vec<(Vec<PixelSums>, RayCounts)>> = pool.install(|| {
             tiles
                 .par_iter()
-                .map(|tile| {
-                    let result = render_tile(scene, integrator, tile, first_sample);
+                .map_init(Wave::new, |wave, tile| {
+                    let result = match integrator.settings.packets {
+                        true => render_tile_packets(scene, integrator, tile, first_sample, wave),
+                        false => render_tile(scene, integrator, tile, first_sample),
+                    };
                     bar.inc(1);
                     result
                 })
@@ -130,6 +133,40 @@ fn render_tile(
                 pixel_sums.sum_squares += value * value;
             }
             sums.push(pixel_sums);
+        }
+    }
+    Some((sums, rays))
+}
+
+/// The tile's pixels, one wave per sample index: each pixel still adds its samples in order.
+fn render_tile_packets<'a>(
+    scene: &'a Scene,
+    integrator: &'a Integrator,
+    tile: &Tile,
+    first_sample: u32,
+    wave: &mut Wave<'a>,
+) -> Option<(Vec<PixelSums>, RayCounts)> {
+    let width = scene.camera.width() as u64;
+    let mut rays = RayCounts::default();
+    let mut sums = vec![PixelSums::default(); ((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize];
+    for sample in first_sample..first_sample + integrator.settings.spp {
+        if crate::interrupt::requested() {
+            return None;
+        }
+        wave.clear();
+        for y in tile.y0..tile.y1 {
+            for x in tile.x0..tile.x1 {
+                let pixel = y as u64 * width + x as u64;
+                let mut rng = Rng::new(integrator.settings.seed, (pixel << 32) | sample as u64);
+                let film_position = glam::Vec2::new(x as f32, y as f32) + rng.next_vec2();
+                wave.push(scene.camera.ray(film_position), rng);
+            }
+        }
+        integrator.radiance_wave(scene, wave, &mut rays);
+        for (pixel_sums, value) in sums.iter_mut().zip(wave.values()) {
+            let value = value.as_dvec3();
+            pixel_sums.sum += value;
+            pixel_sums.sum_squares += value * value;
         }
     }
     Some((sums, rays))

@@ -7,7 +7,7 @@
 use super::technique::{RayCounts, ShadingPoint, TechniqueSample};
 use super::{Heuristic, Method, SampleCounts};
 use crate::color::Rgb;
-use crate::embree::Ray;
+use crate::embree::{Hit, Ray};
 use crate::light::LightSampler;
 use crate::sampling::Rng;
 use crate::scene::Scene;
@@ -34,62 +34,104 @@ impl Estimator {
         rays: &mut RayCounts,
     ) -> Rgb {
         rays.camera += 1;
-        let Some(hit) = scene.accel.intersect(ray) else {
-            return scene.environment_radiance(ray.direction);
-        };
-        let point = scene.surface(ray, &hit);
-
-        // 1. Emitters seen directly (the environment, above, behind everything); they reflect nothing.
-        if let Some(emitter) = point.emitter {
-            return scene.emitters[emitter].radiance(point.position, ray.direction);
-        }
-        let Some(material) = point.material.map(|m| &scene.materials[m]) else {
-            return Rgb::ZERO;
-        };
-        let shading = ShadingPoint::new(scene, lights, point, material, -ray.direction);
-        match self.method {
-            Method::OneSample => self.one_sample(&shading, rng, rays),
-            Method::Bsdf | Method::Light | Method::Mis => self.multi_sample(&shading, rng, rays),
+        match first_hit(scene, lights, ray, scene.accel.intersect(ray)) {
+            FirstHit::Done(radiance) => radiance,
+            FirstHit::Shade(shading) => match self.method {
+                Method::OneSample => self.one_sample(&shading, rng, rays),
+                Method::Bsdf | Method::Light | Method::Mis => self.multi_sample(&shading, rng, rays),
+            },
         }
     }
 
     fn multi_sample(&self, shading: &ShadingPoint, rng: &mut Rng, rays: &mut RayCounts) -> Rgb {
-        let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
         let mut total = Rgb::ZERO;
 
         // 2. Light sampling.
         for _ in 0..self.counts.light {
             if let Some(s) = shading.sample_light(rng, rays) {
-                let weight = self.heuristic.weight(n_light * s.pdf_light, n_bsdf * s.pdf_bsdf);
-                total += s.integrand * (weight / (n_light * s.pdf_light));
+                total += self.weighted_light(&s);
             }
         }
 
         // 3. BSDF sampling.
         for _ in 0..self.counts.bsdf {
             if let Some(s) = shading.sample_bsdf(rng, rays) {
-                let weight = self.heuristic.weight(n_bsdf * s.pdf_bsdf, n_light * s.pdf_light);
-                total += s.integrand * (weight / (n_bsdf * s.pdf_bsdf));
+                total += self.weighted_bsdf(&s);
             }
         }
         total
     }
 
     fn one_sample(&self, shading: &ShadingPoint, rng: &mut Rng, rays: &mut RayCounts) -> Rgb {
-        let samples = self.counts.light + self.counts.bsdf;
-        let light_fraction = self.counts.light as f32 / samples.max(1) as f32;
         let mut total = Rgb::ZERO;
-        for _ in 0..samples {
-            let sample: Option<TechniqueSample> = if rng.next_f32() < light_fraction {
+        for _ in 0..self.one_sample_count() {
+            let sample: Option<TechniqueSample> = if rng.next_f32() < self.light_fraction() {
                 shading.sample_light(rng, rays)
             } else {
                 shading.sample_bsdf(rng, rays)
             };
             if let Some(s) = sample {
-                let mixture = light_fraction * s.pdf_light + (1.0 - light_fraction) * s.pdf_bsdf;
-                total += s.integrand / mixture;
+                total += self.one_sample_weighted(&s);
             }
         }
-        total / samples.max(1) as f32
+        total / self.one_sample_count().max(1) as f32
+    }
+
+    /// A light sample's share of the multi-sample estimate: w_l f / (n_l p_l).
+    pub fn weighted_light(&self, s: &TechniqueSample) -> Rgb {
+        let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
+        let weight = self.heuristic.weight(n_light * s.pdf_light, n_bsdf * s.pdf_bsdf);
+        s.integrand * (weight / (n_light * s.pdf_light))
+    }
+
+    /// A BSDF sample's share: w_b f / (n_b p_b).
+    pub fn weighted_bsdf(&self, s: &TechniqueSample) -> Rgb {
+        let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
+        let weight = self.heuristic.weight(n_bsdf * s.pdf_bsdf, n_light * s.pdf_light);
+        s.integrand * (weight / (n_bsdf * s.pdf_bsdf))
+    }
+
+    /// Samples one-sample MIS draws per pixel sample: n_l + n_b.
+    pub fn one_sample_count(&self) -> u32 {
+        self.counts.light + self.counts.bsdf
+    }
+
+    /// c_l, the probability that a one-sample draw samples a light.
+    pub fn light_fraction(&self) -> f32 {
+        self.counts.light as f32 / self.one_sample_count().max(1) as f32
+    }
+
+    /// A one-sample draw's value, f / Σ_k c_k p_k (before dividing by the draw count).
+    pub fn one_sample_weighted(&self, s: &TechniqueSample) -> Rgb {
+        let light_fraction = self.light_fraction();
+        let mixture = light_fraction * s.pdf_light + (1.0 - light_fraction) * s.pdf_bsdf;
+        s.integrand / mixture
+    }
+}
+
+/// What a camera ray found: a value already (the environment, an emitter, a surface that
+/// reflects nothing), or a point to shade.
+pub enum FirstHit<'a> {
+    Done(Rgb),
+    Shade(ShadingPoint<'a>),
+}
+
+/// 1. Emitters seen directly (the environment, on a miss, behind everything); they reflect nothing.
+pub fn first_hit<'a>(
+    scene: &'a Scene,
+    lights: &'a LightSampler,
+    ray: &Ray,
+    hit: Option<Hit>,
+) -> FirstHit<'a> {
+    let Some(hit) = hit else {
+        return FirstHit::Done(scene.environment_radiance(ray.direction));
+    };
+    let point = scene.surface(ray, &hit);
+    if let Some(emitter) = point.emitter {
+        return FirstHit::Done(scene.emitters[emitter].radiance(point.position, ray.direction));
+    }
+    match point.material.map(|m| &scene.materials[m]) {
+        Some(material) => FirstHit::Shade(ShadingPoint::new(scene, lights, point, material, -ray.direction)),
+        None => FirstHit::Done(Rgb::ZERO),
     }
 }

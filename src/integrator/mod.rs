@@ -3,12 +3,14 @@
 mod direct;
 mod heuristic;
 mod technique;
+mod wavefront;
 
 pub use direct::Estimator;
 pub use heuristic::Heuristic;
 // The names the estimator is chosen by, where users of the integrator look for them.
 pub use crate::settings::{HeuristicName, Method, SampleCounts};
-pub use technique::{RayCounts, ShadingPoint, TechniqueSample};
+pub use technique::{PendingBsdf, PendingLight, RayCounts, ShadingPoint, TechniqueSample};
+pub use wavefront::Wave;
 
 use crate::color::Rgb;
 use crate::embree::Ray;

@@ -106,6 +106,8 @@ render_settings! {
     light_selection: LightSelection = LightSelection::Power, |_| Ok(());
     /// MIS compensation of environment sampling, while BSDF sampling is used too
     compensation: bool = true, |_| Ok(());
+    /// Trace each stage's rays together in Embree packets (false: one ray at a time, the reference path)
+    packets: bool = true, |_| Ok(());
 }
 
 /// More would overflow the film's sample counter within a few passes.

@@ -9,5 +9,6 @@ mod environment;
 mod failure_regimes;
 #[path = "../support/lambert.rs"]
 mod lambert;
+mod packets;
 mod scene_loading;
 mod unbiased;

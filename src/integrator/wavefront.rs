@@ -1,0 +1,172 @@
+//! The packet path: one pixel sample for every pixel of a tile at a time, stage by stage
+//! (camera rays, shading points, light samples and their shadow rays, BSDF samples and their
+//! rays), each stage's rays traced together in Embree packets, inactive lanes left out.
+//!
+//! Every lane draws from its own pixel sample's stream in the scalar estimator's order and
+//! adds its contributions in the same order, through the same functions, so the image is
+//! bit-identical to the scalar path's.
+
+use super::direct::{first_hit, FirstHit};
+use super::technique::{PendingBsdf, RayCounts, ShadingPoint, TechniqueSample};
+use super::{Integrator, Method};
+use crate::color::Rgb;
+use crate::embree::{Hit, Ray};
+use crate::sampling::Rng;
+use crate::scene::Scene;
+
+/// One pixel sample in flight.
+struct Lane<'a> {
+    camera_ray: Ray,
+    rng: Rng,
+    value: Rgb,
+    /// The camera ray's shading point; `None` once the value is final.
+    shading: Option<ShadingPoint<'a>>,
+}
+
+/// A wave of pixel samples and the buffers its stages trace from, kept by each render thread
+/// from tile to tile so that the stages allocate nothing once warm.
+#[derive(Default)]
+pub struct Wave<'a> {
+    lanes: Vec<Lane<'a>>,
+    rays: Vec<Ray>,
+    hits: Vec<Option<Hit>>,
+    occluded: Vec<bool>,
+    /// The lane of each traced ray, and what its sample is worth.
+    light_lanes: Vec<usize>,
+    light_samples: Vec<TechniqueSample>,
+    bsdf_lanes: Vec<usize>,
+    bsdf_samples: Vec<PendingBsdf>,
+    bsdf_rays: Vec<Ray>,
+}
+
+impl<'a> Wave<'a> {
+    pub fn new() -> Self {
+        Wave::default()
+    }
+
+    pub fn clear(&mut self) {
+        self.lanes.clear();
+    }
+
+    /// Adds a pixel sample: its camera ray and its stream, already past the film position.
+    pub fn push(&mut self, camera_ray: Ray, rng: Rng) {
+        self.lanes.push(Lane { camera_ray, rng, value: Rgb::ZERO, shading: None });
+    }
+
+    /// Each lane's radiance, in the order the lanes were pushed.
+    pub fn values(&self) -> impl Iterator<Item = Rgb> + '_ {
+        self.lanes.iter().map(|lane| lane.value)
+    }
+
+    fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator) {
+        self.rays.clear();
+        self.rays.extend(self.lanes.iter().map(|lane| lane.camera_ray));
+        self.hits.clear();
+        self.hits.resize(self.rays.len(), None);
+        scene.accel.intersect_batch(&self.rays, &mut self.hits);
+        for (lane, hit) in self.lanes.iter_mut().zip(&self.hits) {
+            match first_hit(scene, &integrator.lights, &lane.camera_ray, *hit) {
+                FirstHit::Done(radiance) => lane.value = radiance,
+                FirstHit::Shade(shading) => lane.shading = Some(shading),
+            }
+        }
+    }
+
+    /// Draws one light sample (or, with `choose`, one technique's sample) in every shading
+    /// lane, traces the rays together and hands each lane's traced sample to `add`.
+    fn sample_stage(
+        &mut self,
+        scene: &Scene,
+        rays: &mut RayCounts,
+        choose_light: impl Fn(&mut Rng) -> bool,
+        add: impl Fn(&mut Rgb, &TechniqueSample),
+    ) {
+        self.light_lanes.clear();
+        self.light_samples.clear();
+        self.rays.clear();
+        self.bsdf_lanes.clear();
+        self.bsdf_samples.clear();
+        self.bsdf_rays.clear();
+        for (index, lane) in self.lanes.iter_mut().enumerate() {
+            let Some(shading) = &lane.shading else { continue };
+            if choose_light(&mut lane.rng) {
+                if let Some(pending) = shading.draw_light(&mut lane.rng) {
+                    self.light_lanes.push(index);
+                    self.light_samples.push(pending.sample);
+                    self.rays.push(pending.shadow_ray);
+                }
+            } else if let Some(pending) = shading.draw_bsdf(&mut lane.rng) {
+                self.bsdf_lanes.push(index);
+                self.bsdf_rays.push(pending.ray);
+                self.bsdf_samples.push(pending);
+            }
+        }
+        rays.shadow += self.rays.len() as u64;
+        rays.bsdf += self.bsdf_rays.len() as u64;
+        self.occluded.clear();
+        self.occluded.resize(self.rays.len(), false);
+        scene.accel.occluded_batch(&self.rays, &mut self.occluded);
+        self.hits.clear();
+        self.hits.resize(self.bsdf_rays.len(), None);
+        scene.accel.intersect_batch(&self.bsdf_rays, &mut self.hits);
+        for ((&index, sample), &occluded) in
+            self.light_lanes.iter().zip(&self.light_samples).zip(&self.occluded)
+        {
+            if !occluded {
+                add(&mut self.lanes[index].value, sample);
+            }
+        }
+        for ((&index, pending), hit) in self.bsdf_lanes.iter().zip(&self.bsdf_samples).zip(&self.hits) {
+            let lane = &mut self.lanes[index];
+            let traced = lane.shading.as_ref().and_then(|shading| shading.finish_bsdf(pending, *hit));
+            if let Some(sample) = traced {
+                add(&mut lane.value, &sample);
+            }
+        }
+    }
+}
+
+impl Integrator {
+    /// The radiance of every lane of `wave`, as `radiance` gives it for each camera ray alone.
+    pub fn radiance_wave<'a>(&'a self, scene: &'a Scene, wave: &mut Wave<'a>, rays: &mut RayCounts) {
+        rays.camera += wave.lanes.len() as u64;
+        wave.trace_camera_rays(scene, self);
+        let estimator = &self.estimator;
+        match estimator.method {
+            Method::OneSample => {
+                // 2 and 3 at once: each draw picks its technique with c_l = n_l / (n_l + n_b).
+                let light_fraction = estimator.light_fraction();
+                for _ in 0..estimator.one_sample_count() {
+                    let choose = |rng: &mut Rng| rng.next_f32() < light_fraction;
+                    wave.sample_stage(scene, rays, choose, |value, s| {
+                        *value += estimator.one_sample_weighted(s)
+                    });
+                }
+                let count = estimator.one_sample_count().max(1) as f32;
+                for lane in wave.lanes.iter_mut().filter(|lane| lane.shading.is_some()) {
+                    lane.value /= count;
+                }
+            }
+            Method::Bsdf | Method::Light | Method::Mis => {
+                // 2. Light sampling.
+                for _ in 0..estimator.counts.light {
+                    wave.sample_stage(
+                        scene,
+                        rays,
+                        |_| true,
+                        |value, s| *value += estimator.weighted_light(s),
+                    );
+                }
+                // 3. BSDF sampling.
+                for _ in 0..estimator.counts.bsdf {
+                    wave.sample_stage(
+                        scene,
+                        rays,
+                        |_| false,
+                        |value, s| *value += estimator.weighted_bsdf(s),
+                    );
+                }
+            }
+        }
+    }
+}
