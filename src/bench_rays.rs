@@ -13,9 +13,9 @@ use crate::scene::{Camera, TriangleMesh};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RayKind {
-    /// Camera rays through an image in 8 × 8 tiles: coherent.
+    /// Camera rays through an image in 8 × 8 tiles: coherent (with `--scene`: the render's camera rays).
     Primary,
-    /// Cosine-distributed bounces from the primary hits: incoherent.
+    /// Cosine-distributed bounces from the primary hits: incoherent (with `--scene`: its BSDF rays).
     Secondary,
     /// From the primary hits to random points of a quad above the mesh; any-hit queries.
     Shadow,
@@ -68,13 +68,19 @@ pub fn run(mesh: &TriangleMesh, options: &BenchOptions) -> Result<BenchReport, E
     let build_seconds = start.elapsed().as_secs_f64();
 
     let ray_sets = RaySets::new(&scene, mesh, options.image_side);
+    let throughputs = measure_rays(&scene, ray_sets.all(), options);
+    Ok(BenchReport { triangles: mesh.triangles.len(), build_seconds, throughputs })
+}
+
+/// Every form of query on each set of rays.
+pub fn measure_rays(scene: &Scene, sets: [(RayKind, &[Ray]); 3], options: &BenchOptions) -> Vec<Throughput> {
     let mut throughputs = Vec::new();
-    for (kind, rays) in ray_sets.all() {
+    for (kind, rays) in sets {
         for form in [QueryForm::Single, QueryForm::Packet8, QueryForm::Packet16] {
-            throughputs.push(measure(&scene, kind, form, rays, options));
+            throughputs.push(measure(scene, kind, form, rays, options));
         }
     }
-    Ok(BenchReport { triangles: mesh.triangles.len(), build_seconds, throughputs })
+    throughputs
 }
 
 fn measure(

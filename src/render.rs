@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use crate::embree::tracing_thread_pool;
 use crate::film::{Film, PixelSums};
-use crate::integrator::{Integrator, RayCounts, Wave};
+use crate::integrator::{Integrator, RayCounts, RayMix, Wave};
 use crate::sampling::Rng;
 use crate::scene::Scene;
 
@@ -136,6 +136,15 @@ fn render_tile(
         }
     }
     Some((sums, rays))
+}
+
+/// Every ray one pass of the packet path traces, tile by tile in render order, on this thread.
+pub fn record_rays(scene: &Scene, integrator: &Integrator) -> RayMix {
+    let mut wave = Wave::recording();
+    for tile in tiles(scene.camera.width(), scene.camera.height()) {
+        let _ = render_tile_packets(scene, integrator, &tile, 0, &mut wave);
+    }
+    wave.recorded().cloned().unwrap_or_default()
 }
 
 /// The tile's pixels, one wave per sample index: each pixel still adds its samples in order.

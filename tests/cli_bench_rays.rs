@@ -87,3 +87,36 @@ fn failed_mesh_write_leaves_no_file() {
     assert!(stderr_line(&out).contains("mesh.obj"));
     assert!(!target.exists());
 }
+
+#[test]
+fn scene_mode_replays_the_rays_of_one_render_pass() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/point-light/scene.toml");
+    let out = veach(&["bench-rays", scene, "--scene", "--threads", "2", "--repeats", "1"]);
+    assert!(out.status.success(), "{out:?}");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let stats_path = scratch("bench-scene").join("stats.json");
+    let image = stats_path.with_file_name("out.exr");
+    let render = veach(&[
+        "render",
+        scene,
+        "--spp",
+        "1",
+        "-o",
+        image.to_str().unwrap(),
+        "--stats",
+        stats_path.to_str().unwrap(),
+    ]);
+    assert!(render.status.success(), "{render:?}");
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats_path).unwrap()).unwrap();
+    // The same rays as the render's own: one row per form, with the render's counts.
+    for (kind, key) in [("primary", "camera"), ("shadow", "shadow"), ("secondary", "bsdf")] {
+        let count = stats["rays"][key].as_u64().unwrap().to_string();
+        let rows: Vec<&str> = text.lines().filter(|l| l.starts_with(kind)).collect();
+        assert_eq!(rows.len(), 3, "{kind}: {text}");
+        assert!(
+            rows.iter().all(|row| row.split_whitespace().nth(2) == Some(count.as_str())),
+            "{kind} {count}: {text}"
+        );
+    }
+}

@@ -6,7 +6,9 @@ use std::time::Instant;
 use anyhow::Context;
 
 use veach::bench_rays::{self, BenchOptions, BenchReport};
-use veach::scene::{load_obj, Scene};
+use veach::integrator::Integrator;
+use veach::scene::{load_obj, Origin, Scene};
+use veach::settings::RenderSection;
 
 #[derive(clap::Args)]
 pub struct BenchArgs {
@@ -18,13 +20,17 @@ pub struct BenchArgs {
     /// Side of the primary-ray image, 1 to 4096; rays per set = side².
     #[arg(long, default_value_t = 1024, allow_negative_numbers = true)]
     pub image_side: u32,
+    /// MESH is a scene file: measure the rays one 1-spp pass of its render traces (camera, shadow
+    /// and BSDF rays, in render order) instead of the synthetic sets.
+    #[arg(long)]
+    pub scene: bool,
     /// Timed passes per figure (the median is printed), 1 to 1000.
     #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
     pub repeats: usize,
 }
 
 pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
-    let BenchArgs { mesh, threads, image_side, repeats } = args;
+    let BenchArgs { mesh, threads, image_side, repeats, scene } = args;
     if !(1..=MAX_IMAGE_SIDE).contains(&image_side) {
         anyhow::bail!("--image-side must be between 1 and {MAX_IMAGE_SIDE}, not {image_side}");
     }
@@ -35,17 +41,43 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
     veach::memory::check_fits(rays * bench_rays::BYTES_PER_RAY, "--image-side")
         .map_err(anyhow::Error::msg)?;
     let all = super::thread_count(threads)?;
-    let start = Instant::now();
-    let loaded = benchmark_mesh(&mesh)?;
-    let load_seconds = start.elapsed().as_secs_f64();
     let mut thread_counts = vec![1];
     if all > 1 {
         thread_counts.push(all);
     }
+    if scene {
+        return bench_render_rays(&mesh, &BenchOptions { thread_counts, image_side, repeats });
+    }
+    let start = Instant::now();
+    let loaded = benchmark_mesh(&mesh)?;
+    let load_seconds = start.elapsed().as_secs_f64();
     let options = BenchOptions { thread_counts, image_side, repeats };
     let report = bench_rays::run(&loaded, &options)
         .with_context(|| format!("{}: cannot build the Embree scene", mesh.display()))?;
     print_report(&mesh, load_seconds, &options, &report);
+    Ok(())
+}
+
+/// The renderer's own rays: one 1-spp pass of the scene with its file's settings.
+fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::Result<()> {
+    use veach::bench_rays::RayKind;
+    let loaded = Scene::load(path)?;
+    let one_pass = RenderSection { spp: Some(1), ..Default::default() };
+    let settings = loaded.settings.resolve(&one_pass, &Origin::CommandLine).map_err(anyhow::Error::msg)?;
+    let integrator = Integrator::new(&loaded.scene, settings);
+    let mix = veach::render::record_rays(&loaded.scene, &integrator);
+    let sets = [
+        (RayKind::Primary, mix.camera.as_slice()),
+        (RayKind::Shadow, mix.shadow.as_slice()),
+        (RayKind::Secondary, mix.bsdf.as_slice()),
+    ];
+    let throughputs = bench_rays::measure_rays(&loaded.scene.accel, sets, options);
+    println!(
+        "scene {}: {} triangles; the rays of one 1-spp pass of its render (primary = camera, secondary = BSDF)",
+        path.display(),
+        loaded.scene.triangle_count
+    );
+    print_throughputs(options, &throughputs);
     Ok(())
 }
 
@@ -68,9 +100,13 @@ fn print_report(mesh: &std::path::Path, load_seconds: f64, options: &BenchOption
         report.build_seconds,
         veach::embree::EMBREE_MAJOR
     );
+    print_throughputs(options, &report.throughputs);
+}
+
+fn print_throughputs(options: &BenchOptions, throughputs: &[veach::bench_rays::Throughput]) {
     let columns: Vec<String> = options.thread_counts.iter().map(|t| format!("{t} thr Mrays/s")).collect();
     println!("{:<10} {:<9} {:>9} {:>7} {}", "rays", "form", "count", "hit %", columns.join("  "));
-    for row in &report.throughputs {
+    for row in throughputs {
         let figures: Vec<String> = row.mrays_per_second.iter().map(|m| format!("{m:>14.2}")).collect();
         println!(
             "{:<10} {:<9} {:>9} {:>7.1} {}",

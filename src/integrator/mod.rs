@@ -10,7 +10,7 @@ pub use heuristic::Heuristic;
 // The names the estimator is chosen by, where users of the integrator look for them.
 pub use crate::settings::{HeuristicName, Method, SampleCounts};
 pub use technique::{PendingBsdf, PendingLight, RayCounts, ShadingPoint, TechniqueSample};
-pub use wavefront::Wave;
+pub use wavefront::{RayMix, Wave};
 
 use crate::color::Rgb;
 use crate::embree::Ray;

@@ -23,6 +23,14 @@ struct Lane<'a> {
     shading: Option<ShadingPoint<'a>>,
 }
 
+/// The rays of each kind a render traced, kept when asked for (`bench-rays --scene`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RayMix {
+    pub camera: Vec<Ray>,
+    pub shadow: Vec<Ray>,
+    pub bsdf: Vec<Ray>,
+}
+
 /// A wave of pixel samples and the buffers its stages trace from, kept by each render thread
 /// from tile to tile so that the stages allocate nothing once warm.
 #[derive(Default)]
@@ -37,11 +45,22 @@ pub struct Wave<'a> {
     bsdf_lanes: Vec<usize>,
     bsdf_samples: Vec<PendingBsdf>,
     bsdf_rays: Vec<Ray>,
+    recorded: Option<RayMix>,
 }
 
 impl<'a> Wave<'a> {
     pub fn new() -> Self {
         Wave::default()
+    }
+
+    /// A wave that keeps a copy of every ray it traces.
+    pub fn recording() -> Self {
+        Wave { recorded: Some(RayMix::default()), ..Wave::default() }
+    }
+
+    /// The rays traced so far, if the wave records them.
+    pub fn recorded(&self) -> Option<&RayMix> {
+        self.recorded.as_ref()
     }
 
     pub fn clear(&mut self) {
@@ -64,6 +83,9 @@ impl<'a> Wave<'a> {
         self.hits.clear();
         self.hits.resize(self.rays.len(), None);
         scene.accel.intersect_batch(&self.rays, &mut self.hits);
+        if let Some(mix) = &mut self.recorded {
+            mix.camera.extend_from_slice(&self.rays);
+        }
         for (lane, hit) in self.lanes.iter_mut().zip(&self.hits) {
             match first_hit(scene, &integrator.lights, &lane.camera_ray, *hit) {
                 FirstHit::Done(radiance) => lane.value = radiance,
@@ -103,6 +125,10 @@ impl<'a> Wave<'a> {
         }
         rays.shadow += self.rays.len() as u64;
         rays.bsdf += self.bsdf_rays.len() as u64;
+        if let Some(mix) = &mut self.recorded {
+            mix.shadow.extend_from_slice(&self.rays);
+            mix.bsdf.extend_from_slice(&self.bsdf_rays);
+        }
         self.occluded.clear();
         self.occluded.resize(self.rays.len(), false);
         scene.accel.occluded_batch(&self.rays, &mut self.occluded);

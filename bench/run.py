@@ -1,0 +1,186 @@
+"""veach against Mitsuba 3 at equal samples, side by side in one run, and a cross-check that
+the two images agree. Not part of `cargo test`; see the README's "Against Mitsuba 3".
+
+    python bench/run.py [--veach target/release/veach] [--threads N] [--scale F] [--skip-scalar]
+
+Each row renders one scene with veach's packet path, veach's scalar path (`--packets false`),
+Mitsuba's llvm_ad_rgb and Mitsuba's scalar_rgb (`direct` integrator, 1 emitter + 1 BSDF sample,
+against veach's `mis` 1 + 1 with the power heuristic), timing each whole process.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+OUT = os.path.join(HERE, "out")
+
+TERRAIN_SCENE = """[camera]
+eye = [0.0, 1.2, 2.2]
+target = [0.0, 0.0, 0.0]
+fov = 45.0
+
+[film]
+width = 384
+height = 256
+
+[[material]]
+name = "metal"
+type = "ggx"
+reflectance = [0.8, 0.7, 0.6]
+alpha = 0.25
+
+[[mesh]]
+file = "{mesh}"
+material = "metal"
+
+[[mesh]]
+file = "quad-light.obj"
+emission = [6.0, 6.0, 6.0]
+
+[[light]]
+type = "sphere"
+center = [0.6, 0.8, -0.4]
+radius = 0.1
+radiance = [40.0, 30.0, 20.0]
+"""
+QUAD_LIGHT = "v -0.5 1.5 -0.5\nv 0.5 1.5 -0.5\nv 0.5 1.5 0.5\nv -0.5 1.5 0.5\nf 1 2 3\nf 1 3 4\n"
+
+
+def terrain_scene(veach, triangles):
+    name = f"terrain-{triangles // 1_000_000}m"
+    mesh = os.path.join(OUT, f"{name}.obj")
+    if not os.path.exists(mesh):
+        subprocess.run([veach, "gen-mesh", "terrain", "--triangles", str(triangles), "-o", mesh], check=True)
+    with open(os.path.join(OUT, "quad-light.obj"), "w") as f:
+        f.write(QUAD_LIGHT)
+    path = os.path.join(OUT, f"{name}.toml")
+    with open(path, "w") as f:
+        f.write(TERRAIN_SCENE.format(mesh=os.path.basename(mesh)))
+    return name, path
+
+
+def timed(command, env=None):
+    """Whole-process seconds, less the scene conversion a Mitsuba run reports."""
+    start = time.time()
+    result = subprocess.run(command, capture_output=True, text=True, env=env)
+    seconds = time.time() - start
+    if result.returncode != 0:
+        sys.exit(f"{' '.join(command)} failed:\n{result.stderr}")
+    for word, value in zip(result.stdout.split(), result.stdout.split()[1:]):
+        if word == "convert":
+            seconds -= float(value)
+    return seconds
+
+
+def read_exr(path):
+    import mitsuba as mi
+
+    return np.array(mi.Bitmap(path), dtype=np.float64)[..., :3]
+
+
+def block_means(image, blocks=8):
+    h, w = image.shape[0] // blocks * blocks, image.shape[1] // blocks * blocks
+    trimmed = image[:h, :w]
+    return trimmed.reshape(blocks, h // blocks, blocks, w // blocks, 3).mean(axis=(1, 3))
+
+
+def agreement(veach_image, veach_other_seed, mitsuba_image, blocks=8):
+    """Largest |block mean difference| between Mitsuba and veach in units of its standard
+    error, estimated per block from the pixels of veach's difference with a second seed (two
+    independent images of the same noise), and the relative difference of the image means."""
+    h = veach_image.shape[0] // blocks * blocks
+    w = veach_image.shape[1] // blocks * blocks
+    shape = (blocks, h // blocks, blocks, w // blocks, 3)
+    pixels = (h // blocks) * (w // blocks)
+    seeds = (veach_image - veach_other_seed)[:h, :w].reshape(shape)
+    # Var(mitsuba − veach) over a block ≈ 2 Var(one block mean) = Var(pixel difference) / n.
+    standard_error = np.sqrt(seeds.var(axis=(1, 3)) / pixels) + 1e-9
+    z = np.abs(block_means(mitsuba_image) - block_means(veach_image)) / standard_error
+    mean_difference = abs(mitsuba_image.mean() - veach_image.mean()) / max(veach_image.mean(), 1e-12)
+    return float(z.max()), float(mean_difference)
+
+
+def agrees(z, mean_difference):
+    """Block means within 5 σ of the noise and image means within 1 %."""
+    return "yes" if z < 5 and mean_difference < 0.01 else "no"
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--veach", default=os.path.join(ROOT, "target", "release", "veach"))
+    parser.add_argument("--threads", type=int, default=os.cpu_count())
+    parser.add_argument("--scale", type=float, default=1.0, help="multiplies every row's spp")
+    parser.add_argument("--skip-scalar", action="store_true", help="leave out Mitsuba's scalar_rgb")
+    parser.add_argument("--skip-10m", action="store_true", help="leave out the 10 M-triangle terrain")
+    args = parser.parse_args()
+    os.makedirs(OUT, exist_ok=True)
+    env = dict(os.environ)
+    env.setdefault("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1")
+    env["DRJIT_NUM_THREADS"] = str(args.threads)
+    rows = [
+        ("cornell-box", os.path.join(ROOT, "scenes/cornell-box/scene.toml"), 1024),
+        ("point-light", os.path.join(ROOT, "scenes/point-light/scene.toml"), 1024),
+        ("tiny-light", os.path.join(ROOT, "scenes/tiny-light/scene.toml"), 1024),
+        ("big-light", os.path.join(ROOT, "scenes/big-light/scene.toml"), 1024),
+    ]
+    rows.append((*terrain_scene(args.veach, 1_000_000), 256))
+    if not args.skip_10m:
+        rows.append((*terrain_scene(args.veach, 10_000_000), 64))
+    print(f"{'scene':<14}{'spp':>6}{'veach packet s':>16}{'veach scalar s':>16}{'mitsuba llvm s':>16}"
+          f"{'mitsuba scalar s':>18}{'packet/llvm speed':>19}{'max |z|':>9}{'mean diff':>11}  agree")
+    results = []
+    for name, scene, spp in rows:
+        spp = max(1, int(spp * args.scale))
+        out = lambda tag: os.path.join(OUT, f"{name}-{tag}.exr")  # noqa: E731
+        veach = [args.veach, "render", scene, "--spp", str(spp), "--method", "mis", "--heuristic", "power",
+                 "--light-samples", "1", "--bsdf-samples", "1", "--threads", str(args.threads)]
+        packet = timed(veach + ["-o", out("veach")])
+        scalar = timed(veach + ["-o", out("veach-scalar"), "--packets", "false"])
+        timed(veach + ["-o", out("veach-seed1"), "--seed", "1"])
+        mitsuba = [sys.executable, os.path.join(HERE, "mitsuba_render.py"), scene, str(spp)]
+        llvm = timed(mitsuba + [out("mitsuba-llvm"), "llvm_ad_rgb"], env)
+        mscalar = None if args.skip_scalar else timed(mitsuba + [out("mitsuba-scalar"), "scalar_rgb"], env)
+        z, mean_difference = agreement(read_exr(out("veach")), read_exr(out("veach-seed1")),
+                                       read_exr(out("mitsuba-llvm")))
+        results.append((name, spp, packet, scalar, llvm, mscalar, z, mean_difference))
+        with open(os.path.join(OUT, "results.json"), "w") as f:
+            json.dump(results, f)
+        ms = f"{mscalar:>18.2f}" if mscalar else f"{'-':>18}"
+        print(f"{name:<14}{spp:>6}{packet:>16.2f}{scalar:>16.2f}{llvm:>16.2f}{ms}"
+              f"{llvm / packet:>18.2f}x{z:>9.1f}{100 * mean_difference:>10.2f}%  {agrees(z, mean_difference)}",
+              flush=True)
+    chart(results)
+
+
+def chart(results, path=os.path.join(OUT, "speed-against-mitsuba.png")):
+    """Bars of each renderer's speed relative to Mitsuba llvm_ad_rgb (1 = as fast), per scene."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return
+    labels = ["veach packet", "veach scalar", "Mitsuba llvm_ad_rgb", "Mitsuba scalar_rgb"]
+    figure, axis = plt.subplots(figsize=(9, 3.6))
+    width = 0.2
+    for k, label in enumerate(labels):
+        values = [0 if r[2 + k] is None else r[4] / r[2 + k] for r in results]
+        axis.bar(np.arange(len(results)) + (k - 1.5) * width, values, width, label=label)
+    axis.axhline(1.0, color="black", linewidth=0.8)
+    axis.set_xticks(np.arange(len(results)), [f"{r[0]}\n{r[1]} spp" for r in results])
+    axis.set_ylabel("speed relative to Mitsuba llvm")
+    axis.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+
+
+if __name__ == "__main__":
+    main()
