@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use veach::integrator::Integrator;
+use veach::integrator::{HeuristicName, Integrator, Method};
 use veach::render::{render, RenderControl, RenderResult};
 use veach::scene::Origin;
 use veach::scene::{LoadedScene, Scene};
@@ -84,4 +84,24 @@ pub fn assert_within_four_sigma(estimate: &PixelEstimate, expected: f64, what: &
         "{what}: {mean} ± {error}, expected {expected} ({:.1} σ)",
         (mean - expected) / error
     );
+}
+
+/// Every estimator the renderer offers, at `spp` pixel samples.
+pub fn every_method(spp: u32) -> Vec<RenderSection> {
+    let base = RenderSection { spp: Some(spp), ..Default::default() };
+    let mut all = vec![
+        RenderSection { method: Some(Method::Bsdf), ..base },
+        RenderSection { method: Some(Method::Light), ..base },
+        RenderSection { method: Some(Method::OneSample), ..base },
+    ];
+    for heuristic in [
+        HeuristicName::Balance,
+        HeuristicName::Power,
+        HeuristicName::Maximum,
+        HeuristicName::Cutoff,
+        HeuristicName::Average,
+    ] {
+        all.push(RenderSection { method: Some(Method::Mis), heuristic: Some(heuristic), ..base });
+    }
+    all
 }

@@ -2,7 +2,6 @@
 //! hemispheres; and bad maps.
 
 use glam::Vec3;
-use veach::integrator::{HeuristicName, Method};
 use veach::light::LightSelection;
 use veach::output::write_exr;
 use veach::scene::file::RenderSection;
@@ -10,27 +9,7 @@ use veach::scene::mesh::save_obj;
 use veach::scene::sphere_mesh::uv_sphere;
 use veach::scene::Scene;
 
-use crate::common::{assert_within_four_sigma, pixel, render_with, scratch, write};
-
-/// Every estimator the renderer offers, at `spp` pixel samples.
-fn every_method(spp: u32) -> Vec<RenderSection> {
-    let base = RenderSection { spp: Some(spp), ..Default::default() };
-    let mut all = vec![
-        RenderSection { method: Some(Method::Bsdf), ..base },
-        RenderSection { method: Some(Method::Light), ..base },
-        RenderSection { method: Some(Method::OneSample), ..base },
-    ];
-    for heuristic in [
-        HeuristicName::Balance,
-        HeuristicName::Power,
-        HeuristicName::Maximum,
-        HeuristicName::Cutoff,
-        HeuristicName::Average,
-    ] {
-        all.push(RenderSection { method: Some(Method::Mis), heuristic: Some(heuristic), ..base });
-    }
-    all
-}
+use crate::common::{assert_within_four_sigma, every_method, pixel, render_with, scratch, write};
 
 fn environment_table(map: &str, compensation: bool) -> String {
     format!("\n[render]\ncompensation = {compensation}\n\n[environment]\n{map}\n")

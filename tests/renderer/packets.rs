@@ -1,39 +1,19 @@
 //! The packet path against the scalar path it was derived from: every method, heuristic and
 //! sample count gives bit-identical pixels and the same ray counts.
 
-use veach::integrator::{HeuristicName, Method};
 use veach::scene::Scene;
 use veach::settings::RenderSection;
 
-use crate::common::{bundled_scene, render_loaded, scratch};
+use crate::common::{bundled_scene, every_method, render_loaded, scratch};
 
 #[test]
 fn packet_and_scalar_paths_give_bit_identical_images() {
     let dir = scratch("packets");
-    let mut configurations = vec![
-        RenderSection { method: Some(Method::Bsdf), ..Default::default() },
-        RenderSection { method: Some(Method::Light), ..Default::default() },
-        RenderSection {
-            method: Some(Method::OneSample),
-            light_samples: Some(1),
-            bsdf_samples: Some(3),
-            ..Default::default()
-        },
-    ];
-    for heuristic in [
-        HeuristicName::Balance,
-        HeuristicName::Power,
-        HeuristicName::Maximum,
-        HeuristicName::Cutoff,
-        HeuristicName::Average,
-    ] {
-        configurations.push(RenderSection {
-            heuristic: Some(heuristic),
-            light_samples: Some(2),
-            bsdf_samples: Some(3),
-            ..Default::default()
-        });
-    }
+    // Every method and heuristic, with n_l = 2 and n_b = 3 wherever the method uses them.
+    let configurations: Vec<RenderSection> = every_method(3)
+        .into_iter()
+        .map(|c| RenderSection { light_samples: Some(2), bsdf_samples: Some(3), ..c })
+        .collect();
     for name in ["veach-mis", "env-spheres", "point-light"] {
         let loaded = Scene::load(&bundled_scene(name, &dir, 24, 16)).unwrap();
         for configuration in &configurations {
