@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use toml::Spanned;
 
+use super::error::line_of;
 use super::SceneError;
 use crate::settings::{RenderSection, RenderSettings, SettingError};
 
@@ -43,10 +44,16 @@ impl FileSettings {
         };
         let section = *table.get_ref();
         let span = table.span();
-        let start_line = text[..span.start].matches('\n').count() + 1;
-        let table_text = &text[span.start..span.end.min(text.len())];
+        let start_line = line_of(text, span.start);
+        // The table's lines: from its header to the next header (its span may cover less).
+        let table_lines: Vec<&str> = text[span.start.min(text.len())..]
+            .lines()
+            .enumerate()
+            .take_while(|(index, line)| *index == 0 || !line.trim_start().starts_with('['))
+            .map(|(_, line)| line)
+            .collect();
         let key_line = |key: &str| {
-            let offset = table_text.lines().position(|line| {
+            let offset = table_lines.iter().position(|line| {
                 line.trim_start().strip_prefix(key).is_some_and(|rest| rest.trim_start().starts_with('='))
             });
             start_line + offset.unwrap_or(0)
