@@ -45,13 +45,13 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
     if all > 1 {
         thread_counts.push(all);
     }
+    let options = BenchOptions { thread_counts, image_side, repeats };
     if scene {
-        return bench_render_rays(&mesh, &BenchOptions { thread_counts, image_side, repeats });
+        return bench_render_rays(&mesh, &options);
     }
     let start = Instant::now();
     let loaded = benchmark_mesh(&mesh)?;
     let load_seconds = start.elapsed().as_secs_f64();
-    let options = BenchOptions { thread_counts, image_side, repeats };
     let report = bench_rays::run(&loaded, &options)
         .with_context(|| format!("{}: cannot build the Embree scene", mesh.display()))?;
     print_report(&mesh, load_seconds, &options, &report);
@@ -64,6 +64,11 @@ fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::
     let loaded = Scene::load(path)?;
     let one_pass = RenderSection { spp: Some(1), ..Default::default() };
     let settings = loaded.settings.resolve(&one_pass, &Origin::CommandLine).map_err(anyhow::Error::msg)?;
+    let camera = &loaded.scene.camera;
+    let rays_per_pixel = 1.0 + settings.light_samples as f64 + settings.bsdf_samples as f64;
+    let bytes =
+        camera.width() as f64 * camera.height() as f64 * rays_per_pixel * bench_rays::BYTES_PER_RAY / 3.0;
+    veach::memory::check_fits(bytes, "the render's rays").map_err(anyhow::Error::msg)?;
     let integrator = Integrator::new(&loaded.scene, settings);
     let mix = veach::render::record_rays(&loaded.scene, &integrator);
     let sets = [
