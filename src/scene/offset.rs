@@ -26,29 +26,12 @@ pub fn offset_origin(point: Vec3, error: Vec3, normal: Vec3, direction: Vec3) ->
     let distance = normal.abs().dot(error);
     let offset = if normal.dot(direction) < 0.0 { -distance * normal } else { distance * normal };
     let moved = point + offset;
-    let round = |p: f32, o: f32| {
-        if o > 0.0 {
-            next_up(p)
-        } else if o < 0.0 {
-            next_down(p)
-        } else {
-            p
-        }
+    let round = |p: f32, o: f32| match o.partial_cmp(&0.0) {
+        Some(std::cmp::Ordering::Greater) => p.next_up(),
+        Some(std::cmp::Ordering::Less) => p.next_down(),
+        _ => p,
     };
     Vec3::new(round(moved.x, offset.x), round(moved.y, offset.y), round(moved.z, offset.z))
-}
-
-fn next_up(x: f32) -> f32 {
-    match x {
-        _ if x.is_infinite() && x > 0.0 => x,
-        _ if x == 0.0 => f32::from_bits(1),
-        _ if x > 0.0 => f32::from_bits(x.to_bits() + 1),
-        _ => f32::from_bits(x.to_bits() - 1),
-    }
-}
-
-fn next_down(x: f32) -> f32 {
-    -next_up(-x)
 }
 
 #[cfg(test)]
@@ -57,10 +40,6 @@ mod tests {
 
     #[test]
     fn neighbours_and_offsets_leave_the_surface_by_the_error_bound() {
-        assert_eq!(next_up(1.0), 1.0 + f32::EPSILON);
-        assert_eq!(next_down(1.0), 1.0 - f32::EPSILON / 2.0);
-        assert_eq!(next_up(-1.0), -1.0 + f32::EPSILON / 2.0);
-        assert!(next_up(0.0) > 0.0 && next_down(0.0) < 0.0);
         let point = Vec3::new(1e6, 0.0, 0.0);
         let error = Vec3::new(1.0, 0.0, 0.0);
         let off = offset_origin(point, error, Vec3::X, -Vec3::X);
