@@ -141,38 +141,24 @@ impl Loader<'_> {
         if self.material_names.contains(&name) {
             return Err(self.error_at(section.span(), format!("material {name:?} is defined twice")));
         }
-        let kind = format!("{:?}", m.kind).to_lowercase();
         let keys = [
-            ("albedo", m.albedo.as_ref().map(Spanned::span)),
-            ("diffuse", m.diffuse.as_ref().map(Spanned::span)),
-            ("specular", m.specular.as_ref().map(Spanned::span)),
-            ("reflectance", m.reflectance.as_ref().map(Spanned::span)),
-            ("alpha", m.alpha.as_ref().map(Spanned::span)),
+            ("albedo", span_of(&m.albedo)),
+            ("diffuse", span_of(&m.diffuse)),
+            ("specular", span_of(&m.specular)),
+            ("reflectance", span_of(&m.reflectance)),
+            ("alpha", span_of(&m.alpha)),
         ];
         let needed: &[&str] = match m.kind {
             MaterialKind::Diffuse => &["albedo"],
             MaterialKind::Ward => &["diffuse", "specular", "alpha"],
             MaterialKind::Ggx => &["reflectance", "alpha"],
         };
-        for (key, span) in keys {
-            match (needed.contains(&key), span) {
-                (true, None) => {
-                    return Err(self.error_at(section.span(), format!("a {kind} material needs `{key}`")))
-                }
-                (false, Some(span)) => {
-                    return Err(self.error_at(span, format!("`{key}` is not a key of a {kind} material")))
-                }
-                _ => {}
-            }
-        }
-        let color = |value: &Option<Spanned<Triple>>, what: &str| match value {
-            Some(v) => limits::color(v.get_ref().0, what).map_err(self.line_error(v.span())),
-            None => Ok(Vec3::ZERO),
+        let kind = format!("a {} material", format!("{:?}", m.kind).to_lowercase());
+        self.check_keys(section.span(), &kind, &keys, needed)?;
+        let color = |value: &Option<Spanned<Triple>>, what: &str| {
+            self.checked(value, Triple([0.0; 3]), |c| limits::color(c.0, what))
         };
-        let alpha = || match &m.alpha {
-            Some(a) => limits::roughness(*a.get_ref()).map_err(self.line_error(a.span())),
-            None => Ok(1.0),
-        };
+        let alpha = || self.checked(&m.alpha, 1.0, limits::roughness);
         let built = match m.kind {
             MaterialKind::Diffuse => Material::Diffuse(Diffuse { albedo: color(&m.albedo, "albedo")? }),
             MaterialKind::Ward => Material::Ward(Ward {
@@ -277,57 +263,73 @@ impl Loader<'_> {
         Ok(())
     }
 
-    /// The value of a key its light kind needs, with its span; keys of the other kind are errors.
-    fn light_keys<'s>(
+    /// Every key of `needed` is set and no other key of `keys` is; `what` names the table
+    /// ("a ward material"). Afterwards the table's needed values can be read as present.
+    fn check_keys(
         &self,
-        section: &'s Spanned<LightSection>,
-    ) -> Result<[Option<&'s Spanned<Triple>>; 4], SceneError> {
-        let l = section.get_ref();
-        let (kind, foreign) = match l.kind {
-            LightKind::Sphere => ("sphere", [("position", &l.position), ("intensity", &l.intensity)]),
-            LightKind::Point => ("point", [("center", &l.center), ("radiance", &l.radiance)]),
-        };
-        if let Some((key, Some(value))) = foreign.iter().find(|(_, v)| v.is_some()) {
-            return Err(self.error_at(value.span(), format!("`{key}` is not a key of a {kind} light")));
+        table: std::ops::Range<usize>,
+        what: &str,
+        keys: &[(&str, Option<std::ops::Range<usize>>)],
+        needed: &[&str],
+    ) -> Result<(), SceneError> {
+        for (key, span) in keys {
+            match (needed.contains(key), span) {
+                (true, None) => return Err(self.error_at(table, format!("{what} needs `{key}`"))),
+                (false, Some(span)) => {
+                    return Err(self.error_at(span.clone(), format!("`{key}` is not a key of {what}")))
+                }
+                _ => {}
+            }
         }
-        if let (LightKind::Point, Some(radius)) = (l.kind, &l.radius) {
-            return Err(self.error_at(radius.span(), "`radius` is not a key of a point light"));
-        }
-        Ok([l.center.as_ref(), l.radiance.as_ref(), l.position.as_ref(), l.intensity.as_ref()])
+        Ok(())
     }
 
-    fn required<'s, T>(
+    fn check_light_keys(&self, section: &Spanned<LightSection>) -> Result<(), SceneError> {
+        let l = section.get_ref();
+        let keys = [
+            ("center", span_of(&l.center)),
+            ("radius", span_of(&l.radius)),
+            ("radiance", span_of(&l.radiance)),
+            ("position", span_of(&l.position)),
+            ("intensity", span_of(&l.intensity)),
+        ];
+        let (what, needed): (&str, &[&str]) = match l.kind {
+            LightKind::Sphere => ("a sphere light", &["center", "radius", "radiance"]),
+            LightKind::Point => ("a point light", &["position", "intensity"]),
+        };
+        self.check_keys(section.span(), what, &keys, needed)
+    }
+
+    /// A key's value through its range check, an error at the key's own line. A needed key
+    /// is present once `check_keys` passed; `absent` only keeps this free of unwraps.
+    fn checked<T: Copy, U>(
         &self,
-        section: &Spanned<LightSection>,
-        value: Option<&'s T>,
-        key: &str,
-    ) -> Result<&'s T, SceneError> {
-        let kind = format!("{:?}", section.get_ref().kind).to_lowercase();
-        value.ok_or_else(|| self.error_at(section.span(), format!("a {kind} light needs `{key}`")))
+        value: &Option<Spanned<T>>,
+        absent: T,
+        check: impl FnOnce(T) -> Result<U, String>,
+    ) -> Result<U, SceneError> {
+        match value {
+            Some(v) => check(*v.get_ref()).map_err(self.line_error(v.span())),
+            None => check(absent).map_err(self.line_error(0..0)),
+        }
     }
 
     fn sphere_light(&self, section: &Spanned<LightSection>) -> Result<SphereLight, SceneError> {
-        let [center, radiance, ..] = self.light_keys(section)?;
-        let (center, radiance) =
-            (self.required(section, center, "center")?, self.required(section, radiance, "radiance")?);
-        let radius = self.required(section, section.get_ref().radius.as_ref(), "radius")?;
+        self.check_light_keys(section)?;
+        let l = section.get_ref();
         Ok(SphereLight {
-            center: limits::point(center.get_ref().0, "center").map_err(self.line_error(center.span()))?,
-            radius: limits::radius(*radius.get_ref()).map_err(self.line_error(radius.span()))?,
-            radiance: limits::color(radiance.get_ref().0, "radiance")
-                .map_err(self.line_error(radiance.span()))?,
+            center: self.checked(&l.center, Triple([0.0; 3]), |c| limits::point(c.0, "center"))?,
+            radius: self.checked(&l.radius, 1.0, limits::radius)?,
+            radiance: self.checked(&l.radiance, Triple([0.0; 3]), |c| limits::color(c.0, "radiance"))?,
         })
     }
 
     fn point_light(&self, section: &Spanned<LightSection>) -> Result<PointLight, SceneError> {
-        let [_, _, position, intensity] = self.light_keys(section)?;
-        let position = self.required(section, position, "position")?;
-        let intensity = self.required(section, intensity, "intensity")?;
+        self.check_light_keys(section)?;
+        let l = section.get_ref();
         Ok(PointLight {
-            position: limits::point(position.get_ref().0, "position")
-                .map_err(self.line_error(position.span()))?,
-            intensity: limits::color(intensity.get_ref().0, "intensity")
-                .map_err(self.line_error(intensity.span()))?,
+            position: self.checked(&l.position, Triple([0.0; 3]), |c| limits::point(c.0, "position"))?,
+            intensity: self.checked(&l.intensity, Triple([0.0; 3]), |c| limits::color(c.0, "intensity"))?,
         })
     }
 
@@ -419,6 +421,10 @@ impl Loader<'_> {
             inputs: self.inputs,
         })
     }
+}
+
+fn span_of<T>(value: &Option<Spanned<T>>) -> Option<std::ops::Range<usize>> {
+    value.as_ref().map(Spanned::span)
 }
 
 /// Zero area, or an area too small for f32 (a scene scaled far down).
