@@ -10,23 +10,30 @@
 
 void veach_intersect1(RTCScene scene, struct RTCRayHit *rayhit) { rtcIntersect1(scene, rayhit, NULL); }
 void veach_occluded1(RTCScene scene, struct RTCRay *ray) { rtcOccluded1(scene, ray, NULL); }
-void veach_intersect8(const int *valid, RTCScene scene, struct RTCRayHit8 *rayhit) { rtcIntersect8(valid, scene, rayhit, NULL); }
-void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray) { rtcOccluded8(valid, scene, ray, NULL); }
-void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit) { rtcIntersect16(valid, scene, rayhit, NULL); }
-void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray) { rtcOccluded16(valid, scene, ray, NULL); }
+/* Arguments that tell Embree whether a packet's rays are coherent (camera rays). */
+#define VEACH_ARGUMENTS(kind, name, coherent)                                    \
+    struct RTC##kind##Arguments name;                                            \
+    rtcInit##kind##Arguments(&name);                                             \
+    name.flags = (coherent) ? RTC_RAY_QUERY_FLAG_COHERENT : RTC_RAY_QUERY_FLAG_INCOHERENT
+
+void veach_intersect8(const int *valid, RTCScene scene, struct RTCRayHit8 *rayhit, int coherent) { VEACH_ARGUMENTS(Intersect, args, coherent); rtcIntersect8(valid, scene, rayhit, &args); }
+void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray, int coherent) { VEACH_ARGUMENTS(Occluded, args, coherent); rtcOccluded8(valid, scene, ray, &args); }
+void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit, int coherent) { VEACH_ARGUMENTS(Intersect, args, coherent); rtcIntersect16(valid, scene, rayhit, &args); }
+void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray, int coherent) { VEACH_ARGUMENTS(Occluded, args, coherent); rtcOccluded16(valid, scene, ray, &args); }
 
 #else
 
-#define VEACH_CONTEXT(name)             \
-    struct RTCIntersectContext name;    \
-    rtcInitIntersectContext(&name)
+#define VEACH_CONTEXT(name, coherent)                                            \
+    struct RTCIntersectContext name;                                             \
+    rtcInitIntersectContext(&name);                                              \
+    name.flags = (coherent) ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT
 
-void veach_intersect1(RTCScene scene, struct RTCRayHit *rayhit) { VEACH_CONTEXT(ctx); rtcIntersect1(scene, &ctx, rayhit); }
-void veach_occluded1(RTCScene scene, struct RTCRay *ray) { VEACH_CONTEXT(ctx); rtcOccluded1(scene, &ctx, ray); }
-void veach_intersect8(const int *valid, RTCScene scene, struct RTCRayHit8 *rayhit) { VEACH_CONTEXT(ctx); rtcIntersect8(valid, scene, &ctx, rayhit); }
-void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray) { VEACH_CONTEXT(ctx); rtcOccluded8(valid, scene, &ctx, ray); }
-void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit) { VEACH_CONTEXT(ctx); rtcIntersect16(valid, scene, &ctx, rayhit); }
-void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray) { VEACH_CONTEXT(ctx); rtcOccluded16(valid, scene, &ctx, ray); }
+void veach_intersect1(RTCScene scene, struct RTCRayHit *rayhit) { VEACH_CONTEXT(ctx, 0); rtcIntersect1(scene, &ctx, rayhit); }
+void veach_occluded1(RTCScene scene, struct RTCRay *ray) { VEACH_CONTEXT(ctx, 0); rtcOccluded1(scene, &ctx, ray); }
+void veach_intersect8(const int *valid, RTCScene scene, struct RTCRayHit8 *rayhit, int coherent) { VEACH_CONTEXT(ctx, coherent); rtcIntersect8(valid, scene, &ctx, rayhit); }
+void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray, int coherent) { VEACH_CONTEXT(ctx, coherent); rtcOccluded8(valid, scene, &ctx, ray); }
+void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit, int coherent) { VEACH_CONTEXT(ctx, coherent); rtcIntersect16(valid, scene, &ctx, rayhit); }
+void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray, int coherent) { VEACH_CONTEXT(ctx, coherent); rtcOccluded16(valid, scene, &ctx, ray); }
 
 #endif
 

@@ -13,11 +13,12 @@
 void veach_intersect1(RTCScene scene, struct RTCRayHit *rayhit);
 void veach_occluded1(RTCScene scene, struct RTCRay *ray);
 
-/* Packets; `valid` holds -1 (active) or 0 per lane, aligned to the packet size. */
-void veach_intersect8(const int *valid, RTCScene scene, struct RTCRayHit8 *rayhit);
-void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray);
-void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit);
-void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray);
+/* Packets; `valid` holds -1 (active) or 0 per lane, aligned to the packet size.
+ * `coherent` (0 or 1) tells Embree the lanes' rays are coherent, as camera rays are. */
+void veach_intersect8(const int *valid, RTCScene scene, struct RTCRayHit8 *rayhit, int coherent);
+void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray, int coherent);
+void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit, int coherent);
+void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray, int coherent);
 
 /* Flush-to-zero and denormals-are-zero for the calling thread, as Embree recommends. */
 void veach_enable_flush_to_zero(void);

@@ -6,7 +6,7 @@ use std::time::Instant;
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
-use crate::embree::{tracing_thread_pool, Device, EmbreeError, Ray, Scene, SceneBuilder};
+use crate::embree::{tracing_thread_pool, Coherence, Device, EmbreeError, Ray, Scene, SceneBuilder};
 use crate::frame::Frame;
 use crate::sampling::{warp, Rng};
 use crate::scene::{Camera, TriangleMesh};
@@ -26,6 +26,21 @@ pub enum QueryForm {
     Single,
     Packet8,
     Packet16,
+    /// Packets traced with Embree's coherent flag, which suits camera rays.
+    Coherent8,
+    Coherent16,
+}
+
+impl QueryForm {
+    pub const ALL: [QueryForm; 5] =
+        [QueryForm::Single, QueryForm::Packet8, QueryForm::Packet16, QueryForm::Coherent8, QueryForm::Coherent16];
+
+    fn coherence(self) -> Coherence {
+        match self {
+            QueryForm::Coherent8 | QueryForm::Coherent16 => Coherence::Coherent,
+            _ => Coherence::Incoherent,
+        }
+    }
 }
 
 /// Memory per primary ray: the ray and its secondary and shadow rays.
@@ -76,7 +91,7 @@ pub fn run(mesh: &TriangleMesh, options: &BenchOptions) -> Result<BenchReport, E
 pub fn measure_rays(scene: &Scene, sets: [(RayKind, &[Ray]); 3], options: &BenchOptions) -> Vec<Throughput> {
     let mut throughputs = Vec::new();
     for (kind, rays) in sets {
-        for form in [QueryForm::Single, QueryForm::Packet8, QueryForm::Packet16] {
+        for form in QueryForm::ALL {
             throughputs.push(measure(scene, kind, form, rays, options));
         }
     }
@@ -117,17 +132,22 @@ fn measure(
 fn answer(scene: &Scene, kind: RayKind, form: QueryForm, rays: &[Ray]) -> usize {
     let any_hit = kind == RayKind::Shadow;
     let count = |answers: &[bool]| answers.iter().filter(|&&a| a).count();
+    let coherence = form.coherence();
     match (form, any_hit) {
         (QueryForm::Single, false) => rays.iter().filter(|r| scene.intersect(r).is_some()).count(),
         (QueryForm::Single, true) => rays.iter().filter(|r| scene.occluded(r)).count(),
-        (QueryForm::Packet8, false) => {
-            in_packets::<8>(rays, |p, a| count(&scene.intersect8(p, a).map(|h| h.is_some())))
+        (QueryForm::Packet8 | QueryForm::Coherent8, false) => in_packets::<8>(rays, |p, a| {
+            count(&scene.intersect8(p, a, coherence).map(|h| h.is_some()))
+        }),
+        (QueryForm::Packet8 | QueryForm::Coherent8, true) => {
+            in_packets::<8>(rays, |p, a| count(&scene.occluded8(p, a, coherence)))
         }
-        (QueryForm::Packet8, true) => in_packets::<8>(rays, |p, a| count(&scene.occluded8(p, a))),
-        (QueryForm::Packet16, false) => {
-            in_packets::<16>(rays, |p, a| count(&scene.intersect16(p, a).map(|h| h.is_some())))
+        (QueryForm::Packet16 | QueryForm::Coherent16, false) => in_packets::<16>(rays, |p, a| {
+            count(&scene.intersect16(p, a, coherence).map(|h| h.is_some()))
+        }),
+        (QueryForm::Packet16 | QueryForm::Coherent16, true) => {
+            in_packets::<16>(rays, |p, a| count(&scene.occluded16(p, a, coherence)))
         }
-        (QueryForm::Packet16, true) => in_packets::<16>(rays, |p, a| count(&scene.occluded16(p, a))),
     }
 }
 

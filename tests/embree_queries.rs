@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 use rayon::prelude::*;
-use veach::embree::{Device, EmbreeError, GeometryId, Hit, Ray, Scene, SceneBuilder, Sphere};
+use veach::embree::{Coherence, Device, EmbreeError, GeometryId, Hit, Ray, Scene, SceneBuilder, Sphere};
 use veach::sampling::Rng;
 use veach::scene::terrain::terrain;
 
@@ -119,37 +119,39 @@ fn packets_and_batches_agree_with_single_rays() {
     let hits = single.iter().filter(|h| h.is_some()).count();
     assert!(hits > 5_000 && hits < 95_000, "the ray set should both hit and miss: {hits}");
 
-    let mut batch = vec![None; rays.len()];
-    scene.intersect_batch(&rays, &mut batch);
-    let mut batch_occluded = vec![false; rays.len()];
-    scene.occluded_batch(&rays, &mut batch_occluded);
+    for coherence in [Coherence::Coherent, Coherence::Incoherent] {
+        let mut batch = vec![None; rays.len()];
+        scene.intersect_batch(&rays, &mut batch, coherence);
+        let mut batch_occluded = vec![false; rays.len()];
+        scene.occluded_batch(&rays, &mut batch_occluded, coherence);
 
-    let mut active8 = [true; 8];
-    active8[3] = false;
-    let mut active16 = [true; 16];
-    active16[11] = false;
-    for (chunk_index, chunk) in rays.chunks_exact(16).enumerate() {
-        let base = chunk_index * 16;
-        let rays16: &[Ray; 16] = chunk.try_into().unwrap();
-        let rays8: &[Ray; 8] = chunk[..8].try_into().unwrap();
-        let packet8 = scene.intersect8(rays8, &active8);
-        let occluded8 = scene.occluded8(rays8, &active8);
-        let packet16 = scene.intersect16(rays16, &active16);
-        let occluded16 = scene.occluded16(rays16, &active16);
-        for lane in 0..16 {
-            let i = base + lane;
-            assert!(same_hit(&batch[i], &single[i]), "batch ray {i}");
-            assert_eq!(batch_occluded[i], single_occluded[i], "batch occlusion {i}");
-            assert_eq!(single_occluded[i], single[i].is_some(), "occluded iff hit, ray {i}");
-            let (expect16, expect_occluded16) =
-                if active16[lane] { (single[i], single_occluded[i]) } else { (None, false) };
-            assert!(same_hit(&packet16[lane], &expect16), "packet16 ray {i}");
-            assert_eq!(occluded16[lane], expect_occluded16, "packet16 occlusion {i}");
-            if lane < 8 {
-                let (expect8, expect_occluded8) =
-                    if active8[lane] { (single[i], single_occluded[i]) } else { (None, false) };
-                assert!(same_hit(&packet8[lane], &expect8), "packet8 ray {i}");
-                assert_eq!(occluded8[lane], expect_occluded8, "packet8 occlusion {i}");
+        let mut active8 = [true; 8];
+        active8[3] = false;
+        let mut active16 = [true; 16];
+        active16[11] = false;
+        for (chunk_index, chunk) in rays.chunks_exact(16).enumerate() {
+            let base = chunk_index * 16;
+            let rays16: &[Ray; 16] = chunk.try_into().unwrap();
+            let rays8: &[Ray; 8] = chunk[..8].try_into().unwrap();
+            let packet8 = scene.intersect8(rays8, &active8, coherence);
+            let occluded8 = scene.occluded8(rays8, &active8, coherence);
+            let packet16 = scene.intersect16(rays16, &active16, coherence);
+            let occluded16 = scene.occluded16(rays16, &active16, coherence);
+            for lane in 0..16 {
+                let i = base + lane;
+                assert!(same_hit(&batch[i], &single[i]), "batch ray {i}, {coherence:?}");
+                assert_eq!(batch_occluded[i], single_occluded[i], "batch occlusion {i}");
+                assert_eq!(single_occluded[i], single[i].is_some(), "occluded iff hit, ray {i}");
+                let (expect16, expect_occluded16) =
+                    if active16[lane] { (single[i], single_occluded[i]) } else { (None, false) };
+                assert!(same_hit(&packet16[lane], &expect16), "packet16 ray {i}, {coherence:?}");
+                assert_eq!(occluded16[lane], expect_occluded16, "packet16 occlusion {i}");
+                if lane < 8 {
+                    let (expect8, expect_occluded8) =
+                        if active8[lane] { (single[i], single_occluded[i]) } else { (None, false) };
+                    assert!(same_hit(&packet8[lane], &expect8), "packet8 ray {i}, {coherence:?}");
+                    assert_eq!(occluded8[lane], expect_occluded8, "packet8 occlusion {i}");
+                }
             }
         }
     }

@@ -110,11 +110,11 @@ fn print_report(mesh: &std::path::Path, load_seconds: f64, options: &BenchOption
 
 fn print_throughputs(options: &BenchOptions, throughputs: &[veach::bench_rays::Throughput]) {
     let columns: Vec<String> = options.thread_counts.iter().map(|t| format!("{t} thr Mrays/s")).collect();
-    println!("{:<10} {:<9} {:>9} {:>7} {}", "rays", "form", "count", "hit %", columns.join("  "));
+    println!("{:<10} {:<10} {:>9} {:>7} {}", "rays", "form", "count", "hit %", columns.join("  "));
     for row in throughputs {
         let figures: Vec<String> = row.mrays_per_second.iter().map(|m| format!("{m:>14.2}")).collect();
         println!(
-            "{:<10} {:<9} {:>9} {:>7.1} {}",
+            "{:<10} {:<10} {:>9} {:>7.1} {}",
             format!("{:?}", row.kind).to_lowercase(),
             format!("{:?}", row.form).to_lowercase(),
             row.rays,

@@ -13,7 +13,7 @@ mod thread;
 pub use device::Device;
 pub use error::EmbreeError;
 pub use geometry::Sphere;
-pub use query::BATCH_PACKET_WIDTH;
+pub use query::Coherence;
 pub use ray::{GeometryId, Hit, Ray, RAY_MASK};
 pub use scene::{Scene, SceneBuilder};
 pub use sys::EMBREE_MAJOR;

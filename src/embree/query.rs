@@ -8,10 +8,22 @@ use super::ray::{hit_from_parts, hit_from_single, raw_ray, raw_ray_hit, Hit, Raw
 use super::scene::Scene;
 use super::sys;
 
-/// The packet layout the batch queries trace.
-type BatchPacket = Packet8;
-/// Lanes per packet used by the batch queries.
-pub const BATCH_PACKET_WIDTH: usize = <BatchPacket as Packet>::WIDTH;
+/// Whether a packet's rays start near one another and point alike, as camera rays of
+/// neighbouring pixels do: Embree then traverses the packet together.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coherence {
+    Coherent,
+    Incoherent,
+}
+
+impl Coherence {
+    fn flag(self) -> i32 {
+        match self {
+            Coherence::Coherent => 1,
+            Coherence::Incoherent => 0,
+        }
+    }
+}
 
 /// The lane count of a packet layout, read off the type of one of its fields.
 const fn lanes<T, const N: usize>(_field: fn(&T) -> &[f32; N]) -> usize {
@@ -41,8 +53,8 @@ trait Packet {
     fn ray_of(packet: &mut Self::RayHit) -> &mut Self::Ray;
     fn hit(packet: &Self::RayHit, lane: usize) -> Option<Hit>;
     fn occluded(packet: &Self::Ray, lane: usize) -> bool;
-    fn intersect(scene: &Scene, valid: &ValidMask, packet: &mut Self::RayHit);
-    fn occlude(scene: &Scene, valid: &ValidMask, packet: &mut Self::Ray);
+    fn intersect(scene: &Scene, valid: &ValidMask, packet: &mut Self::RayHit, coherence: Coherence);
+    fn occlude(scene: &Scene, valid: &ValidMask, packet: &mut Self::Ray, coherence: Coherence);
 }
 
 macro_rules! packet_layout {
@@ -90,15 +102,15 @@ macro_rules! packet_layout {
                 packet.tfar[lane] == f32::NEG_INFINITY
             }
 
-            fn intersect(scene: &Scene, valid: &ValidMask, packet: &mut $ray_hit) {
+            fn intersect(scene: &Scene, valid: &ValidMask, packet: &mut $ray_hit, coherence: Coherence) {
                 // SAFETY: the scene is committed and immutable; `valid` is 64-byte aligned and
                 // `packet` is a properly aligned packet of the width the function expects.
-                unsafe { sys::$intersect(valid.0.as_ptr(), scene.raw(), packet) }
+                unsafe { sys::$intersect(valid.0.as_ptr(), scene.raw(), packet, coherence.flag()) }
             }
 
-            fn occlude(scene: &Scene, valid: &ValidMask, packet: &mut $ray) {
+            fn occlude(scene: &Scene, valid: &ValidMask, packet: &mut $ray, coherence: Coherence) {
                 // SAFETY: as for `intersect`.
-                unsafe { sys::$occluded(valid.0.as_ptr(), scene.raw(), packet) }
+                unsafe { sys::$occluded(valid.0.as_ptr(), scene.raw(), packet, coherence.flag()) }
             }
         }
     };
@@ -106,6 +118,10 @@ macro_rules! packet_layout {
 
 packet_layout!(Packet8, sys::RTCRayHit8, sys::RTCRay8, veach_intersect8, veach_occluded8);
 packet_layout!(Packet16, sys::RTCRayHit16, sys::RTCRay16, veach_intersect16, veach_occluded16);
+
+/// The packet widths the batch queries trace, by coherence (measured in `bench-rays`).
+type CoherentPacket = Packet16;
+type IncoherentPacket = Packet8;
 
 impl Scene {
     /// The closest hit along `ray` within `[tnear, tfar]`.
@@ -125,74 +141,97 @@ impl Scene {
     }
 
     /// Closest hits for 8 rays; inactive lanes give `None`.
-    pub fn intersect8(&self, rays: &[Ray; 8], active: &[bool; 8]) -> [Option<Hit>; 8] {
+    pub fn intersect8(&self, rays: &[Ray; 8], active: &[bool; 8], coherence: Coherence) -> [Option<Hit>; 8] {
         let mut hits = [None; 8];
-        intersect_packet::<Packet8>(self, rays, active, &mut hits);
+        intersect_packet::<Packet8>(self, rays, active, &mut hits, coherence);
         hits
     }
 
     /// Occlusion for 8 rays; inactive lanes give `false`.
-    pub fn occluded8(&self, rays: &[Ray; 8], active: &[bool; 8]) -> [bool; 8] {
+    pub fn occluded8(&self, rays: &[Ray; 8], active: &[bool; 8], coherence: Coherence) -> [bool; 8] {
         let mut occluded = [false; 8];
-        occluded_packet::<Packet8>(self, rays, active, &mut occluded);
+        occluded_packet::<Packet8>(self, rays, active, &mut occluded, coherence);
         occluded
     }
 
     /// Closest hits for 16 rays; inactive lanes give `None`.
-    pub fn intersect16(&self, rays: &[Ray; 16], active: &[bool; 16]) -> [Option<Hit>; 16] {
+    pub fn intersect16(&self, rays: &[Ray; 16], active: &[bool; 16], coherence: Coherence) -> [Option<Hit>; 16] {
         let mut hits = [None; 16];
-        intersect_packet::<Packet16>(self, rays, active, &mut hits);
+        intersect_packet::<Packet16>(self, rays, active, &mut hits, coherence);
         hits
     }
 
     /// Occlusion for 16 rays; inactive lanes give `false`.
-    pub fn occluded16(&self, rays: &[Ray; 16], active: &[bool; 16]) -> [bool; 16] {
+    pub fn occluded16(&self, rays: &[Ray; 16], active: &[bool; 16], coherence: Coherence) -> [bool; 16] {
         let mut occluded = [false; 16];
-        occluded_packet::<Packet16>(self, rays, active, &mut occluded);
+        occluded_packet::<Packet16>(self, rays, active, &mut occluded, coherence);
         occluded
     }
 
-    /// Closest hits for any number of rays, traced in packets of `BATCH_PACKET_WIDTH`.
-    pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
+    /// Closest hits for any number of rays, traced in packets of the width that suits `coherence`.
+    pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>], coherence: Coherence) {
         assert_eq!(rays.len(), hits.len(), "one hit slot per ray");
-        let active = [true; BATCH_PACKET_WIDTH];
-        for (ray_chunk, hit_chunk) in rays.chunks(BATCH_PACKET_WIDTH).zip(hits.chunks_mut(BATCH_PACKET_WIDTH))
-        {
-            intersect_packet::<BatchPacket>(self, ray_chunk, &active[..ray_chunk.len()], hit_chunk);
+        match coherence {
+            Coherence::Coherent => intersect_all::<CoherentPacket>(self, rays, hits, coherence),
+            Coherence::Incoherent => intersect_all::<IncoherentPacket>(self, rays, hits, coherence),
         }
     }
 
-    /// Occlusion for any number of rays, traced in packets of `BATCH_PACKET_WIDTH`.
-    pub fn occluded_batch(&self, rays: &[Ray], occluded: &mut [bool]) {
+    /// Occlusion for any number of rays, traced in packets of the width that suits `coherence`.
+    pub fn occluded_batch(&self, rays: &[Ray], occluded: &mut [bool], coherence: Coherence) {
         assert_eq!(rays.len(), occluded.len(), "one result slot per ray");
-        let active = [true; BATCH_PACKET_WIDTH];
-        for (ray_chunk, out_chunk) in
-            rays.chunks(BATCH_PACKET_WIDTH).zip(occluded.chunks_mut(BATCH_PACKET_WIDTH))
-        {
-            occluded_packet::<BatchPacket>(self, ray_chunk, &active[..ray_chunk.len()], out_chunk);
+        match coherence {
+            Coherence::Coherent => occluded_all::<CoherentPacket>(self, rays, occluded, coherence),
+            Coherence::Incoherent => occluded_all::<IncoherentPacket>(self, rays, occluded, coherence),
         }
     }
 }
 
+fn intersect_all<P: Packet>(scene: &Scene, rays: &[Ray], hits: &mut [Option<Hit>], coherence: Coherence) {
+    let active = [true; 16];
+    for (ray_chunk, hit_chunk) in rays.chunks(P::WIDTH).zip(hits.chunks_mut(P::WIDTH)) {
+        intersect_packet::<P>(scene, ray_chunk, &active[..ray_chunk.len()], hit_chunk, coherence);
+    }
+}
+
+fn occluded_all<P: Packet>(scene: &Scene, rays: &[Ray], occluded: &mut [bool], coherence: Coherence) {
+    let active = [true; 16];
+    for (ray_chunk, out_chunk) in rays.chunks(P::WIDTH).zip(occluded.chunks_mut(P::WIDTH)) {
+        occluded_packet::<P>(scene, ray_chunk, &active[..ray_chunk.len()], out_chunk, coherence);
+    }
+}
+
 /// Traces up to one packet of rays; `rays`, `active` and `hits` have the same length.
-fn intersect_packet<P: Packet>(scene: &Scene, rays: &[Ray], active: &[bool], hits: &mut [Option<Hit>]) {
+fn intersect_packet<P: Packet>(
+    scene: &Scene,
+    rays: &[Ray],
+    active: &[bool],
+    hits: &mut [Option<Hit>],
+    coherence: Coherence,
+) {
     let mut packet = P::RayHit::default();
     let ray_lanes = P::ray_of(&mut packet);
     for (lane, ray) in rays.iter().enumerate() {
         P::set_ray(ray_lanes, lane, ray);
     }
-    P::intersect(scene, &ValidMask::new(active), &mut packet);
+    P::intersect(scene, &ValidMask::new(active), &mut packet, coherence);
     for (lane, hit) in hits.iter_mut().enumerate() {
         *hit = if active[lane] { P::hit(&packet, lane) } else { None };
     }
 }
 
-fn occluded_packet<P: Packet>(scene: &Scene, rays: &[Ray], active: &[bool], occluded: &mut [bool]) {
+fn occluded_packet<P: Packet>(
+    scene: &Scene,
+    rays: &[Ray],
+    active: &[bool],
+    occluded: &mut [bool],
+    coherence: Coherence,
+) {
     let mut packet = P::Ray::default();
     for (lane, ray) in rays.iter().enumerate() {
         P::set_ray(&mut packet, lane, ray);
     }
-    P::occlude(scene, &ValidMask::new(active), &mut packet);
+    P::occlude(scene, &ValidMask::new(active), &mut packet, coherence);
     for (lane, out) in occluded.iter_mut().enumerate() {
         *out = active[lane] && P::occluded(&packet, lane);
     }

@@ -10,7 +10,7 @@ use super::direct::{first_hit, FirstHit};
 use super::technique::{PendingBsdf, RayCounts, ShadingPoint, TechniqueSample};
 use super::{Integrator, Method};
 use crate::color::Rgb;
-use crate::embree::{Hit, Ray};
+use crate::embree::{Coherence, Hit, Ray};
 use crate::sampling::Rng;
 use crate::scene::Scene;
 
@@ -82,7 +82,7 @@ impl<'a> Wave<'a> {
         self.rays.extend(self.lanes.iter().map(|lane| lane.camera_ray));
         self.hits.clear();
         self.hits.resize(self.rays.len(), None);
-        scene.accel.intersect_batch(&self.rays, &mut self.hits);
+        scene.accel.intersect_batch(&self.rays, &mut self.hits, Coherence::Coherent);
         if let Some(mix) = &mut self.recorded {
             mix.camera.extend_from_slice(&self.rays);
         }
@@ -131,10 +131,10 @@ impl<'a> Wave<'a> {
         }
         self.occluded.clear();
         self.occluded.resize(self.rays.len(), false);
-        scene.accel.occluded_batch(&self.rays, &mut self.occluded);
+        scene.accel.occluded_batch(&self.rays, &mut self.occluded, Coherence::Incoherent);
         self.hits.clear();
         self.hits.resize(self.bsdf_rays.len(), None);
-        scene.accel.intersect_batch(&self.bsdf_rays, &mut self.hits);
+        scene.accel.intersect_batch(&self.bsdf_rays, &mut self.hits, Coherence::Incoherent);
         for ((&index, sample), &occluded) in
             self.light_lanes.iter().zip(&self.light_samples).zip(&self.occluded)
         {
