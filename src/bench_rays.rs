@@ -32,8 +32,13 @@ pub enum QueryForm {
 }
 
 impl QueryForm {
-    pub const ALL: [QueryForm; 5] =
-        [QueryForm::Single, QueryForm::Packet8, QueryForm::Packet16, QueryForm::Coherent8, QueryForm::Coherent16];
+    pub const ALL: [QueryForm; 5] = [
+        QueryForm::Single,
+        QueryForm::Packet8,
+        QueryForm::Packet16,
+        QueryForm::Coherent8,
+        QueryForm::Coherent16,
+    ];
 
     fn coherence(self) -> Coherence {
         match self {
@@ -136,15 +141,15 @@ fn answer(scene: &Scene, kind: RayKind, form: QueryForm, rays: &[Ray]) -> usize 
     match (form, any_hit) {
         (QueryForm::Single, false) => rays.iter().filter(|r| scene.intersect(r).is_some()).count(),
         (QueryForm::Single, true) => rays.iter().filter(|r| scene.occluded(r)).count(),
-        (QueryForm::Packet8 | QueryForm::Coherent8, false) => in_packets::<8>(rays, |p, a| {
-            count(&scene.intersect8(p, a, coherence).map(|h| h.is_some()))
-        }),
+        (QueryForm::Packet8 | QueryForm::Coherent8, false) => {
+            in_packets::<8>(rays, |p, a| count(&scene.intersect8(p, a, coherence).map(|h| h.is_some())))
+        }
         (QueryForm::Packet8 | QueryForm::Coherent8, true) => {
             in_packets::<8>(rays, |p, a| count(&scene.occluded8(p, a, coherence)))
         }
-        (QueryForm::Packet16 | QueryForm::Coherent16, false) => in_packets::<16>(rays, |p, a| {
-            count(&scene.intersect16(p, a, coherence).map(|h| h.is_some()))
-        }),
+        (QueryForm::Packet16 | QueryForm::Coherent16, false) => {
+            in_packets::<16>(rays, |p, a| count(&scene.intersect16(p, a, coherence).map(|h| h.is_some())))
+        }
         (QueryForm::Packet16 | QueryForm::Coherent16, true) => {
             in_packets::<16>(rays, |p, a| count(&scene.occluded16(p, a, coherence)))
         }

@@ -155,7 +155,12 @@ impl Scene {
     }
 
     /// Closest hits for 16 rays; inactive lanes give `None`.
-    pub fn intersect16(&self, rays: &[Ray; 16], active: &[bool; 16], coherence: Coherence) -> [Option<Hit>; 16] {
+    pub fn intersect16(
+        &self,
+        rays: &[Ray; 16],
+        active: &[bool; 16],
+        coherence: Coherence,
+    ) -> [Option<Hit>; 16] {
         let mut hits = [None; 16];
         intersect_packet::<Packet16>(self, rays, active, &mut hits, coherence);
         hits

@@ -82,7 +82,9 @@ impl<'a> Wave<'a> {
         self.rays.extend(self.lanes.iter().map(|lane| lane.camera_ray));
         self.hits.clear();
         self.hits.resize(self.rays.len(), None);
-        scene.accel.intersect_batch(&self.rays, &mut self.hits, Coherence::Coherent);
+        // Embree's coherent traversal would be at most 3 % faster here, but it can resolve an
+        // edge hit differently from a single ray, and the scalar path would no longer match.
+        scene.accel.intersect_batch(&self.rays, &mut self.hits, Coherence::Incoherent);
         if let Some(mix) = &mut self.recorded {
             mix.camera.extend_from_slice(&self.rays);
         }
