@@ -151,7 +151,7 @@ pub fn record_rays(scene: &Scene, integrator: &Integrator) -> RayMix {
 const WAVE_LANES: u32 = 256;
 /// Consecutive samples of one pixel side by side in a wave, so that each packet's rays start
 /// from one pixel and share the BVH nodes they visit (1.3× faster on a 1 M-triangle mesh).
-const WAVE_RUN: u32 = 16;
+pub const WAVE_RUN: u32 = 16;
 
 /// The tile in waves of a square block of pixels times a run of consecutive samples of each;
 /// every pixel still adds its samples in order.

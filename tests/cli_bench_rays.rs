@@ -43,7 +43,7 @@ fn generated_mesh_is_benchmarked_for_every_kind_and_form() {
     assert!(text.contains("5000 triangles") && text.contains("Embree build"), "{text}");
     assert!(text.contains("1 thr Mrays/s") && text.contains("2 thr Mrays/s"), "{text}");
     for kind in ["primary", "secondary", "shadow"] {
-        for form in ["single", "packet8", "packet16"] {
+        for form in ["single", "packet8", "packet16", "coherent8", "coherent16"] {
             let row = text
                 .lines()
                 .find(|l| l.starts_with(kind) && l.split_whitespace().nth(1) == Some(form))
@@ -89,7 +89,7 @@ fn failed_mesh_write_leaves_no_file() {
 }
 
 #[test]
-fn scene_mode_replays_the_rays_of_one_render_pass() {
+fn scene_mode_replays_the_rays_of_one_16_spp_render_pass() {
     let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/point-light/scene.toml");
     let out = veach(&["bench-rays", scene, "--scene", "--threads", "2", "--repeats", "1"]);
     assert!(out.status.success(), "{out:?}");
@@ -100,7 +100,7 @@ fn scene_mode_replays_the_rays_of_one_render_pass() {
         "render",
         scene,
         "--spp",
-        "1",
+        "16",
         "-o",
         image.to_str().unwrap(),
         "--stats",
@@ -113,7 +113,7 @@ fn scene_mode_replays_the_rays_of_one_render_pass() {
     for (kind, key) in [("primary", "camera"), ("shadow", "shadow"), ("secondary", "bsdf")] {
         let count = stats["rays"][key].as_u64().unwrap().to_string();
         let rows: Vec<&str> = text.lines().filter(|l| l.starts_with(kind)).collect();
-        assert_eq!(rows.len(), 3, "{kind}: {text}");
+        assert_eq!(rows.len(), 5, "{kind}: {text}");
         assert!(
             rows.iter().all(|row| row.split_whitespace().nth(2) == Some(count.as_str())),
             "{kind} {count}: {text}"

@@ -20,7 +20,7 @@ pub struct BenchArgs {
     /// Side of the primary-ray image, 1 to 4096; rays per set = side².
     #[arg(long, default_value_t = 1024, allow_negative_numbers = true)]
     pub image_side: u32,
-    /// MESH is a scene file: measure the rays one 1-spp pass of its render traces (camera, shadow
+    /// MESH is a scene file: measure the rays one 16-spp pass of its render traces (camera, shadow
     /// and BSDF rays, in render order) instead of the synthetic sets.
     #[arg(long)]
     pub scene: bool,
@@ -58,14 +58,16 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The renderer's own rays: one 1-spp pass of the scene with its file's settings.
+/// The renderer's own rays, in its order: one pass of `WAVE_RUN` samples per pixel (as
+/// many as a wave puts side by side) with the scene file's other settings.
 fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::Result<()> {
     use veach::bench_rays::RayKind;
     let loaded = Scene::load(path)?;
-    let one_pass = RenderSection { spp: Some(1), ..Default::default() };
+    let one_pass = RenderSection { spp: Some(veach::render::WAVE_RUN), ..Default::default() };
     let settings = loaded.settings.resolve(&one_pass, &Origin::CommandLine).map_err(anyhow::Error::msg)?;
     let camera = &loaded.scene.camera;
-    let rays_per_pixel = 1.0 + settings.light_samples as f64 + settings.bsdf_samples as f64;
+    let rays_per_pixel =
+        settings.spp as f64 * (1.0 + settings.light_samples as f64 + settings.bsdf_samples as f64);
     let bytes =
         camera.width() as f64 * camera.height() as f64 * rays_per_pixel * bench_rays::BYTES_PER_RAY / 3.0;
     veach::memory::check_fits(bytes, "the render's rays").map_err(anyhow::Error::msg)?;
@@ -78,9 +80,10 @@ fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::
     ];
     let throughputs = bench_rays::measure_rays(&loaded.scene.accel, sets, options);
     println!(
-        "scene {}: {} triangles; the rays of one 1-spp pass of its render (primary = camera, secondary = BSDF)",
+        "scene {}: {} triangles; the rays of one {}-spp pass of its render (primary = camera, secondary = BSDF)",
         path.display(),
-        loaded.scene.triangle_count
+        loaded.scene.triangle_count,
+        settings.spp
     );
     print_throughputs(options, &throughputs);
     Ok(())

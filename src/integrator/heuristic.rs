@@ -38,7 +38,7 @@ impl Heuristic {
         match *self {
             Heuristic::Balance => balance(this, other),
             // Written as 1 / (1 + (o/t)^β) so that large densities do not overflow.
-            Heuristic::Power(beta) => 1.0 / (1.0 + (other / this).powf(beta)),
+            Heuristic::Power(beta) => 1.0 / (1.0 + power(other / this, beta)),
             Heuristic::Maximum => match this.partial_cmp(&other) {
                 Some(std::cmp::Ordering::Greater) => 1.0,
                 Some(std::cmp::Ordering::Less) => 0.0,
@@ -54,6 +54,15 @@ impl Heuristic {
             }
             Heuristic::Average => 0.5,
         }
+    }
+}
+
+/// x^β, with the usual β = 2 as one product rather than a call to `powf`.
+fn power(x: f32, beta: f32) -> f32 {
+    if beta == 2.0 {
+        x * x
+    } else {
+        x.powf(beta)
     }
 }
 

@@ -29,6 +29,8 @@ pub struct TriangleLight {
     vertices: [Vec3; 3],
     normal: Vec3,
     area: f32,
+    /// Bound on the rounding error of a point interpolated from the vertices.
+    point_error: f32,
     pub radiance: Rgb,
 }
 
@@ -37,10 +39,12 @@ impl TriangleLight {
     pub fn new(vertices: [Vec3; 3], radiance: Rgb) -> Option<Self> {
         let cross = (vertices[1] - vertices[0]).cross(vertices[2] - vertices[0]);
         let area = 0.5 * cross.length();
+        let magnitude = vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max);
         (area > 0.0 && area.is_finite()).then(|| TriangleLight {
             vertices,
             normal: cross.normalize(),
             area,
+            point_error: crate::scene::offset::gamma(7) * magnitude,
             radiance,
         })
     }
@@ -52,12 +56,6 @@ impl TriangleLight {
         } else {
             Rgb::ZERO
         }
-    }
-
-    /// Bound on the rounding error of a point interpolated from the vertices.
-    fn point_error(&self) -> f32 {
-        let magnitude = self.vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max);
-        crate::scene::offset::gamma(7) * magnitude
     }
 
     pub fn power(&self) -> f32 {
@@ -106,7 +104,7 @@ impl TriangleLight {
             radiance: self.radiance,
             pdf_solid_angle: distance2 / (self.area * cos_light),
             is_delta: false,
-            point_error: self.point_error(),
+            point_error: self.point_error,
         })
     }
 
@@ -128,7 +126,7 @@ impl TriangleLight {
             radiance: self.radiance,
             pdf_solid_angle: (1.0 / spherical.solid_angle) as f32,
             is_delta: false,
-            point_error: self.point_error(),
+            point_error: self.point_error,
         })
     }
 
