@@ -4,7 +4,7 @@
 use veach::scene::Scene;
 use veach::settings::RenderSection;
 
-use crate::common::{bundled_scene, every_method, render_loaded, scratch};
+use crate::common::{bundled_scene, every_method, render_loaded, scratch, write};
 
 #[test]
 fn packet_and_scalar_paths_give_bit_identical_images() {
@@ -30,4 +30,56 @@ fn packet_and_scalar_paths_give_bit_identical_images() {
             assert_eq!(packets.rays, scalar.rays, "{name}, {configuration:?}: ray counts");
         }
     }
+}
+
+/// Grazing camera and BSDF rays across a GGX terrain, with passes of 20 samples so that waves
+/// hold runs of 16 samples of a pixel and then runs of 4: still the scalar path's bits.
+#[test]
+fn packet_path_matches_on_a_terrain_in_long_runs() {
+    let dir = scratch("packets-terrain");
+    let mesh = veach::scene::terrain::terrain(20_000);
+    veach::scene::mesh::save_obj(&mesh, &dir.join("terrain.obj")).unwrap();
+    let scene = write(
+        &dir,
+        "terrain.toml",
+        r#"
+[camera]
+eye = [0.0, 0.35, 1.6]
+target = [0.0, 0.0, 0.0]
+fov = 45.0
+
+[film]
+width = 40
+height = 24
+
+[[material]]
+name = "metal"
+type = "ggx"
+reflectance = [0.8, 0.7, 0.6]
+alpha = 0.25
+
+[[mesh]]
+file = "terrain.obj"
+material = "metal"
+
+[[light]]
+type = "sphere"
+center = [0.6, 0.8, -0.4]
+radius = 0.1
+radiance = [40.0, 30.0, 20.0]
+"#,
+    );
+    let loaded = Scene::load(&scene).unwrap();
+    let render = |packets| {
+        let overrides =
+            RenderSection { packets: Some(packets), spp: Some(20), seed: Some(9), ..Default::default() };
+        render_loaded(&loaded, &overrides, 2)
+    };
+    let (packets, scalar) = (render(true), render(false));
+    let bits = |result: &veach::render::RenderResult| -> Vec<u32> {
+        result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
+    };
+    assert!(scalar.rays.bsdf * 4 > scalar.rays.camera, "the view should see the terrain: {:?}", scalar.rays);
+    assert_eq!(bits(&packets), bits(&scalar));
+    assert_eq!(packets.rays, scalar.rays);
 }
