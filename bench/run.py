@@ -5,7 +5,9 @@ the two images agree. Not part of `cargo test`; see the README's "Against Mitsub
 
 Each row renders one scene with veach's packet path, veach's scalar path (`--packets false`),
 Mitsuba's llvm_ad_rgb and Mitsuba's scalar_rgb (`direct` integrator, 1 emitter + 1 BSDF sample,
-against veach's `mis` 1 + 1 with the power heuristic), timing each whole process.
+against veach's `mis` 1 + 1 with the power heuristic), timing each whole process, and for
+veach's packet path and Mitsuba llvm also the render alone (veach's `--stats` seconds; Mitsuba's
+`mi.render`, with its JIT compilation), which leaves scene loading out.
 """
 
 import argparse
@@ -68,15 +70,27 @@ def terrain_scene(veach, triangles):
 
 def timed(command, env=None):
     """Whole-process seconds, less the scene conversion a Mitsuba run reports."""
+    return timed_with_render(command, env)[0]
+
+
+def timed_with_render(command, env=None):
+    """Whole-process seconds (less Mitsuba's scene conversion) and the render's own seconds,
+    from what a Mitsuba run prints or from the `--stats` file a veach command writes."""
     start = time.time()
     result = subprocess.run(command, capture_output=True, text=True, env=env)
     seconds = time.time() - start
     if result.returncode != 0:
         sys.exit(f"{' '.join(command)} failed:\n{result.stderr}")
-    for word, value in zip(result.stdout.split(), result.stdout.split()[1:]):
-        if word == "convert":
-            seconds -= float(value)
-    return seconds
+    words = result.stdout.split()
+    printed = dict(zip(words, words[1:]))
+    seconds -= float(printed.get("convert", 0.0))
+    if "render" in printed:
+        return seconds, float(printed["render"])
+    if "--stats" not in command:
+        return seconds, None
+    stats = command[command.index("--stats") + 1]
+    with open(stats) as f:
+        return seconds, json.load(f)["seconds"]
 
 
 def read_exr(path):
@@ -134,27 +148,30 @@ def main():
     if not args.skip_10m:
         rows.append((*terrain_scene(args.veach, 10_000_000), 64))
     print(f"{'scene':<14}{'spp':>6}{'veach packet s':>16}{'veach scalar s':>16}{'mitsuba llvm s':>16}"
-          f"{'mitsuba scalar s':>18}{'packet/llvm speed':>19}{'max |z|':>9}{'mean diff':>11}  agree")
+          f"{'mitsuba scalar s':>18}{'packet/llvm speed':>19}{'render s veach/llvm':>21}{'render speed':>14}"
+          f"{'max |z|':>9}{'mean diff':>11}  agree")
     results = []
     for name, scene, spp in rows:
         spp = max(1, int(spp * args.scale))
         out = lambda tag: os.path.join(OUT, f"{name}-{tag}.exr")  # noqa: E731
         veach = [args.veach, "render", scene, "--spp", str(spp), "--method", "mis", "--heuristic", "power",
                  "--light-samples", "1", "--bsdf-samples", "1", "--threads", str(args.threads)]
-        packet = timed(veach + ["-o", out("veach")])
+        stats = os.path.join(OUT, f"{name}-veach-stats.json")
+        packet, packet_render = timed_with_render(veach + ["-o", out("veach"), "--stats", stats])
         scalar = timed(veach + ["-o", out("veach-scalar"), "--packets", "false"])
         timed(veach + ["-o", out("veach-seed1"), "--seed", "1"])
         mitsuba = [sys.executable, os.path.join(HERE, "mitsuba_render.py"), scene, str(spp)]
-        llvm = timed(mitsuba + [out("mitsuba-llvm"), "llvm_ad_rgb"], env)
+        llvm, llvm_render = timed_with_render(mitsuba + [out("mitsuba-llvm"), "llvm_ad_rgb"], env)
         mscalar = None if args.skip_scalar else timed(mitsuba + [out("mitsuba-scalar"), "scalar_rgb"], env)
         z, mean_difference = agreement(read_exr(out("veach")), read_exr(out("veach-seed1")),
                                        read_exr(out("mitsuba-llvm")))
-        results.append((name, spp, packet, scalar, llvm, mscalar, z, mean_difference))
+        results.append((name, spp, packet, scalar, llvm, mscalar, z, mean_difference, packet_render, llvm_render))
         with open(os.path.join(OUT, "results.json"), "w") as f:
             json.dump(results, f)
         ms = f"{mscalar:>18.2f}" if mscalar else f"{'-':>18}"
         print(f"{name:<14}{spp:>6}{packet:>16.2f}{scalar:>16.2f}{llvm:>16.2f}{ms}"
-              f"{llvm / packet:>18.2f}x{z:>9.1f}{100 * mean_difference:>10.2f}%  {agrees(z, mean_difference)}",
+              f"{llvm / packet:>18.2f}x{packet_render:>11.2f} /{llvm_render:>6.2f}{llvm_render / packet_render:>13.2f}x"
+              f"{z:>9.1f}{100 * mean_difference:>10.2f}%  {agrees(z, mean_difference)}",
               flush=True)
     chart(results)
 
