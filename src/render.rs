@@ -150,7 +150,8 @@ pub fn record_rays(scene: &Scene, integrator: &Integrator) -> RayMix {
 /// Lanes per wave: enough for full packets, few enough that a wave's buffers stay in cache.
 const WAVE_LANES: u32 = 256;
 /// Consecutive samples of one pixel side by side in a wave, so that each packet's rays start
-/// from one pixel and share the BVH nodes they visit (1.3× faster on a 1 M-triangle mesh).
+/// from one pixel and share the BVH nodes they visit (renders of 1 M and 10 M triangles take
+/// 0.94 and 0.82 of the time of one sample per pixel per wave).
 pub const WAVE_RUN: u32 = 16;
 
 /// The tile in waves of a square block of pixels times a run of consecutive samples of each;
@@ -183,20 +184,24 @@ fn render_tile_packets<'a>(
                 let samples = run_start..(run_start + run).min(end_sample);
                 fill_wave(scene, integrator, &pixels, samples.clone(), wave);
                 integrator.radiance_wave(scene, wave, &mut rays);
-                let run_length = samples.len();
-                let block_width = pixels.x1 - pixels.x0;
-                for (lane, value) in wave.values().enumerate() {
-                    let in_block = (lane / run_length) as u32;
-                    let (x, y) = (pixels.x0 + in_block % block_width, pixels.y0 + in_block / block_width);
-                    let pixel_sums = &mut sums[((y - tile.y0) * tile_width + (x - tile.x0)) as usize];
-                    let value = value.as_dvec3();
-                    pixel_sums.sum += value;
-                    pixel_sums.sum_squares += value * value;
-                }
+                add_wave(wave, &pixels, samples.len(), tile, &mut sums);
             }
         }
     }
     Some((sums, rays))
+}
+
+/// Adds each lane's value to its pixel's sums: lanes run pixel by pixel, `run_length` apiece.
+fn add_wave(wave: &Wave, pixels: &Tile, run_length: usize, tile: &Tile, sums: &mut [PixelSums]) {
+    let block_width = pixels.x1 - pixels.x0;
+    for (lane, value) in wave.values().enumerate() {
+        let in_block = (lane / run_length) as u32;
+        let (x, y) = (pixels.x0 + in_block % block_width, pixels.y0 + in_block / block_width);
+        let pixel_sums = &mut sums[((y - tile.y0) * (tile.x1 - tile.x0) + (x - tile.x0)) as usize];
+        let value = value.as_dvec3();
+        pixel_sums.sum += value;
+        pixel_sums.sum_squares += value * value;
+    }
 }
 
 /// The largest power-of-two block side whose pixels times `run` samples fit in a wave.
