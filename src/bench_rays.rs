@@ -88,14 +88,14 @@ pub fn run(mesh: &TriangleMesh, options: &BenchOptions) -> Result<BenchReport, E
     let build_seconds = start.elapsed().as_secs_f64();
 
     let ray_sets = RaySets::new(&scene, mesh, options.image_side);
-    let throughputs = measure_rays(&scene, ray_sets.all(), options);
+    let throughputs = measure_rays(ray_sets.all().map(|(kind, rays)| (kind, &scene, rays)), options);
     Ok(BenchReport { triangles: mesh.triangles.len(), build_seconds, throughputs })
 }
 
-/// Every form of query on each set of rays.
-pub fn measure_rays(scene: &Scene, sets: [(RayKind, &[Ray]); 3], options: &BenchOptions) -> Vec<Throughput> {
+/// Every form of query on each set of rays, against the scene that set is traced in.
+pub fn measure_rays(sets: [(RayKind, &Scene, &[Ray]); 3], options: &BenchOptions) -> Vec<Throughput> {
     let mut throughputs = Vec::new();
-    for (kind, rays) in sets {
+    for (kind, scene, rays) in sets {
         for form in QueryForm::ALL {
             throughputs.push(measure(scene, kind, form, rays, options));
         }

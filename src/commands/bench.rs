@@ -73,12 +73,15 @@ fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::
     veach::memory::check_fits(bytes, "the render's rays").map_err(anyhow::Error::msg)?;
     let integrator = Integrator::new(&loaded.scene, settings);
     let mix = veach::render::record_rays(&loaded.scene, &integrator);
+    let scene = &loaded.scene;
+    // BSDF rays are traced in the emitters' own scene; their shadow rays are among `shadow`.
+    let emitters = scene.emitter_accel.as_ref().map_or(&scene.accel, |emitters| &emitters.accel);
     let sets = [
-        (RayKind::Primary, mix.camera.as_slice()),
-        (RayKind::Shadow, mix.shadow.as_slice()),
-        (RayKind::Secondary, mix.bsdf.as_slice()),
+        (RayKind::Primary, &scene.accel, mix.camera.as_slice()),
+        (RayKind::Shadow, &scene.accel, mix.shadow.as_slice()),
+        (RayKind::Secondary, emitters, mix.bsdf.as_slice()),
     ];
-    let throughputs = bench_rays::measure_rays(&loaded.scene.accel, sets, options);
+    let throughputs = bench_rays::measure_rays(sets, options);
     println!(
         "scene {}: {} triangles; the rays of one {}-spp pass of its render (primary = camera, secondary = BSDF)",
         path.display(),

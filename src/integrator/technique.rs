@@ -79,8 +79,13 @@ impl<'a> ShadingPoint<'a> {
     /// Samples the BSDF and follows the ray; it counts when it reaches an emitter.
     pub fn sample_bsdf(&self, rng: &mut Rng, rays: &mut RayCounts) -> Option<TechniqueSample> {
         let pending = self.draw_bsdf(rng)?;
-        rays.bsdf += 1;
-        self.finish_bsdf(&pending, self.scene.accel.intersect(&pending.ray))
+        let emitter_hit = self.scene.emitter_accel.as_ref().and_then(|emitters| {
+            rays.bsdf += 1;
+            emitters.accel.intersect(&pending.ray)
+        });
+        let target = self.bsdf_target(&pending, emitter_hit)?;
+        rays.shadow += 1;
+        (!self.scene.accel.occluded(&target.visibility)).then(|| self.finish_bsdf(&pending, &target))
     }
 
     /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.
@@ -116,28 +121,39 @@ impl<'a> ShadingPoint<'a> {
         })
     }
 
-    /// A traced BSDF sample: it counts when its ray reached an emitter (`hit`, or the
-    /// environment on a miss), whose light-sampling density enters the weight.
-    pub fn finish_bsdf(&self, pending: &PendingBsdf, hit: Option<Hit>) -> Option<TechniqueSample> {
+    /// What a BSDF ray would reach (`emitter_hit`: the first emitter along it, from the
+    /// emitters' own scene; else the environment, past everything) and the shadow ray that
+    /// decides whether it does; `None` when nothing along it shines back.
+    pub fn bsdf_target(&self, pending: &PendingBsdf, emitter_hit: Option<Hit>) -> Option<BsdfTarget> {
         let ray = &pending.ray;
-        let (emitter, point) = match hit {
-            Some(hit) => {
-                let reached = self.scene.emitter_hit(ray, &hit)?;
-                (reached.emitter, reached.position)
-            }
-            None => (self.scene.environment?, Vec3::INFINITY),
-        };
         let emitters = &self.scene.emitters;
+        let (emitter, point, visibility) = match self.scene.first_emitter(ray, emitter_hit) {
+            Some(hit) => {
+                let error = emitters[hit.emitter].point_error();
+                (
+                    hit.emitter,
+                    hit.position,
+                    self.scene.shadow_ray(self.origin, ray.direction, hit.distance, error),
+                )
+            }
+            None => (self.scene.environment?, Vec3::INFINITY, Ray::new(self.origin, ray.direction)),
+        };
         let radiance = emitters[emitter].radiance(point, ray.direction);
-        if radiance == Rgb::ZERO {
-            return None;
-        }
-        let pdf_light = self.lights.pdf_solid_angle(emitters, emitter, self.origin, ray.direction, point);
-        Some(TechniqueSample {
-            integrand: pending.f * radiance * pending.cos_theta,
+        (radiance != Rgb::ZERO).then_some(BsdfTarget { emitter, point, radiance, visibility })
+    }
+
+    /// A BSDF sample whose ray reached its target unblocked; the emitter's light-sampling
+    /// density enters the weight.
+    pub fn finish_bsdf(&self, pending: &PendingBsdf, target: &BsdfTarget) -> TechniqueSample {
+        let emitters = &self.scene.emitters;
+        let direction = pending.ray.direction;
+        let pdf_light =
+            self.lights.pdf_solid_angle(emitters, target.emitter, self.origin, direction, target.point);
+        TechniqueSample {
+            integrand: pending.f * target.radiance * pending.cos_theta,
             pdf_light,
             pdf_bsdf: pending.pdf_bsdf,
-        })
+        }
     }
 }
 
@@ -147,6 +163,15 @@ pub struct PendingLight {
     pub shadow_ray: Ray,
     /// What the sample is worth if the shadow ray reaches the light.
     pub sample: TechniqueSample,
+}
+
+/// The emitter a BSDF ray reaches unless something blocks `visibility`, and what it sends back.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BsdfTarget {
+    pub emitter: usize,
+    pub point: Vec3,
+    pub radiance: Rgb,
+    pub visibility: Ray,
 }
 
 /// A BSDF sample whose ray is still to be traced.

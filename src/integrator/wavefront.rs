@@ -7,7 +7,7 @@
 //! bit-identical to the scalar path's.
 
 use super::direct::{first_hit, FirstHit};
-use super::technique::{PendingBsdf, RayCounts, ShadingPoint, TechniqueSample};
+use super::technique::{BsdfTarget, PendingBsdf, RayCounts, ShadingPoint, TechniqueSample};
 use super::{Integrator, Method};
 use crate::color::Rgb;
 use crate::embree::{Coherence, Hit, Ray};
@@ -45,6 +45,10 @@ pub struct Wave<'a> {
     bsdf_lanes: Vec<usize>,
     bsdf_samples: Vec<PendingBsdf>,
     bsdf_rays: Vec<Ray>,
+    /// The BSDF samples (indices into `bsdf_samples`) whose shadow ray follows the light
+    /// samples' in `rays`, and what each would reach.
+    target_samples: Vec<usize>,
+    targets: Vec<BsdfTarget>,
     recorded: Option<RayMix>,
 }
 
@@ -125,30 +129,52 @@ impl<'a> Wave<'a> {
                 self.bsdf_samples.push(pending);
             }
         }
+        self.aim_bsdf_rays(scene, rays);
         rays.shadow += self.rays.len() as u64;
-        rays.bsdf += self.bsdf_rays.len() as u64;
         if let Some(mix) = &mut self.recorded {
             mix.shadow.extend_from_slice(&self.rays);
-            mix.bsdf.extend_from_slice(&self.bsdf_rays);
         }
         self.occluded.clear();
         self.occluded.resize(self.rays.len(), false);
         scene.accel.occluded_batch(&self.rays, &mut self.occluded, Coherence::Incoherent);
-        self.hits.clear();
-        self.hits.resize(self.bsdf_rays.len(), None);
-        scene.accel.intersect_batch(&self.bsdf_rays, &mut self.hits, Coherence::Incoherent);
+        let (light_occluded, target_occluded) = self.occluded.split_at(self.light_samples.len());
         for ((&index, sample), &occluded) in
-            self.light_lanes.iter().zip(&self.light_samples).zip(&self.occluded)
+            self.light_lanes.iter().zip(&self.light_samples).zip(light_occluded)
         {
             if !occluded {
                 add(&mut self.lanes[index].value, sample);
             }
         }
-        for ((&index, pending), hit) in self.bsdf_lanes.iter().zip(&self.bsdf_samples).zip(&self.hits) {
-            let lane = &mut self.lanes[index];
-            let traced = lane.shading.as_ref().and_then(|shading| shading.finish_bsdf(pending, *hit));
-            if let Some(sample) = traced {
-                add(&mut lane.value, &sample);
+        for ((&sample, target), &occluded) in
+            self.target_samples.iter().zip(&self.targets).zip(target_occluded)
+        {
+            let lane = &mut self.lanes[self.bsdf_lanes[sample]];
+            if let (false, Some(shading)) = (occluded, &lane.shading) {
+                add(&mut lane.value, &shading.finish_bsdf(&self.bsdf_samples[sample], target));
+            }
+        }
+    }
+
+    /// Finds the emitter each BSDF ray would reach (in the emitters' own scene) and appends
+    /// the shadow rays that decide whether they do to the light samples' in `rays`.
+    fn aim_bsdf_rays(&mut self, scene: &Scene, rays: &mut RayCounts) {
+        self.hits.clear();
+        self.hits.resize(self.bsdf_rays.len(), None);
+        if let Some(emitters) = &scene.emitter_accel {
+            rays.bsdf += self.bsdf_rays.len() as u64;
+            emitters.accel.intersect_batch(&self.bsdf_rays, &mut self.hits, Coherence::Incoherent);
+            if let Some(mix) = &mut self.recorded {
+                mix.bsdf.extend_from_slice(&self.bsdf_rays);
+            }
+        }
+        self.target_samples.clear();
+        self.targets.clear();
+        for (sample, (pending, hit)) in self.bsdf_samples.iter().zip(&self.hits).enumerate() {
+            let shading = self.lanes[self.bsdf_lanes[sample]].shading.as_ref();
+            if let Some(target) = shading.and_then(|shading| shading.bsdf_target(pending, *hit)) {
+                self.target_samples.push(sample);
+                self.rays.push(target.visibility);
+                self.targets.push(target);
             }
         }
     }

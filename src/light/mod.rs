@@ -71,6 +71,15 @@ impl Emitter {
         }
     }
 
+    /// Bound on the rounding error of a point on the emitter (zero for points and the environment).
+    pub fn point_error(&self) -> f32 {
+        match self {
+            Emitter::Triangle(light) => light.point_error(),
+            Emitter::Sphere(light) => light.point_error(),
+            Emitter::Point(_) | Emitter::Environment(_) => 0.0,
+        }
+    }
+
     /// Radiance leaving the emitter toward −`direction` when a ray along `direction` hits it
     /// at `point` (ignored by the environment).
     pub fn radiance(&self, point: Vec3, direction: Vec3) -> Rgb {

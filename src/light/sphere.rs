@@ -74,7 +74,7 @@ impl SphereLight {
     }
 
     /// Bound on the rounding error of a point on the sphere.
-    fn point_error(&self) -> f32 {
+    pub fn point_error(&self) -> f32 {
         crate::scene::offset::gamma(5) * (self.center.abs().max_element() + self.radius)
     }
 

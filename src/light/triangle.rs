@@ -58,6 +58,10 @@ impl TriangleLight {
         }
     }
 
+    pub fn point_error(&self) -> f32 {
+        self.point_error
+    }
+
     pub fn power(&self) -> f32 {
         std::f32::consts::PI * self.area * luminance(self.radiance)
     }

@@ -13,7 +13,7 @@ use super::file::{
 };
 use super::limits::{self, MIN_SCENE_EXTENT};
 use super::mesh::{load_obj_file, ObjModel};
-use super::{Camera, FileSettings, LoadedScene, MeshShape, Scene, Shape, SphereShape};
+use super::{Camera, EmitterAccel, FileSettings, LoadedScene, MeshShape, Scene, Shape, SphereShape};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::embree::{Device, SceneBuilder, Sphere};
 use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
@@ -405,6 +405,7 @@ impl Loader<'_> {
             return Err(SceneError::new(self.path, message));
         }
         let accel = builder.commit().map_err(embree_error)?;
+        let emitter_accel = emitter_accel(&device, &self.shapes).map_err(embree_error)?;
         if let Some(env) = self.environment.take() {
             let scene_radius = 0.5 * (bounds.1 - bounds.0).length();
             self.emitters.push(Emitter::Environment(EnvironmentLight::new(env.map, env.scale, scene_radius)));
@@ -417,10 +418,36 @@ impl Loader<'_> {
             environment: self.emitters.iter().position(|e| matches!(e, Emitter::Environment(_))),
             emitters: self.emitters,
             accel,
+            emitter_accel,
             triangle_count,
             inputs: self.inputs,
         })
     }
+}
+
+/// The emissive meshes and the sphere lights in a scene of their own; `None` without any.
+fn emitter_accel(
+    device: &Device,
+    shapes: &[Shape],
+) -> Result<Option<EmitterAccel>, crate::embree::EmbreeError> {
+    let mut builder = SceneBuilder::new(device)?;
+    let mut emissive = Vec::new();
+    for (index, shape) in shapes.iter().enumerate() {
+        match shape {
+            Shape::Mesh(m) if m.first_emitter.is_some() => {
+                builder.add_triangle_mesh(&m.mesh.positions, &m.mesh.triangles)?;
+            }
+            Shape::Spheres(s) => {
+                builder.add_spheres(&s.spheres)?;
+            }
+            Shape::Mesh(_) => continue,
+        }
+        emissive.push(index);
+    }
+    if emissive.is_empty() {
+        return Ok(None);
+    }
+    Ok(Some(EmitterAccel { accel: builder.commit()?, shapes: emissive }))
 }
 
 fn span_of<T>(value: &Option<Spanned<T>>) -> Option<std::ops::Range<usize>> {

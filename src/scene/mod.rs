@@ -60,9 +60,20 @@ pub struct Scene {
     /// Index of the environment among `emitters`, if the scene has one.
     pub environment: Option<usize>,
     pub accel: embree::Scene,
+    /// The emissive shapes alone, when there are any.
+    pub emitter_accel: Option<EmitterAccel>,
     pub triangle_count: usize,
     /// The files the scene was made from: the scene file, its OBJ files and its map.
     pub inputs: Vec<PathBuf>,
+}
+
+/// The emissive shapes in an Embree scene of their own: a BSDF ray asks it which emitter it
+/// would reach (a few emitters trace much faster than the whole scene), and then one shadow ray
+/// through the whole scene says whether anything is in the way.
+pub struct EmitterAccel {
+    pub accel: embree::Scene,
+    /// The index in `Scene::shapes` of each of its geometries.
+    pub shapes: Vec<usize>,
 }
 
 /// A scene file's contents: the scene, and its `[render]` table for the integrator.

@@ -21,27 +21,31 @@ pub struct SurfacePoint {
     pub emitter: Option<usize>,
 }
 
-/// An emitter a ray reached, and where.
+/// An emitter a ray reached, where, and how far along the ray.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EmitterHit {
     pub emitter: usize,
     pub position: Vec3,
+    pub distance: f32,
 }
 
 impl Scene {
-    /// The emitter at `hit`, if it is one: the light-sampling pdf needs no shading frame.
-    pub fn emitter_hit(&self, ray: &Ray, hit: &Hit) -> Option<EmitterHit> {
-        let emitter = match &self.shapes[hit.geometry.0 as usize] {
-            Shape::Mesh(shape) => shape.first_emitter? + hit.primitive as usize,
-            Shape::Spheres(shape) => shape.first_emitter + hit.primitive as usize,
+    /// The first emitter along `ray`, from the emitters' own scene: the light-sampling pdf
+    /// needs no shading frame. Whether the rest of the scene hides it is the caller's to test.
+    pub fn first_emitter(&self, ray: &Ray, hit: Option<Hit>) -> Option<EmitterHit> {
+        let hit = hit?;
+        let shape = *self.emitter_accel.as_ref()?.shapes.get(hit.geometry.0 as usize)?;
+        let emitter = match &self.shapes[shape] {
+            Shape::Mesh(mesh) => mesh.first_emitter? + hit.primitive as usize,
+            Shape::Spheres(spheres) => spheres.first_emitter + hit.primitive as usize,
         };
-        Some(EmitterHit { emitter, position: self.hit_position(ray, hit).0 })
+        Some(EmitterHit { emitter, position: self.hit_position(shape, ray, &hit).0, distance: hit.t })
     }
 
-    /// Where `hit` lies, and the bound on its error: from the barycentrics on triangles
-    /// (accurate to the vertices' precision, unlike ray.at(t)), projected onto spheres.
-    fn hit_position(&self, ray: &Ray, hit: &Hit) -> (Vec3, Vec3) {
-        match &self.shapes[hit.geometry.0 as usize] {
+    /// Where `hit` on `shape` lies, and the bound on its error: from the barycentrics on
+    /// triangles (accurate to the vertices' precision, unlike ray.at(t)), projected onto spheres.
+    fn hit_position(&self, shape: usize, ray: &Ray, hit: &Hit) -> (Vec3, Vec3) {
+        match &self.shapes[shape] {
             Shape::Mesh(shape) => {
                 let vertices = shape.mesh.triangle(hit.primitive as usize);
                 let barycentrics = [1.0 - hit.u - hit.v, hit.u, hit.v];
@@ -58,7 +62,7 @@ impl Scene {
     }
 
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
-        let (position, error) = self.hit_position(ray, hit);
+        let (position, error) = self.hit_position(hit.geometry.0 as usize, ray, hit);
         match &self.shapes[hit.geometry.0 as usize] {
             Shape::Mesh(shape) => {
                 let triangle = hit.primitive as usize;
