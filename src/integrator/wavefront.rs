@@ -14,6 +14,15 @@ use crate::embree::{Coherence, Hit, Ray};
 use crate::sampling::Rng;
 use crate::scene::Scene;
 
+/// One pixel sample in flight.
+struct Lane<'a> {
+    camera_ray: Ray,
+    rng: Rng,
+    value: Rgb,
+    /// The camera ray's shading point; `None` once the value is final.
+    shading: Option<ShadingPoint<'a>>,
+}
+
 /// The rays of each kind a render traced, kept when asked for (`bench-rays --scene`).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RayMix {
@@ -26,13 +35,7 @@ pub struct RayMix {
 /// from tile to tile so that the stages allocate nothing once warm.
 #[derive(Default)]
 pub struct Wave<'a> {
-    /// The pixel samples in flight, one entry per lane in each: structure of arrays, so that
-    /// each stage touches only what it reads.
-    camera_rays: Vec<Ray>,
-    rngs: Vec<Rng>,
-    values: Vec<Rgb>,
-    /// The camera ray's shading point; `None` once the value is final.
-    shadings: Vec<Option<ShadingPoint<'a>>>,
+    lanes: Vec<Lane<'a>>,
     rays: Vec<Ray>,
     hits: Vec<Option<Hit>>,
     occluded: Vec<bool>,
@@ -65,39 +68,35 @@ impl<'a> Wave<'a> {
     }
 
     pub fn clear(&mut self) {
-        self.camera_rays.clear();
-        self.rngs.clear();
+        self.lanes.clear();
     }
 
     /// Adds a pixel sample: its camera ray and its stream, already past the film position.
     pub fn push(&mut self, camera_ray: Ray, rng: Rng) {
-        self.camera_rays.push(camera_ray);
-        self.rngs.push(rng);
+        self.lanes.push(Lane { camera_ray, rng, value: Rgb::ZERO, shading: None });
     }
 
     /// Each lane's radiance, in the order the lanes were pushed.
     pub fn values(&self) -> impl Iterator<Item = Rgb> + '_ {
-        self.values.iter().copied()
+        self.lanes.iter().map(|lane| lane.value)
     }
 
     fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator) {
+        self.rays.clear();
+        self.rays.extend(self.lanes.iter().map(|lane| lane.camera_ray));
         self.hits.clear();
-        self.hits.resize(self.camera_rays.len(), None);
+        self.hits.resize(self.rays.len(), None);
         // Embree's coherent traversal would be at most 3 % faster here, but it can resolve an
         // edge hit differently from a single ray, and the scalar path would no longer match.
-        scene.accel.intersect_batch(&self.camera_rays, &mut self.hits, Coherence::Incoherent);
+        scene.accel.intersect_batch(&self.rays, &mut self.hits, Coherence::Incoherent);
         if let Some(mix) = &mut self.recorded {
-            mix.camera.extend_from_slice(&self.camera_rays);
+            mix.camera.extend_from_slice(&self.rays);
         }
-        self.values.clear();
-        self.shadings.clear();
-        for (ray, hit) in self.camera_rays.iter().zip(&self.hits) {
-            let (value, shading) = match first_hit(scene, &integrator.lights, ray, *hit) {
-                FirstHit::Done(radiance) => (radiance, None),
-                FirstHit::Shade(shading) => (Rgb::ZERO, Some(shading)),
-            };
-            self.values.push(value);
-            self.shadings.push(shading);
+        for (lane, hit) in self.lanes.iter_mut().zip(&self.hits) {
+            match first_hit(scene, &integrator.lights, &lane.camera_ray, *hit) {
+                FirstHit::Done(radiance) => lane.value = radiance,
+                FirstHit::Shade(shading) => lane.shading = Some(shading),
+            }
         }
     }
 
@@ -116,15 +115,15 @@ impl<'a> Wave<'a> {
         self.bsdf_lanes.clear();
         self.bsdf_samples.clear();
         self.bsdf_rays.clear();
-        for (index, (shading, rng)) in self.shadings.iter().zip(&mut self.rngs).enumerate() {
-            let Some(shading) = shading else { continue };
-            if choose_light(rng) {
-                if let Some(pending) = shading.draw_light(rng) {
+        for (index, lane) in self.lanes.iter_mut().enumerate() {
+            let Some(shading) = &lane.shading else { continue };
+            if choose_light(&mut lane.rng) {
+                if let Some(pending) = shading.draw_light(&mut lane.rng) {
                     self.light_lanes.push(index);
                     self.light_samples.push(pending.sample);
                     self.rays.push(pending.shadow_ray);
                 }
-            } else if let Some(pending) = shading.draw_bsdf(rng) {
+            } else if let Some(pending) = shading.draw_bsdf(&mut lane.rng) {
                 self.bsdf_lanes.push(index);
                 self.bsdf_rays.push(pending.ray);
                 self.bsdf_samples.push(pending);
@@ -143,15 +142,15 @@ impl<'a> Wave<'a> {
             self.light_lanes.iter().zip(&self.light_samples).zip(light_occluded)
         {
             if !occluded {
-                add(&mut self.values[index], sample);
+                add(&mut self.lanes[index].value, sample);
             }
         }
         for ((&sample, target), &occluded) in
             self.target_samples.iter().zip(&self.targets).zip(target_occluded)
         {
-            let index = self.bsdf_lanes[sample];
-            if let (false, Some(shading)) = (occluded, &self.shadings[index]) {
-                add(&mut self.values[index], &shading.finish_bsdf(&self.bsdf_samples[sample], target));
+            let lane = &mut self.lanes[self.bsdf_lanes[sample]];
+            if let (false, Some(shading)) = (occluded, &lane.shading) {
+                add(&mut lane.value, &shading.finish_bsdf(&self.bsdf_samples[sample], target));
             }
         }
     }
@@ -171,7 +170,7 @@ impl<'a> Wave<'a> {
         self.target_samples.clear();
         self.targets.clear();
         for (sample, (pending, hit)) in self.bsdf_samples.iter().zip(&self.hits).enumerate() {
-            let shading = self.shadings[self.bsdf_lanes[sample]].as_ref();
+            let shading = self.lanes[self.bsdf_lanes[sample]].shading.as_ref();
             if let Some(target) = shading.and_then(|shading| shading.bsdf_target(pending, *hit)) {
                 self.target_samples.push(sample);
                 self.rays.push(target.visibility);
@@ -184,7 +183,7 @@ impl<'a> Wave<'a> {
 impl Integrator {
     /// The radiance of every lane of `wave`, as `radiance` gives it for each camera ray alone.
     pub fn radiance_wave<'a>(&'a self, scene: &'a Scene, wave: &mut Wave<'a>, rays: &mut RayCounts) {
-        rays.camera += wave.camera_rays.len() as u64;
+        rays.camera += wave.lanes.len() as u64;
         wave.trace_camera_rays(scene, self);
         let estimator = &self.estimator;
         match estimator.method {
@@ -198,10 +197,8 @@ impl Integrator {
                     });
                 }
                 let count = estimator.one_sample_count().max(1) as f32;
-                for (value, shading) in wave.values.iter_mut().zip(&wave.shadings) {
-                    if shading.is_some() {
-                        *value /= count;
-                    }
+                for lane in wave.lanes.iter_mut().filter(|lane| lane.shading.is_some()) {
+                    lane.value /= count;
                 }
             }
             Method::Bsdf | Method::Light | Method::Mis => {
