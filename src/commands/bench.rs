@@ -118,7 +118,9 @@ fn print_throughputs(options: &BenchOptions, throughputs: &[veach::bench_rays::T
     let columns: Vec<String> = options.thread_counts.iter().map(|t| format!("{t} thr Mrays/s")).collect();
     println!("{:<10} {:<10} {:>9} {:>7} {}", "rays", "form", "count", "hit %", columns.join("  "));
     for row in throughputs {
-        let figures: Vec<String> = row.mrays_per_second.iter().map(|m| format!("{m:>14.2}")).collect();
+        // A scene without emissive geometry traces no BSDF rays: nothing to time.
+        let figure = |m: &f64| if row.rays == 0 { format!("{:>14}", "-") } else { format!("{m:>14.2}") };
+        let figures: Vec<String> = row.mrays_per_second.iter().map(figure).collect();
         println!(
             "{:<10} {:<10} {:>9} {:>7.1} {}",
             format!("{:?}", row.kind).to_lowercase(),
