@@ -1,11 +1,8 @@
-//! Triangle meshes and loading them from OBJ/MTL files with tobj.
+//! Triangle meshes, and the objects and materials an OBJ file holds.
 
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-
-use super::obj_check::{check_mtl, check_obj};
-use crate::input::read_regular_file;
 
 /// Positions and counter-clockwise triangles, with optional per-vertex shading normals.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -67,59 +64,9 @@ pub struct ObjFile {
     pub materials: Vec<tobj::Material>,
 }
 
-/// Loads every object of an OBJ file (polygons triangulated) with its MTL materials. Both
-/// are checked line by line first, so that a bad value is reported with its file and line.
+/// Loads every object of an OBJ file (polygons fan-triangulated) with its MTL materials.
 pub fn load_obj_file(path: &Path) -> Result<ObjFile, MeshError> {
-    let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
-    let bytes = read_regular_file(path).map_err(|m| error(None, m))?;
-    // Bytes that are not UTF-8 (a Latin-1 comment, say) become U+FFFD.
-    let text = String::from_utf8_lossy(&bytes);
-    check_obj(&text).map_err(|bad| error(Some(bad.line), bad.message))?;
-    let options =
-        tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
-    let mtl_error = std::cell::RefCell::new(None);
-    let folder = path.parent().unwrap_or(Path::new("."));
-    let load_mtl = |name: &Path| {
-        load_mtl_file(&folder.join(name)).unwrap_or_else(|e| {
-            mtl_error.borrow_mut().get_or_insert(e);
-            Err(tobj::LoadError::OpenFileFailed)
-        })
-    };
-    let (models, materials) = tobj::load_obj_buf(&mut text.as_bytes(), &options, load_mtl)
-        .map_err(|e| error(None, format!("cannot load OBJ: {e}")))?;
-    if let Some(e) = mtl_error.into_inner() {
-        return Err(e);
-    }
-    let materials = materials.map_err(|e| error(None, format!("cannot load its MTL: {e}")))?;
-    let models: Vec<ObjModel> = models.into_iter().map(obj_model).collect();
-    if models.iter().all(|m| m.mesh.triangles.is_empty()) {
-        return Err(error(None, "the OBJ file has no faces".into()));
-    }
-    Ok(ObjFile { models, materials })
-}
-
-/// The MTL file checked, then tobj's reading of it.
-fn load_mtl_file(path: &Path) -> Result<tobj::MTLLoadResult, MeshError> {
-    let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
-    let bytes = read_regular_file(path).map_err(|m| error(None, m))?;
-    let text = String::from_utf8_lossy(&bytes);
-    check_mtl(&text).map_err(|bad| error(Some(bad.line), bad.message))?;
-    Ok(tobj::load_mtl_buf(&mut text.as_bytes()))
-}
-
-fn obj_model(model: tobj::Model) -> ObjModel {
-    let mesh = &model.mesh;
-    let normals = (!mesh.normals.is_empty() && mesh.normals.len() == mesh.positions.len())
-        .then(|| mesh.normals.chunks_exact(3).map(Vec3::from_slice).collect());
-    ObjModel {
-        name: model.name,
-        material: mesh.material_id,
-        mesh: TriangleMesh {
-            positions: mesh.positions.chunks_exact(3).map(Vec3::from_slice).collect(),
-            triangles: mesh.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
-            normals,
-        },
-    }
+    super::obj::read_obj(path)
 }
 
 /// Loads every object of an OBJ file into one mesh, without materials (for benchmarks).
