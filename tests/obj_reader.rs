@@ -12,10 +12,13 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// Each triangle as its corners' positions and normals, per object.
+/// Each triangle as its corners' positions and normals.
 type Corners = Vec<[([f32; 3], Option<[f32; 3]>); 3]>;
 
-fn ours(file: &ObjFile) -> Vec<(String, Option<usize>, Corners)> {
+/// One object as both readers give it.
+type Object = (String, Option<usize>, Corners);
+
+fn ours(file: &ObjFile) -> Vec<Object> {
     file.models
         .iter()
         .map(|model| {
@@ -30,7 +33,7 @@ fn ours(file: &ObjFile) -> Vec<(String, Option<usize>, Corners)> {
         .collect()
 }
 
-fn tobj_reference(path: &Path) -> (Vec<(String, Option<usize>, Corners)>, Vec<String>) {
+fn tobj_reference(path: &Path) -> (Vec<Object>, Vec<String>) {
     let options =
         tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
     let (models, materials) = tobj::load_obj(path, &options).expect("tobj reads it");
@@ -50,7 +53,7 @@ fn tobj_reference(path: &Path) -> (Vec<(String, Option<usize>, Corners)>, Vec<St
                 mesh.indices.chunks_exact(3).map(|t| [corner(t[0]), corner(t[1]), corner(t[2])]).collect();
             (model.name, mesh.material_id, corners)
         })
-        .filter(|(_, _, corners): &(String, Option<usize>, Corners)| !corners.is_empty())
+        .filter(|(_, _, corners): &Object| !corners.is_empty())
         .collect();
     let names = materials.expect("tobj reads the MTL").into_iter().map(|m| m.name).collect();
     (models, names)
