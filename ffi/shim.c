@@ -37,6 +37,8 @@ void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray, in
 
 #endif
 
+void veach_set_scene_flags(RTCScene scene, unsigned int flags) { rtcSetSceneFlags(scene, (enum RTCSceneFlags)flags); }
+
 void veach_enable_flush_to_zero(void) {
 #if defined(__x86_64__) || defined(__i386__)
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);

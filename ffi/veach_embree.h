@@ -20,6 +20,9 @@ void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray, int 
 void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit, int coherent);
 void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray, int coherent);
 
+/* Scene flags as a bit set (the bindings see RTCSceneFlags as an enum of single flags). */
+void veach_set_scene_flags(RTCScene scene, unsigned int flags);
+
 /* Flush-to-zero and denormals-are-zero for the calling thread, as Embree recommends. */
 void veach_enable_flush_to_zero(void);
 

@@ -9,6 +9,14 @@ fn available_bytes() -> Option<u64> {
     Some(kib * 1024)
 }
 
+/// The process's peak resident memory so far (VmHWM in /proc/self/status), if the system says.
+pub fn peak_resident_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
 /// Ok when `bytes` fit in the available memory; else a message naming `what` and both sizes.
 pub fn check_fits(bytes: f64, what: &str) -> Result<(), String> {
     match available_bytes() {

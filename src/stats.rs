@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::integrator::{Integrator, RayCounts};
 use crate::render::RenderResult;
-use crate::scene::Scene;
+use crate::scene::{LoadReport, Scene};
 use crate::settings::{value_name, RenderSettings};
 
 #[derive(Debug, Clone, Serialize)]
@@ -31,6 +31,10 @@ pub struct RenderStats {
     pub rays_total: u64,
     pub samples_per_second: f64,
     pub rays_per_second: f64,
+    /// Reading the scene's files and building its BVHs, before the render.
+    pub load: LoadReport,
+    /// The process's peak resident memory, loading included (Linux only).
+    pub peak_memory_bytes: Option<u64>,
 }
 
 impl RenderStats {
@@ -54,13 +58,15 @@ impl RenderStats {
             rays_total: result.rays.total(),
             samples_per_second: samples / seconds,
             rays_per_second: result.rays.total() as f64 / seconds,
+            load: scene.load,
+            peak_memory_bytes: crate::memory::peak_resident_bytes(),
         }
     }
 
     /// The one summary line printed after a render.
     pub fn summary(&self, output: &Path) -> String {
         format!(
-            "{}: {}x{}, {} spp ({}/{}, {}+{}), {} threads: {:.2} s, {:.3} Msamples/s, {:.2} Mrays/s -> {}",
+            "{}: {}x{}, {} spp ({}/{}, {}+{}), {} threads: {:.2} s, {:.3} Msamples/s, {:.2} Mrays/s; load {:.2} s + build {:.2} s, peak {} -> {}",
             self.scene,
             self.width,
             self.height,
@@ -73,6 +79,9 @@ impl RenderStats {
             self.seconds,
             self.samples_per_second / 1e6,
             self.rays_per_second / 1e6,
+            self.load.read_seconds,
+            self.load.build_seconds,
+            self.peak_memory_bytes.map_or("unknown".to_string(), |b| format!("{:.0} MB", b as f64 / 1e6)),
             output.display()
         )
     }

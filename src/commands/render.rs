@@ -90,7 +90,7 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         other => other.map(std::time::Duration::from_secs_f64),
     };
     let threads = super::thread_count(args.threads)?;
-    let loaded = Scene::load(&args.scene)?;
+    let loaded = Scene::load_with_bvh(&args.scene, args.settings.bvh)?;
     let scene = &loaded.scene;
     paths.check_against_inputs(&scene.inputs)?;
     let settings =

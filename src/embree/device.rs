@@ -1,6 +1,7 @@
 //! The Embree device: created with a config string, its errors collected by a callback.
 
 use std::ffi::{c_char, c_void, CStr, CString};
+use std::sync::atomic::{AtomicI64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use super::error::EmbreeError;
@@ -14,8 +15,23 @@ pub struct Device {
 
 struct DeviceInner {
     raw: sys::RTCDevice,
-    // Boxed so that the address handed to Embree as the callback's user pointer never moves.
+    // Boxed so that the addresses handed to Embree as the callbacks' user pointers never move.
     errors: Box<ErrorLog>,
+    memory: Box<MemoryMonitor>,
+}
+
+/// The bytes Embree holds for the device's scenes, as its memory monitor callback reports them.
+#[derive(Default)]
+struct MemoryMonitor {
+    current: AtomicI64,
+    peak: AtomicI64,
+}
+
+/// Bytes Embree held for a device's scenes: now, and at most so far.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct MemoryUse {
+    pub current_bytes: u64,
+    pub peak_bytes: u64,
 }
 
 /// The latest message Embree reported through the error callback.
@@ -25,7 +41,8 @@ struct ErrorLog {
 }
 
 // SAFETY: an RTCDevice may be used from any thread (Embree's device functions are
-// thread-safe), and the error log behind the callback's user pointer is a Mutex.
+// thread-safe); the error log behind its callback's user pointer is a Mutex and the memory
+// monitor's counters are atomics.
 unsafe impl Send for DeviceInner {}
 // SAFETY: as above; DeviceInner offers no method that mutates without synchronisation.
 unsafe impl Sync for DeviceInner {}
@@ -42,6 +59,15 @@ unsafe extern "C" fn record_error(user: *mut c_void, code: sys::RTCError, messag
     if let Ok(mut last) = log.last_message.lock() {
         *last = Some(text);
     }
+}
+
+/// Called by Embree's build threads for every allocation (bytes > 0) and release (< 0).
+unsafe extern "C" fn record_memory(user: *mut c_void, bytes: isize, _post: bool) -> bool {
+    // SAFETY: `user` is the MemoryMonitor boxed in DeviceInner, which outlives the device.
+    let monitor = unsafe { &*(user as *const MemoryMonitor) };
+    let now = monitor.current.fetch_add(bytes as i64, Ordering::Relaxed) + bytes as i64;
+    monitor.peak.fetch_max(now, Ordering::Relaxed);
+    true
 }
 
 impl Device {
@@ -69,7 +95,20 @@ impl Device {
         // SAFETY: raw is a live device; `user` points into a Box owned by the same
         // DeviceInner, released only after the device itself.
         unsafe { sys::rtcSetDeviceErrorFunction(raw, Some(record_error), user) };
-        Ok(Device { inner: Arc::new(DeviceInner { raw, errors }) })
+        let memory = Box::<MemoryMonitor>::default();
+        let user = &*memory as *const MemoryMonitor as *mut c_void;
+        // SAFETY: as above, for the memory monitor's Box.
+        unsafe { sys::rtcSetDeviceMemoryMonitorFunction(raw, Some(record_memory), user) };
+        Ok(Device { inner: Arc::new(DeviceInner { raw, errors, memory }) })
+    }
+
+    /// What Embree holds for this device's scenes: their BVHs and geometry buffers.
+    pub fn memory(&self) -> MemoryUse {
+        let bytes = |counter: &AtomicI64| counter.load(Ordering::Relaxed).max(0) as u64;
+        MemoryUse {
+            current_bytes: bytes(&self.inner.memory.current),
+            peak_bytes: bytes(&self.inner.memory.peak),
+        }
     }
 
     pub(crate) fn raw(&self) -> sys::RTCDevice {

@@ -1,10 +1,12 @@
-//! Triangle meshes and sphere sets: checked in Rust, then copied into Embree-owned buffers.
+//! Triangle meshes and sphere sets: checked in Rust, then copied into Embree-owned buffers or
+//! shared with Embree in place.
 
 use glam::Vec3;
 
 use super::device::Device;
 use super::error::{EmbreeError, MAX_EMBREE_COORDINATE};
 use super::ray::RAY_MASK;
+use super::shared_buffer::SharedBuffer;
 use super::sys;
 
 /// A sphere primitive: Embree's `RTC_GEOMETRY_TYPE_SPHERE_POINT`.
@@ -104,6 +106,32 @@ impl GeometryHandle {
         Ok(())
     }
 
+    /// Hands Embree `data`'s own memory; the caller keeps `data` alive as long as the geometry.
+    fn share_buffer<T: Copy>(
+        &self,
+        device: &Device,
+        kind: sys::RTCBufferType,
+        format: sys::RTCFormat,
+        data: &SharedBuffer<T>,
+    ) -> Result<(), EmbreeError> {
+        let stride = std::mem::size_of::<T>();
+        // SAFETY: raw is a live geometry; `data` holds data.len() items of `stride` bytes plus
+        // the spare item Embree's padding rule asks for, aligned to 4 bytes, never modified.
+        unsafe {
+            sys::rtcSetSharedGeometryBuffer(
+                self.raw,
+                kind,
+                0,
+                format,
+                data.as_ptr().cast(),
+                0,
+                stride,
+                data.len(),
+            )
+        };
+        device.check("shared buffer")
+    }
+
     fn commit(&self, device: &Device) -> Result<(), EmbreeError> {
         // SAFETY: raw is a live geometry whose buffers are all set.
         unsafe { sys::rtcCommitGeometry(self.raw) };
@@ -138,6 +166,22 @@ pub(crate) fn triangle_mesh(
         sys::RTCFormat::RTC_FORMAT_UINT3,
         triangles,
     )?;
+    geometry.commit(device)?;
+    Ok(geometry)
+}
+
+/// A triangle mesh that reads `positions` and `triangles` in place (the scene keeps them alive).
+pub(crate) fn shared_triangle_mesh(
+    device: &Device,
+    positions: &SharedBuffer<Vec3>,
+    triangles: &SharedBuffer<[u32; 3]>,
+) -> Result<GeometryHandle, EmbreeError> {
+    validate_triangle_mesh(positions, triangles)?;
+    let geometry = GeometryHandle::new(device, sys::RTCGeometryType::RTC_GEOMETRY_TYPE_TRIANGLE)?;
+    let vertex = (sys::RTCBufferType::RTC_BUFFER_TYPE_VERTEX, sys::RTCFormat::RTC_FORMAT_FLOAT3);
+    geometry.share_buffer(device, vertex.0, vertex.1, positions)?;
+    let index = (sys::RTCBufferType::RTC_BUFFER_TYPE_INDEX, sys::RTCFormat::RTC_FORMAT_UINT3);
+    geometry.share_buffer(device, index.0, index.1, triangles)?;
     geometry.commit(device)?;
     Ok(geometry)
 }

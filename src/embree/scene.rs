@@ -2,10 +2,12 @@
 
 use glam::Vec3;
 
+use super::build::BuildOptions;
 use super::device::Device;
 use super::error::EmbreeError;
 use super::geometry::{self, GeometryHandle, Sphere};
 use super::ray::GeometryId;
+use super::shared_buffer::SharedBuffer;
 use super::sys;
 
 /// One reference to an Embree scene, released on drop.
@@ -22,18 +24,34 @@ impl Drop for SceneHandle {
     }
 }
 
+/// The arrays a scene's geometries read in place, kept alive as long as the scene.
+type KeptBuffers = Vec<std::sync::Arc<dyn Send + Sync>>;
+
 /// Collects geometry for a scene. Not `Send` or `Sync`: it is built on one thread.
 pub struct SceneBuilder {
     handle: SceneHandle,
     geometry_count: u32,
+    shared: KeptBuffers,
 }
 
 impl SceneBuilder {
+    /// A scene built with Embree's defaults.
     pub fn new(device: &Device) -> Result<Self, EmbreeError> {
+        Self::with_options(device, BuildOptions::default())
+    }
+
+    pub fn with_options(device: &Device, options: BuildOptions) -> Result<Self, EmbreeError> {
         // SAFETY: the device is live for the duration of the call.
         let raw = unsafe { sys::rtcNewScene(device.raw()) };
         device.check("scene creation")?;
-        Ok(SceneBuilder { handle: SceneHandle { raw, device: device.clone() }, geometry_count: 0 })
+        let handle = SceneHandle { raw, device: device.clone() };
+        // SAFETY: raw is a live scene that nothing else can reach yet.
+        unsafe {
+            sys::rtcSetSceneBuildQuality(raw, options.quality());
+            sys::veach_set_scene_flags(raw, options.flags());
+        }
+        device.check("scene options")?;
+        Ok(SceneBuilder { handle, geometry_count: 0, shared: Vec::new() })
     }
 
     /// Adds a triangle mesh; triangles wound counter-clockwise face their geometric normal.
@@ -43,6 +61,18 @@ impl SceneBuilder {
         triangles: &[[u32; 3]],
     ) -> Result<GeometryId, EmbreeError> {
         let geometry = geometry::triangle_mesh(&self.handle.device, positions, triangles)?;
+        self.attach(geometry)
+    }
+
+    /// Adds a triangle mesh that Embree reads in place, without a copy of its arrays.
+    pub fn add_shared_triangle_mesh(
+        &mut self,
+        positions: &SharedBuffer<Vec3>,
+        triangles: &SharedBuffer<[u32; 3]>,
+    ) -> Result<GeometryId, EmbreeError> {
+        let geometry = geometry::shared_triangle_mesh(&self.handle.device, positions, triangles)?;
+        self.shared.push(positions.keep_alive());
+        self.shared.push(triangles.keep_alive());
         self.attach(geometry)
     }
 
@@ -69,14 +99,16 @@ impl SceneBuilder {
         // SAFETY: the scene is live and only this thread can reach it.
         unsafe { sys::rtcCommitScene(self.handle.raw) };
         self.handle.device.check("scene commit")?;
-        Ok(Scene { handle: self.handle, geometry_count: self.geometry_count })
+        Ok(Scene { handle: self.handle, geometry_count: self.geometry_count, _shared: self.shared })
     }
 }
 
 /// A committed scene: immutable, traced from any number of threads at once.
 pub struct Scene {
+    // Declared first so that Embree lets go of the shared arrays before they are freed.
     handle: SceneHandle,
     geometry_count: u32,
+    _shared: KeptBuffers,
 }
 
 // SAFETY: Embree allows a committed scene to be used and released from any thread, and

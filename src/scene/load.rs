@@ -13,11 +13,14 @@ use super::file::{
 };
 use super::limits::{self, MIN_SCENE_EXTENT};
 use super::mesh::{load_obj_file, ObjModel};
-use super::{Camera, EmitterAccel, FileSettings, LoadedScene, MeshShape, Scene, Shape, SphereShape};
+use super::{
+    Camera, EmitterAccel, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape,
+};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
-use crate::embree::{Device, SceneBuilder, Sphere};
+use crate::embree::{BuildOptions, Device, SceneBuilder, Sphere};
 use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
 use crate::output::read_exr;
+use crate::settings::Bvh;
 
 /// Used by meshes with neither a `material` key nor an MTL material (as pbrt and Mitsuba do).
 const DEFAULT_ALBEDO: f32 = 0.5;
@@ -51,7 +54,13 @@ struct Environment {
 impl Scene {
     /// Loads a scene file: what it renders, and its `[render]` table (checked, not yet applied).
     pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
+        Self::load_with_bvh(path, None)
+    }
+
+    /// As `load`, with the BVH built as `bvh` says, or else as the file's `[render]` table does.
+    pub fn load_with_bvh(path: &Path, bvh: Option<Bvh>) -> Result<LoadedScene, SceneError> {
         LOADS.fetch_add(1, Ordering::Relaxed);
+        let start = std::time::Instant::now();
         let bytes = crate::input::read_regular_file(path)
             .map_err(|m| SceneError::new(path, format!("the scene file {m}")))?;
         let text =
@@ -81,7 +90,9 @@ impl Scene {
         if let Some(section) = &file.environment {
             loader.environment = Some(loader.environment(section)?);
         }
-        Ok(LoadedScene { scene: loader.finish(camera)?, settings })
+        let bvh = bvh.or(settings.section.bvh).unwrap_or_default();
+        let scene = loader.finish(camera, bvh.build_options(), start)?;
+        Ok(LoadedScene { scene, settings })
     }
 }
 
@@ -368,21 +379,29 @@ impl Loader<'_> {
         Ok(Environment { map, scale })
     }
 
-    fn finish(mut self, camera: Camera) -> Result<Scene, SceneError> {
+    fn finish(
+        mut self,
+        camera: Camera,
+        options: BuildOptions,
+        start: std::time::Instant,
+    ) -> Result<Scene, SceneError> {
         let embree_error = |e: crate::embree::EmbreeError| {
             SceneError::new(self.path, format!("cannot build the Embree scene: {e}"))
         };
         if self.shapes.is_empty() {
             return Err(SceneError::new(self.path, "the scene has no geometry"));
         }
+        let read_seconds = start.elapsed().as_secs_f64();
         let device = Device::new().map_err(embree_error)?;
-        let mut builder = SceneBuilder::new(&device).map_err(embree_error)?;
+        let mut builder = SceneBuilder::with_options(&device, options).map_err(embree_error)?;
         let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         let mut triangle_count = 0;
         for shape in &self.shapes {
             match shape {
                 Shape::Mesh(m) => {
-                    builder.add_triangle_mesh(&m.mesh.positions, &m.mesh.triangles).map_err(embree_error)?;
+                    builder
+                        .add_shared_triangle_mesh(&m.mesh.positions, &m.mesh.triangles)
+                        .map_err(embree_error)?;
                     if let Some((lo, hi)) = m.mesh.bounds() {
                         bounds = (bounds.0.min(lo), bounds.1.max(hi));
                     }
@@ -406,6 +425,13 @@ impl Loader<'_> {
         }
         let accel = builder.commit().map_err(embree_error)?;
         let emitter_accel = emitter_accel(&device, &self.shapes).map_err(embree_error)?;
+        let memory = device.memory();
+        let load = LoadReport {
+            read_seconds,
+            build_seconds: start.elapsed().as_secs_f64() - read_seconds,
+            bvh_bytes: memory.current_bytes,
+            bvh_peak_bytes: memory.peak_bytes,
+        };
         if let Some(env) = self.environment.take() {
             let scene_radius = 0.5 * (bounds.1 - bounds.0).length();
             self.emitters.push(Emitter::Environment(EnvironmentLight::new(env.map, env.scale, scene_radius)));
@@ -421,6 +447,7 @@ impl Loader<'_> {
             emitter_accel,
             triangle_count,
             inputs: self.inputs,
+            load,
         })
     }
 }
@@ -435,7 +462,7 @@ fn emitter_accel(
     for (index, shape) in shapes.iter().enumerate() {
         match shape {
             Shape::Mesh(m) if m.first_emitter.is_some() => {
-                builder.add_triangle_mesh(&m.mesh.positions, &m.mesh.triangles)?;
+                builder.add_shared_triangle_mesh(&m.mesh.positions, &m.mesh.triangles)?;
             }
             Shape::Spheres(s) => {
                 builder.add_spheres(&s.spheres)?;

@@ -4,11 +4,14 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
-/// Positions and counter-clockwise triangles, with optional per-vertex shading normals.
+use crate::embree::SharedBuffer;
+
+/// Positions and counter-clockwise triangles, with optional per-vertex shading normals. Embree
+/// reads the positions and triangles in place: the renderer and Embree share one copy.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TriangleMesh {
-    pub positions: Vec<Vec3>,
-    pub triangles: Vec<[u32; 3]>,
+    pub positions: SharedBuffer<Vec3>,
+    pub triangles: SharedBuffer<[u32; 3]>,
     pub normals: Option<Vec<Vec3>>,
 }
 
@@ -21,19 +24,18 @@ impl TriangleMesh {
 
     /// One mesh holding all of `meshes`; normals are kept only if every mesh has them.
     pub fn merged<'a>(meshes: impl IntoIterator<Item = &'a TriangleMesh>) -> TriangleMesh {
-        let mut merged = TriangleMesh::default();
+        let (mut positions, mut triangles) = (Vec::new(), Vec::new());
         let mut normals = Some(Vec::new());
         for mesh in meshes {
-            let base = merged.positions.len() as u32;
-            merged.positions.extend(&mesh.positions);
-            merged.triangles.extend(mesh.triangles.iter().map(|t| t.map(|v| v + base)));
+            let base = positions.len() as u32;
+            positions.extend_from_slice(&mesh.positions);
+            triangles.extend(mesh.triangles.iter().map(|t| t.map(|v| v + base)));
             normals = normals.zip(mesh.normals.as_ref()).map(|(mut all, n)| {
                 all.extend(n);
                 all
             });
         }
-        merged.normals = normals;
-        merged
+        TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals }
     }
 
     pub fn triangle(&self, index: usize) -> [Vec3; 3] {

@@ -68,6 +68,17 @@ pub struct Scene {
     pub triangle_count: usize,
     /// The files the scene was made from: the scene file, its OBJ files and its map.
     pub inputs: Vec<PathBuf>,
+    pub load: LoadReport,
+}
+
+/// What loading the scene took: reading and checking its files, then building its BVHs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct LoadReport {
+    pub read_seconds: f64,
+    pub build_seconds: f64,
+    /// What Embree holds after the build (BVHs and geometry buffers), and its peak during it.
+    pub bvh_bytes: u64,
+    pub bvh_peak_bytes: u64,
 }
 
 /// The emissive shapes in an Embree scene of their own: a BSDF ray asks it which emitter it

@@ -32,20 +32,16 @@ struct JoinedFile {
 pub fn read_obj(path: &Path) -> Result<ObjFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
     let text = read_regular_file(path).map_err(|m| error(None, m))?;
-    let joined = parse(&text, CHUNK_BYTES);
+    let chunks = parse_chunks(&text, CHUNK_BYTES);
     drop(text);
-    let joined = joined.map_err(|(line, message)| error(Some(line), message))?;
+    let joined = join(chunks).map_err(|(line, message)| error(Some(line), message))?;
     if joined.triangles.is_empty() {
         return Err(error(None, "the OBJ file has no faces".into()));
     }
     split_objects(path, joined)
 }
 
-/// The whole text in chunks of about `chunk_bytes`, joined; the first bad line if any.
-fn parse(text: &[u8], chunk_bytes: usize) -> Result<JoinedFile, (usize, String)> {
-    join(parse_chunks(text, chunk_bytes))
-}
-
+/// The text in chunks of about `chunk_bytes`, each parsed on its own.
 fn parse_chunks(text: &[u8], chunk_bytes: usize) -> Vec<ObjChunk> {
     let mut starts = vec![0];
     while let Some(&last) = starts.last() {
@@ -230,16 +226,16 @@ fn whole_file_mesh(joined: &JoinedFile) -> Option<fn(JoinedFile) -> TriangleMesh
     }
     if joined.triangle_normals.is_empty() {
         return Some(|joined| TriangleMesh {
-            positions: joined.positions,
-            triangles: joined.triangles,
+            positions: joined.positions.into(),
+            triangles: joined.triangles.into(),
             normals: None,
         });
     }
     let aligned =
         joined.normals.len() == joined.positions.len() && joined.triangle_normals == joined.triangles;
     aligned.then_some(|joined| TriangleMesh {
-        positions: joined.positions,
-        triangles: joined.triangles,
+        positions: joined.positions.into(),
+        triangles: joined.triangles.into(),
         normals: Some(joined.normals),
     })
 }
@@ -268,7 +264,7 @@ fn object_mesh(joined: &JoinedFile, range: std::ops::Range<usize>) -> TriangleMe
     };
     let triangles =
         triangles.iter().zip(corner_normals).map(|(t, n)| [0, 1, 2].map(|c| split(t[c], n[c]))).collect();
-    TriangleMesh { positions, triangles, normals: Some(normals) }
+    TriangleMesh { positions: positions.into(), triangles, normals: Some(normals) }
 }
 
 /// The used vertices (and their normals, indexed alike) in file order, the triangles renumbered.
@@ -292,6 +288,10 @@ fn compacted(positions: &[Vec3], normals: Option<&[Vec3]>, triangles: &[[u32; 3]
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn parse(text: &[u8], chunk_bytes: usize) -> Result<JoinedFile, (usize, String)> {
+        join(parse_chunks(text, chunk_bytes))
+    }
 
     /// Every feature at once: relative and absolute indices of each kind, polygons, objects,
     /// materials, comments, CRLF, continuations and bytes that are not UTF-8.

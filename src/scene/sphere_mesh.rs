@@ -35,7 +35,7 @@ pub fn uv_sphere(center: Vec3, radius: f32, min_triangles: usize) -> TriangleMes
             }
         }
     }
-    TriangleMesh { positions, triangles, normals: Some(normals) }
+    TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals: Some(normals) }
 }
 
 #[cfg(test)]

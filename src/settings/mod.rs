@@ -2,9 +2,11 @@
 //! name), its command-line flag (the same name in kebab case), its help, its default, its valid
 //! range and its field in `--stats`.
 
+mod bvh;
 mod heuristic_name;
 mod method;
 
+pub use bvh::Bvh;
 pub use heuristic_name::HeuristicName;
 pub use method::{Method, SampleCounts};
 
@@ -108,6 +110,8 @@ render_settings! {
     compensation: bool = true, |_| Ok(());
     /// Trace each stage's rays together in Embree packets (false: one ray at a time, the reference path)
     packets: bool = true, |_| Ok(());
+    /// How the scene's BVH is built: fast to build, balanced, or fast to trace
+    bvh: Bvh = Bvh::Balanced, |_| Ok(());
 }
 
 /// More would overflow the film's sample counter within a few passes.
@@ -161,7 +165,7 @@ macro_rules! typed_by_name {
     ($($type:ty),*) => { $( impl SettingValue for $type { fn as_typed(&self) -> String { value_name(*self) } } )* };
 }
 typed_by_display!(u32, u64, f32, bool);
-typed_by_name!(Method, HeuristicName, TriangleSampling, LightSelection);
+typed_by_name!(Method, HeuristicName, TriangleSampling, LightSelection, Bvh);
 
 /// An enum value as the user types it: `one-sample`, `solid-angle`.
 pub fn value_name(value: impl ValueEnum) -> String {

@@ -1,0 +1,28 @@
+//! How the scene's BVH is built: Embree's build quality and scene flags, by what a job needs.
+
+use crate::embree::{BuildOptions, BuildQuality};
+
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Bvh {
+    /// Embree's default build with compact leaves: half the build time and memory, slower to
+    /// trace; for jobs that loading dominates.
+    Fast,
+    /// Embree's default SAH build.
+    #[default]
+    Balanced,
+    /// SAH with spatial splits and robust traversal: for long renders.
+    Quality,
+}
+
+impl Bvh {
+    pub fn build_options(self) -> BuildOptions {
+        match self {
+            Bvh::Fast => BuildOptions { quality: BuildQuality::Medium, compact: true, robust: false },
+            Bvh::Balanced => BuildOptions { quality: BuildQuality::Medium, compact: false, robust: false },
+            Bvh::Quality => BuildOptions { quality: BuildQuality::High, compact: false, robust: true },
+        }
+    }
+}
