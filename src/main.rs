@@ -5,7 +5,7 @@ mod commands;
 
 use clap::{Parser, Subcommand};
 
-use commands::{bench, compare, generate, metrics, render};
+use commands::{bench, compare, convert, generate, metrics, render};
 
 #[derive(Parser)]
 #[command(
@@ -26,10 +26,12 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Print the error of an EXR image against a reference EXR (relMSE with ε = 0.01, RMSE, MAPE).
     Metrics(metrics::MetricsArgs),
-    /// Measure Embree build time and ray throughput on an OBJ mesh or a scene's meshes.
+    /// Measure Embree build time and ray throughput on a mesh file or a scene's meshes.
     BenchRays(bench::BenchArgs),
-    /// Write a generated mesh as OBJ.
+    /// Write a generated mesh as OBJ or PLY (PLY for an output ending in .ply).
     GenMesh(generate::GenMeshArgs),
+    /// Convert an OBJ or PLY mesh to OBJ or PLY (PLY for an output ending in .ply).
+    Convert(convert::ConvertArgs),
     /// Write a procedural lat-long sky (gradient, ground, small bright sun) as EXR.
     GenSky(generate::GenSkyArgs),
 }
@@ -42,6 +44,7 @@ fn main() {
         Command::Metrics(args) => metrics::metrics(args),
         Command::BenchRays(args) => bench::bench_rays(args),
         Command::GenMesh(args) => generate::gen_mesh(args),
+        Command::Convert(args) => convert::convert(args),
         Command::GenSky(args) => generate::gen_sky(args),
     };
     if let Err(error) = result {

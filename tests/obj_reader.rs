@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use veach::scene::mesh::{load_obj_file, ObjFile};
+use veach::scene::mesh::{load_mesh_file, MeshFile};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("veach-obj-reader-{}-{name}", std::process::id()));
@@ -18,7 +18,7 @@ type Corners = Vec<[([f32; 3], Option<[f32; 3]>); 3]>;
 /// One object as both readers give it.
 type Object = (String, Option<usize>, Corners);
 
-fn ours(file: &ObjFile) -> Vec<Object> {
+fn ours(file: &MeshFile) -> Vec<Object> {
     file.models
         .iter()
         .map(|model| {
@@ -60,7 +60,7 @@ fn tobj_reference(path: &Path) -> (Vec<Object>, Vec<String>) {
 }
 
 fn assert_agrees(path: &Path) {
-    let file = load_obj_file(path).unwrap_or_else(|e| panic!("{e}"));
+    let file = load_mesh_file(path).unwrap_or_else(|e| panic!("{e}"));
     let (models, material_names) = tobj_reference(path);
     let ours = ours(&file);
     assert_eq!(ours.len(), models.len(), "{}: object count", path.display());
@@ -145,7 +145,7 @@ fn continuations_and_non_utf8_bytes_read_as_their_plain_form() {
         std::fs::write(&special_path, special).unwrap();
         std::fs::write(&plain_path, plain).unwrap();
         assert_agrees(&plain_path);
-        let read = |path: &Path| ours(&load_obj_file(path).unwrap());
+        let read = |path: &Path| ours(&load_mesh_file(path).unwrap());
         assert_eq!(read(&special_path), read(&plain_path), "case {index}");
     }
 }

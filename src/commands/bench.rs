@@ -7,7 +7,7 @@ use anyhow::Context;
 
 use veach::bench_rays::{self, BenchOptions, BenchReport};
 use veach::integrator::Integrator;
-use veach::scene::{load_obj, Origin, Scene};
+use veach::scene::{load_mesh, Origin, Scene};
 use veach::settings::RenderSection;
 
 #[derive(clap::Args)]
@@ -101,7 +101,7 @@ fn benchmark_mesh(path: &std::path::Path) -> anyhow::Result<veach::scene::Triang
         let loaded = Scene::load(path)?;
         return Ok(veach::scene::TriangleMesh::merged(loaded.scene.triangle_meshes()));
     }
-    Ok(load_obj(path)?)
+    Ok(load_mesh(path)?)
 }
 
 fn print_report(mesh: &std::path::Path, load_seconds: f64, options: &BenchOptions, report: &BenchReport) {

@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::ValueEnum;
 
-use veach::scene::{limits, mesh::save_obj, sphere_mesh::uv_sphere, terrain::terrain};
+use veach::scene::mesh::{save_mesh, MeshFormat};
+use veach::scene::ply_write::PlyFormat;
+use veach::scene::{limits, sphere_mesh::uv_sphere, terrain::terrain};
 use veach::sky::SkyOptions;
 
 #[derive(clap::Args)]
@@ -20,8 +22,12 @@ pub struct GenMeshArgs {
     /// Sphere radius.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub radius: f32,
+    /// The file to write: PLY if it ends in .ply, else OBJ.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// The PLY body's encoding.
+    #[arg(long, value_enum, default_value_t = PlyFormat::BinaryLittleEndian)]
+    pub ply_format: PlyFormat,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -59,7 +65,8 @@ const MAX_TRIANGLES: usize = 1 << 31;
 const BYTES_PER_TRIANGLE: f64 = 24.0;
 
 pub fn gen_mesh(args: GenMeshArgs) -> anyhow::Result<()> {
-    let GenMeshArgs { kind, triangles, center, radius, output } = args;
+    let GenMeshArgs { kind, triangles, center, radius, output, ply_format } = args;
+    let format = MeshFormat::for_path(&output, ply_format);
     if !(1..=MAX_TRIANGLES).contains(&triangles) {
         anyhow::bail!("--triangles must be between 1 and {MAX_TRIANGLES}, not {triangles}");
     }
@@ -77,7 +84,7 @@ pub fn gen_mesh(args: GenMeshArgs) -> anyhow::Result<()> {
             uv_sphere(center, radius, triangles)
         }
     };
-    save_obj(&mesh, &output).with_context(|| format!("{}: cannot write", output.display()))?;
+    save_mesh(&mesh, &output, format).with_context(|| format!("{}: cannot write", output.display()))?;
     println!(
         "wrote {} ({} triangles, {} vertices)",
         output.display(),

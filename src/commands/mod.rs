@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod compare;
+pub mod convert;
 pub mod generate;
 pub mod metrics;
 pub mod render;

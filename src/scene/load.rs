@@ -12,7 +12,7 @@ use super::file::{
     SceneFile, Triple,
 };
 use super::limits::{self, MIN_SCENE_EXTENT};
-use super::mesh::{load_obj_file, ObjModel};
+use super::mesh::{load_mesh_file, MeshObject};
 use super::{
     Camera, EmitterAccel, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape,
 };
@@ -202,7 +202,7 @@ impl Loader<'_> {
         };
         let obj_path = self.relative(mesh.file.get_ref());
         self.inputs.push(obj_path.clone());
-        let obj = load_obj_file(&obj_path)?;
+        let obj = load_mesh_file(&obj_path)?;
         let mtl_base = self.materials.len();
         let mtl_materials: Vec<Material> = obj.materials.iter().map(material_from_mtl).collect();
         self.materials.extend(mtl_materials);
@@ -232,7 +232,7 @@ impl Loader<'_> {
 
     fn add_model(
         &mut self,
-        model: ObjModel,
+        model: MeshObject,
         material: usize,
         emission: Option<Vec3>,
         obj_path: &Path,

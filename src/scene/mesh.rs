@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
+use super::ply_write::{save_ply, PlyFormat};
 use crate::embree::SharedBuffer;
 
 /// Positions and counter-clockwise triangles, with optional per-vertex shading normals. Embree
@@ -53,28 +54,59 @@ pub struct MeshError {
 
 /// One object of an OBJ file with the index of its MTL material, if any.
 #[derive(Debug, Clone)]
-pub struct ObjModel {
+pub struct MeshObject {
     pub name: String,
     pub mesh: TriangleMesh,
     pub material: Option<usize>,
 }
 
-/// The objects of an OBJ file and the materials of its MTL library.
+/// The objects of a mesh file and the materials of its MTL libraries.
 #[derive(Debug, Clone)]
-pub struct ObjFile {
-    pub models: Vec<ObjModel>,
+pub struct MeshFile {
+    pub models: Vec<MeshObject>,
     pub materials: Vec<tobj::Material>,
 }
 
-/// Loads every object of an OBJ file (polygons fan-triangulated) with its MTL materials.
-pub fn load_obj_file(path: &Path) -> Result<ObjFile, MeshError> {
-    super::obj::read_obj(path)
+/// Loads a mesh file by its extension: every object of an OBJ file with its MTL materials, or
+/// a PLY file as one object (polygons fan-triangulated in both).
+pub fn load_mesh_file(path: &Path) -> Result<MeshFile, MeshError> {
+    let is_ply = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ply"));
+    if is_ply {
+        super::ply::read_ply(path)
+    } else {
+        super::obj::read_obj(path)
+    }
 }
 
-/// Loads every object of an OBJ file into one mesh, without materials (for benchmarks).
-pub fn load_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let file = load_obj_file(path)?;
+/// Loads every object of a mesh file into one mesh, without materials.
+pub fn load_mesh(path: &Path) -> Result<TriangleMesh, MeshError> {
+    let file = load_mesh_file(path)?;
     Ok(TriangleMesh::merged(file.models.iter().map(|m| &m.mesh)))
+}
+
+/// How a mesh is written: chosen by the output's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshFormat {
+    Obj,
+    Ply(PlyFormat),
+}
+
+impl MeshFormat {
+    /// PLY (in `ply_format`) for a name ending in `.ply`, else OBJ (`/dev/stdout`, say).
+    pub fn for_path(path: &Path, ply_format: PlyFormat) -> Self {
+        match path.extension() {
+            Some(e) if e.eq_ignore_ascii_case("ply") => MeshFormat::Ply(ply_format),
+            _ => MeshFormat::Obj,
+        }
+    }
+}
+
+/// Writes `mesh` as `format` says; a failed write leaves no partial file.
+pub fn save_mesh(mesh: &TriangleMesh, path: &Path, format: MeshFormat) -> std::io::Result<()> {
+    match format {
+        MeshFormat::Obj => save_obj(mesh, path),
+        MeshFormat::Ply(ply_format) => save_ply(mesh, path, ply_format),
+    }
 }
 
 /// Writes `mesh` as OBJ; a failed write leaves no partial file.

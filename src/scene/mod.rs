@@ -12,6 +12,9 @@ mod numbers;
 mod obj;
 mod obj_chunk;
 pub mod offset;
+mod ply;
+mod ply_header;
+pub mod ply_write;
 pub mod sphere_mesh;
 mod surface;
 pub mod terrain;
@@ -22,7 +25,7 @@ pub use camera::{Camera, CameraError};
 pub use error::SceneError;
 pub use file_settings::{FileSettings, Origin};
 pub use load::scene_loads;
-pub use mesh::{load_obj, MeshError, TriangleMesh};
+pub use mesh::{load_mesh, MeshError, TriangleMesh};
 pub use surface::{EmitterHit, SurfacePoint};
 
 use crate::bsdf::Material;

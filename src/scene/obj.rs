@@ -8,7 +8,7 @@ use std::path::Path;
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::mesh::{MeshError, ObjFile, ObjModel, TriangleMesh};
+use super::mesh::{MeshError, MeshFile, MeshObject, TriangleMesh};
 use super::mtl::load_mtl_file;
 use super::obj_chunk::{line_boundary, Attribute, ObjChunk, StatementKind, NO_INDEX};
 use crate::input::read_regular_file;
@@ -29,7 +29,7 @@ struct JoinedFile {
 }
 
 /// Loads every object of an OBJ file (polygons fan-triangulated) with its MTL materials.
-pub fn read_obj(path: &Path) -> Result<ObjFile, MeshError> {
+pub fn read_obj(path: &Path) -> Result<MeshFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
     let text = read_regular_file(path).map_err(|m| error(None, m))?;
     let chunks = parse_chunks(&text, CHUNK_BYTES);
@@ -157,7 +157,7 @@ struct ObjectRange {
 
 /// The file's objects and the materials of its MTL libraries, loaded in the order the file
 /// names them; `usemtl` picks among those loaded so far, the last of a name winning.
-fn split_objects(path: &Path, joined: JoinedFile) -> Result<ObjFile, MeshError> {
+fn split_objects(path: &Path, joined: JoinedFile) -> Result<MeshFile, MeshError> {
     let folder = path.parent().unwrap_or(Path::new("."));
     let mut materials = Vec::new();
     let mut material_names = HashMap::new();
@@ -195,20 +195,20 @@ fn split_objects(path: &Path, joined: JoinedFile) -> Result<ObjFile, MeshError> 
     }
     close(&mut current, joined.triangles.len());
     let models = build_models(joined, ranges);
-    Ok(ObjFile { models, materials })
+    Ok(MeshFile { models, materials })
 }
 
 /// One mesh per object; a file that is one object using every vertex keeps its arrays.
-fn build_models(joined: JoinedFile, ranges: Vec<ObjectRange>) -> Vec<ObjModel> {
+fn build_models(joined: JoinedFile, ranges: Vec<ObjectRange>) -> Vec<MeshObject> {
     if let [range] = &ranges[..] {
         if let Some(mesh) = whole_file_mesh(&joined) {
             let mesh = mesh(joined);
-            return vec![ObjModel { name: range.name.clone(), mesh, material: range.material }];
+            return vec![MeshObject { name: range.name.clone(), mesh, material: range.material }];
         }
     }
     ranges
         .into_iter()
-        .map(|range| ObjModel {
+        .map(|range| MeshObject {
             mesh: object_mesh(&joined, range.triangles),
             name: range.name,
             material: range.material,

@@ -69,7 +69,7 @@ pub fn obj_mtl(data: &[u8]) {
     std::fs::write(dir.join("m.mtl"), mtl).expect("writable");
     let path = dir.join("mesh.obj");
     std::fs::write(&path, obj).expect("writable");
-    match veach::scene::mesh::load_obj_file(&path) {
+    match veach::scene::mesh::load_mesh_file(&path) {
         Ok(file) => {
             for model in &file.models {
                 let count = model.mesh.positions.len();

@@ -1,0 +1,50 @@
+//! `veach convert`: a mesh file as OBJ or PLY, so that a slow OBJ is read once and then fast.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+
+use veach::scene::mesh::{load_mesh_file, save_mesh, MeshFormat, TriangleMesh};
+use veach::scene::ply_write::PlyFormat;
+
+#[derive(clap::Args)]
+pub struct ConvertArgs {
+    /// An OBJ or PLY file; all its objects become one mesh.
+    pub mesh: PathBuf,
+    /// The file to write: PLY if it ends in .ply, else OBJ.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// The PLY body's encoding.
+    #[arg(long, value_enum, default_value_t = PlyFormat::BinaryLittleEndian)]
+    pub ply_format: PlyFormat,
+}
+
+pub fn convert(args: ConvertArgs) -> anyhow::Result<()> {
+    let ConvertArgs { mesh, output, ply_format } = args;
+    let format = MeshFormat::for_path(&output, ply_format);
+    veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
+    if same_file(&mesh, &output) {
+        anyhow::bail!("{}: is the input too; write the converted mesh elsewhere", output.display());
+    }
+    let file = load_mesh_file(&mesh)?;
+    let objects = file.models.len();
+    let merged = TriangleMesh::merged(file.models.iter().map(|m| &m.mesh));
+    save_mesh(&merged, &output, format).with_context(|| format!("{}: cannot write", output.display()))?;
+    let dropped = if objects > 1 || !file.materials.is_empty() {
+        format!("; {objects} objects merged into one, their materials not kept")
+    } else {
+        String::new()
+    };
+    println!(
+        "wrote {} ({} triangles, {} vertices{}{dropped})",
+        output.display(),
+        merged.triangles.len(),
+        merged.positions.len(),
+        if merged.normals.is_some() { ", with normals" } else { "" }
+    );
+    Ok(())
+}
+
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    matches!((a.canonicalize(), b.canonicalize()), (Ok(a), Ok(b)) if a == b)
+}
