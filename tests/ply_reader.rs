@@ -161,6 +161,13 @@ fn a_file_cut_anywhere_is_refused_with_its_name() {
             assert!(message.contains("truncated"), "cut at {length}: {message}");
         }
     }
+    for format in [PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian] {
+        save_mesh(&terrain(8), &dir.join("binary.ply"), MeshFormat::Ply(format)).unwrap();
+        let whole = std::fs::read(dir.join("binary.ply")).unwrap();
+        for length in 0..whole.len() {
+            load_error(&dir, "binary-cut.ply", &whole[..length]);
+        }
+    }
     let mut ascii = Vec::new();
     save_mesh(&terrain(50), &dir.join("small.ply"), MeshFormat::Ply(PlyFormat::Ascii)).unwrap();
     ascii.extend(std::fs::read(dir.join("small.ply")).unwrap());
@@ -213,6 +220,24 @@ element face 1\nproperty list uchar int vertex_indices\nend_header\n{body}"
         let message = load_error(&dir, name, text.as_bytes());
         assert!(message.contains(expected), "{name}: {message}");
         assert_eq!(message.lines().count(), 1, "{message}");
+    }
+}
+
+/// Triangles in the common binary layout (read in parallel) are checked like any others.
+#[test]
+fn binary_indices_out_of_range_are_refused() {
+    use Value::*;
+    let dir = scratch("binary-range");
+    let header =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n";
+    let vertices = [F32(0.0), F32(0.0), F32(0.0), F32(1.0), F32(0.0), F32(0.0), F32(0.0), F32(1.0), F32(0.0)];
+    for (bad, shown) in [(I32(3), "vertex 3 does not exist"), (I32(-2), "vertex -2 does not exist")] {
+        let mut bytes = header.as_bytes().to_vec();
+        bytes.extend(le(&vertices));
+        bytes.extend(le(&[U8(3), I32(0), I32(1), I32(2), U8(3), I32(2), bad, I32(0)]));
+        let message = load_error(&dir, "range.ply", &bytes);
+        assert!(message.contains(&format!("face 1 of 2: {shown} (3 vertices)")), "{message}");
     }
 }
 

@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use glam::Vec3;
+use rayon::prelude::*;
 
 use super::limits::MAX_COORDINATE;
 use super::mesh::{MeshError, MeshFile, MeshObject, TriangleMesh};
@@ -65,6 +66,9 @@ fn read_vertices(body: &mut Body, element: &Element) -> Result<Vertices, (Option
         _ => None,
     };
     body.check_room(element)?;
+    if let Some(vertices) = body.float_records(element, position.map(|p| p.unwrap_or(0)), normal) {
+        return vertices;
+    }
     let mut positions = Vec::with_capacity(element.count + 1);
     let mut normals = normal.map(|_| Vec::with_capacity(element.count));
     let mut values = vec![0.0f64; element.properties.len()];
@@ -108,6 +112,9 @@ fn read_faces(
         return Err((Some(element.line), "vertex_indices must be integers".into()));
     }
     body.check_room(element)?;
+    if let Some(triangles) = body.triangle_records(element, item, vertex_count) {
+        return triangles;
+    }
     let mut triangles = Vec::with_capacity(element.count + 1);
     let mut corners = Vec::new();
     for index in 0..element.count {
@@ -158,6 +165,119 @@ fn skip_element(body: &mut Body, element: &Element) -> Result<(), (Option<usize>
         }
     }
     Ok(())
+}
+
+/// Items read straight from a binary body's fixed-size records, on every thread.
+const RECORDS_PER_TASK: usize = 1 << 16;
+
+impl<'a> Body<'a> {
+    /// Vertices whose properties are all floats, as fixed-size records; `None` for other
+    /// layouts and ASCII.
+    fn float_records(
+        &mut self,
+        element: &Element,
+        position: [usize; 3],
+        normal: Option<[usize; 3]>,
+    ) -> Option<Result<Vertices, (Option<usize>, String)>> {
+        let all_float = element.properties.iter().all(|p| p.kind == PropertyKind::Scalar(Scalar::F32));
+        if self.is_ascii() || !all_float {
+            return None;
+        }
+        let record = 4 * element.properties.len();
+        let Some(bytes) = self.take(record * element.count) else {
+            return Some(Err((
+                None,
+                format!("truncated: the file ends inside the {} vertices", element.count),
+            )));
+        };
+        let little = self.format == PlyFormat::BinaryLittleEndian;
+        let float = |item: &[u8], index: usize| {
+            let raw = [item[4 * index], item[4 * index + 1], item[4 * index + 2], item[4 * index + 3]];
+            if little {
+                f32::from_le_bytes(raw)
+            } else {
+                f32::from_be_bytes(raw)
+            }
+        };
+        let point =
+            |item: &[u8], [x, y, z]: [usize; 3]| Vec3::new(float(item, x), float(item, y), float(item, z));
+        let mut positions = Vec::with_capacity(element.count + 1);
+        positions.par_extend(
+            bytes.par_chunks_exact(record).with_min_len(RECORDS_PER_TASK).map(|item| point(item, position)),
+        );
+        if let Some(index) =
+            positions.iter().position(|p| !p.is_finite() || p.abs().max_element() > MAX_COORDINATE)
+        {
+            let message = format!(
+                "vertex {index} of {}: position {} is outside ±{MAX_COORDINATE:e}",
+                element.count, positions[index]
+            );
+            return Some(Err((None, message)));
+        }
+        let normals = normal.map(|axes| {
+            bytes
+                .par_chunks_exact(record)
+                .with_min_len(RECORDS_PER_TASK)
+                .map(|item| point(item, axes))
+                .collect()
+        });
+        Some(Ok(Vertices { positions, normals }))
+    }
+
+    /// Faces that are all triangles in records of a `uchar` 3 and three 4-byte indices, the
+    /// layout most writers use; `None` (nothing read) for any other.
+    fn triangle_records(
+        &mut self,
+        element: &Element,
+        item: Scalar,
+        vertex_count: usize,
+    ) -> Option<Result<Vec<[u32; 3]>, (Option<usize>, String)>> {
+        const RECORD: usize = 13;
+        let only_list = matches!(
+            element.properties[..],
+            [super::ply_header::Property { kind: PropertyKind::List { count: Scalar::U8, .. }, .. }]
+        );
+        if self.is_ascii() || !only_list || !matches!(item, Scalar::I32 | Scalar::U32) {
+            return None;
+        }
+        let whole: &'a [u8] = self.bytes;
+        let bytes =
+            whole.get(self.position..self.position.checked_add(RECORD.checked_mul(element.count)?)?)?;
+        if !bytes.par_chunks_exact(RECORD).with_min_len(RECORDS_PER_TASK).all(|record| record[0] == 3) {
+            return None;
+        }
+        self.position += bytes.len();
+        let little = self.format == PlyFormat::BinaryLittleEndian;
+        let index = |raw: &[u8]| {
+            let raw = [raw[0], raw[1], raw[2], raw[3]];
+            if little {
+                u32::from_le_bytes(raw)
+            } else {
+                u32::from_be_bytes(raw)
+            }
+        };
+        let mut triangles = Vec::with_capacity(element.count + 1);
+        let corners = |record: &[u8]| [index(&record[1..5]), index(&record[5..9]), index(&record[9..13])];
+        triangles.par_extend(bytes.par_chunks_exact(RECORD).with_min_len(RECORDS_PER_TASK).map(corners));
+        // As i32, an index of 2^31 or more is negative: out of range either way.
+        let limit = vertex_count.min(i32::MAX as usize + 1);
+        if let Some(face) = triangles.iter().position(|t| t.iter().any(|&v| v as usize >= limit)) {
+            let corner = triangles[face].iter().find(|&&v| v as usize >= limit).copied().unwrap_or_default();
+            let shown = if item == Scalar::I32 { i64::from(corner as i32) } else { i64::from(corner) };
+            let message = format!(
+                "face {face} of {}: vertex {shown} does not exist ({vertex_count} vertices)",
+                element.count
+            );
+            return Some(Err((None, message)));
+        }
+        Some(Ok(triangles))
+    }
+
+    fn take(&mut self, length: usize) -> Option<&'a [u8]> {
+        let bytes = self.bytes.get(self.position..self.position.checked_add(length)?)?;
+        self.position += length;
+        Some(bytes)
+    }
 }
 
 /// The body after the header, read value by value.
