@@ -13,6 +13,9 @@ use super::numbers::parse_f32;
 use super::ply_header::{Element, PlyFormat, PlyHeader, PropertyKind, Scalar};
 use crate::input::read_regular_file;
 
+/// What is wrong, with the line for an ASCII body.
+type Parsed<T> = Result<T, (Option<usize>, String)>;
+
 /// Reads a PLY file as one object without materials, named after the file.
 pub fn read_ply(path: &Path) -> Result<MeshFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
@@ -23,7 +26,7 @@ pub fn read_ply(path: &Path) -> Result<MeshFile, MeshError> {
 }
 
 /// The mesh a PLY file's bytes hold; an error gives the line of an ASCII body.
-pub fn parse_ply(bytes: &[u8]) -> Result<TriangleMesh, (Option<usize>, String)> {
+pub fn parse_ply(bytes: &[u8]) -> Parsed<TriangleMesh> {
     let header = PlyHeader::parse(bytes)?;
     let mut body = Body::new(&header, &bytes[header.body_offset..]);
     let mut mesh = None;
@@ -55,7 +58,7 @@ struct Vertices {
     normals: Option<Vec<Vec3>>,
 }
 
-fn read_vertices(body: &mut Body, element: &Element) -> Result<Vertices, (Option<usize>, String)> {
+fn read_vertices(body: &mut Body, element: &Element) -> Parsed<Vertices> {
     let axis = |name: &str| element.property(name);
     let position = [axis("x"), axis("y"), axis("z")];
     let [Some(x), Some(y), Some(z)] = position else {
@@ -96,11 +99,7 @@ fn read_vertices(body: &mut Body, element: &Element) -> Result<Vertices, (Option
     Ok(Vertices { positions, normals })
 }
 
-fn read_faces(
-    body: &mut Body,
-    element: &Element,
-    vertex_count: usize,
-) -> Result<Vec<[u32; 3]>, (Option<usize>, String)> {
+fn read_faces(body: &mut Body, element: &Element, vertex_count: usize) -> Parsed<Vec<[u32; 3]>> {
     let list = element.property("vertex_indices").or_else(|| element.property("vertex_index"));
     let Some(list) = list else {
         return Err((Some(element.line), "the face element has no vertex_indices list".into()));
@@ -149,7 +148,7 @@ fn read_faces(
     Ok(triangles)
 }
 
-fn skip_element(body: &mut Body, element: &Element) -> Result<(), (Option<usize>, String)> {
+fn skip_element(body: &mut Body, element: &Element) -> Parsed<()> {
     body.check_room(element)?;
     if let (Some(size), false) = (element.fixed_size(), body.is_ascii()) {
         let bytes = size.checked_mul(element.count);
@@ -178,7 +177,7 @@ impl<'a> Body<'a> {
         element: &Element,
         position: [usize; 3],
         normal: Option<[usize; 3]>,
-    ) -> Option<Result<Vertices, (Option<usize>, String)>> {
+    ) -> Option<Parsed<Vertices>> {
         let all_float = element.properties.iter().all(|p| p.kind == PropertyKind::Scalar(Scalar::F32));
         if self.is_ascii() || !all_float {
             return None;
@@ -231,7 +230,7 @@ impl<'a> Body<'a> {
         element: &Element,
         item: Scalar,
         vertex_count: usize,
-    ) -> Option<Result<Vec<[u32; 3]>, (Option<usize>, String)>> {
+    ) -> Option<Parsed<Vec<[u32; 3]>>> {
         const RECORD: usize = 13;
         let only_list = matches!(
             element.properties[..],
@@ -300,7 +299,7 @@ impl<'a> Body<'a> {
 
     /// An element that claims more items than the rest of the file could hold is refused
     /// before anything is allocated for it.
-    fn check_room(&self, element: &Element) -> Result<(), (Option<usize>, String)> {
+    fn check_room(&self, element: &Element) -> Parsed<()> {
         let smallest_item = if self.is_ascii() { 2 } else { element.properties.len().min(1) };
         let rest = self.bytes.len() - self.position;
         if element.count.saturating_mul(smallest_item) > rest {
