@@ -20,6 +20,8 @@ pub enum EmbreeError {
     NoSpheres,
     #[error("sphere {index} has center {center:?} and radius {radius:?}; both must be within ±{MAX_EMBREE_COORDINATE:e} and the radius positive")]
     InvalidSphere { index: usize, center: [f32; 3], radius: f32 },
+    #[error("the instance transform {0:?} must be finite, within ±{MAX_EMBREE_COORDINATE:e}")]
+    InvalidTransform([f32; 12]),
     #[error("a scene holds at most {0} geometries")]
     TooManyGeometries(usize),
 }

@@ -1,7 +1,7 @@
 //! Triangle meshes and sphere sets: checked in Rust, then copied into Embree-owned buffers or
 //! shared with Embree in place.
 
-use glam::Vec3;
+use glam::{Affine3A, Vec3};
 
 use super::device::Device;
 use super::error::{EmbreeError, MAX_EMBREE_COORDINATE};
@@ -182,6 +182,32 @@ pub(crate) fn shared_triangle_mesh(
     geometry.share_buffer(device, vertex.0, vertex.1, positions)?;
     let index = (sys::RTCBufferType::RTC_BUFFER_TYPE_INDEX, sys::RTCFormat::RTC_FORMAT_UINT3);
     geometry.share_buffer(device, index.0, index.1, triangles)?;
+    geometry.commit(device)?;
+    Ok(geometry)
+}
+
+/// An instance of the committed scene `prototype`, placed by `object_to_world`.
+pub(crate) fn instance(
+    device: &Device,
+    prototype: sys::RTCScene,
+    object_to_world: &Affine3A,
+) -> Result<GeometryHandle, EmbreeError> {
+    let columns = object_to_world.to_cols_array();
+    if !columns.iter().all(|c| c.is_finite() && c.abs() <= MAX_EMBREE_COORDINATE) {
+        return Err(EmbreeError::InvalidTransform(columns));
+    }
+    let geometry = GeometryHandle::new(device, sys::RTCGeometryType::RTC_GEOMETRY_TYPE_INSTANCE)?;
+    // SAFETY: geometry and prototype are live, prototype is committed (the caller holds a
+    // committed `Scene`); Embree copies the 12 floats of the column-major 3 × 4 transform.
+    unsafe {
+        sys::rtcSetGeometryInstancedScene(geometry.raw(), prototype);
+        sys::rtcSetGeometryTransform(
+            geometry.raw(),
+            0,
+            sys::RTCFormat::RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR,
+            columns.as_ptr().cast(),
+        );
+    }
     geometry.commit(device)?;
     Ok(geometry)
 }

@@ -81,6 +81,7 @@ macro_rules! packet_layout {
 
             fn ray_of(packet: &mut $ray_hit) -> &mut $ray {
                 packet.hit.geomID = [sys::INVALID_GEOMETRY_ID; _];
+                packet.hit.instID = [[sys::INVALID_GEOMETRY_ID; _]];
                 &mut packet.ray
             }
 
@@ -90,6 +91,7 @@ macro_rules! packet_layout {
                     packet.ray.tfar[lane],
                     RawHitLane {
                         geometry: hit.geomID[lane],
+                        instance: hit.instID[0][lane],
                         primitive: hit.primID[lane],
                         u: hit.u[lane],
                         v: hit.v[lane],

@@ -46,7 +46,11 @@ pub struct Hit {
     pub u: f32,
     pub v: f32,
     /// Unit geometric normal; on triangles it faces the side where the winding is counter-clockwise.
+    /// For a hit inside an instance it is in the instanced scene's own (object) space.
     pub geometric_normal: Vec3,
+    /// The instance the hit is in, when it is in one; `geometry` then names a geometry of the
+    /// instanced scene.
+    pub instance: Option<GeometryId>,
 }
 
 pub(crate) fn raw_ray(ray: &Ray) -> sys::RTCRay {
@@ -70,6 +74,7 @@ pub(crate) fn raw_ray_hit(ray: &Ray) -> sys::RTCRayHit {
     let mut ray_hit = sys::RTCRayHit { ray: raw_ray(ray), ..Default::default() };
     ray_hit.hit.geomID = sys::INVALID_GEOMETRY_ID;
     ray_hit.hit.primID = sys::INVALID_GEOMETRY_ID;
+    ray_hit.hit.instID = [sys::INVALID_GEOMETRY_ID];
     ray_hit
 }
 
@@ -85,12 +90,14 @@ pub(crate) fn hit_from_parts(tfar: f32, hit: RawHitLane) -> Option<Hit> {
         u: hit.u,
         v: hit.v,
         geometric_normal: hit.normal.normalize(),
+        instance: (hit.instance != sys::INVALID_GEOMETRY_ID).then_some(GeometryId(hit.instance)),
     })
 }
 
 /// One lane of Embree's hit record, whatever the packet width.
 pub(crate) struct RawHitLane {
     pub geometry: u32,
+    pub instance: u32,
     pub primitive: u32,
     pub u: f32,
     pub v: f32,
@@ -103,6 +110,7 @@ pub(crate) fn hit_from_single(ray_hit: &sys::RTCRayHit) -> Option<Hit> {
         ray_hit.ray.tfar,
         RawHitLane {
             geometry: hit.geomID,
+            instance: hit.instID[0],
             primitive: hit.primID,
             u: hit.u,
             v: hit.v,

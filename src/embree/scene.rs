@@ -1,6 +1,8 @@
 //! `SceneBuilder` (mutable, one thread) → `commit()` → `Scene` (immutable, shared by all threads).
 
-use glam::Vec3;
+use std::sync::Arc;
+
+use glam::{Affine3A, Vec3};
 
 use super::build::BuildOptions;
 use super::device::Device;
@@ -24,8 +26,9 @@ impl Drop for SceneHandle {
     }
 }
 
-/// The arrays a scene's geometries read in place, kept alive as long as the scene.
-type KeptBuffers = Vec<std::sync::Arc<dyn Send + Sync>>;
+/// What a scene's geometries refer to (arrays read in place, instanced scenes), kept alive as
+/// long as the scene.
+type KeptBuffers = Vec<Arc<dyn Send + Sync>>;
 
 /// Collects geometry for a scene. Not `Send` or `Sync`: it is built on one thread.
 pub struct SceneBuilder {
@@ -73,6 +76,18 @@ impl SceneBuilder {
         let geometry = geometry::shared_triangle_mesh(&self.handle.device, positions, triangles)?;
         self.shared.push(positions.keep_alive());
         self.shared.push(triangles.keep_alive());
+        self.attach(geometry)
+    }
+
+    /// Places the committed scene `prototype` with `object_to_world`; hits inside it name this
+    /// geometry as their `instance` and the prototype's geometry as their `geometry`.
+    pub fn add_instance(
+        &mut self,
+        prototype: &Arc<Scene>,
+        object_to_world: &Affine3A,
+    ) -> Result<GeometryId, EmbreeError> {
+        let geometry = geometry::instance(&self.handle.device, prototype.raw(), object_to_world)?;
+        self.shared.push(prototype.clone());
         self.attach(geometry)
     }
 

@@ -17,6 +17,8 @@ pub struct SceneFile {
     #[serde(default)]
     pub mesh: Vec<Spanned<MeshSection>>,
     #[serde(default)]
+    pub instance: Vec<Spanned<InstanceSection>>,
+    #[serde(default)]
     pub light: Vec<Spanned<LightSection>>,
     pub environment: Option<Spanned<EnvironmentSection>>,
 }
@@ -81,12 +83,42 @@ pub struct MaterialSection {
     pub alpha: Option<Spanned<f32>>,
 }
 
+/// A mesh file; with a `name`, `[[instance]]` sections can place it.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MeshSection {
+    pub name: Option<Spanned<String>>,
     pub file: Spanned<String>,
     pub material: Option<Spanned<String>>,
     pub emission: Option<Spanned<Triple>>,
+}
+
+/// Copies of the named `[[mesh]]`, one per transform; the mesh itself is then not rendered
+/// where its file puts it, only through its instances.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InstanceSection {
+    pub mesh: Spanned<String>,
+    pub transforms: Vec<Spanned<TransformSection>>,
+}
+
+/// Scale, then rotate (`[axis x, y, z, degrees]`), then translate; or a row-major 4 × 4
+/// `matrix` whose last row is 0, 0, 0, 1.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransformSection {
+    pub translate: Option<Triple>,
+    pub rotate: Option<[f32; 4]>,
+    pub scale: Option<Scale>,
+    pub matrix: Option<Vec<f32>>,
+}
+
+/// One factor for every axis, or one per axis.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Scale {
+    Uniform(f32),
+    PerAxis(Triple),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

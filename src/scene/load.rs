@@ -3,8 +3,10 @@
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use glam::Vec3;
+use glam::{Affine3A, Vec3};
 use toml::Spanned;
+
+use instances::PrototypeMeshes;
 
 use super::error::{line_of, SceneError};
 use super::file::{
@@ -21,6 +23,8 @@ use crate::embree::{BuildOptions, Device, SceneBuilder, Sphere};
 use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
 use crate::output::read_exr;
 use crate::settings::Bvh;
+
+mod instances;
 
 /// Used by meshes with neither a `material` key nor an MTL material (as pbrt and Mitsuba do).
 const DEFAULT_ALBEDO: f32 = 0.5;
@@ -40,6 +44,9 @@ struct Loader<'a> {
     /// Names of the scene file's materials, which come first in `materials`.
     material_names: Vec<String>,
     shapes: Vec<Shape>,
+    /// The named meshes that `[[instance]]` sections place, and where they place them.
+    prototypes: Vec<PrototypeMeshes>,
+    instances: Vec<(usize, Affine3A)>,
     emitters: Vec<Emitter>,
     environment: Option<Environment>,
     inputs: Vec<std::path::PathBuf>,
@@ -79,13 +86,17 @@ impl Scene {
             materials: Vec::new(),
             material_names: Vec::new(),
             shapes: Vec::new(),
+            prototypes: Vec::new(),
+            instances: Vec::new(),
             emitters: Vec::new(),
             environment: None,
             inputs: vec![path.to_path_buf()],
         };
         let camera = loader.camera(&file)?;
         file.material.iter().try_for_each(|m| loader.add_material(m))?;
-        file.mesh.iter().try_for_each(|m| loader.add_mesh(m))?;
+        let instanced = instances::instanced_names(&file);
+        file.mesh.iter().try_for_each(|m| loader.add_mesh(m, &instanced))?;
+        file.instance.iter().try_for_each(|i| loader.add_instances(i))?;
         loader.add_lights(&file.light)?;
         if let Some(section) = &file.environment {
             loader.environment = Some(loader.environment(section)?);
@@ -186,7 +197,7 @@ impl Loader<'_> {
         Ok(())
     }
 
-    fn add_mesh(&mut self, section: &Spanned<MeshSection>) -> Result<(), SceneError> {
+    fn add_mesh(&mut self, section: &Spanned<MeshSection>, instanced: &[String]) -> Result<(), SceneError> {
         let mesh = section.get_ref();
         let override_material = match &mesh.material {
             Some(name) => {
@@ -206,6 +217,7 @@ impl Loader<'_> {
         let mtl_base = self.materials.len();
         let mtl_materials: Vec<Material> = obj.materials.iter().map(material_from_mtl).collect();
         self.materials.extend(mtl_materials);
+        let mut shapes = Vec::new();
         for model in obj.models.into_iter().filter(|m| !m.mesh.triangles.is_empty()) {
             let mtl = model.material.and_then(|i| obj.materials.get(i));
             let material = match (override_material, model.material) {
@@ -216,9 +228,15 @@ impl Loader<'_> {
             let mtl_emission =
                 mtl.and_then(|m| m.emissive).map(Vec3::from_array).filter(|e| e.max_element() > 0.0);
             let model_emission = emission.or(mtl_emission);
-            self.add_model(model, material, model_emission, &obj_path)?;
+            shapes.push(self.add_model(model, material, model_emission, &obj_path)?);
         }
-        Ok(())
+        match mesh.name.as_ref().filter(|name| instanced.contains(name.get_ref())) {
+            Some(name) => self.add_prototype(name, shapes),
+            None => {
+                self.shapes.extend(shapes.into_iter().map(Shape::Mesh));
+                Ok(())
+            }
+        }
     }
 
     fn default_material(&mut self) -> usize {
@@ -236,7 +254,7 @@ impl Loader<'_> {
         material: usize,
         emission: Option<Vec3>,
         obj_path: &Path,
-    ) -> Result<(), SceneError> {
+    ) -> Result<MeshShape, SceneError> {
         let first_emitter = match emission {
             Some(radiance) if radiance.max_element() > 0.0 => {
                 let first = self.emitters.len();
@@ -251,8 +269,7 @@ impl Loader<'_> {
             }
             _ => None,
         };
-        self.shapes.push(Shape::Mesh(MeshShape { mesh: model.mesh, material, first_emitter }));
-        Ok(())
+        Ok(MeshShape { mesh: model.mesh, material, first_emitter })
     }
 
     /// Sphere lights first, so that they are consecutive emitters of one Embree geometry.
@@ -388,14 +405,17 @@ impl Loader<'_> {
         let embree_error = |e: crate::embree::EmbreeError| {
             SceneError::new(self.path, format!("cannot build the Embree scene: {e}"))
         };
-        if self.shapes.is_empty() {
+        if self.shapes.is_empty() && self.instances.is_empty() {
             return Err(SceneError::new(self.path, "the scene has no geometry"));
         }
         let read_seconds = start.elapsed().as_secs_f64();
         let device = Device::new().map_err(embree_error)?;
+        let prototypes = instances::build_prototypes(&device, options, std::mem::take(&mut self.prototypes))
+            .map_err(embree_error)?;
         let mut builder = SceneBuilder::with_options(&device, options).map_err(embree_error)?;
         let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-        let mut triangle_count = 0;
+        let mut triangle_count: usize =
+            prototypes.iter().flat_map(|p| &p.shapes).map(|s| s.mesh.triangles.len()).sum();
         for shape in &self.shapes {
             match shape {
                 Shape::Mesh(m) => {
@@ -416,8 +436,13 @@ impl Loader<'_> {
                         );
                     }
                 }
+                Shape::Instance(_) => {}
             }
         }
+        let (instance_shapes, instance_bounds) =
+            instances::place(&mut builder, &prototypes, &self.instances).map_err(embree_error)?;
+        self.shapes.extend(instance_shapes);
+        bounds = (bounds.0.min(instance_bounds.0), bounds.1.max(instance_bounds.1));
         let extent = (bounds.1 - bounds.0).max_element();
         if extent.is_nan() || extent < MIN_SCENE_EXTENT {
             let message = format!("the scene is {extent:e} across, below {MIN_SCENE_EXTENT:e}: scale it up");
@@ -441,6 +466,7 @@ impl Loader<'_> {
             camera,
             materials: self.materials,
             shapes: self.shapes,
+            prototypes,
             environment: self.emitters.iter().position(|e| matches!(e, Emitter::Environment(_))),
             emitters: self.emitters,
             accel,
@@ -467,7 +493,7 @@ fn emitter_accel(
             Shape::Spheres(s) => {
                 builder.add_spheres(&s.spheres)?;
             }
-            Shape::Mesh(_) => continue,
+            Shape::Mesh(_) | Shape::Instance(_) => continue,
         }
         emissive.push(index);
     }

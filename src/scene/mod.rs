@@ -18,8 +18,12 @@ pub mod ply_write;
 pub mod sphere_mesh;
 mod surface;
 pub mod terrain;
+mod transform;
 
 use std::path::PathBuf;
+use std::sync::Arc;
+
+use glam::{Affine3A, Mat3A};
 
 pub use camera::{Camera, CameraError};
 pub use error::SceneError;
@@ -48,11 +52,27 @@ pub struct SphereShape {
     pub first_emitter: usize,
 }
 
+/// A copy of a prototype placed in the scene by an Embree instance.
+#[derive(Debug, Clone)]
+pub struct InstanceShape {
+    pub prototype: usize,
+    pub object_to_world: Affine3A,
+    pub normal_to_world: Mat3A,
+}
+
+/// A named `[[mesh]]` that instances place: its objects in an Embree scene of their own,
+/// indexed by the `GeometryId` of a hit inside an instance.
+pub struct Prototype {
+    pub shapes: Vec<MeshShape>,
+    pub accel: Arc<embree::Scene>,
+}
+
 /// One shape per Embree geometry, indexed by `GeometryId`.
 #[derive(Debug, Clone)]
 pub enum Shape {
     Mesh(MeshShape),
     Spheres(SphereShape),
+    Instance(InstanceShape),
 }
 
 /// What is rendered: geometry, materials, emitters and camera. How it is rendered is the
@@ -62,12 +82,14 @@ pub struct Scene {
     pub camera: Camera,
     pub materials: Vec<Material>,
     pub shapes: Vec<Shape>,
+    pub prototypes: Vec<Prototype>,
     pub emitters: Vec<Emitter>,
     /// Index of the environment among `emitters`, if the scene has one.
     pub environment: Option<usize>,
     pub accel: embree::Scene,
     /// The emissive shapes alone, when there are any.
     pub emitter_accel: Option<EmitterAccel>,
+    /// Triangles held in memory (an instanced mesh counts once).
     pub triangle_count: usize,
     /// The files the scene was made from: the scene file, its OBJ files and its map.
     pub inputs: Vec<PathBuf>,
@@ -100,11 +122,11 @@ pub struct LoadedScene {
 }
 
 impl Scene {
-    /// The triangle meshes, without the sphere lights.
+    /// The triangle meshes placed directly, without the sphere lights and instances.
     pub fn triangle_meshes(&self) -> impl Iterator<Item = &TriangleMesh> {
         self.shapes.iter().filter_map(|shape| match shape {
             Shape::Mesh(m) => Some(&m.mesh),
-            Shape::Spheres(_) => None,
+            Shape::Spheres(_) | Shape::Instance(_) => None,
         })
     }
 }

@@ -2,8 +2,8 @@
 
 use glam::Vec3;
 
-use super::offset::{offset_origin, sphere_point_error, triangle_point_error};
-use super::{Scene, Shape};
+use super::offset::{gamma, offset_origin, sphere_point_error, triangle_point_error};
+use super::{InstanceShape, MeshShape, Scene, Shape, SphereShape};
 use crate::embree::{Hit, Ray};
 use crate::frame::Frame;
 
@@ -35,58 +35,26 @@ impl Scene {
     pub fn first_emitter(&self, ray: &Ray, hit: Option<Hit>) -> Option<EmitterHit> {
         let hit = hit?;
         let shape = *self.emitter_accel.as_ref()?.shapes.get(hit.geometry.0 as usize)?;
-        let emitter = match &self.shapes[shape] {
-            Shape::Mesh(mesh) => mesh.first_emitter? + hit.primitive as usize,
-            Shape::Spheres(spheres) => spheres.first_emitter + hit.primitive as usize,
+        let primitive = hit.primitive as usize;
+        let (emitter, position) = match &self.shapes[shape] {
+            Shape::Mesh(mesh) => (mesh.first_emitter? + primitive, triangle_position(mesh, &hit).0),
+            Shape::Spheres(spheres) => {
+                (spheres.first_emitter + primitive, sphere_position(spheres, ray, &hit).0)
+            }
+            Shape::Instance(_) => return None,
         };
-        Some(EmitterHit { emitter, position: self.hit_position(shape, ray, &hit).0, distance: hit.t })
-    }
-
-    /// Where `hit` on `shape` lies, and the bound on its error: from the barycentrics on
-    /// triangles (accurate to the vertices' precision, unlike ray.at(t)), projected onto spheres.
-    fn hit_position(&self, shape: usize, ray: &Ray, hit: &Hit) -> (Vec3, Vec3) {
-        match &self.shapes[shape] {
-            Shape::Mesh(shape) => {
-                let vertices = shape.mesh.triangle(hit.primitive as usize);
-                let barycentrics = [1.0 - hit.u - hit.v, hit.u, hit.v];
-                let [p0, p1, p2] = vertices;
-                let position = barycentrics[0] * p0 + barycentrics[1] * p1 + barycentrics[2] * p2;
-                (position, triangle_point_error(vertices, barycentrics))
-            }
-            Shape::Spheres(shape) => {
-                let sphere = shape.spheres[hit.primitive as usize];
-                let position = sphere.center + sphere.radius * (ray.at(hit.t) - sphere.center).normalize();
-                (position, sphere_point_error(position))
-            }
-        }
+        Some(EmitterHit { emitter, position, distance: hit.t })
     }
 
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
-        let (position, error) = self.hit_position(hit.geometry.0 as usize, ray, hit);
+        if let Some(Shape::Instance(instance)) = hit.instance.map(|id| &self.shapes[id.0 as usize]) {
+            let shape = &self.prototypes[instance.prototype].shapes[hit.geometry.0 as usize];
+            return instance.to_world(&mesh_surface(shape, hit));
+        }
         match &self.shapes[hit.geometry.0 as usize] {
-            Shape::Mesh(shape) => {
-                let triangle = hit.primitive as usize;
-                let (u, v) = (hit.u, hit.v);
-                let geometric_normal = hit.geometric_normal;
-                let shading_normal = shape
-                    .mesh
-                    .normals
-                    .as_ref()
-                    .and_then(|normals| {
-                        let [a, b, c] = shape.mesh.triangles[triangle].map(|i| normals[i as usize]);
-                        ((1.0 - u - v) * a + u * b + v * c).try_normalize()
-                    })
-                    .map_or(geometric_normal, |n| n * n.dot(geometric_normal).signum());
-                SurfacePoint {
-                    position,
-                    geometric_normal,
-                    error,
-                    shading: Frame::from_normal(shading_normal),
-                    material: Some(shape.material),
-                    emitter: shape.first_emitter.map(|first| first + triangle),
-                }
-            }
+            Shape::Mesh(shape) => mesh_surface(shape, hit),
             Shape::Spheres(shape) => {
+                let (position, error) = sphere_position(shape, ray, hit);
                 let normal = (position - shape.spheres[hit.primitive as usize].center).normalize();
                 SurfacePoint {
                     position,
@@ -97,6 +65,7 @@ impl Scene {
                     emitter: Some(shape.first_emitter + hit.primitive as usize),
                 }
             }
+            Shape::Instance(_) => unreachable!("Embree names the instance of every hit inside one"),
         }
     }
 
@@ -120,5 +89,67 @@ impl Scene {
     pub fn environment_radiance(&self, direction: Vec3) -> crate::color::Rgb {
         self.environment
             .map_or(crate::color::Rgb::ZERO, |env| self.emitters[env].radiance(Vec3::INFINITY, direction))
+    }
+}
+
+/// Projected onto the sphere, with the bound on its error.
+fn sphere_position(shape: &SphereShape, ray: &Ray, hit: &Hit) -> (Vec3, Vec3) {
+    let sphere = shape.spheres[hit.primitive as usize];
+    let position = sphere.center + sphere.radius * (ray.at(hit.t) - sphere.center).normalize();
+    (position, sphere_point_error(position))
+}
+
+/// Where a hit on a triangle lies and the bound on its error: from the barycentrics (accurate
+/// to the vertices' precision, unlike ray.at(t)).
+fn triangle_position(shape: &MeshShape, hit: &Hit) -> (Vec3, Vec3) {
+    let vertices = shape.mesh.triangle(hit.primitive as usize);
+    let barycentrics = [1.0 - hit.u - hit.v, hit.u, hit.v];
+    let [p0, p1, p2] = vertices;
+    let position = barycentrics[0] * p0 + barycentrics[1] * p1 + barycentrics[2] * p2;
+    (position, triangle_point_error(vertices, barycentrics))
+}
+
+/// The point on a triangle of `shape`, in the mesh's own space.
+fn mesh_surface(shape: &MeshShape, hit: &Hit) -> SurfacePoint {
+    let (position, error) = triangle_position(shape, hit);
+    let triangle = hit.primitive as usize;
+    let (u, v) = (hit.u, hit.v);
+    let geometric_normal = hit.geometric_normal;
+    let shading_normal = shape
+        .mesh
+        .normals
+        .as_ref()
+        .and_then(|normals| {
+            let [a, b, c] = shape.mesh.triangles[triangle].map(|i| normals[i as usize]);
+            ((1.0 - u - v) * a + u * b + v * c).try_normalize()
+        })
+        .map_or(geometric_normal, |n| n * n.dot(geometric_normal).signum());
+    SurfacePoint {
+        position,
+        geometric_normal,
+        error,
+        shading: Frame::from_normal(shading_normal),
+        material: Some(shape.material),
+        emitter: shape.first_emitter.map(|first| first + triangle),
+    }
+}
+
+impl InstanceShape {
+    /// A point of the prototype, in world space: its normals by the inverse transpose, its
+    /// error bound carried through the transform with the transform's own rounding.
+    fn to_world(&self, point: &SurfacePoint) -> SurfacePoint {
+        let normal = |n: Vec3| self.normal_to_world.mul_vec3(n).normalize();
+        let linear = glam::Mat3::from(self.object_to_world.matrix3);
+        let abs_linear = glam::Mat3::from_cols(linear.x_axis.abs(), linear.y_axis.abs(), linear.z_axis.abs());
+        let translation = Vec3::from(self.object_to_world.translation);
+        let rounding = gamma(4) * (abs_linear * point.position.abs() + translation.abs());
+        SurfacePoint {
+            position: self.object_to_world.transform_point3(point.position),
+            geometric_normal: normal(point.geometric_normal),
+            error: abs_linear * point.error + rounding,
+            shading: Frame::from_normal(normal(point.shading.normal)),
+            material: point.material,
+            emitter: None,
+        }
     }
 }

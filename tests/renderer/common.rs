@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use veach::integrator::{HeuristicName, Integrator, Method};
 use veach::render::{render, RenderControl, RenderResult};
 use veach::scene::Origin;
@@ -104,4 +104,31 @@ pub fn every_method(spp: u32) -> Vec<RenderSection> {
         all.push(RenderSection { method: Some(Method::Mis), heuristic: Some(heuristic), ..base });
     }
     all
+}
+
+pub const BLOCK: u32 = 8;
+
+/// Mean and standard error (per channel) of each block, over the pixels `counted` keeps;
+/// `None` for a block without any.
+pub fn block_estimates(
+    result: &RenderResult,
+    counted: &dyn Fn(u32, u32) -> bool,
+) -> Vec<Option<(DVec3, DVec3)>> {
+    let film = &result.film;
+    let mut blocks = Vec::new();
+    for by in (0..film.height).step_by(BLOCK as usize) {
+        for bx in (0..film.width).step_by(BLOCK as usize) {
+            let pixels: Vec<(u32, u32)> = (by..by + BLOCK)
+                .flat_map(|y| (bx..bx + BLOCK).map(move |x| (x, y)))
+                .filter(|&(x, y)| counted(x, y))
+                .collect();
+            let n = pixels.len() as f64;
+            let mean: DVec3 = pixels.iter().map(|&(x, y)| film.mean(x, y).as_dvec3()).sum::<DVec3>() / n;
+            let variance: DVec3 =
+                pixels.iter().map(|&(x, y)| film.sample_variance(x, y).as_dvec3()).sum::<DVec3>()
+                    / (film.samples as f64 * n * n);
+            blocks.push((!pixels.is_empty()).then(|| (mean, variance.powf(0.5))));
+        }
+    }
+    blocks
 }

@@ -2,38 +2,13 @@
 //! 8 × 8 pixel blocks agree with the power heuristic's within a tolerance set by both renders'
 //! noise.
 
-use glam::{DVec3, Vec2};
+use glam::Vec2;
 use veach::bsdf::Material;
 use veach::integrator::{HeuristicName, Method};
-use veach::render::RenderResult;
 use veach::scene::file::RenderSection;
 use veach::scene::Scene;
 
-use crate::common::{assert_all_finite, bundled_scene, render_loaded, scratch};
-
-const BLOCK: u32 = 8;
-
-/// Mean and standard error (per channel) of each block, over the pixels `counted` keeps;
-/// `None` for a block without any.
-fn block_estimates(result: &RenderResult, counted: &dyn Fn(u32, u32) -> bool) -> Vec<Option<(DVec3, DVec3)>> {
-    let film = &result.film;
-    let mut blocks = Vec::new();
-    for by in (0..film.height).step_by(BLOCK as usize) {
-        for bx in (0..film.width).step_by(BLOCK as usize) {
-            let pixels: Vec<(u32, u32)> = (by..by + BLOCK)
-                .flat_map(|y| (bx..bx + BLOCK).map(move |x| (x, y)))
-                .filter(|&(x, y)| counted(x, y))
-                .collect();
-            let n = pixels.len() as f64;
-            let mean: DVec3 = pixels.iter().map(|&(x, y)| film.mean(x, y).as_dvec3()).sum::<DVec3>() / n;
-            let variance: DVec3 =
-                pixels.iter().map(|&(x, y)| film.sample_variance(x, y).as_dvec3()).sum::<DVec3>()
-                    / (film.samples as f64 * n * n);
-            blocks.push((!pixels.is_empty()).then(|| (mean, variance.powf(0.5))));
-        }
-    }
-    blocks
-}
+use crate::common::{assert_all_finite, block_estimates, bundled_scene, render_loaded, scratch};
 
 /// Whether any of a pixel's centre and corners sees a Ward surface with α ≤ `alpha`.
 fn sees_sharp_ward(scene: &Scene, x: u32, y: u32, alpha: f32) -> bool {

@@ -7,6 +7,7 @@ mod convergence;
 mod determinism;
 mod environment;
 mod failure_regimes;
+mod instances;
 #[path = "../support/lambert.rs"]
 mod lambert;
 mod packets;
