@@ -13,6 +13,7 @@ pub mod input;
 pub mod integrator;
 pub mod interrupt;
 pub mod light;
+pub mod load_progress;
 pub mod memory;
 pub mod metrics;
 pub mod output;

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use super::mesh::{MeshError, MeshFile, MeshObject, TriangleMesh};
 use super::mtl::load_mtl_file;
 use super::obj_chunk::{line_boundary, Attribute, ObjChunk, StatementKind, NO_INDEX};
-use crate::input::read_regular_file;
+use crate::load_progress::LoadProgress;
 
 /// Bytes per chunk: enough to keep a thread busy for a few milliseconds, small enough that
 /// every thread gets several.
@@ -31,8 +31,8 @@ struct JoinedFile {
 /// Loads every object of an OBJ file (polygons fan-triangulated) with its MTL materials.
 pub fn read_obj(path: &Path) -> Result<MeshFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
-    let text = read_regular_file(path).map_err(|m| error(None, m))?;
-    let chunks = parse_chunks(&text, CHUNK_BYTES);
+    let (text, progress) = LoadProgress::read(path).map_err(|m| error(None, m))?;
+    let chunks = parse_chunks(&text, CHUNK_BYTES, &progress);
     drop(text);
     let joined = join(chunks).map_err(|(line, message)| error(Some(line), message))?;
     if joined.triangles.is_empty() {
@@ -42,7 +42,7 @@ pub fn read_obj(path: &Path) -> Result<MeshFile, MeshError> {
 }
 
 /// The text in chunks of about `chunk_bytes`, each parsed on its own.
-fn parse_chunks(text: &[u8], chunk_bytes: usize) -> Vec<ObjChunk> {
+fn parse_chunks(text: &[u8], chunk_bytes: usize, progress: &LoadProgress) -> Vec<ObjChunk> {
     let mut starts = vec![0];
     while let Some(&last) = starts.last() {
         let next = line_boundary(text, (last + chunk_bytes).min(text.len()));
@@ -52,7 +52,12 @@ fn parse_chunks(text: &[u8], chunk_bytes: usize) -> Vec<ObjChunk> {
         starts.push(next);
     }
     starts.push(text.len());
-    starts.par_windows(2).map(|range| ObjChunk::parse(&text[range[0]..range[1]])).collect()
+    let parse = |range: &[usize]| {
+        let chunk = ObjChunk::parse(&text[range[0]..range[1]]);
+        progress.parsed(range[1] - range[0]);
+        chunk
+    };
+    starts.par_windows(2).map(parse).collect()
 }
 
 /// Counts of what the chunks before one hold.
@@ -290,7 +295,7 @@ mod tests {
     use super::*;
 
     fn parse(text: &[u8], chunk_bytes: usize) -> Result<JoinedFile, (usize, String)> {
-        join(parse_chunks(text, chunk_bytes))
+        join(parse_chunks(text, chunk_bytes, &LoadProgress::new(Path::new("test"), 0)))
     }
 
     /// Every feature at once: relative and absolute indices of each kind, polygons, objects,

@@ -11,7 +11,7 @@ use super::limits::MAX_COORDINATE;
 use super::mesh::{MeshError, MeshFile, MeshObject, TriangleMesh};
 use super::numbers::parse_f32;
 use super::ply_header::{Element, PlyFormat, PlyHeader, PropertyKind, Scalar};
-use crate::input::read_regular_file;
+use crate::load_progress::LoadProgress;
 
 /// What is wrong, with the line for an ASCII body.
 type Parsed<T> = Result<T, (Option<usize>, String)>;
@@ -19,8 +19,9 @@ type Parsed<T> = Result<T, (Option<usize>, String)>;
 /// Reads a PLY file as one object without materials, named after the file.
 pub fn read_ply(path: &Path) -> Result<MeshFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
-    let bytes = read_regular_file(path).map_err(|m| error(None, m))?;
+    let (bytes, progress) = LoadProgress::read(path).map_err(|m| error(None, m))?;
     let mesh = parse_ply(&bytes).map_err(|(line, message)| error(line, message))?;
+    progress.parsed(bytes.len());
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     Ok(MeshFile { models: vec![MeshObject { name, mesh, material: None }], materials: Vec::new() })
 }
