@@ -7,7 +7,7 @@ use clap::ValueEnum;
 
 use veach::scene::mesh::{save_mesh, MeshFormat};
 use veach::scene::ply_write::PlyFormat;
-use veach::scene::{limits, sphere_mesh::uv_sphere, terrain::terrain};
+use veach::scene::{blob::blob, limits, sphere_mesh::uv_sphere, terrain::terrain};
 use veach::sky::SkyOptions;
 
 #[derive(clap::Args)]
@@ -36,6 +36,8 @@ pub enum MeshKind {
     Terrain,
     /// A UV sphere with smooth normals, at --center with --radius.
     Sphere,
+    /// A sphere displaced by bumps at several scales (closed and curved), at --center with --radius.
+    Blob,
 }
 
 #[derive(clap::Args)]
@@ -76,13 +78,14 @@ pub fn gen_mesh(args: GenMeshArgs) -> anyhow::Result<()> {
     )
     .map_err(anyhow::Error::msg)?;
     veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
+    let placement = || -> anyhow::Result<(glam::Vec3, f32)> {
+        let radius = limits::radius(radius).map_err(|m| anyhow::anyhow!("--{m}"))?;
+        Ok((limits::point(center, "--center").map_err(anyhow::Error::msg)?, radius))
+    };
     let mesh = match kind {
         MeshKind::Terrain => terrain(triangles),
-        MeshKind::Sphere => {
-            let radius = limits::radius(radius).map_err(|m| anyhow::anyhow!("--{m}"))?;
-            let center = limits::point(center, "--center").map_err(anyhow::Error::msg)?;
-            uv_sphere(center, radius, triangles)
-        }
+        MeshKind::Sphere => placement().map(|(center, radius)| uv_sphere(center, radius, triangles))?,
+        MeshKind::Blob => placement().map(|(center, radius)| blob(center, radius, triangles))?,
     };
     save_mesh(&mesh, &output, format).with_context(|| format!("{}: cannot write", output.display()))?;
     println!(

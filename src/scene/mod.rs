@@ -1,5 +1,6 @@
 //! What is rendered: the scene file, meshes, camera, materials and lights in one Embree scene.
 
+pub mod blob;
 pub mod camera;
 mod error;
 pub mod file;
