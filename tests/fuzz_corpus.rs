@@ -37,3 +37,8 @@ fn obj_mtl_inputs() {
 fn environment_map_inputs() {
     replay("environment_map", harness::environment_map);
 }
+
+#[test]
+fn ply_inputs() {
+    replay("ply", harness::ply);
+}

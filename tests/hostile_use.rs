@@ -76,9 +76,17 @@ fn device_outputs_are_written_in_place_and_never_replaced() {
     assert!(is_char_device("/dev/full"));
     let stats = veach(&["render", scene, "-o", "/dev/null", "--stats", "/dev/null", "--spp", "1"]);
     assert!(!stats.status.success(), "the same device twice is a collision");
-    for (command, output) in [("gen-mesh", "/dev/null"), ("gen-sky", "/dev/full")] {
+    let mesh = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cornell-box/cornell-box.obj");
+    let cases = [
+        ("gen-mesh", "/dev/null"),
+        ("gen-sky", "/dev/full"),
+        ("convert", "/dev/null"),
+        ("convert", "/dev/full"),
+    ];
+    for (command, output) in cases {
         let args: Vec<&str> = match command {
             "gen-mesh" => vec!["gen-mesh", "terrain", "--triangles", "100", "-o", output],
+            "convert" => vec!["convert", mesh, "-o", output],
             _ => vec!["gen-sky", "--width", "16", "-o", output],
         };
         let run = veach(&args);

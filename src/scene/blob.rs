@@ -21,7 +21,8 @@ pub fn blob(center: Vec3, radius: f32, min_triangles: usize) -> TriangleMesh {
         let area_weighted = (b - a).cross(c - a);
         triangle.iter().for_each(|&i| normals[i as usize] += area_weighted);
     }
-    let normals = normals.into_iter().zip(&sphere.positions).map(|(n, &d)| n.try_normalize().unwrap_or(d)).collect();
+    let normals =
+        normals.into_iter().zip(&sphere.positions).map(|(n, &d)| n.try_normalize().unwrap_or(d)).collect();
     TriangleMesh { positions: positions.into(), triangles: sphere.triangles, normals: Some(normals) }
 }
 
@@ -51,13 +52,20 @@ mod tests {
             let [a, b, c] = triangle.map(|i| mesh.positions[i as usize]);
             let face = (b - a).cross(c - a);
             assert!(face.dot((a + b + c) / 3.0 - center) > 0.0, "faces outward");
-            assert!(triangle.iter().all(|&i| normals[i as usize].dot(face) > 0.0), "normals on the face's side");
+            assert!(
+                triangle.iter().all(|&i| normals[i as usize].dot(face) > 0.0),
+                "normals on the face's side"
+            );
         }
         for p in &mesh.positions {
             let r = (*p - center).length() / 2.0;
             assert!((1.0 - RELIEF..=1.0 + RELIEF).contains(&r), "{r}");
         }
-        let spread = mesh.positions.iter().map(|p| (*p - center).length()).fold((f32::MAX, 0f32), |(lo, hi), r| (lo.min(r), hi.max(r)));
+        let spread = mesh
+            .positions
+            .iter()
+            .map(|p| (*p - center).length())
+            .fold((f32::MAX, 0f32), |(lo, hi), r| (lo.min(r), hi.max(r)));
         assert!(spread.1 - spread.0 > 0.2, "displaced: {spread:?}");
     }
 }

@@ -36,6 +36,9 @@ fn fast_f32(text: &[u8]) -> Option<f32> {
                     // Leading zeros are not significant digits.
                 } else {
                     digits += 1;
+                    if digits > EXACT_DIGITS {
+                        return None;
+                    }
                     mantissa = mantissa * 10 + u64::from(byte - b'0');
                 }
                 exponent -= i32::from(seen_point);
@@ -46,7 +49,7 @@ fn fast_f32(text: &[u8]) -> Option<f32> {
         position += 1;
     }
     let digit_bytes = position - usize::from(seen_point);
-    if digit_bytes == 0 || digits > EXACT_DIGITS {
+    if digit_bytes == 0 {
         return None;
     }
     if position < rest.len() {

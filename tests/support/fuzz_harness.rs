@@ -71,12 +71,49 @@ pub fn obj_mtl(data: &[u8]) {
     std::fs::write(&path, obj).expect("writable");
     match veach::scene::mesh::load_mesh_file(&path) {
         Ok(file) => {
-            for model in &file.models {
-                let count = model.mesh.positions.len();
-                assert!(model.mesh.triangles.iter().flatten().all(|&v| (v as usize) < count));
-                assert!(model.mesh.positions.iter().all(|p| p.is_finite()));
+            assert_meshes_valid(&file);
+            if !obj.contains(&b'\\') && !obj.contains(&b'#') {
+                agrees_with_tobj(&path, &file);
             }
         }
+        Err(error) => assert_one_line(&error),
+    }
+}
+
+fn assert_meshes_valid(file: &veach::scene::mesh::MeshFile) {
+    for model in &file.models {
+        let count = model.mesh.positions.len();
+        assert!(model.mesh.triangles.iter().flatten().all(|&v| (v as usize) < count));
+        assert!(model.mesh.positions.iter().all(|p| p.is_finite()));
+        assert!(model.mesh.normals.as_ref().is_none_or(|n| n.len() == count));
+    }
+}
+
+/// Where tobj reads the file too, the triangles' corner positions agree (tobj has no line
+/// continuations and reads `#` differently, so those inputs are not compared).
+fn agrees_with_tobj(path: &std::path::Path, file: &veach::scene::mesh::MeshFile) {
+    let options =
+        tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
+    let Ok((models, _)) = tobj::load_obj(path, &options) else { return };
+    let corners_of_tobj: Vec<[f32; 3]> = models
+        .iter()
+        .flat_map(|m| m.mesh.indices.iter().map(|&v| [0, 1, 2].map(|k| m.mesh.positions[3 * v as usize + k])))
+        .collect();
+    let corners_of_ours: Vec<[f32; 3]> = file
+        .models
+        .iter()
+        .flat_map(|m| m.mesh.triangles.iter().flatten().map(|&v| m.mesh.positions[v as usize].to_array()))
+        .collect();
+    let bits = |corners: &[[f32; 3]]| corners.iter().map(|c| c.map(f32::to_bits)).collect::<Vec<_>>();
+    assert!(bits(&corners_of_ours) == bits(&corners_of_tobj), "the triangles differ from tobj's");
+}
+
+/// A PLY file.
+pub fn ply(data: &[u8]) {
+    let path = scratch().join("mesh.ply");
+    std::fs::write(&path, data).expect("writable");
+    match veach::scene::mesh::load_mesh_file(&path) {
+        Ok(file) => assert_meshes_valid(&file),
         Err(error) => assert_one_line(&error),
     }
 }
