@@ -5,6 +5,7 @@
 
 use glam::{Affine3A, Quat, Vec2, Vec3};
 use veach::scene::mesh::{save_mesh, MeshFormat, TriangleMesh};
+use veach::scene::ply_write::PlyFormat;
 use veach::scene::{sphere_mesh::uv_sphere, terrain::terrain, Scene};
 use veach::settings::RenderSection;
 
@@ -42,19 +43,19 @@ fn flattened(mesh: &TriangleMesh, transform: &Affine3A) -> TriangleMesh {
     }
 }
 
+fn save_ply(mesh: &TriangleMesh, path: &std::path::Path) {
+    save_mesh(mesh, path, MeshFormat::Ply(PlyFormat::BinaryLittleEndian)).unwrap();
+}
+
+const LIGHT: &str = "v -0.5 3 -0.5\nv 0.5 3 -0.5\nv 0.5 3 0.5\nv -0.5 3 0.5\nf 1 4 3\nf 1 3 2\n";
+
 /// The instanced scene and the flattened one, in `dir`.
 fn scenes(dir: &std::path::Path) -> (std::path::PathBuf, std::path::PathBuf) {
     let floor = terrain(200);
     save_mesh(&floor, &dir.join("floor.obj"), MeshFormat::Obj).unwrap();
-    let light = "v -0.5 3 -0.5\nv 0.5 3 -0.5\nv 0.5 3 0.5\nv -0.5 3 0.5\nf 1 4 3\nf 1 3 2\n";
-    write(dir, "light.obj", light);
+    write(dir, "light.obj", LIGHT);
     let blob = uv_sphere(Vec3::ZERO, 0.5, 400);
-    save_mesh(
-        &blob,
-        &dir.join("blob.ply"),
-        MeshFormat::Ply(veach::scene::ply_write::PlyFormat::BinaryLittleEndian),
-    )
-    .unwrap();
+    save_ply(&blob, &dir.join("blob.ply"));
     let transforms: Vec<String> = placements()
         .iter()
         .map(|(s, r, t)| {
@@ -71,13 +72,7 @@ fn scenes(dir: &std::path::Path) -> (std::path::PathBuf, std::path::PathBuf) {
     );
     let mut flat = HEADER.to_string();
     for (index, placement) in placements().into_iter().enumerate() {
-        let copy = flattened(&blob, &affine(placement));
-        save_mesh(
-            &copy,
-            &dir.join(format!("copy{index}.ply")),
-            MeshFormat::Ply(veach::scene::ply_write::PlyFormat::BinaryLittleEndian),
-        )
-        .unwrap();
+        save_ply(&flattened(&blob, &affine(placement)), &dir.join(format!("copy{index}.ply")));
         flat.push_str(&format!("[[mesh]]\nfile = \"copy{index}.ply\"\nmaterial = \"metal\"\n"));
     }
     (write(dir, "instanced.toml", &instanced), write(dir, "flat.toml", &flat))
@@ -149,15 +144,9 @@ fn instanced_and_flattened_images_agree_block_by_block() {
 #[test]
 fn a_thousand_copies_cost_about_the_memory_of_one() {
     let dir = scratch("instances-memory");
-    let tree = uv_sphere(Vec3::ZERO, 0.02, 100_000);
-    save_mesh(
-        &tree,
-        &dir.join("tree.ply"),
-        MeshFormat::Ply(veach::scene::ply_write::PlyFormat::BinaryLittleEndian),
-    )
-    .unwrap();
+    save_ply(&uv_sphere(Vec3::ZERO, 0.02, 100_000), &dir.join("tree.ply"));
     write(&dir, "floor.obj", "v -2 0 -2\nv 2 0 -2\nv 2 0 2\nv -2 0 2\nf 1 3 2\nf 1 4 3\n");
-    write(&dir, "light.obj", "v -0.5 3 -0.5\nv 0.5 3 -0.5\nv 0.5 3 0.5\nv -0.5 3 0.5\nf 1 4 3\nf 1 3 2\n");
+    write(&dir, "light.obj", LIGHT);
     let peak = |copies: usize| {
         let transforms: Vec<String> = (0..copies)
             .map(|i| {
