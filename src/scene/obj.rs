@@ -205,12 +205,13 @@ fn split_objects(path: &Path, joined: JoinedFile) -> Result<MeshFile, MeshError>
 
 /// One mesh per object; a file that is one object using every vertex keeps its arrays.
 fn build_models(joined: JoinedFile, ranges: Vec<ObjectRange>) -> Vec<MeshObject> {
-    if let [range] = &ranges[..] {
-        if let Some(mesh) = whole_file_mesh(&joined) {
-            let mesh = mesh(joined);
-            return vec![MeshObject { name: range.name.clone(), mesh, material: range.material }];
-        }
-    }
+    let joined = match &ranges[..] {
+        [range] => match whole_file_mesh(joined) {
+            Ok(mesh) => return vec![MeshObject { name: range.name.clone(), mesh, material: range.material }],
+            Err(joined) => joined,
+        },
+        _ => joined,
+    };
     ranges
         .into_iter()
         .map(|range| MeshObject {
@@ -221,27 +222,21 @@ fn build_models(joined: JoinedFile, ranges: Vec<ObjectRange>) -> Vec<MeshObject>
         .collect()
 }
 
-/// When the file's arrays are already one mesh (every vertex used; normals, if any, one per
-/// vertex with the vertex's index), the way to take them without a copy.
-fn whole_file_mesh(joined: &JoinedFile) -> Option<fn(JoinedFile) -> TriangleMesh> {
+/// The file's arrays taken as one mesh without a copy, when they already are one (every vertex
+/// used; normals, if any, one per vertex with the vertex's index); else the file back.
+fn whole_file_mesh(joined: JoinedFile) -> Result<TriangleMesh, JoinedFile> {
     let mut used = vec![false; joined.positions.len()];
     joined.triangles.iter().flatten().for_each(|&v| used[v as usize] = true);
-    if !used.iter().all(|&u| u) {
-        return None;
+    let has_normals = !joined.triangle_normals.is_empty();
+    let aligned = !has_normals
+        || (joined.normals.len() == joined.positions.len() && joined.triangle_normals == joined.triangles);
+    if !aligned || !used.iter().all(|&u| u) {
+        return Err(joined);
     }
-    if joined.triangle_normals.is_empty() {
-        return Some(|joined| TriangleMesh {
-            positions: joined.positions.into(),
-            triangles: joined.triangles.into(),
-            normals: None,
-        });
-    }
-    let aligned =
-        joined.normals.len() == joined.positions.len() && joined.triangle_normals == joined.triangles;
-    aligned.then_some(|joined| TriangleMesh {
+    Ok(TriangleMesh {
         positions: joined.positions.into(),
         triangles: joined.triangles.into(),
-        normals: Some(joined.normals),
+        normals: has_normals.then_some(joined.normals),
     })
 }
 
