@@ -37,6 +37,28 @@ impl Film {
         self.sum_squares[index] += sums.sum_squares;
     }
 
+    /// Adds another film's sums pixel by pixel, and its samples.
+    pub fn add_film(&mut self, other: &Film) {
+        self.sum.iter_mut().zip(&other.sum).for_each(|(a, b)| *a += *b);
+        self.sum_squares.iter_mut().zip(&other.sum_squares).for_each(|(a, b)| *a += *b);
+        self.samples += other.samples;
+    }
+
+    /// Each pixel's sums, row by row.
+    pub fn pixel_sums(&self) -> impl Iterator<Item = PixelSums> + '_ {
+        self.sum.iter().zip(&self.sum_squares).map(|(&sum, &sum_squares)| PixelSums { sum, sum_squares })
+    }
+
+    /// A film of `samples` samples from each pixel's sums, row by row; `None` unless there is one per pixel.
+    pub fn from_pixel_sums(width: u32, height: u32, samples: u32, pixels: Vec<PixelSums>) -> Option<Self> {
+        if pixels.len() != width as usize * height as usize {
+            return None;
+        }
+        let sum = pixels.iter().map(|p| p.sum).collect();
+        let sum_squares = pixels.iter().map(|p| p.sum_squares).collect();
+        Some(Film { width, height, samples, sum, sum_squares })
+    }
+
     pub fn mean(&self, x: u32, y: u32) -> Vec3 {
         (self.sum[(y * self.width + x) as usize] / self.samples.max(1) as f64).as_vec3()
     }

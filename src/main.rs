@@ -5,7 +5,7 @@ mod commands;
 
 use clap::{Parser, Subcommand};
 
-use commands::{bench, compare, convert, generate, metrics, render};
+use commands::{bench, compare, convert, generate, merge, metrics, render};
 
 #[derive(Parser)]
 #[command(
@@ -22,6 +22,8 @@ struct Cli {
 enum Command {
     /// Render a scene file to OUT.exr and OUT.png.
     Render(render::RenderArgs),
+    /// Merge parts of a frame (render --samples A..B --partial) into OUT.exr and OUT.png.
+    Merge(merge::MergeArgs),
     /// Compare configurations on a scene: error against time and spp, charts and an HTML report.
     Compare(compare::CompareArgs),
     /// Print the error of an EXR image against a reference EXR (relMSE with ε = 0.01, RMSE, MAPE).
@@ -40,6 +42,7 @@ fn main() {
     veach::interrupt::install();
     let result = match Cli::parse().command {
         Command::Render(args) => render::render(args),
+        Command::Merge(args) => merge::merge(args),
         Command::Compare(args) => compare::compare(args),
         Command::Metrics(args) => metrics::metrics(args),
         Command::BenchRays(args) => bench::bench_rays(args),

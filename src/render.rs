@@ -2,11 +2,13 @@
 //! stream of every (pixel, sample index) comes from the seed, so any thread count gives the
 //! same image.
 
+use std::ops::Range;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
+use crate::accumulation::Accumulation;
 use crate::embree::tracing_thread_pool;
 use crate::film::{Film, PixelSums};
 use crate::integrator::{Integrator, RayCounts, RayMix, Wave};
@@ -25,12 +27,40 @@ pub struct RenderControl {
     pub progress_bar: bool,
 }
 
+/// Which pixel samples a render takes and in which passes: samples `start..end` of every pixel,
+/// in passes that begin at multiples of `per_pass` (the first and last may be shorter).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SamplePlan {
+    pub start: u32,
+    pub end: u32,
+    pub per_pass: u32,
+}
+
+impl SamplePlan {
+    /// The samples of the pass that follows sample `done`, if any are left.
+    fn pass_after(&self, done: u32) -> Option<Range<u32>> {
+        let end = (done / self.per_pass).checked_add(1)?.checked_mul(self.per_pass).unwrap_or(u32::MAX);
+        (done < self.end).then(|| done..end.min(self.end))
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct RenderResult {
     pub film: Film,
     pub seconds: f64,
     pub rays: RayCounts,
     pub passes: u32,
+}
+
+impl RenderResult {
+    pub fn new(accumulation: &Accumulation, width: u32, height: u32) -> Self {
+        RenderResult {
+            film: accumulation.film().unwrap_or_else(|| Film::new(width, height)),
+            seconds: accumulation.seconds,
+            rays: accumulation.rays,
+            passes: accumulation.passes,
+        }
+    }
 }
 
 struct Tile {
@@ -54,65 +84,92 @@ fn tiles(width: u32, height: u32) -> Vec<Tile> {
 pub enum RenderError {
     #[error("cannot start the render threads: {0}")]
     Threads(#[from] rayon::ThreadPoolBuildError),
+    /// Stopped by a request; what the passes before it had taken.
     #[error("interrupted")]
-    Interrupted,
+    Interrupted(Box<Accumulation>),
+    #[error("{0}")]
+    AfterPass(String),
 }
 
+/// Renders `spp` samples in passes of `samples_per_pass`, or, with a time budget, passes of `spp`
+/// samples while another fits.
 pub fn render(
     scene: &Scene,
     integrator: &Integrator,
     control: &RenderControl,
 ) -> Result<RenderResult, RenderError> {
+    let settings = &integrator.settings;
+    let plan = match control.time_budget {
+        Some(_) => SamplePlan { start: 0, end: u32::MAX, per_pass: settings.spp },
+        None => SamplePlan { start: 0, end: settings.spp, per_pass: settings.samples_per_pass },
+    };
+    let accumulation = render_plan(scene, integrator, control, plan, Accumulation::new(0), |_| Ok(()))?;
+    Ok(RenderResult::new(&accumulation, scene.camera.width(), scene.camera.height()))
+}
+
+/// Renders what `accumulation` lacks of `plan`, calling `after_pass` once each pass is added.
+pub fn render_plan(
+    scene: &Scene,
+    integrator: &Integrator,
+    control: &RenderControl,
+    plan: SamplePlan,
+    mut accumulation: Accumulation,
+    mut after_pass: impl FnMut(&Accumulation) -> Result<(), String>,
+) -> Result<Accumulation, RenderError> {
     let pool = tracing_thread_pool(control.threads)?;
     let (width, height) = (scene.camera.width(), scene.camera.height());
     let tiles = tiles(width, height);
     let bar = progress_bar(control.progress_bar, tiles.len());
-    let mut film = Film::new(width, height);
-    let mut rays = RayCounts::default();
     let start = Instant::now();
-    let mut passes = 0;
-    loop {
-        let first_sample = passes * integrator.settings.spp;
-        bar.set_message(format!("pass {}", passes + 1));
+    let resumed_seconds = accumulation.seconds;
+    let mut passes_here = 0;
+    while let Some(samples) = plan.pass_after(accumulation.end) {
+        if passes_here > 0 && !next_pass_fits(control.time_budget, start.elapsed(), passes_here) {
+            break;
+        }
+        bar.set_message(format!("pass {}", accumulation.passes + 1));
         bar.set_position(0);
         let results: Option<Vec<(Vec<PixelSums>, RayCounts)>> = pool.install(|| {
             tiles
                 .par_iter()
                 .map_init(Wave::new, |wave, tile| {
+                    let samples = samples.clone();
                     let result = match integrator.settings.packets {
-                        true => render_tile_packets(scene, integrator, tile, first_sample, wave),
-                        false => render_tile(scene, integrator, tile, first_sample),
+                        true => render_tile_packets(scene, integrator, tile, samples, wave),
+                        false => render_tile(scene, integrator, tile, samples),
                     };
                     bar.inc(1);
                     result
                 })
                 .collect()
         });
-        let results = results.ok_or(RenderError::Interrupted)?;
-        for (tile, (sums, tile_rays)) in tiles.iter().zip(&results) {
+        let Some(results) = results else {
+            return Err(RenderError::Interrupted(Box::new(accumulation)));
+        };
+        let film = accumulation.next_pass(width, height, samples.len() as u32);
+        for (tile, (sums, _)) in tiles.iter().zip(&results) {
             let pixels = (tile.y0..tile.y1).flat_map(|y| (tile.x0..tile.x1).map(move |x| (x, y)));
             pixels.zip(sums).for_each(|((x, y), s)| film.add(x, y, s));
-            rays.add(tile_rays);
         }
-        passes += 1;
-        film.samples = passes * integrator.settings.spp;
-        let elapsed = start.elapsed();
-        let per_pass = elapsed / passes;
-        let next_fits_counter = (passes + 1).checked_mul(integrator.settings.spp).is_some();
-        match control.time_budget {
-            Some(budget) if elapsed + per_pass <= budget && next_fits_counter => continue,
-            _ => break,
-        }
+        results.iter().for_each(|(_, tile_rays)| accumulation.rays.add(tile_rays));
+        accumulation.seconds = resumed_seconds + start.elapsed().as_secs_f64();
+        passes_here += 1;
+        after_pass(&accumulation).map_err(RenderError::AfterPass)?;
     }
     bar.finish_and_clear();
-    Ok(RenderResult { film, seconds: start.elapsed().as_secs_f64(), rays, passes })
+    Ok(accumulation)
+}
+
+/// Without a budget every pass fits; with one, another fits if a pass of the mean time does.
+fn next_pass_fits(budget: Option<Duration>, elapsed: Duration, passes: u32) -> bool {
+    budget.is_none_or(|budget| elapsed + elapsed / passes <= budget)
 }
 
 fn render_tile(
     scene: &Scene,
     integrator: &Integrator,
     tile: &Tile,
-    first_sample: u32,
+    samples: Range<u32>,
 ) -> Option<(Vec<PixelSums>, RayCounts)> {
     let width = scene.camera.width() as u64;
     let mut rays = RayCounts::default();
@@ -124,7 +181,7 @@ fn render_tile(
             }
             let pixel = y as u64 * width + x as u64;
             let mut pixel_sums = PixelSums::default();
-            for sample in first_sample..first_sample + integrator.settings.spp {
+            for sample in samples.clone() {
                 let mut rng = Rng::new(integrator.settings.seed, (pixel << 32) | sample as u64);
                 let film_position = glam::Vec2::new(x as f32, y as f32) + rng.next_vec2();
                 let ray = scene.camera.ray(film_position);
@@ -142,7 +199,7 @@ fn render_tile(
 pub fn record_rays(scene: &Scene, integrator: &Integrator) -> RayMix {
     let mut wave = Wave::recording();
     for tile in tiles(scene.camera.width(), scene.camera.height()) {
-        let _ = render_tile_packets(scene, integrator, &tile, 0, &mut wave);
+        let _ = render_tile_packets(scene, integrator, &tile, 0..integrator.settings.spp, &mut wave);
     }
     wave.recorded().cloned().unwrap_or_default()
 }
@@ -160,11 +217,11 @@ fn render_tile_packets<'a>(
     scene: &'a Scene,
     integrator: &'a Integrator,
     tile: &Tile,
-    first_sample: u32,
+    samples: Range<u32>,
     wave: &mut Wave<'a>,
 ) -> Option<(Vec<PixelSums>, RayCounts)> {
-    let end_sample = first_sample + integrator.settings.spp;
-    let run = WAVE_RUN.min(integrator.settings.spp);
+    let (first_sample, end_sample) = (samples.start, samples.end);
+    let run = WAVE_RUN.min(samples.len() as u32);
     let block = block_side(run);
     let tile_width = tile.x1 - tile.x0;
     let mut rays = RayCounts::default();

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod compare;
 pub mod convert;
 pub mod generate;
+pub mod merge;
 pub mod metrics;
 pub mod render;
 

@@ -1,15 +1,20 @@
-//! `veach render`: one scene to OUT.exr, OUT.png and optional stats.
+//! `veach render`: one scene to OUT.exr, OUT.png and optional stats; or samples A..B of it to a
+//! part of the frame; stopped and resumed through checkpoints.
 
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use anyhow::{bail, Context};
 
+use veach::accumulation::Accumulation;
+use veach::checkpoint::CheckpointWriter;
+use veach::film_file::{FilmFile, FilmKind};
 use veach::integrator::Integrator;
 use veach::output::{is_special_file, Outputs};
-use veach::render::{render as render_scene, RenderControl};
-use veach::scene::Origin;
-use veach::scene::Scene;
-use veach::settings::RenderSection;
+use veach::render::{render_plan, RenderControl, RenderError, RenderResult, SamplePlan};
+use veach::render_identity::RenderIdentity;
+use veach::scene::{Origin, Scene};
+use veach::settings::{RenderSection, RenderSettings};
 use veach::stats::RenderStats;
 
 #[derive(clap::Args)]
@@ -31,90 +36,264 @@ pub struct RenderArgs {
     /// Write a JSON record of the render here.
     #[arg(long)]
     pub stats: Option<PathBuf>,
+    #[command(flatten)]
+    pub resumable: ResumableArgs,
+}
+
+/// Checkpoints and parts of a frame.
+#[derive(clap::Args, Default)]
+pub struct ResumableArgs {
+    /// Save the render's sums here after every pass and when stopped by SIGINT or SIGTERM
+    /// (removed once the image is written)
+    #[arg(long)]
+    pub checkpoint: Option<PathBuf>,
+    /// Save checkpoints at most this often, in seconds [default: after every pass]
+    #[arg(long, allow_negative_numbers = true)]
+    pub checkpoint_every: Option<f64>,
+    /// Continue the render saved in this checkpoint (same scene files and settings; --spp may grow)
+    #[arg(long)]
+    pub resume: Option<PathBuf>,
+    /// Render only pixel samples A to B-1 of every pixel, A a multiple of --samples-per-pass,
+    /// into --partial
+    #[arg(long, value_name = "A..B", value_parser = parse_sample_range)]
+    pub samples: Option<std::ops::Range<u32>>,
+    /// The part of the frame that --samples renders, for veach merge (no EXR or PNG is written)
+    #[arg(long, value_name = "PART.vpart")]
+    pub partial: Option<PathBuf>,
+}
+
+fn parse_sample_range(text: &str) -> Result<std::ops::Range<u32>, String> {
+    let (start, end) = text.split_once("..").ok_or("expected A..B, such as 0..64")?;
+    let number = |s: &str| s.trim().parse::<u32>().map_err(|_| format!("{s:?} is not a sample index"));
+    let (start, end) = (number(start)?, number(end)?);
+    if start >= end {
+        return Err(format!("{start}..{end} is empty: B must be greater than A"));
+    }
+    Ok(start..end)
 }
 
 /// The files a render writes.
 struct OutputPaths {
-    exr: PathBuf,
+    exr: Option<PathBuf>,
     png: Option<PathBuf>,
+    partial: Option<PathBuf>,
     stats: Option<PathBuf>,
+    checkpoint: Option<PathBuf>,
 }
 
 impl OutputPaths {
     fn new(args: &RenderArgs) -> anyhow::Result<Self> {
-        let output = args.output.clone().unwrap_or_else(|| args.scene.with_extension("exr"));
-        veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
-        let extension = output.extension().map(|e| e.to_string_lossy().to_lowercase());
-        let (exr, png) = match extension.as_deref() {
-            _ if is_special_file(&output) => (output, None),
-            Some("exr") => (output.clone(), Some(output.with_extension("png"))),
-            Some("png") => (output.with_extension("exr"), Some(output)),
-            _ => bail!("{}: the output must be named .exr or .png", output.display()),
+        let resumable = &args.resumable;
+        let (exr, png) = match &resumable.partial {
+            Some(_) => (None, None),
+            None => image_paths(args.output.clone().unwrap_or_else(|| args.scene.with_extension("exr")))?,
         };
-        let paths = OutputPaths { exr, png, stats: args.stats.clone() };
-        for path in paths.all() {
-            veach::output::check_writable(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;
-        }
-        let all: Vec<&Path> = paths.all().collect();
-        for (i, a) in all.iter().enumerate() {
-            if all[i + 1..].iter().any(|b| veach::output::same_file(a, b)) {
-                bail!("{}: named for two outputs", a.display());
-            }
-        }
+        let paths = OutputPaths {
+            exr,
+            png,
+            partial: resumable.partial.clone(),
+            stats: args.stats.clone(),
+            checkpoint: resumable.checkpoint.clone(),
+        };
+        check_outputs(&paths.all().collect::<Vec<_>>())?;
         Ok(paths)
     }
 
     fn all(&self) -> impl Iterator<Item = &Path> {
-        std::iter::once(self.exr.as_path()).chain(self.png.as_deref()).chain(self.stats.as_deref())
+        [&self.exr, &self.png, &self.partial, &self.stats, &self.checkpoint]
+            .into_iter()
+            .flatten()
+            .map(PathBuf::as_path)
     }
+}
 
-    /// Outputs must not overwrite what the scene was made from.
-    fn check_against_inputs(&self, inputs: &[PathBuf]) -> anyhow::Result<()> {
-        for output in self.all().filter(|o| !is_special_file(o)) {
-            if let Some(input) = inputs.iter().find(|input| veach::output::same_file(output, input)) {
-                bail!("{}: is an input of the scene, not an output", input.display());
-            }
-        }
-        Ok(())
+/// The EXR and PNG an output name stands for.
+pub fn image_paths(output: PathBuf) -> anyhow::Result<(Option<PathBuf>, Option<PathBuf>)> {
+    veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
+    let extension = output.extension().map(|e| e.to_string_lossy().to_lowercase());
+    Ok(match extension.as_deref() {
+        _ if is_special_file(&output) => (Some(output), None),
+        Some("exr") => (Some(output.clone()), Some(output.with_extension("png"))),
+        Some("png") => (Some(output.with_extension("exr")), Some(output)),
+        _ => bail!("{}: the output must be named .exr or .png", output.display()),
+    })
+}
+
+/// Every output can be written, and no file is named for two.
+pub fn check_outputs(all: &[&Path]) -> anyhow::Result<()> {
+    for path in all {
+        veach::output::check_writable(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;
     }
+    for (i, a) in all.iter().enumerate() {
+        if all[i + 1..].iter().any(|b| veach::output::same_file(a, b)) {
+            bail!("{}: named for two outputs", a.display());
+        }
+    }
+    Ok(())
+}
+
+/// Outputs must not overwrite what the scene was made from.
+pub fn check_against_inputs<'a>(
+    outputs: impl Iterator<Item = &'a Path>,
+    inputs: &[PathBuf],
+) -> anyhow::Result<()> {
+    for output in outputs.filter(|o| !is_special_file(o)) {
+        if let Some(input) = inputs.iter().find(|input| veach::output::same_file(output, input)) {
+            bail!("{}: is an input of the scene, not an output", input.display());
+        }
+    }
+    Ok(())
 }
 
 pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     use std::io::IsTerminal;
     let paths = OutputPaths::new(&args)?;
-    paths.check_against_inputs(std::slice::from_ref(&args.scene))?;
-    let budget = match args.time_budget {
-        Some(seconds) if !(seconds.is_finite() && seconds > 0.0 && seconds < 1e9) => {
-            bail!("--time-budget must be a positive number of seconds below 1e9, not {seconds}")
-        }
-        other => other.map(std::time::Duration::from_secs_f64),
-    };
+    check_against_inputs(paths.all(), std::slice::from_ref(&args.scene))?;
+    let budget = time_budget(&args)?;
+    let checkpoint_every = seconds_flag("--checkpoint-every", args.resumable.checkpoint_every)?;
     let threads = super::thread_count(args.threads)?;
     let loaded = Scene::load_with_bvh(&args.scene, args.settings.bvh)?;
     let scene = &loaded.scene;
-    paths.check_against_inputs(&scene.inputs)?;
+    check_against_inputs(paths.all(), &scene.inputs)?;
     let settings =
         loaded.settings.resolve(&args.settings, &Origin::CommandLine).map_err(anyhow::Error::msg)?;
+    let plan = sample_plan(&settings, args.resumable.samples.clone(), budget)?;
     let integrator = Integrator::new(scene, settings);
     let control =
         RenderControl { threads, time_budget: budget, progress_bar: std::io::stderr().is_terminal() };
-    let result = render_scene(scene, &integrator, &control)?;
-    let pixels = result.film.means();
-    let (width, height) = (result.film.width, result.film.height);
+    let resumable = &args.resumable;
+    let needs_identity =
+        resumable.checkpoint.is_some() || resumable.resume.is_some() || resumable.partial.is_some();
+    let identity = needs_identity
+        .then(|| RenderIdentity::new(scene, &settings))
+        .transpose()
+        .map_err(anyhow::Error::msg)?;
+    let start = match (&resumable.resume, &identity) {
+        (Some(path), Some(identity)) => {
+            veach::checkpoint::resume(path, identity, &plan).map_err(anyhow::Error::msg)?
+        }
+        _ => Accumulation::new(plan.start),
+    };
+    let mut writer = match (&resumable.checkpoint, &identity) {
+        (Some(path), Some(identity)) => Some(CheckpointWriter::new(path, identity.clone(), checkpoint_every)),
+        _ => None,
+    };
+    let after_pass = |a: &Accumulation| writer.as_mut().map_or(Ok(()), |w| w.after_pass(a));
+    let accumulation = match render_plan(scene, &integrator, &control, plan, start, after_pass) {
+        Err(RenderError::Interrupted(saved)) => return Err(stopped(writer.as_mut(), &saved)),
+        other => other?,
+    };
+    let result = RenderResult::new(&accumulation, scene.camera.width(), scene.camera.height());
     let stats = RenderStats::new(scene, &integrator, threads, &result);
     let mut outputs = Outputs::new();
-    let write_error = |path: &Path| format!("{}: cannot write", path.display());
-    let exr = veach::output::exr_bytes(width, height, &pixels)?;
-    outputs.write(&paths.exr, &exr).with_context(|| write_error(&paths.exr))?;
-    if let Some(png) = &paths.png {
-        let bytes = veach::output::png_bytes(width, height, &pixels)?;
-        outputs.write(png, &bytes).with_context(|| write_error(png))?;
+    if let (Some(path), Some(identity)) = (&paths.partial, identity) {
+        let part = FilmFile { kind: FilmKind::Partial, identity, accumulation };
+        outputs.write(path, &part.to_bytes()?).with_context(|| write_error(path))?;
+    }
+    if let Some(exr) = &paths.exr {
+        stage_image(&mut outputs, &result.film, exr, paths.png.as_deref())?;
     }
     if let Some(path) = &paths.stats {
         let json = serde_json::to_string_pretty(&stats)?;
         outputs.write(path, json.as_bytes()).with_context(|| write_error(path))?;
     }
     outputs.commit().context("cannot move the outputs into place")?;
-    println!("{}", stats.summary(&paths.exr));
+    if let Some(writer) = &writer {
+        writer.remove().map_err(anyhow::Error::msg)?;
+    }
+    let shown = paths.exr.as_deref().or(paths.partial.as_deref()).unwrap_or(Path::new("-"));
+    println!("{}", stats.summary(shown));
     Ok(())
+}
+
+pub fn write_error(path: &Path) -> String {
+    format!("{}: cannot write", path.display())
+}
+
+/// Stages a film's means as EXR and, if asked, as a PNG preview.
+pub fn stage_image(
+    outputs: &mut Outputs,
+    film: &veach::film::Film,
+    exr: &Path,
+    png: Option<&Path>,
+) -> anyhow::Result<()> {
+    let pixels = film.means();
+    let bytes = veach::output::exr_bytes(film.width, film.height, &pixels)?;
+    outputs.write(exr, &bytes).with_context(|| write_error(exr))?;
+    if let Some(png) = png {
+        let bytes = veach::output::png_bytes(film.width, film.height, &pixels)?;
+        outputs.write(png, &bytes).with_context(|| write_error(png))?;
+    }
+    Ok(())
+}
+
+/// A stop request: the passes finished so far go to the checkpoint, if there is one.
+fn stopped(writer: Option<&mut CheckpointWriter>, saved: &Accumulation) -> anyhow::Error {
+    let Some(writer) = writer else {
+        return anyhow::anyhow!("interrupted");
+    };
+    match writer.write(saved) {
+        Ok(()) if saved.passes == 0 => {
+            anyhow::anyhow!("interrupted before the first pass ended; no checkpoint written")
+        }
+        Ok(()) => anyhow::anyhow!(
+            "interrupted; samples {}..{} saved in {} (continue with --resume)",
+            saved.start,
+            saved.end,
+            writer.path.display()
+        ),
+        Err(message) => anyhow::anyhow!("interrupted; {message}"),
+    }
+}
+
+fn time_budget(args: &RenderArgs) -> anyhow::Result<Option<Duration>> {
+    let budget = seconds_flag("--time-budget", args.time_budget)?;
+    let r = &args.resumable;
+    let resumable = [
+        (r.checkpoint.is_some(), "--checkpoint"),
+        (r.resume.is_some(), "--resume"),
+        (r.samples.is_some(), "--samples"),
+    ];
+    if let (Some(_), Some((_, flag))) = (budget, resumable.iter().find(|(set, _)| *set)) {
+        bail!("--time-budget cannot be used with {flag}: a budget's sample count is not reproducible");
+    }
+    if r.samples.is_some() != r.partial.is_some() {
+        bail!("--samples and --partial go together: the part's samples are written to the part");
+    }
+    if r.checkpoint_every.is_some() && r.checkpoint.is_none() {
+        bail!("--checkpoint-every needs --checkpoint");
+    }
+    Ok(budget)
+}
+
+/// A positive number of seconds below 1e9 as a duration.
+fn seconds_flag(flag: &str, seconds: Option<f64>) -> anyhow::Result<Option<Duration>> {
+    match seconds {
+        Some(s) if !(s.is_finite() && s > 0.0 && s < 1e9) => {
+            bail!("{flag} must be a positive number of seconds below 1e9, not {s}")
+        }
+        other => Ok(other.map(Duration::from_secs_f64)),
+    }
+}
+
+/// The samples to take: `--samples`, or all of `spp`; passes of `samples_per_pass`.
+fn sample_plan(
+    settings: &RenderSettings,
+    samples: Option<std::ops::Range<u32>>,
+    budget: Option<Duration>,
+) -> anyhow::Result<SamplePlan> {
+    let per_pass = settings.samples_per_pass;
+    if budget.is_some() {
+        return Ok(SamplePlan { start: 0, end: u32::MAX, per_pass: settings.spp });
+    }
+    let Some(range) = samples else {
+        return Ok(SamplePlan { start: 0, end: settings.spp, per_pass });
+    };
+    if range.start % per_pass != 0 {
+        bail!("--samples {}..{}: A must be a multiple of samples_per_pass ({per_pass}), so that the parts merge exactly", range.start, range.end);
+    }
+    if range.end > veach::settings::MAX_SPP {
+        bail!("--samples {}..{}: B must be at most {}", range.start, range.end, veach::settings::MAX_SPP);
+    }
+    Ok(SamplePlan { start: range.start, end: range.end, per_pass })
 }

@@ -19,7 +19,7 @@ pub struct TechniqueSample {
 }
 
 /// Rays traced, by kind.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct RayCounts {
     pub camera: u64,
     pub shadow: u64,

@@ -88,6 +88,8 @@ macro_rules! render_settings {
 render_settings! {
     /// Pixel samples (per pass with --time-budget)
     spp: u32 = 64, |n| in_range(n, 1, MAX_SPP);
+    /// Pixel samples per pass: checkpoints come after passes, and parts of a frame start on them
+    samples_per_pass: u32 = 16, |n| in_range(n, 1, MAX_SPP);
     /// Light samples per pixel sample, n_l
     light_samples: u32 = 1, |n| in_range(n, 0, MAX_TECHNIQUE_SAMPLES);
     /// BSDF samples per pixel sample, n_b
