@@ -10,8 +10,9 @@ use std::time::Duration;
 static REQUESTED: AtomicBool = AtomicBool::new(false);
 static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-/// How long a stop request may take before the handler ends the process itself.
-const GRACE: Duration = Duration::from_secs(2);
+/// How long a stop request may take (a checkpoint of a large film being written) before the
+/// handler ends the process itself.
+const GRACE: Duration = Duration::from_secs(10);
 /// The shell's exit status for a process ended by SIGINT.
 pub const EXIT_CODE: i32 = 130;
 

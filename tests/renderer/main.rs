@@ -11,5 +11,6 @@ mod instances;
 #[path = "../support/lambert.rs"]
 mod lambert;
 mod packets;
+mod resume;
 mod scene_loading;
 mod unbiased;
