@@ -229,3 +229,46 @@ fn a_damaged_or_cut_part_is_refused_with_one_line() {
     );
     assert!(!out.exists());
 }
+
+/// The film's sums themselves, f64 bit for bit: the EXR's f32 means would hide a wrongly
+/// ordered sum, which changes the last bits of a few sums of squares only.
+#[test]
+fn merged_parts_have_the_sums_of_one_render_to_the_last_bit() {
+    use veach::accumulation::Accumulation;
+    use veach::film_file::{FilmFile, FilmKind};
+    use veach::integrator::Integrator;
+    use veach::render::{render_plan, RenderControl, SamplePlan};
+    use veach::render_identity::RenderIdentity;
+    use veach::scene::{Origin, Scene};
+
+    let dir = scratch("merge-sums");
+    let path = bundled_scene("tiny-light", &dir, 24, 16);
+    let loaded = Scene::load(&path).unwrap();
+    let overrides =
+        veach::settings::RenderSection { spp: Some(96), samples_per_pass: Some(8), ..Default::default() };
+    let settings = loaded.settings.resolve(&overrides, &Origin::CommandLine).unwrap();
+    let integrator = Integrator::new(&loaded.scene, settings);
+    let control = RenderControl { threads: 2, ..Default::default() };
+    let whole = veach::render::render(&loaded.scene, &integrator, &control).unwrap().film;
+    let identity = RenderIdentity::new(&loaded.scene, &settings).unwrap();
+    let parts = [0..24, 24..40, 40..96].map(|range| {
+        let plan = SamplePlan { start: range.start, end: range.end, per_pass: 8 };
+        let accumulation = render_plan(
+            &loaded.scene,
+            &integrator,
+            &control,
+            plan,
+            Accumulation::new(plan.start),
+            |_| Ok(()),
+        );
+        let file = FilmFile {
+            kind: FilmKind::Partial,
+            identity: identity.clone(),
+            accumulation: accumulation.unwrap(),
+        };
+        veach::merge::Part { path: dir.join(format!("{}.vpart", range.start)), file }
+    });
+    assert_eq!(parts[2].file.accumulation.layers.len(), 7, "a part from sample 40 keeps its 7 passes apart");
+    let merged = veach::merge::merge(parts.into_iter().rev().collect()).unwrap();
+    assert!(merged.film == whole, "the merged sums differ from one render's");
+}
