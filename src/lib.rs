@@ -3,6 +3,7 @@
 #![warn(clippy::undocumented_unsafe_blocks)]
 
 pub mod accumulation;
+pub mod batch;
 pub mod bench_rays;
 pub mod bsdf;
 pub mod checkpoint;

@@ -5,7 +5,7 @@ mod commands;
 
 use clap::{Parser, Subcommand};
 
-use commands::{bench, compare, convert, generate, merge, metrics, render};
+use commands::{batch, bench, compare, convert, generate, merge, metrics, render};
 
 #[derive(Parser)]
 #[command(
@@ -22,6 +22,8 @@ struct Cli {
 enum Command {
     /// Render a scene file to OUT.exr and OUT.png.
     Render(render::RenderArgs),
+    /// Render the jobs of a job file into a folder: resumable, shardable, or as a Slurm job array.
+    Batch(batch::BatchArgs),
     /// Merge parts of a frame (render --samples A..B --partial) into OUT.exr and OUT.png.
     Merge(merge::MergeArgs),
     /// Compare configurations on a scene: error against time and spp, charts and an HTML report.
@@ -42,6 +44,7 @@ fn main() {
     veach::interrupt::install();
     let result = match Cli::parse().command {
         Command::Render(args) => render::render(args),
+        Command::Batch(args) => batch::batch(args),
         Command::Merge(args) => merge::merge(args),
         Command::Compare(args) => compare::compare(args),
         Command::Metrics(args) => metrics::metrics(args),

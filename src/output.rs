@@ -140,6 +140,21 @@ pub fn exr_bytes(width: u32, height: u32, pixels: &[glam::Vec3]) -> io::Result<V
     Ok(bytes.into_inner())
 }
 
+/// Stages a film's means as an EXR and, if asked, a PNG preview.
+pub fn stage_image(
+    outputs: &mut Outputs,
+    film: &crate::film::Film,
+    exr: &Path,
+    png: Option<&Path>,
+) -> io::Result<()> {
+    let pixels = film.means();
+    outputs.write(exr, &exr_bytes(film.width, film.height, &pixels)?)?;
+    if let Some(png) = png {
+        outputs.write(png, &png_bytes(film.width, film.height, &pixels)?)?;
+    }
+    Ok(())
+}
+
 /// Writes linear RGB as an EXR file (see `exr_bytes`).
 pub fn write_exr(path: &Path, width: u32, height: u32, pixels: &[glam::Vec3]) -> io::Result<()> {
     let bytes = exr_bytes(width, height, pixels)?;

@@ -19,16 +19,30 @@ pub struct RenderIdentity {
     pub height: u32,
 }
 
+/// The hash of the contents of a scene's files, in load order.
+pub fn scene_hash(inputs: &[std::path::PathBuf]) -> Result<u64, String> {
+    let mut hasher = ContentHasher::new();
+    for input in inputs {
+        let hash = hash_file(input).map_err(|m| format!("{}: {m}", input.display()))?;
+        hasher.update(&hash.to_le_bytes());
+    }
+    Ok(hasher.finish())
+}
+
 /// How many samples a render takes does not change the samples themselves.
 const SAMPLE_COUNT_KEY: &str = "spp";
 
 impl RenderIdentity {
     pub fn new(scene: &Scene, settings: &RenderSettings) -> Result<Self, String> {
-        let mut hasher = ContentHasher::new();
-        for input in &scene.inputs {
-            let hash = hash_file(input).map_err(|m| format!("{}: {m}", input.display()))?;
-            hasher.update(&hash.to_le_bytes());
-        }
+        Self::with_scene_hash(scene, settings, scene_hash(&scene.inputs)?)
+    }
+
+    /// As `new`, with the hash of the scene's files already known.
+    pub fn with_scene_hash(
+        scene: &Scene,
+        settings: &RenderSettings,
+        scene_hash: u64,
+    ) -> Result<Self, String> {
         let serde_json::Value::Object(settings) =
             serde_json::to_value(settings).map_err(|e| e.to_string())?
         else {
@@ -36,7 +50,7 @@ impl RenderIdentity {
         };
         Ok(RenderIdentity {
             scene: scene.path.display().to_string(),
-            scene_hash: hex(hasher.finish()),
+            scene_hash: hex(scene_hash),
             settings,
             width: scene.camera.width(),
             height: scene.camera.height(),

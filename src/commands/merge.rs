@@ -33,7 +33,8 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let merged = merge_parts(parts).map_err(anyhow::Error::msg)?;
     let mut staged = Outputs::new();
     let exr = exr.context("no EXR output")?;
-    super::render::stage_image(&mut staged, &merged.film, &exr, png.as_deref())?;
+    veach::output::stage_image(&mut staged, &merged.film, &exr, png.as_deref())
+        .with_context(|| super::render::write_error(&exr))?;
     staged.commit().context("cannot move the outputs into place")?;
     println!(
         "{}: {count} parts, samples 0..{} of {}x{}, {:.2} s of rendering -> {}",

@@ -1,5 +1,6 @@
 //! One file per subcommand: its arguments and what it does.
 
+pub mod batch;
 pub mod bench;
 pub mod compare;
 pub mod convert;

@@ -191,7 +191,8 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         outputs.write(path, &part.to_bytes()?).with_context(|| write_error(path))?;
     }
     if let Some(exr) = &paths.exr {
-        stage_image(&mut outputs, &result.film, exr, paths.png.as_deref())?;
+        veach::output::stage_image(&mut outputs, &result.film, exr, paths.png.as_deref())
+            .with_context(|| write_error(exr))?;
     }
     if let Some(path) = &paths.stats {
         let json = serde_json::to_string_pretty(&stats)?;
@@ -208,23 +209,6 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
 
 pub fn write_error(path: &Path) -> String {
     format!("{}: cannot write", path.display())
-}
-
-/// Stages a film's means as EXR and, if asked, as a PNG preview.
-pub fn stage_image(
-    outputs: &mut Outputs,
-    film: &veach::film::Film,
-    exr: &Path,
-    png: Option<&Path>,
-) -> anyhow::Result<()> {
-    let pixels = film.means();
-    let bytes = veach::output::exr_bytes(film.width, film.height, &pixels)?;
-    outputs.write(exr, &bytes).with_context(|| write_error(exr))?;
-    if let Some(png) = png {
-        let bytes = veach::output::png_bytes(film.width, film.height, &pixels)?;
-        outputs.write(png, &bytes).with_context(|| write_error(png))?;
-    }
-    Ok(())
 }
 
 /// A stop request: the passes finished so far go to the checkpoint, if there is one.

@@ -16,6 +16,12 @@ pub enum Origin {
     CommandLine,
     /// A configuration of `veach compare`, by its label.
     Configuration(String),
+    /// A job of `veach batch`: the job file, the line of the job and its name.
+    Job {
+        file: PathBuf,
+        line: usize,
+        name: String,
+    },
 }
 
 impl Origin {
@@ -24,6 +30,9 @@ impl Origin {
             Origin::CommandLine => format!("{} {}", error.flag(), error.message),
             Origin::Configuration(label) => {
                 format!("configuration {label:?}: {} {}", error.key, error.message)
+            }
+            Origin::Job { file, line, name } => {
+                format!("{}:{line}: job {name}: {} {}", file.display(), error.key, error.message)
             }
         }
     }

@@ -68,17 +68,7 @@ impl Scene {
     pub fn load_with_bvh(path: &Path, bvh: Option<Bvh>) -> Result<LoadedScene, SceneError> {
         LOADS.fetch_add(1, Ordering::Relaxed);
         let start = std::time::Instant::now();
-        let bytes = crate::input::read_regular_file(path)
-            .map_err(|m| SceneError::new(path, format!("the scene file {m}")))?;
-        let text =
-            String::from_utf8(bytes).map_err(|_| SceneError::new(path, "the scene file is not UTF-8"))?;
-        let file: SceneFile = toml::from_str(&text).map_err(|e| {
-            let message = e.message().trim().to_string();
-            match e.span() {
-                Some(span) => SceneError::at_line(path, line_of(&text, span.start), message),
-                None => SceneError::new(path, message),
-            }
-        })?;
+        let (text, file) = read_scene_file(path)?;
         let settings = FileSettings::new(path, &text, file.render.as_ref())?;
         let mut loader = Loader {
             path,
@@ -105,6 +95,26 @@ impl Scene {
         let scene = loader.finish(camera, bvh.build_options(), start)?;
         Ok(LoadedScene { scene, settings })
     }
+}
+
+/// A scene file's `[render]` table alone, checked, without loading what the scene holds.
+pub fn read_file_settings(path: &Path) -> Result<FileSettings, SceneError> {
+    let (text, file) = read_scene_file(path)?;
+    FileSettings::new(path, &text, file.render.as_ref())
+}
+
+fn read_scene_file(path: &Path) -> Result<(String, SceneFile), SceneError> {
+    let bytes = crate::input::read_regular_file(path)
+        .map_err(|m| SceneError::new(path, format!("the scene file {m}")))?;
+    let text = String::from_utf8(bytes).map_err(|_| SceneError::new(path, "the scene file is not UTF-8"))?;
+    let file: SceneFile = toml::from_str(&text).map_err(|e| {
+        let message = e.message().trim().to_string();
+        match e.span() {
+            Some(span) => SceneError::at_line(path, line_of(&text, span.start), message),
+            None => SceneError::new(path, message),
+        }
+    })?;
+    Ok((text, file))
 }
 
 impl Loader<'_> {

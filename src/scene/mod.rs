@@ -27,9 +27,9 @@ use std::sync::Arc;
 use glam::{Affine3A, Mat3A};
 
 pub use camera::{Camera, CameraError};
-pub use error::SceneError;
+pub use error::{line_of, SceneError};
 pub use file_settings::{FileSettings, Origin};
-pub use load::scene_loads;
+pub use load::{read_file_settings, scene_loads};
 pub use mesh::{load_mesh, MeshError, TriangleMesh};
 pub use surface::{EmitterHit, SurfacePoint};
 

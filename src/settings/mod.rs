@@ -32,10 +32,11 @@ macro_rules! render_settings {
     ($( $(#[doc = $doc:literal])* $key:ident : $type:ty = $default:expr, $check:expr; )*) => {
         /// The `[render]` table of a scene file, or the command-line flags that override it:
         /// every key optional.
-        #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Deserialize, clap::Args)]
+        #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Deserialize, serde::Serialize, clap::Args)]
         #[serde(deny_unknown_fields)]
         pub struct RenderSection {
             $(
+                #[serde(skip_serializing_if = "Option::is_none")]
                 #[arg(long, allow_negative_numbers = true, help = help_with_default(concat!($($doc),*), RenderSettings::default().$key))]
                 pub $key: Option<$type>,
             )*

@@ -1,0 +1,87 @@
+//! `OUT_DIR/NAME/job.json`, written after a job's other outputs: the job's hash and the files it
+//! was made from. A job is done when its record exists and the hash, computed again from the
+//! job file and those files' contents now, is the same.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::job_file::Job;
+use crate::content_hash::{hash_bytes, hash_file, hex, ContentHasher};
+
+pub const RECORD_FILE: &str = "job.json";
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JobRecord {
+    pub name: String,
+    pub hash: String,
+    pub inputs: Vec<InputRecord>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InputRecord {
+    pub path: PathBuf,
+    pub hash: String,
+}
+
+/// Hashes of files' contents, each file read once per batch.
+#[derive(Default)]
+pub struct FileHashes {
+    known: HashMap<PathBuf, u64>,
+}
+
+impl FileHashes {
+    pub fn hash(&mut self, path: &Path) -> Result<u64, String> {
+        if let Some(&hash) = self.known.get(path) {
+            return Ok(hash);
+        }
+        let hash = hash_file(path).map_err(|m| format!("{}: {m}", path.display()))?;
+        self.known.insert(path.to_path_buf(), hash);
+        Ok(hash)
+    }
+
+    /// Forgets a file that this batch itself rewrote.
+    pub fn forget(&mut self, path: &Path) {
+        self.known.remove(path);
+    }
+}
+
+/// What the job file says of a job, and the version of veach that renders it.
+fn definition_hash(job: &Job) -> u64 {
+    let definition = serde_json::json!({
+        "veach": env!("CARGO_PKG_VERSION"),
+        "scene": job.scene,
+        "render": job.overrides,
+        "kind": job.kind,
+    });
+    hash_bytes(definition.to_string().as_bytes())
+}
+
+/// The job's record for these inputs, its hash computed from their contents.
+pub fn record(job: &Job, inputs: &[PathBuf], hashes: &mut FileHashes) -> Result<JobRecord, String> {
+    let mut hasher = ContentHasher::new();
+    hasher.update(&definition_hash(job).to_le_bytes());
+    let mut records = Vec::new();
+    for input in inputs {
+        let hash = hashes.hash(input)?;
+        hasher.update(&hash.to_le_bytes());
+        records.push(InputRecord { path: input.clone(), hash: hex(hash) });
+    }
+    Ok(JobRecord { name: job.name.clone(), hash: hex(hasher.finish()), inputs: records })
+}
+
+/// The job's record if it is done: written for the same job, from files that have not changed.
+pub fn done(job: &Job, folder: &Path, hashes: &mut FileHashes) -> Option<JobRecord> {
+    let text = std::fs::read_to_string(folder.join(RECORD_FILE)).ok()?;
+    let saved: JobRecord = serde_json::from_str(&text).ok()?;
+    let inputs: Vec<PathBuf> = saved.inputs.iter().map(|i| i.path.clone()).collect();
+    let now = record(job, &inputs, hashes).ok()?;
+    (now == saved).then_some(saved)
+}
+
+pub fn write(record: &JobRecord, folder: &Path) -> std::io::Result<()> {
+    use std::io::Write;
+    let json = serde_json::to_string_pretty(record)?;
+    crate::output::write_atomically(&folder.join(RECORD_FILE), |out| out.write_all(json.as_bytes()))
+}

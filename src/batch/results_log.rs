@@ -1,0 +1,42 @@
+//! `OUT_DIR/results.jsonl`: one line per job a batch ran, appended under a file lock in one
+//! write, so that shards sharing the folder add whole lines.
+
+use std::io::Write;
+use std::path::Path;
+
+use serde::Serialize;
+
+pub const RESULTS_FILE: &str = "results.jsonl";
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    Rendered,
+    Merged,
+    Failed,
+    Interrupted,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ResultLine {
+    pub name: String,
+    /// Empty when the job failed before its inputs were known.
+    pub hash: String,
+    pub status: Status,
+    /// As resolved for the render, or the job's overrides when it failed before.
+    pub settings: serde_json::Value,
+    pub seconds: f64,
+    pub samples_per_second: f64,
+    pub error: Option<String>,
+}
+
+pub fn append(out_dir: &Path, line: &ResultLine) -> Result<(), String> {
+    let path = out_dir.join(RESULTS_FILE);
+    let cannot = |e: std::io::Error| format!("{}: cannot append: {e}", path.display());
+    let mut text = serde_json::to_string(line).map_err(|e| e.to_string())?;
+    text.push('\n');
+    let mut file = std::fs::OpenOptions::new().create(true).append(true).open(&path).map_err(cannot)?;
+    file.lock().map_err(cannot)?;
+    file.write_all(text.as_bytes()).map_err(cannot)?;
+    file.sync_data().map_err(cannot)
+}
