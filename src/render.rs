@@ -14,6 +14,7 @@ use crate::film::{Film, PixelSums};
 use crate::integrator::{Integrator, RayCounts, RayMix, Wave};
 use crate::sampling::Rng;
 use crate::scene::Scene;
+use crate::settings::RenderSettings;
 
 const TILE: u32 = 16;
 
@@ -37,9 +38,18 @@ pub struct SamplePlan {
 }
 
 impl SamplePlan {
+    /// All of `spp` in passes of `samples_per_pass`; with a time budget, passes of `spp` until it
+    /// is spent.
+    pub fn whole(settings: &RenderSettings, budgeted: bool) -> Self {
+        match budgeted {
+            true => SamplePlan { start: 0, end: u32::MAX, per_pass: settings.spp },
+            false => SamplePlan { start: 0, end: settings.spp, per_pass: settings.samples_per_pass },
+        }
+    }
+
     /// The samples of the pass that follows sample `done`, if any are left.
     fn pass_after(&self, done: u32) -> Option<Range<u32>> {
-        let end = (done / self.per_pass).checked_add(1)?.checked_mul(self.per_pass).unwrap_or(u32::MAX);
+        let end = (done / self.per_pass).checked_add(1)?.saturating_mul(self.per_pass);
         (done < self.end).then(|| done..end.min(self.end))
     }
 }
@@ -98,11 +108,7 @@ pub fn render(
     integrator: &Integrator,
     control: &RenderControl,
 ) -> Result<RenderResult, RenderError> {
-    let settings = &integrator.settings;
-    let plan = match control.time_budget {
-        Some(_) => SamplePlan { start: 0, end: u32::MAX, per_pass: settings.spp },
-        None => SamplePlan { start: 0, end: settings.spp, per_pass: settings.samples_per_pass },
-    };
+    let plan = SamplePlan::whole(&integrator.settings, control.time_budget.is_some());
     let accumulation = render_plan(scene, integrator, control, plan, Accumulation::new(0), |_| Ok(()))?;
     Ok(RenderResult::new(&accumulation, scene.camera.width(), scene.camera.height()))
 }

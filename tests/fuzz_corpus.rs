@@ -42,3 +42,13 @@ fn environment_map_inputs() {
 fn ply_inputs() {
     replay("ply", harness::ply);
 }
+
+#[test]
+fn film_file_inputs() {
+    replay("film_file", harness::film_file);
+}
+
+#[test]
+fn job_file_inputs() {
+    replay("job_file", harness::job_file);
+}

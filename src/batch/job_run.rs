@@ -117,10 +117,10 @@ fn render_or_stop(
 
 /// The samples a job takes: all of `spp`, or its part's whole passes of them.
 fn plan(job: &Job, settings: &RenderSettings) -> Result<SamplePlan, String> {
-    let per_pass = settings.samples_per_pass;
     let JobKind::Part { index, of } = job.kind else {
-        return Ok(SamplePlan { start: 0, end: settings.spp, per_pass });
+        return Ok(SamplePlan::whole(settings, false));
     };
+    let per_pass = settings.samples_per_pass;
     let passes = settings.spp.div_ceil(per_pass) as u64;
     if passes < of as u64 {
         return Err(format!(

@@ -16,6 +16,7 @@ pub use results_log::{ResultLine, Status, RESULTS_FILE};
 pub use slurm::{slurm_script, valid_time, SlurmOptions};
 
 use crate::scene::Scene;
+use crate::settings::Bvh;
 
 /// Share `index` of `count` (0-based, as Slurm numbers array tasks): the jobs whose position
 /// among the rendering jobs of the file, modulo `count`, is `index`.
@@ -81,16 +82,16 @@ pub fn run(
         mine.iter().partition(|j| record::done(j, &folder(options, j), &mut hashes).is_some());
     done.iter()
         .for_each(|j| finish(JobOutcome { name: j.name.clone(), status: Outcome::Skipped }, &mut outcomes));
-    for (key, group) in by_scene(&to_render) {
+    for group in by_scene(&to_render) {
         if crate::interrupt::requested() {
             break;
         }
-        let loaded = Scene::load_with_bvh(&key.0, key.1);
+        let loaded = Scene::load_with_bvh(&group.scene, group.bvh);
         let scene_hash = loaded
             .as_ref()
             .map_err(|e| e.to_string())
             .and_then(|l| crate::render_identity::scene_hash(&l.scene.inputs));
-        for job in group {
+        for job in group.jobs {
             if crate::interrupt::requested() {
                 break;
             }
@@ -126,14 +127,23 @@ fn folder(options: &BatchOptions, job: &Job) -> PathBuf {
     options.out_dir.join(&job.name)
 }
 
-/// The jobs grouped by the scene they load (its file and BVH build), in first-use order.
-fn by_scene<'a>(jobs: &[&'a Job]) -> Vec<((PathBuf, Option<crate::settings::Bvh>), Vec<&'a Job>)> {
-    let mut groups: Vec<((PathBuf, Option<crate::settings::Bvh>), Vec<&'a Job>)> = Vec::new();
+/// Jobs that render one scene, loaded once for all of them.
+struct SceneGroup<'a> {
+    scene: PathBuf,
+    /// A load-time setting: jobs that build the BVH otherwise load the scene again.
+    bvh: Option<Bvh>,
+    jobs: Vec<&'a Job>,
+}
+
+/// The jobs grouped by the scene they load, in first-use order.
+fn by_scene<'a>(jobs: &[&'a Job]) -> Vec<SceneGroup<'a>> {
+    let mut groups: Vec<SceneGroup<'a>> = Vec::new();
     for job in jobs {
-        let key = (job.scene.clone(), job.overrides.bvh);
-        match groups.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, group)) => group.push(job),
-            None => groups.push((key, vec![job])),
+        match groups.iter_mut().find(|g| g.scene == job.scene && g.bvh == job.overrides.bvh) {
+            Some(group) => group.jobs.push(job),
+            None => {
+                groups.push(SceneGroup { scene: job.scene.clone(), bvh: job.overrides.bvh, jobs: vec![job] })
+            }
         }
     }
     groups

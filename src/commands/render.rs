@@ -266,13 +266,10 @@ fn sample_plan(
     samples: Option<std::ops::Range<u32>>,
     budget: Option<Duration>,
 ) -> anyhow::Result<SamplePlan> {
-    let per_pass = settings.samples_per_pass;
-    if budget.is_some() {
-        return Ok(SamplePlan { start: 0, end: u32::MAX, per_pass: settings.spp });
-    }
     let Some(range) = samples else {
-        return Ok(SamplePlan { start: 0, end: settings.spp, per_pass });
+        return Ok(SamplePlan::whole(settings, budget.is_some()));
     };
+    let per_pass = settings.samples_per_pass;
     if range.start % per_pass != 0 {
         bail!("--samples {}..{}: A must be a multiple of samples_per_pass ({per_pass}), so that the parts merge exactly", range.start, range.end);
     }

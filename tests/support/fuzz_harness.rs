@@ -141,3 +141,31 @@ pub fn environment_map(data: &[u8]) {
         }
     }
 }
+
+/// A checkpoint or part of a frame: refused in one line, or read to what it writes again.
+pub fn film_file(data: &[u8]) {
+    use veach::film_file::FilmFile;
+    match FilmFile::from_bytes(data) {
+        Err(message) => assert_one_line(&message),
+        Ok(file) => {
+            let again = FilmFile::from_bytes(&file.to_bytes().expect("serialisable")).expect("readable");
+            assert!(again == file, "a file read and written reads the same");
+        }
+    }
+}
+
+/// A job file of `veach batch`: refused in one line, or jobs with folder-safe names.
+pub fn job_file(data: &[u8]) {
+    let path = scratch().join("jobs.toml");
+    std::fs::write(&path, data).expect("writable");
+    match veach::batch::read_job_file(&path) {
+        Err(error) => assert_one_line(&error),
+        Ok(jobs) => {
+            assert!(!jobs.is_empty());
+            for job in jobs {
+                let safe = job.name.split('/').all(|part| !part.is_empty() && !part.starts_with('.'));
+                assert!(safe, "job name {:?} leaves the output folder", job.name);
+            }
+        }
+    }
+}

@@ -1,0 +1,13 @@
+//! A checkpoint (.vckpt) or part of a frame (.vpart).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+// Each target calls one of the harness's entry points.
+#[allow(dead_code)]
+#[path = "../../tests/support/fuzz_harness.rs"]
+mod harness;
+
+fuzz_target!(|data: &[u8]| {
+    harness::film_file(data);
+});

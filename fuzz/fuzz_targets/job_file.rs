@@ -1,0 +1,13 @@
+//! A job file of veach batch.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+// Each target calls one of the harness's entry points.
+#[allow(dead_code)]
+#[path = "../../tests/support/fuzz_harness.rs"]
+mod harness;
+
+fuzz_target!(|data: &[u8]| {
+    harness::job_file(data);
+});
