@@ -65,13 +65,31 @@ impl CheckpointWriter {
     }
 }
 
+/// A checkpoint file, read before the scene is loaded so that a bad one fails at once.
+pub fn read_checkpoint(path: &Path) -> Result<FilmFile, String> {
+    let file = FilmFile::read(path)?;
+    if file.kind != FilmKind::Checkpoint {
+        return Err(format!(
+            "{}: cannot resume: it is a part of a frame, not a checkpoint (merge it with veach merge)",
+            path.display()
+        ));
+    }
+    Ok(file)
+}
+
 /// The sums of a checkpoint of the same render as `identity` and `plan`, or why it is not one.
 pub fn resume(path: &Path, identity: &RenderIdentity, plan: &SamplePlan) -> Result<Accumulation, String> {
-    let file = FilmFile::read(path)?;
+    continue_from(read_checkpoint(path)?, path, identity, plan)
+}
+
+/// `file`'s sums if it is a checkpoint of the render of `identity` and `plan`.
+pub fn continue_from(
+    file: FilmFile,
+    path: &Path,
+    identity: &RenderIdentity,
+    plan: &SamplePlan,
+) -> Result<Accumulation, String> {
     let refuse = |why: String| Err(format!("{}: cannot resume: {why}", path.display()));
-    if file.kind != FilmKind::Checkpoint {
-        return refuse("it is a part of a frame, not a checkpoint (merge it with veach merge)".into());
-    }
     let differences = file.identity.differences(identity);
     if !differences.is_empty() {
         return refuse(format!("it was made from another render: {}", differences.join("; ")));
@@ -84,11 +102,8 @@ pub fn resume(path: &Path, identity: &RenderIdentity, plan: &SamplePlan) -> Resu
         ));
     }
     if saved.end > plan.end {
-        return refuse(format!(
-            "it holds {} samples per pixel, more than the {} asked for",
-            saved.end - saved.start,
-            plan.end - plan.start
-        ));
+        let (held, asked) = (saved.end - saved.start, plan.end - plan.start);
+        return refuse(format!("it holds {held} samples per pixel, more than the {asked} asked for"));
     }
     Ok(file.accumulation)
 }

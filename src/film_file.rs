@@ -121,6 +121,9 @@ impl FilmFile {
 /// The header's layers from the pixel data, checked against the header's counts.
 fn accumulation(header: &Header, data: &[u8]) -> Result<Accumulation, String> {
     let (width, height) = (header.identity.width, header.identity.height);
+    if !(header.seconds.is_finite() && header.seconds >= 0.0) {
+        return Err(format!("says it took {} seconds", header.seconds));
+    }
     if header.layer_samples.is_empty() || header.layer_samples.contains(&0) {
         return Err("holds a layer of no samples".into());
     }
@@ -141,28 +144,35 @@ fn accumulation(header: &Header, data: &[u8]) -> Result<Accumulation, String> {
         return Err(format!("says samples {}..{} but its layers hold {total}", header.start, header.end));
     }
     let layer_bytes = layer_bytes.expect("checked with the data length");
-    let layers: Option<Vec<Film>> = data
-        .chunks_exact(layer_bytes)
-        .zip(&header.layer_samples)
-        .map(|(layer, &samples)| Film::from_pixel_sums(width, height, samples, pixel_sums(layer)))
-        .collect();
+    let mut layers = Vec::new();
+    for (layer, &samples) in data.chunks_exact(layer_bytes).zip(&header.layer_samples) {
+        let pixels = pixel_sums(layer)?;
+        layers.push(
+            Film::from_pixel_sums(width, height, samples, pixels).ok_or("has layers of the wrong size")?,
+        );
+    }
     Ok(Accumulation {
         start: header.start,
         end: header.end,
-        layers: layers.ok_or("has layers of the wrong size")?,
+        layers,
         passes: header.passes,
         rays: header.rays,
         seconds: header.seconds,
     })
 }
 
-fn pixel_sums(layer: &[u8]) -> Vec<PixelSums> {
+/// A layer's pixels; sums of radiance samples are finite and not negative, and anything else is damage.
+fn pixel_sums(layer: &[u8]) -> Result<Vec<PixelSums>, String> {
     let value = |bytes: &[u8]| f64::from_le_bytes(bytes.try_into().expect("8 bytes"));
-    layer
-        .chunks_exact(PIXEL_BYTES)
-        .map(|pixel| {
-            let v = |i: usize| value(&pixel[8 * i..8 * i + 8]);
-            PixelSums { sum: DVec3::new(v(0), v(1), v(2)), sum_squares: DVec3::new(v(3), v(4), v(5)) }
-        })
-        .collect()
+    let mut pixels = Vec::with_capacity(layer.len() / PIXEL_BYTES);
+    for (index, pixel) in layer.chunks_exact(PIXEL_BYTES).enumerate() {
+        let v = |i: usize| value(&pixel[8 * i..8 * i + 8]);
+        let sums = PixelSums { sum: DVec3::new(v(0), v(1), v(2)), sum_squares: DVec3::new(v(3), v(4), v(5)) };
+        let valid = |d: DVec3| d.is_finite() && d.min_element() >= 0.0;
+        if !(valid(sums.sum) && valid(sums.sum_squares)) {
+            return Err(format!("holds a sum that is not a finite, non-negative number at pixel {index}"));
+        }
+        pixels.push(sums);
+    }
+    Ok(pixels)
 }

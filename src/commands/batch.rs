@@ -63,7 +63,8 @@ pub fn batch(args: BatchArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("{}: cannot create the folder", args.output.display()))?;
     if args.slurm_script {
-        return print_slurm_script(&args, jobs.len());
+        let renders = jobs.iter().filter(|j| !matches!(j.kind, veach::batch::JobKind::Merge { .. })).count();
+        return print_slurm_script(&args, renders);
     }
     let every = args.checkpoint_every;
     if !(every.is_finite() && every > 0.0 && every < 1e9) {

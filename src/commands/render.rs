@@ -152,6 +152,8 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let budget = time_budget(&args)?;
     let checkpoint_every = seconds_flag("--checkpoint-every", args.resumable.checkpoint_every)?;
     let threads = super::thread_count(args.threads)?;
+    let resumed = args.resumable.resume.as_deref().map(veach::checkpoint::read_checkpoint).transpose();
+    let resumed = resumed.map_err(anyhow::Error::msg)?;
     let loaded = Scene::load_with_bvh(&args.scene, args.settings.bvh)?;
     let scene = &loaded.scene;
     check_against_inputs(paths.all(), &scene.inputs)?;
@@ -168,9 +170,9 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         .then(|| RenderIdentity::new(scene, &settings))
         .transpose()
         .map_err(anyhow::Error::msg)?;
-    let start = match (&resumable.resume, &identity) {
-        (Some(path), Some(identity)) => {
-            veach::checkpoint::resume(path, identity, &plan).map_err(anyhow::Error::msg)?
+    let start = match (resumed, &resumable.resume, &identity) {
+        (Some(file), Some(path), Some(identity)) => {
+            veach::checkpoint::continue_from(file, path, identity, &plan).map_err(anyhow::Error::msg)?
         }
         _ => Accumulation::new(plan.start),
     };

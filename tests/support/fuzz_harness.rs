@@ -142,14 +142,19 @@ pub fn environment_map(data: &[u8]) {
     }
 }
 
-/// A checkpoint or part of a frame: refused in one line, or read to what it writes again.
+/// A checkpoint or part of a frame: refused in one line, or read to what it writes again; also
+/// the input with its content hash put right, so that the fuzzer reaches the header and pixels.
 pub fn film_file(data: &[u8]) {
     use veach::film_file::FilmFile;
-    match FilmFile::from_bytes(data) {
-        Err(message) => assert_one_line(&message),
-        Ok(file) => {
-            let again = FilmFile::from_bytes(&file.to_bytes().expect("serialisable")).expect("readable");
-            assert!(again == file, "a file read and written reads the same");
+    let body = &data[..data.len().saturating_sub(8)];
+    let rehashed = [body, &veach::content_hash::hash_bytes(body).to_le_bytes()].concat();
+    for bytes in [data, &rehashed[..]] {
+        match FilmFile::from_bytes(bytes) {
+            Err(message) => assert_one_line(&message),
+            Ok(file) => {
+                let again = FilmFile::from_bytes(&file.to_bytes().expect("serialisable")).expect("readable");
+                assert!(again == file, "a file read and written reads the same");
+            }
         }
     }
 }
