@@ -23,18 +23,6 @@ const IMAGE_FILE: &str = "image.exr";
 const PREVIEW_FILE: &str = "image.png";
 const STATS_FILE: &str = "stats.json";
 
-pub fn render_job(
-    job: &Job,
-    loaded: &LoadedScene,
-    scene_hash: u64,
-    job_file: &Path,
-    options: &BatchOptions,
-    hashes: &mut FileHashes,
-) -> Outcome {
-    render_or_stop(job, loaded, scene_hash, job_file, options, hashes)
-        .unwrap_or_else(|m| failed(job, m, options))
-}
-
 /// Records a failed job in `results.jsonl`.
 pub fn failed(job: &Job, message: String, options: &BatchOptions) -> Outcome {
     let settings = serde_json::to_value(job.overrides).unwrap_or_default();
@@ -53,7 +41,8 @@ pub fn failed(job: &Job, message: String, options: &BatchOptions) -> Outcome {
     }
 }
 
-fn render_or_stop(
+/// Renders a frame or a part; an error is the job's failure, for `failed`.
+pub fn render_job(
     job: &Job,
     loaded: &LoadedScene,
     scene_hash: u64,

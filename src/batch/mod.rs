@@ -95,13 +95,14 @@ pub fn run(
             if crate::interrupt::requested() {
                 break;
             }
-            let status = match (&loaded, &scene_hash) {
+            let rendered = match (&loaded, &scene_hash) {
                 (Ok(loaded), Ok(hash)) => {
                     job_run::render_job(job, loaded, *hash, job_file, options, &mut hashes)
                 }
-                (Err(e), _) => job_run::failed(job, e.to_string(), options),
-                (_, Err(e)) => job_run::failed(job, e.clone(), options),
+                (Err(e), _) => Err(e.to_string()),
+                (_, Err(e)) => Err(e.clone()),
             };
+            let status = rendered.unwrap_or_else(|message| job_run::failed(job, message, options));
             let interrupted = status == Outcome::Interrupted;
             finish(JobOutcome { name: job.name.clone(), status }, &mut outcomes);
             if interrupted {
