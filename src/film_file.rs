@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::accumulation::Accumulation;
 use crate::content_hash::hash_bytes;
 use crate::film::{Film, PixelSums};
+use crate::input::one_line;
 use crate::integrator::RayCounts;
 use crate::render_identity::RenderIdentity;
 
@@ -111,8 +112,8 @@ impl FilmFile {
             .checked_add(header_length)
             .filter(|&end| end <= body_end && header_length <= MAX_HEADER_BYTES);
         let header_end = header_end.ok_or("has a header longer than the file")?;
-        let header: Header =
-            serde_json::from_slice(&bytes[16..header_end]).map_err(|e| format!("has a bad header: {e}"))?;
+        let header: Header = serde_json::from_slice(&bytes[16..header_end])
+            .map_err(|e| format!("has a bad header: {}", one_line(&e.to_string())))?;
         let accumulation = accumulation(&header, &bytes[header_end..body_end])?;
         Ok(FilmFile { kind: header.kind, identity: header.identity, accumulation })
     }

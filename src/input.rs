@@ -17,3 +17,10 @@ pub fn check_regular_file(path: &Path) -> Result<(), String> {
         Err("is not a regular file".into())
     }
 }
+
+/// Text taken from an input file, fit for a one-line message: control characters escaped.
+pub fn one_line(text: &str) -> String {
+    text.chars()
+        .map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() })
+        .collect()
+}

@@ -61,7 +61,8 @@ impl RenderIdentity {
     pub fn differences(&self, other: &RenderIdentity) -> Vec<String> {
         let mut differences = Vec::new();
         if self.scene_hash != other.scene_hash {
-            differences.push(format!("the scene's files differ ({} then, {} now)", self.scene, other.scene));
+            let (then, now) = (crate::input::one_line(&self.scene), crate::input::one_line(&other.scene));
+            differences.push(format!("the scene's files differ ({then} then, {now} now)"));
         }
         if (self.width, self.height) != (other.width, other.height) {
             differences.push(format!(
@@ -72,7 +73,7 @@ impl RenderIdentity {
         for (key, value) in &self.settings {
             let now = other.settings.get(key).unwrap_or(&serde_json::Value::Null);
             if key != SAMPLE_COUNT_KEY && value != now {
-                differences.push(format!("{key} = {value}, not {now}"));
+                differences.push(format!("{} = {value}, not {now}", crate::input::one_line(key)));
             }
         }
         differences

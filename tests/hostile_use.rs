@@ -276,3 +276,30 @@ fn an_obj_with_latin1_bytes_in_comments_and_names_loads() {
     let loaded = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(loaded.scene.triangle_count, 2);
 }
+
+#[test]
+fn checkpoints_and_parts_on_special_files() {
+    let dir = scratch("checkpoint-special");
+    let scene = lit_quad(&dir);
+    let scene = scene.to_str().unwrap();
+    let out = dir.join("out.exr");
+    let full = veach(&["render", scene, "-o", out.to_str().unwrap(), "--checkpoint", "/dev/full"]);
+    assert_eq!(full.status.code(), Some(1));
+    assert_eq!(
+        stderr(&full),
+        "veach: /dev/full: cannot write the checkpoint: No space left on device (os error 28)"
+    );
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2, "no image, no temporary");
+    let part = veach(&["render", scene, "--samples", "0..16", "--partial", "/dev/null"]);
+    assert!(part.status.success(), "{}", stderr(&part));
+    let folder =
+        veach(&["render", scene, "-o", out.to_str().unwrap(), "--checkpoint", dir.to_str().unwrap()]);
+    assert!(stderr(&folder).ends_with(": is a directory"), "{}", stderr(&folder));
+    let fifo = dir.join("fifo");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let resume = veach(&["render", scene, "-o", out.to_str().unwrap(), "--resume", fifo.to_str().unwrap()]);
+    assert!(stderr(&resume).ends_with("fifo: is not a regular file"), "{}", stderr(&resume));
+    let merge = veach(&["merge", fifo.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(stderr(&merge).ends_with("fifo: is not a regular file"), "{}", stderr(&merge));
+    assert!(!out.exists());
+}
