@@ -5,7 +5,7 @@ mod lambert;
 
 use glam::{Vec2, Vec3};
 use veach::light::{
-    Emitter, LightSampler, LightSelection, PointLight, SamplingMode, SphereLight, TriangleLight,
+    Emitter, LightSampler, LightSelection, PointLight, Receiver, SamplingMode, SphereLight, TriangleLight,
     TriangleSampling,
 };
 use veach::sampling::Rng;
@@ -127,6 +127,9 @@ fn sphere_light_irradiance_matches_the_cap_formula() {
     assert!(inside.sample(Vec3::new(0.1, 0.0, 0.0), Vec2::splat(0.5), SamplingMode::default()).is_none());
 }
 
+/// A receiver at the origin with no surface: only the lights' own bounds matter.
+const AT_ORIGIN: Receiver = Receiver { point: Vec3::ZERO, normal: Vec3::ZERO };
+
 #[test]
 fn selection_probability_is_part_of_the_pdf() {
     let point = Emitter::Point(PointLight { position: Vec3::Y, intensity: Vec3::splat(3.0) });
@@ -139,7 +142,7 @@ fn selection_probability_is_part_of_the_pdf() {
     let mut point_count = 0;
     let n = 20_000;
     for _ in 0..n {
-        let selected = set.sample(&emitters, Vec3::ZERO, rng.next_f32(), rng.next_vec2()).unwrap();
+        let selected = set.sample(&emitters, AT_ORIGIN, rng.next_f32(), rng.next_vec2()).unwrap();
         let p_select = (powers[selected.emitter] / (powers[0] + powers[1])) as f32;
         if selected.emitter == 0 {
             point_count += 1;
@@ -147,7 +150,7 @@ fn selection_probability_is_part_of_the_pdf() {
             assert!((selected.sample.pdf_solid_angle - p_select).abs() < 1e-6);
         } else {
             let s = selected.sample;
-            let pdf = set.pdf_solid_angle(&emitters, 1, Vec3::ZERO, s.direction, s.distance * s.direction);
+            let pdf = set.pdf_solid_angle(&emitters, 1, AT_ORIGIN, s.direction, s.distance * s.direction);
             assert!((s.pdf_solid_angle - pdf).abs() < 1e-3 * pdf);
         }
     }
@@ -156,7 +159,7 @@ fn selection_probability_is_part_of_the_pdf() {
     assert!((point_count as f64 / n as f64 - p).abs() < 4.0 * sigma);
     let uniform = LightSampler::new(&emitters, LightSelection::Uniform, SamplingMode::default());
     assert_eq!(
-        uniform.pdf_solid_angle(&emitters, 0, Vec3::ZERO, Vec3::Y, Vec3::Y),
+        uniform.pdf_solid_angle(&emitters, 0, AT_ORIGIN, Vec3::Y, Vec3::Y),
         0.0,
         "a point light is never hit"
     );

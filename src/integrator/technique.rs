@@ -6,7 +6,7 @@ use glam::Vec3;
 use crate::bsdf::Material;
 use crate::color::Rgb;
 use crate::embree::{Hit, Ray};
-use crate::light::LightSampler;
+use crate::light::{LightSampler, Receiver};
 use crate::sampling::Rng;
 use crate::scene::{Scene, SurfacePoint};
 
@@ -89,9 +89,14 @@ impl<'a> ShadingPoint<'a> {
     }
 
     /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.
+    /// The point and normal light selection sees; both techniques must use the same.
+    fn receiver(&self) -> Receiver {
+        Receiver { point: self.origin, normal: self.point.shading.normal }
+    }
+
     pub fn draw_light(&self, rng: &mut Rng) -> Option<PendingLight> {
         let emitters = &self.scene.emitters;
-        let selected = self.lights.sample(emitters, self.origin, rng.next_f32(), rng.next_vec2())?;
+        let selected = self.lights.sample(emitters, self.receiver(), rng.next_f32(), rng.next_vec2())?;
         let light = selected.sample;
         let wi = self.point.shading.to_local(light.direction);
         let f = self.material.eval(self.wo, wi);
@@ -148,7 +153,7 @@ impl<'a> ShadingPoint<'a> {
         let emitters = &self.scene.emitters;
         let direction = pending.ray.direction;
         let pdf_light =
-            self.lights.pdf_solid_angle(emitters, target.emitter, self.origin, direction, target.point);
+            self.lights.pdf_solid_angle(emitters, target.emitter, self.receiver(), direction, target.point);
         TechniqueSample {
             integrand: pending.f * target.radiance * pending.cos_theta,
             pdf_light,

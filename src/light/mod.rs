@@ -3,14 +3,18 @@
 //! reached it.
 
 mod environment;
+mod light_bounds;
+mod light_tree;
 mod point;
 mod selection;
 mod sphere;
 mod triangle;
 
 pub use environment::{direction_to_uv, uv_to_direction, EnvironmentLight, EnvironmentMap};
+pub use light_bounds::LightBounds;
+pub use light_tree::{BoundedLight, LightTree, TreeChoice};
 pub use point::PointLight;
-pub use selection::{LightSampler, LightSelection, SelectedLight};
+pub use selection::{LightSampler, LightSelection, Receiver, SelectedLight};
 pub use sphere::SphereLight;
 pub use triangle::{TriangleLight, TriangleSampling};
 
@@ -68,6 +72,16 @@ impl Emitter {
             Emitter::Sphere(light) => light.pdf_solid_angle(reference),
             Emitter::Point(_) => 0.0,
             Emitter::Environment(light) => light.pdf_solid_angle(direction, mode.compensated),
+        }
+    }
+
+    /// Where it is and which way it emits, for the light BVH; `None` for points and the
+    /// environment, which are chosen beside it.
+    pub fn light_bounds(&self) -> Option<LightBounds> {
+        match self {
+            Emitter::Triangle(light) => Some(light.light_bounds()),
+            Emitter::Sphere(light) => Some(light.light_bounds()),
+            Emitter::Point(_) | Emitter::Environment(_) => None,
         }
     }
 

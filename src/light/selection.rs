@@ -1,9 +1,10 @@
-//! How a light sample picks its emitter (by power or uniformly) and samples it: the light
-//! sampler the integrator builds from the render settings over the scene's emitters.
+//! How a light sample picks its emitter (by a light BVH, by power or uniformly) and samples
+//! it: the light sampler the integrator builds from the render settings over the scene's
+//! emitters.
 
 use glam::{Vec2, Vec3};
 
-use super::{Emitter, LightSample, SamplingMode};
+use super::{BoundedLight, Emitter, LightSample, LightTree, SamplingMode};
 use crate::sampling::Discrete;
 
 #[derive(
@@ -11,8 +12,10 @@ use crate::sampling::Discrete;
 )]
 #[serde(rename_all = "kebab-case")]
 pub enum LightSelection {
-    /// In proportion to each emitter's power.
+    /// By a BVH over the emitters, by their importance as seen from the shading point.
     #[default]
+    Bvh,
+    /// In proportion to each emitter's power.
     Power,
     Uniform,
 }
@@ -24,53 +27,143 @@ pub struct SelectedLight {
     pub sample: LightSample,
 }
 
+/// Where a light sample is taken from: the shading point and its normal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Receiver {
+    pub point: Vec3,
+    pub normal: Vec3,
+}
+
 #[derive(Debug, Clone)]
 pub struct LightSampler {
-    /// Over the emitters' indices; `None` without emitters.
-    selection: Option<Discrete>,
+    selector: Option<Selector>,
     pub mode: SamplingMode,
+}
+
+#[derive(Debug, Clone)]
+enum Selector {
+    /// Fixed probabilities over the emitters' indices.
+    Table(Discrete),
+    Tree(TreeSelector),
+}
+
+/// The light BVH over the emitters with bounds; points and the environment beside it, each
+/// with the probability the tree has as a whole (as pbrt-v4 treats infinite lights).
+#[derive(Debug, Clone)]
+struct TreeSelector {
+    tree: Option<LightTree>,
+    beside: Vec<usize>,
+    /// Per emitter: whether it is chosen beside the tree.
+    is_beside: Vec<bool>,
+    beside_probability: f32,
 }
 
 impl LightSampler {
     pub fn new(emitters: &[Emitter], selection: LightSelection, mode: SamplingMode) -> Self {
-        let weights: Vec<f64> = emitters
-            .iter()
-            .map(|e| match selection {
-                LightSelection::Power => e.power() as f64,
-                LightSelection::Uniform => 1.0,
-            })
-            .collect();
-        LightSampler { selection: Discrete::new(&weights), mode }
+        let weight = |e: &Emitter| match selection {
+            LightSelection::Power => e.power() as f64,
+            _ => 1.0,
+        };
+        let selector = match selection {
+            LightSelection::Bvh => TreeSelector::new(emitters).map(Selector::Tree),
+            _ => Discrete::new(&emitters.iter().map(weight).collect::<Vec<_>>()).map(Selector::Table),
+        };
+        LightSampler { selector, mode }
+    }
+
+    /// An emitter for a light sample from `receiver`, and the probability of choosing it.
+    pub fn select(&self, receiver: Receiver, u_select: f32) -> Option<(usize, f32)> {
+        match self.selector.as_ref()? {
+            Selector::Table(table) => {
+                let chosen = table.sample(u_select);
+                Some((chosen.index, chosen.probability))
+            }
+            Selector::Tree(tree) => tree.choose(receiver, u_select),
+        }
+    }
+
+    /// The probability that `select` from `receiver` chooses `emitter`.
+    pub fn selection_probability(&self, receiver: Receiver, emitter: usize) -> f32 {
+        match &self.selector {
+            None => 0.0,
+            Some(Selector::Table(table)) => table.probability(emitter),
+            Some(Selector::Tree(tree)) => tree.probability(receiver, emitter),
+        }
     }
 
     /// `emitters` are the ones the sampler was built over.
     pub fn sample(
         &self,
         emitters: &[Emitter],
-        reference: Vec3,
+        receiver: Receiver,
         u_select: f32,
         u: Vec2,
     ) -> Option<SelectedLight> {
-        let chosen = self.selection.as_ref()?.sample(u_select);
-        let mut sample = emitters[chosen.index].sample(reference, u, self.mode)?;
+        let (emitter, probability) = self.select(receiver, u_select)?;
+        let mut sample = emitters[emitter].sample(receiver.point, u, self.mode)?;
         // For a delta light (pdf 1) this leaves the discrete probability of choosing it.
-        sample.pdf_solid_angle *= chosen.probability;
-        Some(SelectedLight { emitter: chosen.index, sample })
+        sample.pdf_solid_angle *= probability;
+        Some(SelectedLight { emitter, sample })
     }
 
-    /// p_light of a direction from `reference` that reached `emitters[emitter]` at `point`.
+    /// p_light of a direction from the receiver that reached `emitters[emitter]` at `point`.
     pub fn pdf_solid_angle(
         &self,
         emitters: &[Emitter],
         emitter: usize,
-        reference: Vec3,
+        receiver: Receiver,
         direction: Vec3,
         point: Vec3,
     ) -> f32 {
-        let Some(selection) = &self.selection else {
+        let probability = self.selection_probability(receiver, emitter);
+        if probability == 0.0 {
             return 0.0;
-        };
-        selection.probability(emitter)
-            * emitters[emitter].pdf_solid_angle(reference, direction, point, self.mode)
+        }
+        probability * emitters[emitter].pdf_solid_angle(receiver.point, direction, point, self.mode)
+    }
+}
+
+impl TreeSelector {
+    fn new(emitters: &[Emitter]) -> Option<Self> {
+        if emitters.is_empty() {
+            return None;
+        }
+        let bounded: Vec<BoundedLight> = emitters
+            .iter()
+            .enumerate()
+            .filter_map(|(emitter, e)| e.light_bounds().map(|bounds| BoundedLight { emitter, bounds }))
+            .collect();
+        let is_beside: Vec<bool> = emitters.iter().map(|e| e.light_bounds().is_none()).collect();
+        let beside: Vec<usize> = (0..emitters.len()).filter(|&i| is_beside[i]).collect();
+        let tree = LightTree::build(bounded, emitters.len());
+        let shares = beside.len() + tree.is_some() as usize;
+        let beside_probability = 1.0 / shares as f32;
+        Some(TreeSelector { tree, beside, is_beside, beside_probability })
+    }
+
+    fn tree_probability(&self) -> f32 {
+        1.0 - self.beside.len() as f32 * self.beside_probability
+    }
+
+    fn choose(&self, receiver: Receiver, u: f32) -> Option<(usize, f32)> {
+        let beside_total = self.beside.len() as f32 * self.beside_probability;
+        if u < beside_total || self.tree.is_none() {
+            let index = ((u / self.beside_probability) as usize).min(self.beside.len() - 1);
+            return Some((self.beside[index], self.beside_probability));
+        }
+        let tree_probability = self.tree_probability();
+        let remapped = ((u - beside_total) / tree_probability).min(1.0 - f32::EPSILON / 2.0);
+        let choice = self.tree.as_ref()?.sample(receiver.point, receiver.normal, remapped)?;
+        Some((choice.emitter, choice.probability * tree_probability))
+    }
+
+    fn probability(&self, receiver: Receiver, emitter: usize) -> f32 {
+        match (self.is_beside.get(emitter), &self.tree) {
+            (Some(true), _) => self.beside_probability,
+            (Some(false), Some(tree)) => {
+                tree.probability(receiver.point, receiver.normal, emitter) * self.tree_probability()
+            }
+            _ => 0.0,
+        }
     }
 }

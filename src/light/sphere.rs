@@ -3,6 +3,7 @@
 use glam::{Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 
+use super::light_bounds::LightBounds;
 use super::LightSample;
 use crate::color::{luminance, Rgb};
 use crate::frame::Frame;
@@ -84,5 +85,17 @@ impl SphereLight {
 
     pub fn power(&self) -> f32 {
         PI * 4.0 * PI * self.radius * self.radius * luminance(self.radiance)
+    }
+
+    /// Its normals point every way.
+    pub fn light_bounds(&self) -> LightBounds {
+        LightBounds {
+            min: self.center - Vec3::splat(self.radius),
+            max: self.center + Vec3::splat(self.radius),
+            axis: Vec3::Z,
+            cos_theta_o: -1.0,
+            cos_theta_e: 0.0,
+            power: self.power(),
+        }
     }
 }

@@ -4,6 +4,7 @@
 use glam::{DVec3, Vec2, Vec3};
 use std::f64::consts::PI;
 
+use super::light_bounds::LightBounds;
 use super::LightSample;
 use crate::color::{luminance, Rgb};
 use crate::sampling::warp;
@@ -64,6 +65,19 @@ impl TriangleLight {
 
     pub fn power(&self) -> f32 {
         std::f32::consts::PI * self.area * luminance(self.radiance)
+    }
+
+    /// One-sided: every normal is the triangle's, and light leaves within 90° of it.
+    pub fn light_bounds(&self) -> LightBounds {
+        let [a, b, c] = self.vertices;
+        LightBounds {
+            min: a.min(b).min(c),
+            max: a.max(b).max(c),
+            axis: self.normal,
+            cos_theta_o: 1.0,
+            cos_theta_e: 0.0,
+            power: self.power(),
+        }
     }
 
     fn faces(&self, reference: Vec3) -> bool {

@@ -1,0 +1,184 @@
+//! What a light BVH node knows of the emitters below it: where they are (a box), which way they
+//! emit (a cone of normals, axis and spread θo, widened by the emission spread θe) and their
+//! power; and from these an importance as seen from a shading point and its normal (after
+//! Conty Estevez & Kulla 2018, as pbrt-v4 uses it).
+
+use std::f32::consts::PI;
+
+use glam::{Quat, Vec3};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightBounds {
+    pub min: Vec3,
+    pub max: Vec3,
+    /// Unit axis of the cone of emitting normals.
+    pub axis: Vec3,
+    /// cos θo: every normal is within θo of the axis (−1: any direction).
+    pub cos_theta_o: f32,
+    /// cos θe: light leaves within θe of a normal (0 for one-sided emitters).
+    pub cos_theta_e: f32,
+    pub power: f32,
+}
+
+impl LightBounds {
+    pub fn centroid(&self) -> Vec3 {
+        0.5 * (self.min + self.max)
+    }
+
+    /// Bounds of both: the box around both boxes, the cone around both cones, the power summed.
+    pub fn union(&self, other: &LightBounds) -> LightBounds {
+        let (axis, cos_theta_o) = cone_union(self.axis, self.cos_theta_o, other.axis, other.cos_theta_o);
+        LightBounds {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+            axis,
+            cos_theta_o,
+            cos_theta_e: self.cos_theta_e.min(other.cos_theta_e),
+            power: self.power + other.power,
+        }
+    }
+
+    /// Bounds the light arriving at `point` on a surface of `normal` (zero: no surface):
+    /// power over squared distance, times the bounds of the emission cosine and of the
+    /// surface cosine over every direction to the box.
+    pub fn importance(&self, point: Vec3, normal: Vec3) -> f32 {
+        if self.power <= 0.0 {
+            return 0.0;
+        }
+        let center = self.centroid();
+        let half_diagonal = 0.5 * (self.max - self.min).length();
+        let distance_squared = point.distance_squared(center).max(half_diagonal * half_diagonal);
+        let to_point = (point - center).normalize_or_zero();
+        let cos_w = self.axis.dot(to_point).clamp(-1.0, 1.0);
+        let sin_w = (1.0 - cos_w * cos_w).max(0.0).sqrt();
+        let (sin_b, cos_b) = self.subtended(point, center, half_diagonal);
+        let sin_o = (1.0 - self.cos_theta_o * self.cos_theta_o).max(0.0).sqrt();
+        // The smallest angle between the axis's cone and any direction toward the point.
+        let cos_x = cos_sub_clamped(sin_w, cos_w, sin_o, self.cos_theta_o);
+        let sin_x = sin_sub_clamped(sin_w, cos_w, sin_o, self.cos_theta_o);
+        let cos_p = cos_sub_clamped(sin_x, cos_x, sin_b, cos_b);
+        if cos_p <= self.cos_theta_e {
+            return 0.0;
+        }
+        let mut importance = self.power * cos_p / distance_squared;
+        if normal != Vec3::ZERO {
+            let cos_i = normal.dot(-to_point).abs().min(1.0);
+            let sin_i = (1.0 - cos_i * cos_i).max(0.0).sqrt();
+            importance *= cos_sub_clamped(sin_i, cos_i, sin_b, cos_b);
+        }
+        importance.max(0.0)
+    }
+
+    /// sin and cos of the half-angle of the cone of directions from `point` to the box (its
+    /// bounding sphere); the whole sphere of directions from inside.
+    fn subtended(&self, point: Vec3, center: Vec3, radius: f32) -> (f32, f32) {
+        let inside = point.cmpge(self.min).all() && point.cmple(self.max).all();
+        let distance_squared = point.distance_squared(center);
+        if inside || distance_squared <= radius * radius {
+            return (0.0, -1.0);
+        }
+        let sin_squared = radius * radius / distance_squared;
+        (sin_squared.sqrt(), (1.0 - sin_squared).max(0.0).sqrt())
+    }
+
+    /// The cost of a node in the build: power × the solid angle its emission cone covers ×
+    /// the surface area of its box (the orientation-aware surface area heuristic).
+    pub fn cost(&self) -> f32 {
+        let theta_o = self.cos_theta_o.clamp(-1.0, 1.0).acos();
+        let theta_e = self.cos_theta_e.clamp(-1.0, 1.0).acos();
+        let theta_w = (theta_o + theta_e).min(PI);
+        let sin_o = theta_o.sin();
+        let solid_angle = 2.0 * PI * (1.0 - theta_o.cos())
+            + PI / 2.0
+                * (2.0 * theta_w * sin_o - (theta_o - 2.0 * theta_w).cos() - 2.0 * theta_o * sin_o
+                    + theta_o.cos());
+        let extent = (self.max - self.min).max(Vec3::ZERO);
+        let area = 2.0 * (extent.x * extent.y + extent.y * extent.z + extent.z * extent.x);
+        self.power * solid_angle * area.max(f32::MIN_POSITIVE)
+    }
+}
+
+/// cos(max(0, a − b)) from the sines and cosines of a and b.
+fn cos_sub_clamped(sin_a: f32, cos_a: f32, sin_b: f32, cos_b: f32) -> f32 {
+    if cos_a > cos_b {
+        1.0
+    } else {
+        cos_a * cos_b + sin_a * sin_b
+    }
+}
+
+/// sin(max(0, a − b)) from the sines and cosines of a and b.
+fn sin_sub_clamped(sin_a: f32, cos_a: f32, sin_b: f32, cos_b: f32) -> f32 {
+    if cos_a > cos_b {
+        0.0
+    } else {
+        sin_a * cos_b - cos_a * sin_b
+    }
+}
+
+/// The narrowest cone (axis, cos of its half-angle) around two cones.
+fn cone_union(axis_a: Vec3, cos_a: f32, axis_b: Vec3, cos_b: f32) -> (Vec3, f32) {
+    let theta_a = cos_a.clamp(-1.0, 1.0).acos();
+    let theta_b = cos_b.clamp(-1.0, 1.0).acos();
+    let theta_d = axis_a.dot(axis_b).clamp(-1.0, 1.0).acos();
+    if (theta_d + theta_b).min(PI) <= theta_a {
+        return (axis_a, cos_a);
+    }
+    if (theta_d + theta_a).min(PI) <= theta_b {
+        return (axis_b, cos_b);
+    }
+    let theta_o = 0.5 * (theta_a + theta_d + theta_b);
+    let rotation_axis = axis_a.cross(axis_b);
+    if theta_o >= PI || rotation_axis.length_squared() < 1e-12 {
+        return (axis_a, -1.0);
+    }
+    let axis = Quat::from_axis_angle(rotation_axis.normalize(), theta_o - theta_a) * axis_a;
+    (axis.normalize(), theta_o.cos())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cone(axis: Vec3, cos: f32) -> LightBounds {
+        LightBounds { min: Vec3::ZERO, max: Vec3::ONE, axis, cos_theta_o: cos, cos_theta_e: 0.0, power: 1.0 }
+    }
+
+    #[test]
+    fn the_union_of_cones_holds_both() {
+        let mut state = 12345u32;
+        let mut next = || {
+            state = state.wrapping_mul(1664525).wrapping_add(1013904223);
+            state as f32 / u32::MAX as f32
+        };
+        for _ in 0..2000 {
+            let mut direction = || Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
+            let (a, b) = (direction(), direction());
+            let (cos_a, cos_b) = (next() * 2.0 - 1.0, next() * 2.0 - 1.0);
+            let union = cone(a, cos_a).union(&cone(b, cos_b));
+            for (axis, cos) in [(a, cos_a), (b, cos_b)] {
+                let theta = union.axis.dot(axis).clamp(-1.0, 1.0).acos() + cos.acos();
+                assert!(
+                    theta <= union.cos_theta_o.acos() + 1e-3 || union.cos_theta_o <= -1.0,
+                    "{a} {cos_a} {b} {cos_b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_light_facing_away_has_no_importance_and_one_facing_has_some() {
+        let light = LightBounds {
+            min: Vec3::new(-0.1, 1.0, -0.1),
+            max: Vec3::new(0.1, 1.0, 0.1),
+            axis: Vec3::NEG_Y,
+            cos_theta_o: 1.0,
+            cos_theta_e: 0.0,
+            power: 1.0,
+        };
+        assert!(light.importance(Vec3::ZERO, Vec3::Y) > 0.0);
+        assert_eq!(light.importance(Vec3::new(0.0, 2.0, 0.0), Vec3::NEG_Y), 0.0, "behind a one-sided light");
+        let far = light.importance(Vec3::new(0.0, -9.0, 0.0), Vec3::Y);
+        assert!(far < light.importance(Vec3::ZERO, Vec3::Y) / 50.0, "importance falls with distance squared");
+    }
+}
