@@ -33,6 +33,8 @@ pub struct RenderStats {
     pub rays_per_second: f64,
     /// Reading the scene's files and building its BVHs, before the render.
     pub load: LoadReport,
+    /// Building the light selection (the light BVH with `light_selection = "bvh"`).
+    pub light_selection_seconds: f64,
     /// The process's peak resident memory, loading included (Linux only).
     pub peak_memory_bytes: Option<u64>,
 }
@@ -59,6 +61,7 @@ impl RenderStats {
             samples_per_second: samples / seconds,
             rays_per_second: result.rays.total() as f64 / seconds,
             load: scene.load,
+            light_selection_seconds: integrator.lights.build_seconds,
             peak_memory_bytes: crate::memory::peak_resident_bytes(),
         }
     }

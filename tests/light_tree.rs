@@ -13,7 +13,7 @@ use veach::sampling::Rng;
 
 /// 400 small triangles of random places, orientations and colours, 3 spheres and 2 points.
 fn many_emitters(rng: &mut Rng) -> Vec<Emitter> {
-    let mut in_box = |rng: &mut Rng, half: f32| {
+    let in_box = |rng: &mut Rng, half: f32| {
         (Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - 1.0) * half
     };
     let mut emitters = Vec::new();

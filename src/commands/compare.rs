@@ -12,7 +12,7 @@ pub struct CompareArgs {
     /// Report folder (made if missing); the reference is cached here too.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Configurations: METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING], comma-separated.
+    /// Configurations: METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING][#LIGHT_SELECTION], comma-separated.
     #[arg(long, default_value = veach::compare::configuration::DEFAULT_CONFIGURATIONS)]
     pub methods: String,
     /// Equal-time ladder: runs of 1/8, 1/4, 1/2 and all of this many seconds.

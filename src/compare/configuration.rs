@@ -1,10 +1,11 @@
 //! A configuration to compare, named as on the command line:
-//! `METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING]`, e.g. `mis:power:2+1@solid-angle`.
+//! `METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING][#LIGHT_SELECTION]`, e.g.
+//! `mis:power:2+1@solid-angle`, `mis:power#uniform`.
 
 use clap::ValueEnum;
 
 use crate::integrator::{HeuristicName, Method};
-use crate::light::TriangleSampling;
+use crate::light::{LightSelection, TriangleSampling};
 use crate::scene::file::RenderSection;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -16,6 +17,7 @@ pub struct Configuration {
     pub light_samples: Option<u32>,
     pub bsdf_samples: Option<u32>,
     pub triangle_sampling: Option<TriangleSampling>,
+    pub light_selection: Option<LightSelection>,
 }
 
 /// The configurations `veach compare` runs when none are named.
@@ -25,7 +27,17 @@ impl Configuration {
     pub fn parse(text: &str) -> Result<Self, String> {
         let label = text.trim().to_string();
         let bad = |why: String| format!("configuration {label:?}: {why}");
-        let (body, triangle_sampling) = match label.split_once('@') {
+        let (body, light_selection) = match label.split_once('#') {
+            Some((body, name)) => (
+                body,
+                Some(
+                    LightSelection::from_str(name, false)
+                        .map_err(|_| bad(format!("unknown light selection {name:?}")))?,
+                ),
+            ),
+            None => (label.as_str(), None),
+        };
+        let (body, triangle_sampling) = match body.split_once('@') {
             Some((body, mode)) => (
                 body,
                 Some(
@@ -33,7 +45,7 @@ impl Configuration {
                         .map_err(|_| bad(format!("unknown triangle sampling {mode:?}")))?,
                 ),
             ),
-            None => (label.as_str(), None),
+            None => (body, None),
         };
         let mut parts = body.split(':');
         let method_name = parts.next().unwrap_or_default();
@@ -46,6 +58,7 @@ impl Configuration {
             light_samples: None,
             bsdf_samples: None,
             triangle_sampling,
+            light_selection,
         };
         for part in parts {
             if let Some((light, bsdf)) = part.split_once('+') {
@@ -79,6 +92,7 @@ impl Configuration {
             light_samples: self.light_samples,
             bsdf_samples: self.bsdf_samples,
             triangle_sampling: self.triangle_sampling,
+            light_selection: self.light_selection,
             seed: Some(seed),
             ..Default::default()
         }
@@ -104,8 +118,13 @@ mod tests {
         assert_eq!(c.slug(), "mis_power_2_1_solid-angle");
         let one = Configuration::parse("one-sample:1+3").unwrap();
         assert_eq!((one.method, one.light_samples, one.bsdf_samples), (Method::OneSample, Some(1), Some(3)));
+        let uniform = Configuration::parse("mis:power#uniform").unwrap();
+        assert_eq!(
+            (uniform.heuristic, uniform.light_selection),
+            (Some(HeuristicName::Power), Some(LightSelection::Uniform))
+        );
         assert_eq!(Configuration::parse_list(DEFAULT_CONFIGURATIONS).unwrap().len(), 5);
-        for bad in ["best", "mis:strong", "mis:2+x", "light@nowhere"] {
+        for bad in ["best", "mis:strong", "mis:2+x", "light@nowhere", "mis#everywhere"] {
             assert!(Configuration::parse(bad).is_err(), "{bad}");
         }
         assert!(Configuration::parse_list(" , ").is_err());

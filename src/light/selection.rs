@@ -13,9 +13,9 @@ use crate::sampling::Discrete;
 #[serde(rename_all = "kebab-case")]
 pub enum LightSelection {
     /// By a BVH over the emitters, by their importance as seen from the shading point.
-    #[default]
     Bvh,
     /// In proportion to each emitter's power.
+    #[default]
     Power,
     Uniform,
 }
@@ -38,6 +38,8 @@ pub struct Receiver {
 pub struct LightSampler {
     selector: Option<Selector>,
     pub mode: SamplingMode,
+    /// How long building the selection took (the light BVH, or the table).
+    pub build_seconds: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -64,11 +66,12 @@ impl LightSampler {
             LightSelection::Power => e.power() as f64,
             _ => 1.0,
         };
+        let start = std::time::Instant::now();
         let selector = match selection {
             LightSelection::Bvh => TreeSelector::new(emitters).map(Selector::Tree),
             _ => Discrete::new(&emitters.iter().map(weight).collect::<Vec<_>>()).map(Selector::Table),
         };
-        LightSampler { selector, mode }
+        LightSampler { selector, mode, build_seconds: start.elapsed().as_secs_f64() }
     }
 
     /// An emitter for a light sample from `receiver`, and the probability of choosing it.

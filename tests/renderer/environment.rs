@@ -118,7 +118,7 @@ fn environment_and_sphere_light_together_match_the_sum() {
         center.x, center.y, center.z
     );
     let scene = write(&dir, "scene.toml", &text);
-    for selection in [LightSelection::Power, LightSelection::Uniform] {
+    for selection in [LightSelection::Bvh, LightSelection::Power, LightSelection::Uniform] {
         for (index, overrides) in every_method(20_000).into_iter().enumerate() {
             let overrides =
                 RenderSection { seed: Some(index as u64), light_selection: Some(selection), ..overrides };

@@ -115,6 +115,16 @@ fn configurations() -> Vec<RenderSection> {
             ..base
         });
         all.push(RenderSection {
+            method: Some(Method::Mis),
+            light_selection: Some(LightSelection::Bvh),
+            ..base
+        });
+        all.push(RenderSection {
+            method: Some(Method::Light),
+            light_selection: Some(LightSelection::Bvh),
+            ..base
+        });
+        all.push(RenderSection {
             method: Some(Method::OneSample),
             light_samples: Some(1),
             bsdf_samples: Some(3),
