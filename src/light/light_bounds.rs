@@ -38,6 +38,17 @@ impl LightBounds {
         }
     }
 
+    /// These bounds grown by another's box, power and emission spread; the cone is left as is.
+    pub fn with_box_and_power_of(&self, other: &LightBounds) -> LightBounds {
+        LightBounds {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+            cos_theta_e: self.cos_theta_e.min(other.cos_theta_e),
+            power: self.power + other.power,
+            ..*self
+        }
+    }
+
     /// Bounds the light arriving at `point` on a surface of `normal` (zero: no surface):
     /// power over squared distance, times the bounds of the emission cosine and of the
     /// surface cosine over every direction to the box.
@@ -95,6 +106,43 @@ impl LightBounds {
         let extent = (self.max - self.min).max(Vec3::ZERO);
         let area = 2.0 * (extent.x * extent.y + extent.y * extent.z + extent.z * extent.x);
         self.power * solid_angle * area.max(f32::MIN_POSITIVE)
+    }
+}
+
+/// Bounds around many emitters at once, without the angle functions of pairwise unions: the
+/// cone's axis is the mean of the emitters' axes, and its spread the widest of their cones
+/// seen from that axis (cos(θd + θo) by the sum formula). Slightly wider than the narrowest
+/// cone, and still around every normal.
+pub fn bounds_of<'a>(all: impl Iterator<Item = &'a LightBounds> + Clone) -> Option<LightBounds> {
+    let mut axes = Vec3::ZERO;
+    let mut first: Option<LightBounds> = None;
+    for b in all.clone() {
+        axes += b.axis;
+        first = Some(first.map_or(*b, |f| f.with_box_and_power_of(b)));
+    }
+    let mut bounds = first?;
+    bounds.axis = axes.normalize_or_zero();
+    bounds.cos_theta_o = match bounds.axis == Vec3::ZERO {
+        true => -1.0,
+        false => all.map(|b| spread_from(bounds.axis, b)).fold(1.0, f32::min),
+    };
+    Some(bounds)
+}
+
+/// cos of the angle from `axis` within which every normal of `b` lies.
+pub fn spread_from(axis: Vec3, b: &LightBounds) -> f32 {
+    if b.cos_theta_o <= -1.0 {
+        return -1.0;
+    }
+    let cos_d = axis.dot(b.axis).clamp(-1.0, 1.0);
+    let sin_d = (1.0 - cos_d * cos_d).max(0.0).sqrt();
+    let sin_o = (1.0 - b.cos_theta_o * b.cos_theta_o).max(0.0).sqrt();
+    // θd + θo beyond π covers every direction.
+    let beyond = cos_d < -b.cos_theta_o;
+    if beyond {
+        -1.0
+    } else {
+        (cos_d * b.cos_theta_o - sin_d * sin_o).max(-1.0)
     }
 }
 

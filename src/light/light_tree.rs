@@ -5,12 +5,14 @@
 
 use glam::Vec3;
 
-use super::light_bounds::LightBounds;
+use super::light_bounds::{bounds_of, spread_from, LightBounds};
 
 /// Buckets of the split search along the longest axis of the centroids.
 const BUCKETS: usize = 12;
-/// Below this many emitters, subtrees are built on the calling thread.
+/// Below this many emitters, or this deep, subtrees are built on the calling thread (joining
+/// subtrees built apart copies their nodes).
 const PARALLEL_MIN: usize = 4096;
+const PARALLEL_DEPTH: u32 = 3;
 /// A trail of left/right turns fits in 64 bits; deeper subtrees are split at the median.
 const MAX_DEPTH: u32 = 60;
 
@@ -137,21 +139,35 @@ impl LightTree {
 const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
 
 fn build_subtree(lights: &mut [BoundedLight], trail: Trail) -> Subtree {
-    let bounds = lights.iter().skip(1).fold(lights[0].bounds, |all, light| all.union(&light.bounds));
-    if lights.len() == 1 {
-        let leaf = LightNode { bounds, link: lights[0].emitter as u32, leaf: true };
-        return Subtree { nodes: vec![leaf], trails: vec![(lights[0].emitter, trail)] };
+    if lights.len() < PARALLEL_MIN || trail.depth >= PARALLEL_DEPTH {
+        let mut subtree =
+            Subtree { nodes: Vec::with_capacity(2 * lights.len()), trails: Vec::with_capacity(lights.len()) };
+        build_into(lights, trail, &mut subtree);
+        return subtree;
     }
+    let bounds = bounds_of(lights.iter().map(|light| &light.bounds)).expect("a subtree has lights");
     let middle = split(lights, trail.depth);
     let (below, above) = lights.split_at_mut(middle);
-    let (first, second) = match below.len() + above.len() >= PARALLEL_MIN {
-        true => rayon::join(
-            || build_subtree(below, trail.child(false)),
-            || build_subtree(above, trail.child(true)),
-        ),
-        false => (build_subtree(below, trail.child(false)), build_subtree(above, trail.child(true))),
-    };
+    let (first, second) =
+        rayon::join(|| build_subtree(below, trail.child(false)), || build_subtree(above, trail.child(true)));
     join(bounds, first, second)
+}
+
+/// Builds depth first into one subtree's arrays, on this thread.
+fn build_into(lights: &mut [BoundedLight], trail: Trail, out: &mut Subtree) {
+    let bounds = bounds_of(lights.iter().map(|light| &light.bounds)).expect("a subtree has lights");
+    if lights.len() == 1 {
+        out.nodes.push(LightNode { bounds, link: lights[0].emitter as u32, leaf: true });
+        out.trails.push((lights[0].emitter, trail));
+        return;
+    }
+    let at = out.nodes.len();
+    out.nodes.push(LightNode { bounds, link: 0, leaf: false });
+    let middle = split(lights, trail.depth);
+    let (below, above) = lights.split_at_mut(middle);
+    build_into(below, trail.child(false), out);
+    out.nodes[at].link = out.nodes.len() as u32;
+    build_into(above, trail.child(true), out);
 }
 
 /// The node over two subtrees, laid out depth first: the node, the first subtree, the second.
@@ -202,21 +218,48 @@ fn split(lights: &mut [BoundedLight], depth: u32) -> usize {
         let t = (light.bounds.centroid()[axis] - low[axis]) / extent[axis];
         ((t * BUCKETS as f32) as usize).min(BUCKETS - 1)
     };
+    // Each bucket's bounds as `bounds_of` makes them: its axis first, then the spread from it.
     let mut buckets: [Option<LightBounds>; BUCKETS] = [None; BUCKETS];
+    let mut axes = [Vec3::ZERO; BUCKETS];
     for light in lights.iter() {
-        let bucket = &mut buckets[bucket_of(light)];
-        *bucket = Some(bucket.map_or(light.bounds, |b| b.union(&light.bounds)));
+        let bucket = bucket_of(light);
+        axes[bucket] += light.bounds.axis;
+        buckets[bucket] =
+            Some(buckets[bucket].map_or(light.bounds, |b| b.with_box_and_power_of(&light.bounds)));
+    }
+    for (bucket, axis) in buckets.iter_mut().zip(axes) {
+        if let Some(b) = bucket {
+            (b.axis, b.cos_theta_o) = (axis.normalize_or_zero(), if axis == Vec3::ZERO { -1.0 } else { 1.0 });
+        }
+    }
+    for light in lights.iter() {
+        if let Some(b) = &mut buckets[bucket_of(light)] {
+            b.cos_theta_o = b.cos_theta_o.min(spread_from(b.axis, &light.bounds));
+        }
     }
     let union = |a: Option<LightBounds>, b: &Option<LightBounds>| match (a, b) {
         (Some(a), Some(b)) => Some(a.union(b)),
         (a, b) => a.or(*b),
     };
-    let best = (0..BUCKETS - 1)
-        .filter_map(|boundary| {
-            let below = buckets[..=boundary].iter().fold(None, union)?;
-            let above = buckets[boundary + 1..].iter().fold(None, union)?;
-            Some((boundary, below.cost() + above.cost()))
+    // below[k]: buckets 0..=k; above[k]: buckets k+1.., by one sweep each way.
+    let below: Vec<Option<LightBounds>> = buckets
+        .iter()
+        .scan(None, |all, b| {
+            *all = union(*all, b);
+            Some(*all)
         })
+        .collect();
+    let mut above: Vec<Option<LightBounds>> = buckets
+        .iter()
+        .rev()
+        .scan(None, |all, b| {
+            *all = union(*all, b);
+            Some(*all)
+        })
+        .collect();
+    above.reverse();
+    let best = (0..BUCKETS - 1)
+        .filter_map(|boundary| Some((boundary, below[boundary]?.cost() + above[boundary + 1]?.cost())))
         .min_by(|a, b| a.1.total_cmp(&b.1));
     let Some((boundary, _)) = best else {
         return median(lights);
