@@ -215,6 +215,30 @@ mod tests {
     }
 
     #[test]
+    fn bounds_of_many_hold_every_cone() {
+        let mut state = 777u32;
+        let mut next = || {
+            state = state.wrapping_mul(1664525).wrapping_add(1013904223);
+            state as f32 / u32::MAX as f32
+        };
+        for group in 0..300 {
+            let members: Vec<LightBounds> = (0..1 + group % 9)
+                .map(|_| {
+                    let axis = Vec3::new(next() - 0.5, next() - 0.5 + 0.4, next() - 0.5).normalize();
+                    cone(axis, if next() < 0.2 { -1.0 } else { 1.0 - next() * next() })
+                })
+                .collect();
+            let all = bounds_of(members.iter()).unwrap();
+            for member in &members {
+                let theta = all.axis.dot(member.axis).clamp(-1.0, 1.0).acos() + member.cos_theta_o.acos();
+                let holds = all.cos_theta_o <= -1.0 || theta <= all.cos_theta_o.acos() + 1e-3;
+                assert!(holds, "group {group}: {member:?} outside {all:?}");
+            }
+            assert!((all.power - members.len() as f32).abs() < 1e-4);
+        }
+    }
+
+    #[test]
     fn a_light_facing_away_has_no_importance_and_one_facing_has_some() {
         let light = LightBounds {
             min: Vec3::new(-0.1, 1.0, -0.1),
