@@ -23,30 +23,23 @@ pub struct Configuration {
 /// The configurations `veach compare` runs when none are named.
 pub const DEFAULT_CONFIGURATIONS: &str = "bsdf,light,mis:balance,mis:power,one-sample";
 
+/// `text` without its `MARKER VALUE` ending, and the value, named as the user types it.
+fn suffix<'a, T: ValueEnum>(text: &'a str, marker: char, what: &str) -> Result<(&'a str, Option<T>), String> {
+    let Some((body, name)) = text.split_once(marker) else {
+        return Ok((text, None));
+    };
+    let value = T::from_str(name, false).map_err(|_| format!("unknown {what} {name:?}"))?;
+    Ok((body, Some(value)))
+}
+
 impl Configuration {
     pub fn parse(text: &str) -> Result<Self, String> {
         let label = text.trim().to_string();
         let bad = |why: String| format!("configuration {label:?}: {why}");
-        let (body, light_selection) = match label.split_once('#') {
-            Some((body, name)) => (
-                body,
-                Some(
-                    LightSelection::from_str(name, false)
-                        .map_err(|_| bad(format!("unknown light selection {name:?}")))?,
-                ),
-            ),
-            None => (label.as_str(), None),
-        };
-        let (body, triangle_sampling) = match body.split_once('@') {
-            Some((body, mode)) => (
-                body,
-                Some(
-                    TriangleSampling::from_str(mode, false)
-                        .map_err(|_| bad(format!("unknown triangle sampling {mode:?}")))?,
-                ),
-            ),
-            None => (body, None),
-        };
+        let (body, light_selection) =
+            suffix::<LightSelection>(&label, '#', "light selection").map_err(bad)?;
+        let (body, triangle_sampling) =
+            suffix::<TriangleSampling>(body, '@', "triangle sampling").map_err(bad)?;
         let mut parts = body.split(':');
         let method_name = parts.next().unwrap_or_default();
         let method = Method::from_str(method_name, false)

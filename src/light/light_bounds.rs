@@ -188,17 +188,22 @@ fn cone_union(axis_a: Vec3, cos_a: f32, axis_b: Vec3, cos_b: f32) -> (Vec3, f32)
 mod tests {
     use super::*;
 
+    /// Numbers in [0, 1) from a linear congruential generator, for test inputs.
+    fn numbers(seed: u32) -> impl FnMut() -> f32 {
+        let mut state = seed;
+        move || {
+            state = state.wrapping_mul(1664525).wrapping_add(1013904223);
+            state as f32 / u32::MAX as f32
+        }
+    }
+
     fn cone(axis: Vec3, cos: f32) -> LightBounds {
         LightBounds { min: Vec3::ZERO, max: Vec3::ONE, axis, cos_theta_o: cos, cos_theta_e: 0.0, power: 1.0 }
     }
 
     #[test]
     fn the_union_of_cones_holds_both() {
-        let mut state = 12345u32;
-        let mut next = || {
-            state = state.wrapping_mul(1664525).wrapping_add(1013904223);
-            state as f32 / u32::MAX as f32
-        };
+        let mut next = numbers(12345);
         for _ in 0..2000 {
             let mut direction = || Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
             let (a, b) = (direction(), direction());
@@ -216,11 +221,7 @@ mod tests {
 
     #[test]
     fn bounds_of_many_hold_every_cone() {
-        let mut state = 777u32;
-        let mut next = || {
-            state = state.wrapping_mul(1664525).wrapping_add(1013904223);
-            state as f32 / u32::MAX as f32
-        };
+        let mut next = numbers(777);
         for group in 0..300 {
             let members: Vec<LightBounds> = (0..1 + group % 9)
                 .map(|_| {
