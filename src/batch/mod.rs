@@ -67,60 +67,77 @@ pub fn run(
     options: &BatchOptions,
     report: &mut dyn FnMut(&JobOutcome, usize, usize),
 ) -> Vec<JobOutcome> {
-    let renders: Vec<&Job> = jobs.iter().filter(|j| !matches!(j.kind, JobKind::Merge { .. })).collect();
+    let (renders, merges): (Vec<&Job>, Vec<&Job>) =
+        jobs.iter().partition(|j| !matches!(j.kind, JobKind::Merge { .. }));
     let mine: Vec<&Job> =
         renders.iter().enumerate().filter(|(i, _)| options.shard.takes(*i)).map(|(_, j)| *j).collect();
-    let merges: Vec<&Job> = jobs.iter().filter(|j| matches!(j.kind, JobKind::Merge { .. })).collect();
-    let total = mine.len() + merges.len();
+    let mut progress = Progress { outcomes: Vec::new(), total: mine.len() + merges.len(), report };
     let mut hashes = FileHashes::default();
-    let mut outcomes = Vec::new();
-    let mut finish = |outcome: JobOutcome, outcomes: &mut Vec<JobOutcome>| {
-        report(&outcome, outcomes.len() + 1, total);
-        outcomes.push(outcome);
-    };
     let (done, to_render): (Vec<&Job>, Vec<&Job>) =
         mine.iter().partition(|j| record::done(j, &folder(options, j), &mut hashes).is_some());
-    done.iter()
-        .for_each(|j| finish(JobOutcome { name: j.name.clone(), status: Outcome::Skipped }, &mut outcomes));
+    done.iter().for_each(|j| progress.finish(j, Outcome::Skipped));
     for group in by_scene(&to_render) {
-        if crate::interrupt::requested() {
-            break;
-        }
-        let loaded = Scene::load_with_bvh(&group.scene, group.bvh);
-        let scene_hash = loaded
-            .as_ref()
-            .map_err(|e| e.to_string())
-            .and_then(|l| crate::render_identity::scene_hash(&l.scene.inputs));
-        for job in group.jobs {
-            if crate::interrupt::requested() {
-                break;
-            }
-            let rendered = match (&loaded, &scene_hash) {
-                (Ok(loaded), Ok(hash)) => {
-                    job_run::render_job(job, loaded, *hash, job_file, options, &mut hashes)
-                }
-                (Err(e), _) => Err(e.to_string()),
-                (_, Err(e)) => Err(e.clone()),
-            };
-            let status = rendered.unwrap_or_else(|message| job_run::failed(job, message, options));
-            let interrupted = status == Outcome::Interrupted;
-            finish(JobOutcome { name: job.name.clone(), status }, &mut outcomes);
-            if interrupted {
-                return outcomes;
-            }
+        if !render_group(&group, job_file, options, &mut hashes, &mut progress) {
+            return progress.outcomes;
         }
     }
-    for job in merges {
-        if crate::interrupt::requested() {
-            break;
-        }
+    for job in merges.iter().take_while(|_| !crate::interrupt::requested()) {
         let status = match record::done(job, &folder(options, job), &mut hashes) {
             Some(_) => Outcome::Skipped,
             None => job_run::merge_job(job, jobs, options, &mut hashes),
         };
-        finish(JobOutcome { name: job.name.clone(), status }, &mut outcomes);
+        progress.finish(job, status);
     }
-    outcomes
+    progress.outcomes
+}
+
+/// The outcomes so far, each reported as it comes.
+struct Progress<'a> {
+    outcomes: Vec<JobOutcome>,
+    total: usize,
+    report: &'a mut dyn FnMut(&JobOutcome, usize, usize),
+}
+
+impl Progress<'_> {
+    fn finish(&mut self, job: &Job, status: Outcome) {
+        let outcome = JobOutcome { name: job.name.clone(), status };
+        (self.report)(&outcome, self.outcomes.len() + 1, self.total);
+        self.outcomes.push(outcome);
+    }
+}
+
+/// Loads a scene once and renders its jobs; false once the batch is asked to stop.
+fn render_group(
+    group: &SceneGroup,
+    job_file: &Path,
+    options: &BatchOptions,
+    hashes: &mut FileHashes,
+    progress: &mut Progress,
+) -> bool {
+    if crate::interrupt::requested() {
+        return false;
+    }
+    let loaded = Scene::load_with_bvh(&group.scene, group.bvh).map_err(|e| e.to_string());
+    let scene_hash = loaded
+        .as_ref()
+        .map_err(Clone::clone)
+        .and_then(|l| crate::render_identity::scene_hash(&l.scene.inputs));
+    for job in &group.jobs {
+        if crate::interrupt::requested() {
+            return false;
+        }
+        let rendered = match (&loaded, &scene_hash) {
+            (Ok(loaded), Ok(hash)) => job_run::render_job(job, loaded, *hash, job_file, options, hashes),
+            (Err(e), _) | (_, Err(e)) => Err(e.clone()),
+        };
+        let status = rendered.unwrap_or_else(|message| job_run::failed(job, message, options));
+        let stopped = status == Outcome::Interrupted;
+        progress.finish(job, status);
+        if stopped {
+            return false;
+        }
+    }
+    true
 }
 
 /// `OUT_DIR/NAME`.

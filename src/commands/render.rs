@@ -163,23 +163,8 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let integrator = Integrator::new(scene, settings);
     let control =
         RenderControl { threads, time_budget: budget, progress_bar: std::io::stderr().is_terminal() };
-    let resumable = &args.resumable;
-    let needs_identity =
-        resumable.checkpoint.is_some() || resumable.resume.is_some() || resumable.partial.is_some();
-    let identity = needs_identity
-        .then(|| RenderIdentity::new(scene, &settings))
-        .transpose()
-        .map_err(anyhow::Error::msg)?;
-    let start = match (resumed, &resumable.resume, &identity) {
-        (Some(file), Some(path), Some(identity)) => {
-            veach::checkpoint::continue_from(file, path, identity, &plan).map_err(anyhow::Error::msg)?
-        }
-        _ => Accumulation::new(plan.start),
-    };
-    let mut writer = match (&resumable.checkpoint, &identity) {
-        (Some(path), Some(identity)) => Some(CheckpointWriter::new(path, identity.clone(), checkpoint_every)),
-        _ => None,
-    };
+    let Resumption { start, mut writer, identity } =
+        resumption(&args.resumable, resumed, scene, &settings, &plan, checkpoint_every)?;
     let after_pass = |a: &Accumulation| writer.as_mut().map_or(Ok(()), |w| w.after_pass(a));
     let accumulation = match render_plan(scene, &integrator, &control, plan, start, after_pass) {
         Err(RenderError::Interrupted(saved)) => return Err(stopped(writer.as_mut(), &saved)),
@@ -187,9 +172,59 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     };
     let result = RenderResult::new(&accumulation, scene.camera.width(), scene.camera.height());
     let stats = RenderStats::new(scene, &integrator, threads, &result);
+    let part = identity.map(|identity| FilmFile { kind: FilmKind::Partial, identity, accumulation });
+    write_outputs(&paths, &result, &stats, part)?;
+    if let Some(writer) = &writer {
+        writer.remove().map_err(anyhow::Error::msg)?;
+    }
+    let shown = paths.exr.as_deref().or(paths.partial.as_deref()).unwrap_or(Path::new("-"));
+    println!("{}", stats.summary(shown));
+    Ok(())
+}
+
+/// Where a render starts (from a checkpoint's sums, or from none), who saves its checkpoints,
+/// and the identity its checkpoints and part carry.
+struct Resumption {
+    start: Accumulation,
+    writer: Option<CheckpointWriter>,
+    identity: Option<RenderIdentity>,
+}
+
+fn resumption(
+    resumable: &ResumableArgs,
+    resumed: Option<FilmFile>,
+    scene: &Scene,
+    settings: &RenderSettings,
+    plan: &SamplePlan,
+    checkpoint_every: Option<Duration>,
+) -> anyhow::Result<Resumption> {
+    let needs_identity = resumable.checkpoint.is_some() || resumed.is_some() || resumable.partial.is_some();
+    let identity = needs_identity
+        .then(|| RenderIdentity::new(scene, settings))
+        .transpose()
+        .map_err(anyhow::Error::msg)?;
+    let start = match (resumed, &resumable.resume, &identity) {
+        (Some(file), Some(path), Some(identity)) => {
+            veach::checkpoint::continue_from(file, path, identity, plan).map_err(anyhow::Error::msg)?
+        }
+        _ => Accumulation::new(plan.start),
+    };
+    let writer = match (&resumable.checkpoint, &identity) {
+        (Some(path), Some(identity)) => Some(CheckpointWriter::new(path, identity.clone(), checkpoint_every)),
+        _ => None,
+    };
+    Ok(Resumption { start, writer, identity })
+}
+
+/// The part (with `--partial`) or the image, and the stats, all at once.
+fn write_outputs(
+    paths: &OutputPaths,
+    result: &RenderResult,
+    stats: &RenderStats,
+    part: Option<FilmFile>,
+) -> anyhow::Result<()> {
     let mut outputs = Outputs::new();
-    if let (Some(path), Some(identity)) = (&paths.partial, identity) {
-        let part = FilmFile { kind: FilmKind::Partial, identity, accumulation };
+    if let (Some(path), Some(part)) = (&paths.partial, part) {
         outputs.write(path, &part.to_bytes()?).with_context(|| write_error(path))?;
     }
     if let Some(exr) = &paths.exr {
@@ -197,16 +232,10 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
             .with_context(|| write_error(exr))?;
     }
     if let Some(path) = &paths.stats {
-        let json = serde_json::to_string_pretty(&stats)?;
+        let json = serde_json::to_string_pretty(stats)?;
         outputs.write(path, json.as_bytes()).with_context(|| write_error(path))?;
     }
-    outputs.commit().context("cannot move the outputs into place")?;
-    if let Some(writer) = &writer {
-        writer.remove().map_err(anyhow::Error::msg)?;
-    }
-    let shown = paths.exr.as_deref().or(paths.partial.as_deref()).unwrap_or(Path::new("-"));
-    println!("{}", stats.summary(shown));
-    Ok(())
+    outputs.commit().context("cannot move the outputs into place")
 }
 
 pub fn write_error(path: &Path) -> String {
