@@ -56,8 +56,6 @@ pub struct LightTree {
 pub struct TreeChoice {
     pub emitter: usize,
     pub probability: f32,
-    /// What is left of u after the choice, rescaled to [0, 1).
-    pub remapped: f32,
 }
 
 struct Subtree {
@@ -89,7 +87,7 @@ impl LightTree {
         loop {
             let node = &self.nodes[index];
             if node.leaf {
-                return Some(TreeChoice { emitter: node.link as usize, probability, remapped: u });
+                return Some(TreeChoice { emitter: node.link as usize, probability });
             }
             let first = self.first_probability(index, point, normal)?;
             if u < first {
@@ -136,7 +134,7 @@ impl LightTree {
 }
 
 /// The largest f32 below 1.
-const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
+pub const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
 
 fn build_subtree(lights: &mut [BoundedLight], trail: Trail) -> Subtree {
     if lights.len() < PARALLEL_MIN || trail.depth >= PARALLEL_DEPTH {

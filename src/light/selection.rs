@@ -4,6 +4,7 @@
 
 use glam::{Vec2, Vec3};
 
+use super::light_tree::ONE_BELOW;
 use super::{BoundedLight, Emitter, LightSample, LightTree, SamplingMode};
 use crate::sampling::Discrete;
 
@@ -155,7 +156,7 @@ impl TreeSelector {
             return Some((self.beside[index], self.beside_probability));
         }
         let tree_probability = self.tree_probability();
-        let remapped = ((u - beside_total) / tree_probability).min(1.0 - f32::EPSILON / 2.0);
+        let remapped = ((u - beside_total) / tree_probability).min(ONE_BELOW);
         let choice = self.tree.as_ref()?.sample(receiver.point, receiver.normal, remapped)?;
         Some((choice.emitter, choice.probability * tree_probability))
     }
