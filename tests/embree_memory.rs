@@ -1,8 +1,10 @@
 //! Dropping scenes and devices releases Embree's memory (own process: RSS is per process).
 
 use glam::Vec3;
-use veach::embree::{Device, Ray, SceneBuilder, Sphere};
-use veach::scene::terrain::terrain;
+use veach::embree::{Device, SceneBuilder};
+use veach::math::ray::Ray;
+use veach::math::sphere::Sphere;
+use veach::mesh::generate::terrain::terrain;
 
 fn resident_bytes() -> usize {
     let statm = std::fs::read_to_string("/proc/self/statm").expect("Linux /proc");

@@ -6,9 +6,9 @@ mod chi_square;
 
 use glam::{Vec2, Vec3};
 use std::f64::consts::PI;
+use veach::light::sky::SkyOptions;
 use veach::light::{direction_to_uv, uv_to_direction, EnvironmentLight, EnvironmentMap};
 use veach::sampling::Rng;
-use veach::sky::SkyOptions;
 
 /// Bins over (u, v) at half the texel size of the 64 × 32 test map, so that the chi-square
 /// also sees how samples spread inside a texel.
@@ -114,7 +114,7 @@ fn half_float_rgba_maps_are_read() {
         (value, value, value, f16::ONE)
     });
     Image::from_channels((4, 2), channels).write().to_file(&path).unwrap();
-    let (width, height, texels) = veach::output::read_exr(&path).unwrap();
+    let (width, height, texels) = veach::files::outputs::read_exr(&path).unwrap();
     assert_eq!((width, height), (4, 2));
     assert_eq!(texels[0], Vec3::splat(2.0));
     assert_eq!(texels[7], Vec3::splat(0.5));

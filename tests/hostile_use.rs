@@ -194,8 +194,8 @@ fn metrics_compares_width_and_height_not_just_pixel_counts() {
     let dir = scratch("metrics-shape");
     let (wide, tall) = (dir.join("wide.exr"), dir.join("tall.exr"));
     let pixels: Vec<Vec3> = (0..64).map(|i| Vec3::splat(i as f32)).collect();
-    veach::output::write_exr(&wide, 64, 1, &pixels).unwrap();
-    veach::output::write_exr(&tall, 1, 64, &pixels).unwrap();
+    veach::files::outputs::write_exr(&wide, 64, 1, &pixels).unwrap();
+    veach::files::outputs::write_exr(&tall, 1, 64, &pixels).unwrap();
     let run = veach(&["metrics", wide.to_str().unwrap(), "--reference", tall.to_str().unwrap()]);
     assert!(!run.status.success());
     assert!(stderr(&run).contains("64 x 1 does not match the reference's 1 x 64"), "{}", stderr(&run));
@@ -208,7 +208,7 @@ fn a_non_finite_reference_is_rejected_before_ranking() {
     let reference = dir.join("nan.exr");
     let mut pixels = vec![Vec3::ONE; 64];
     pixels[9] = Vec3::new(f32::NAN, 1.0, 1.0);
-    veach::output::write_exr(&reference, 8, 8, &pixels).unwrap();
+    veach::files::outputs::write_exr(&reference, 8, 8, &pixels).unwrap();
     let report = dir.join("report");
     let args = ["compare", scene.to_str().unwrap(), "-o", report.to_str().unwrap(), "--spp", "1"];
     let run = veach(&[&args[..], &["--reference", reference.to_str().unwrap(), "--runs", "1"]].concat());

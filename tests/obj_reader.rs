@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use veach::scene::mesh::{load_mesh_file, MeshFile};
+use veach::mesh::{load_mesh_file, MeshFile};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("veach-obj-reader-{}-{name}", std::process::id()));

@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use glam::Vec3;
-use veach::scene::mesh::{load_mesh, load_mesh_file, save_mesh, MeshFormat, TriangleMesh};
-use veach::scene::ply_write::PlyFormat;
-use veach::scene::{sphere_mesh::uv_sphere, terrain::terrain};
+use veach::mesh::generate::{sphere_mesh::uv_sphere, terrain::terrain};
+use veach::mesh::ply_write::PlyFormat;
+use veach::mesh::{load_mesh, load_mesh_file, save_mesh, MeshFormat, TriangleMesh};
 
 const FORMATS: [PlyFormat; 3] = [PlyFormat::Ascii, PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian];
 
@@ -265,7 +265,7 @@ fn a_scene_renders_the_same_from_ply_as_from_obj() {
             .status()
             .unwrap();
         assert!(status.success());
-        images.push(veach::output::read_exr(&output).unwrap().2);
+        images.push(veach::files::outputs::read_exr(&output).unwrap().2);
     }
     assert_eq!(images[0], images[1]);
 }

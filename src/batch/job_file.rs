@@ -83,7 +83,7 @@ pub fn read_job_file(path: &Path) -> Result<Vec<Job>, JobFileError> {
     let error =
         |line: Option<usize>, message: String| JobFileError { path: path.to_path_buf(), line, message };
     let bytes =
-        crate::input::read_regular_file(path).map_err(|m| error(None, format!("the job file {m}")))?;
+        crate::files::input::read_regular_file(path).map_err(|m| error(None, format!("the job file {m}")))?;
     let text = String::from_utf8(bytes).map_err(|_| error(None, "the job file is not UTF-8".into()))?;
     let file: JobFileText = toml::from_str(&text)
         .map_err(|e| error(e.span().map(|s| line_of(&text, s.start)), e.message().trim().to_string()))?;

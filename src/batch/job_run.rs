@@ -6,16 +6,16 @@ use std::path::{Path, PathBuf};
 use super::record::{self, FileHashes};
 use super::results_log::{self, ResultLine, Status};
 use super::{folder, BatchOptions, Job, JobKind, Outcome};
-use crate::accumulation::Accumulation;
-use crate::checkpoint::{resume, CheckpointWriter};
-use crate::film_file::{FilmFile, FilmKind};
+use crate::files::outputs::{stage_image, Outputs};
 use crate::integrator::Integrator;
-use crate::output::{stage_image, Outputs};
+use crate::render::accumulation::Accumulation;
 use crate::render::{render_plan, RenderControl, RenderError, RenderResult, SamplePlan};
-use crate::render_identity::RenderIdentity;
 use crate::scene::{LoadedScene, Origin};
+use crate::session::checkpoint::{resume, CheckpointWriter};
+use crate::session::identity::RenderIdentity;
+use crate::session::saved_render::{FilmFile, FilmKind};
+use crate::session::stats::RenderStats;
 use crate::settings::RenderSettings;
-use crate::stats::RenderStats;
 
 const CHECKPOINT_FILE: &str = "checkpoint.vckpt";
 const PART_FILE: &str = "part.vpart";
@@ -171,9 +171,9 @@ fn merge_files(
     let started = std::time::Instant::now();
     let parts = files
         .iter()
-        .map(|path| FilmFile::read(path).map(|file| crate::merge::Part { path: path.clone(), file }))
+        .map(|path| FilmFile::read(path).map(|file| crate::session::merge::Part { path: path.clone(), file }))
         .collect::<Result<Vec<_>, String>>()?;
-    let merged = crate::merge::merge(parts)?;
+    let merged = crate::session::merge::merge(parts)?;
     let dir = folder(options, job);
     let cannot = |path: PathBuf| move |e: std::io::Error| format!("{}: cannot write: {e}", path.display());
     let mut outputs = Outputs::new();

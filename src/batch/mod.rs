@@ -81,7 +81,7 @@ pub fn run(
             return progress.outcomes;
         }
     }
-    for job in merges.iter().take_while(|_| !crate::interrupt::requested()) {
+    for job in merges.iter().take_while(|_| !crate::process::interrupt::requested()) {
         let status = match record::done(job, &folder(options, job), &mut hashes) {
             Some(_) => Outcome::Skipped,
             None => job_run::merge_job(job, jobs, options, &mut hashes),
@@ -114,16 +114,16 @@ fn render_group(
     hashes: &mut FileHashes,
     progress: &mut Progress,
 ) -> bool {
-    if crate::interrupt::requested() {
+    if crate::process::interrupt::requested() {
         return false;
     }
     let loaded = Scene::load_with_bvh(&group.scene, group.bvh).map_err(|e| e.to_string());
     let scene_hash = loaded
         .as_ref()
         .map_err(Clone::clone)
-        .and_then(|l| crate::render_identity::scene_hash(&l.scene.inputs));
+        .and_then(|l| crate::session::identity::scene_hash(&l.scene.inputs));
     for job in &group.jobs {
-        if crate::interrupt::requested() {
+        if crate::process::interrupt::requested() {
             return false;
         }
         let rendered = match (&loaded, &scene_hash) {

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::job_file::Job;
-use crate::content_hash::{hash_bytes, hash_file, hex, ContentHasher};
+use crate::files::content_hash::{hash_bytes, hash_file, hex, ContentHasher};
 
 pub const RECORD_FILE: &str = "job.json";
 
@@ -83,5 +83,5 @@ pub fn done(job: &Job, folder: &Path, hashes: &mut FileHashes) -> Option<JobReco
 pub fn write(record: &JobRecord, folder: &Path) -> std::io::Result<()> {
     use std::io::Write;
     let json = serde_json::to_string_pretty(record)?;
-    crate::output::write_atomically(&folder.join(RECORD_FILE), |out| out.write_all(json.as_bytes()))
+    crate::files::outputs::write_atomically(&folder.join(RECORD_FILE), |out| out.write_all(json.as_bytes()))
 }

@@ -3,7 +3,7 @@
 use glam::{Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
-use crate::color::Rgb;
+use crate::math::color::Rgb;
 use crate::sampling::warp;
 
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,7 @@
 use glam::{Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 
-use crate::color::Rgb;
+use crate::math::color::Rgb;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ggx {

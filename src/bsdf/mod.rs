@@ -11,7 +11,7 @@ pub use ward::Ward;
 
 use glam::{Vec2, Vec3};
 
-use crate::color::Rgb;
+use crate::math::color::Rgb;
 
 /// A sampled incident direction with the BSDF value and density that go with it.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,7 +4,7 @@
 use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, PI, TAU};
 
-use crate::color::{luminance, Rgb};
+use crate::math::color::{luminance, Rgb};
 use crate::sampling::warp;
 
 #[derive(Debug, Clone, PartialEq)]

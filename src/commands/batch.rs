@@ -99,7 +99,7 @@ pub fn batch(args: BatchArgs) -> anyhow::Result<()> {
         count(|s| *s == Outcome::Waiting),
         args.output.display()
     );
-    if veach::interrupt::requested() || outcomes.iter().any(|o| o.status == Outcome::Interrupted) {
+    if veach::process::interrupt::requested() || outcomes.iter().any(|o| o.status == Outcome::Interrupted) {
         bail!("interrupted; the running job's checkpoint is saved, and the same command continues it");
     }
     if failed > 0 {

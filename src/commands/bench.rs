@@ -5,9 +5,10 @@ use std::time::Instant;
 
 use anyhow::Context;
 
-use veach::bench_rays::{self, BenchOptions, BenchReport};
 use veach::integrator::Integrator;
-use veach::scene::{load_mesh, Origin, Scene};
+use veach::measure::ray_throughput::{self, BenchOptions, BenchReport};
+use veach::mesh::load_mesh;
+use veach::scene::{Origin, Scene};
 use veach::settings::RenderSection;
 
 #[derive(clap::Args)]
@@ -38,7 +39,7 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
         anyhow::bail!("--repeats must be between 1 and 1000, not {repeats}");
     }
     let rays = image_side as f64 * image_side as f64;
-    veach::memory::check_fits(rays * bench_rays::BYTES_PER_RAY, "--image-side")
+    veach::process::memory::check_fits(rays * ray_throughput::BYTES_PER_RAY, "--image-side")
         .map_err(anyhow::Error::msg)?;
     let all = super::thread_count(threads)?;
     let mut thread_counts = vec![1];
@@ -52,7 +53,7 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     let loaded = benchmark_mesh(&mesh)?;
     let load_seconds = start.elapsed().as_secs_f64();
-    let report = bench_rays::run(&loaded, &options)
+    let report = ray_throughput::run(&loaded, &options)
         .with_context(|| format!("{}: cannot build the Embree scene", mesh.display()))?;
     print_report(&mesh, load_seconds, &options, &report);
     Ok(())
@@ -61,7 +62,7 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
 /// The renderer's own rays, in its order: one pass of `WAVE_RUN` samples per pixel (as
 /// many as a wave puts side by side) with the scene file's other settings.
 fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::Result<()> {
-    use veach::bench_rays::RayKind;
+    use veach::measure::ray_throughput::RayKind;
     let loaded = Scene::load(path)?;
     let one_pass = RenderSection { spp: Some(veach::render::WAVE_RUN), ..Default::default() };
     let settings = loaded.settings.resolve(&one_pass, &Origin::CommandLine).map_err(anyhow::Error::msg)?;
@@ -69,8 +70,8 @@ fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::
     let rays_per_pixel =
         settings.spp as f64 * (1.0 + settings.light_samples as f64 + settings.bsdf_samples as f64);
     let bytes =
-        camera.width() as f64 * camera.height() as f64 * rays_per_pixel * bench_rays::BYTES_PER_RAY / 3.0;
-    veach::memory::check_fits(bytes, "the render's rays").map_err(anyhow::Error::msg)?;
+        camera.width() as f64 * camera.height() as f64 * rays_per_pixel * ray_throughput::BYTES_PER_RAY / 3.0;
+    veach::process::memory::check_fits(bytes, "the render's rays").map_err(anyhow::Error::msg)?;
     let integrator = Integrator::new(&loaded.scene, settings);
     let mix = veach::render::record_rays(&loaded.scene, &integrator);
     let scene = &loaded.scene;
@@ -81,7 +82,7 @@ fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::
         (RayKind::Shadow, &scene.accel, mix.shadow.as_slice()),
         (RayKind::Secondary, emitters, mix.bsdf.as_slice()),
     ];
-    let throughputs = bench_rays::measure_rays(sets, options);
+    let throughputs = ray_throughput::measure_rays(sets, options);
     println!(
         "scene {}: {} triangles; the rays of one {}-spp pass of its render (primary = camera, secondary = BSDF)",
         path.display(),
@@ -96,10 +97,10 @@ fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::
 const MAX_IMAGE_SIDE: u32 = 4096;
 
 /// The triangles of an OBJ file, or of every mesh of a scene file.
-fn benchmark_mesh(path: &std::path::Path) -> anyhow::Result<veach::scene::TriangleMesh> {
+fn benchmark_mesh(path: &std::path::Path) -> anyhow::Result<veach::mesh::TriangleMesh> {
     if path.extension().is_some_and(|e| e == "toml") {
         let loaded = Scene::load(path)?;
-        return Ok(veach::scene::TriangleMesh::merged(loaded.scene.triangle_meshes()));
+        return Ok(veach::mesh::TriangleMesh::merged(loaded.scene.triangle_meshes()));
     }
     Ok(load_mesh(path)?)
 }
@@ -114,7 +115,7 @@ fn print_report(mesh: &std::path::Path, load_seconds: f64, options: &BenchOption
     print_throughputs(options, &report.throughputs);
 }
 
-fn print_throughputs(options: &BenchOptions, throughputs: &[veach::bench_rays::Throughput]) {
+fn print_throughputs(options: &BenchOptions, throughputs: &[veach::measure::ray_throughput::Throughput]) {
     let columns: Vec<String> = options.thread_counts.iter().map(|t| format!("{t} thr Mrays/s")).collect();
     println!("{:<10} {:<10} {:>9} {:>7} {}", "rays", "form", "count", "hit %", columns.join("  "));
     for row in throughputs {

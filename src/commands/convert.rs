@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
-use veach::scene::mesh::{load_mesh_file, save_mesh, MeshFormat, TriangleMesh};
-use veach::scene::ply_write::PlyFormat;
+use veach::mesh::ply_write::PlyFormat;
+use veach::mesh::{load_mesh_file, save_mesh, MeshFormat, TriangleMesh};
 
 #[derive(clap::Args)]
 pub struct ConvertArgs {
@@ -22,7 +22,8 @@ pub struct ConvertArgs {
 pub fn convert(args: ConvertArgs) -> anyhow::Result<()> {
     let ConvertArgs { mesh, output, ply_format } = args;
     let format = MeshFormat::for_path(&output, ply_format);
-    veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
+    veach::files::outputs::check_writable(&output)
+        .map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
     if same_file(&mesh, &output) {
         anyhow::bail!("{}: is the input too; write the converted mesh elsewhere", output.display());
     }

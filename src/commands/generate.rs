@@ -5,10 +5,11 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::ValueEnum;
 
-use veach::scene::mesh::{save_mesh, MeshFormat};
-use veach::scene::ply_write::PlyFormat;
-use veach::scene::{blob::blob, limits, sphere_mesh::uv_sphere, terrain::terrain};
-use veach::sky::SkyOptions;
+use veach::light::sky::SkyOptions;
+use veach::math::limits;
+use veach::mesh::generate::{blob::blob, sphere_mesh::uv_sphere, terrain::terrain};
+use veach::mesh::ply_write::PlyFormat;
+use veach::mesh::{save_mesh, MeshFormat};
 
 #[derive(clap::Args)]
 pub struct GenMeshArgs {
@@ -72,12 +73,13 @@ pub fn gen_mesh(args: GenMeshArgs) -> anyhow::Result<()> {
     if !(1..=MAX_TRIANGLES).contains(&triangles) {
         anyhow::bail!("--triangles must be between 1 and {MAX_TRIANGLES}, not {triangles}");
     }
-    veach::memory::check_fits(
+    veach::process::memory::check_fits(
         triangles as f64 * BYTES_PER_TRIANGLE,
         &format!("a mesh of {triangles} triangles"),
     )
     .map_err(anyhow::Error::msg)?;
-    veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
+    veach::files::outputs::check_writable(&output)
+        .map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
     let placement = || -> anyhow::Result<(glam::Vec3, f32)> {
         let radius = limits::radius(radius).map_err(|m| anyhow::anyhow!("--{m}"))?;
         Ok((limits::point(center, "--center").map_err(anyhow::Error::msg)?, radius))
@@ -115,12 +117,13 @@ pub fn gen_sky(args: GenSkyArgs) -> anyhow::Result<()> {
         anyhow::bail!("--sun-radiance must be in [0, {:e}], not {sun_radiance}", limits::MAX_RADIANCE);
     }
     let texels = width as f64 * (width / 2) as f64;
-    veach::memory::check_fits(texels * 2.0 * 12.0, &format!("a sky {width} texels wide"))
+    veach::process::memory::check_fits(texels * 2.0 * 12.0, &format!("a sky {width} texels wide"))
         .map_err(anyhow::Error::msg)?;
-    veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
+    veach::files::outputs::check_writable(&output)
+        .map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
     let options = SkyOptions { width, sun_elevation, sun_azimuth, sun_size, sun_radiance };
     let map = options.map();
-    veach::output::write_exr(&output, map.width as u32, map.height as u32, &map.texels)
+    veach::files::outputs::write_exr(&output, map.width as u32, map.height as u32, &map.texels)
         .with_context(|| format!("{}: cannot write", output.display()))?;
     println!("wrote {} ({} x {} texels)", output.display(), map.width, map.height);
     Ok(())

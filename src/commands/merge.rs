@@ -4,9 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
-use veach::film_file::FilmFile;
-use veach::merge::{merge as merge_parts, Part};
-use veach::output::Outputs;
+use veach::files::outputs::Outputs;
+use veach::session::merge::{merge as merge_parts, Part};
+use veach::session::saved_render::FilmFile;
 
 #[derive(clap::Args)]
 pub struct MergeArgs {
@@ -33,7 +33,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let merged = merge_parts(parts).map_err(anyhow::Error::msg)?;
     let mut staged = Outputs::new();
     let exr = exr.context("no EXR output")?;
-    veach::output::stage_image(&mut staged, &merged.film, &exr, png.as_deref())
+    veach::files::outputs::stage_image(&mut staged, &merged.film, &exr, png.as_deref())
         .with_context(|| super::render::write_error(&exr))?;
     staged.commit().context("cannot move the outputs into place")?;
     println!(

@@ -6,16 +6,16 @@ use std::time::Duration;
 
 use anyhow::{bail, Context};
 
-use veach::accumulation::Accumulation;
-use veach::checkpoint::CheckpointWriter;
-use veach::film_file::{FilmFile, FilmKind};
+use veach::files::outputs::{is_special_file, Outputs};
 use veach::integrator::Integrator;
-use veach::output::{is_special_file, Outputs};
+use veach::render::accumulation::Accumulation;
 use veach::render::{render_plan, RenderControl, RenderError, RenderResult, SamplePlan};
-use veach::render_identity::RenderIdentity;
 use veach::scene::{Origin, Scene};
+use veach::session::checkpoint::CheckpointWriter;
+use veach::session::identity::RenderIdentity;
+use veach::session::saved_render::{FilmFile, FilmKind};
+use veach::session::stats::RenderStats;
 use veach::settings::{RenderSection, RenderSettings};
-use veach::stats::RenderStats;
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -109,7 +109,8 @@ impl OutputPaths {
 
 /// The EXR and PNG an output name stands for.
 pub fn image_paths(output: PathBuf) -> anyhow::Result<(Option<PathBuf>, Option<PathBuf>)> {
-    veach::output::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
+    veach::files::outputs::check_writable(&output)
+        .map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
     let extension = output.extension().map(|e| e.to_string_lossy().to_lowercase());
     Ok(match extension.as_deref() {
         _ if is_special_file(&output) => (Some(output), None),
@@ -122,10 +123,11 @@ pub fn image_paths(output: PathBuf) -> anyhow::Result<(Option<PathBuf>, Option<P
 /// Every output can be written, and no file is named for two.
 pub fn check_outputs(all: &[&Path]) -> anyhow::Result<()> {
     for path in all {
-        veach::output::check_writable(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;
+        veach::files::outputs::check_writable(path)
+            .map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;
     }
     for (i, a) in all.iter().enumerate() {
-        if all[i + 1..].iter().any(|b| veach::output::same_file(a, b)) {
+        if all[i + 1..].iter().any(|b| veach::files::outputs::same_file(a, b)) {
             bail!("{}: named for two outputs", a.display());
         }
     }
@@ -138,7 +140,7 @@ pub fn check_against_inputs<'a>(
     inputs: &[PathBuf],
 ) -> anyhow::Result<()> {
     for output in outputs.filter(|o| !is_special_file(o)) {
-        if let Some(input) = inputs.iter().find(|input| veach::output::same_file(output, input)) {
+        if let Some(input) = inputs.iter().find(|input| veach::files::outputs::same_file(output, input)) {
             bail!("{}: is an input of the scene, not an output", input.display());
         }
     }
@@ -152,7 +154,8 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let budget = time_budget(&args)?;
     let checkpoint_every = seconds_flag("--checkpoint-every", args.resumable.checkpoint_every)?;
     let threads = super::thread_count(args.threads)?;
-    let resumed = args.resumable.resume.as_deref().map(veach::checkpoint::read_checkpoint).transpose();
+    let resumed =
+        args.resumable.resume.as_deref().map(veach::session::checkpoint::read_checkpoint).transpose();
     let resumed = resumed.map_err(anyhow::Error::msg)?;
     let loaded = Scene::load_with_bvh(&args.scene, args.settings.bvh)?;
     let scene = &loaded.scene;
@@ -205,7 +208,8 @@ fn resumption(
         .map_err(anyhow::Error::msg)?;
     let start = match (resumed, &resumable.resume, &identity) {
         (Some(file), Some(path), Some(identity)) => {
-            veach::checkpoint::continue_from(file, path, identity, plan).map_err(anyhow::Error::msg)?
+            veach::session::checkpoint::continue_from(file, path, identity, plan)
+                .map_err(anyhow::Error::msg)?
         }
         _ => Accumulation::new(plan.start),
     };
@@ -228,7 +232,7 @@ fn write_outputs(
         outputs.write(path, &part.to_bytes()?).with_context(|| write_error(path))?;
     }
     if let Some(exr) = &paths.exr {
-        veach::output::stage_image(&mut outputs, &result.film, exr, paths.png.as_deref())
+        veach::files::outputs::stage_image(&mut outputs, &result.film, exr, paths.png.as_deref())
             .with_context(|| write_error(exr))?;
     }
     if let Some(path) = &paths.stats {

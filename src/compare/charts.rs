@@ -113,7 +113,7 @@ fn write_both(dir: &Path, name: &str, chart: &Chart) -> Result<(), CompareError>
         area.present().map_err(|e| chart_error(e.to_string()))?;
     }
     let svg_path = dir.join(format!("{name}.svg"));
-    crate::output::write_atomically(&svg_path, |out| std::io::Write::write_all(out, svg.as_bytes()))
+    crate::files::outputs::write_atomically(&svg_path, |out| std::io::Write::write_all(out, svg.as_bytes()))
         .map_err(|e| CompareError::io(&svg_path, e))?;
     let mut pixels = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
     {
@@ -122,7 +122,7 @@ fn write_both(dir: &Path, name: &str, chart: &Chart) -> Result<(), CompareError>
         area.present().map_err(|e| chart_error(e.to_string()))?;
     }
     let png_path = dir.join(format!("{name}.png"));
-    crate::output::write_rgb8_png(&png_path, SIZE.0, SIZE.1, &pixels)
+    crate::files::outputs::write_rgb8_png(&png_path, SIZE.0, SIZE.1, &pixels)
         .map_err(|e| CompareError::io(&png_path, e))
 }
 

@@ -7,9 +7,9 @@ use glam::Vec3;
 use plotters::prelude::*;
 
 use super::{CompareError, Comparison};
-use crate::color::luminance;
-use crate::metrics::RELATIVE_EPSILON;
-use crate::output::{srgb8, write_rgb8_png};
+use crate::files::outputs::{srgb8, write_rgb8_png};
+use crate::math::color::luminance;
+use crate::measure::image_error::RELATIVE_EPSILON;
 
 /// Stops of the error colour map, from no error (black) to 100 % or more (white).
 const ERROR_COLOURS: [[f32; 3]; 5] =

@@ -13,9 +13,9 @@ use std::time::Duration;
 use glam::Vec3;
 use serde::Serialize;
 
-use crate::color::luminance;
 use crate::integrator::Integrator;
-use crate::metrics::{image_error, ImageError};
+use crate::math::color::luminance;
+use crate::measure::image_error::{image_error, ImageError};
 use crate::render::{render, RenderControl};
 use crate::scene::Origin;
 use crate::scene::{LoadedScene, Scene, SceneError};

@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 
 use super::configuration::Configuration;
 use super::CompareError;
+use crate::files::outputs::{read_exr, write_atomically, write_exr};
 use crate::integrator::Integrator;
-use crate::output::{read_exr, write_atomically, write_exr};
 use crate::render::{render, RenderControl};
 use crate::scene::LoadedScene;
 use crate::scene::Origin;

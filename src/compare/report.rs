@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use super::reference::ReferenceInfo;
 use super::{charts, images, Budget, BudgetResult, CompareError, Comparison, ConfigurationResult};
-use crate::output::write_atomically;
+use crate::files::outputs::write_atomically;
 
 #[derive(Serialize)]
 struct Results<'a> {
@@ -31,7 +31,7 @@ pub fn write_report(
         width: comparison.width,
         height: comparison.height,
         reference: &comparison.reference.info,
-        relative_epsilon: crate::metrics::RELATIVE_EPSILON,
+        relative_epsilon: crate::measure::image_error::RELATIVE_EPSILON,
         configurations: &comparison.results,
     };
     let json = serde_json::to_string_pretty(&results).map_err(|e| CompareError::Message(e.to_string()))?;
@@ -93,7 +93,7 @@ fn index_html(comparison: &Comparison, slugs: &[String], charts: &[String]) -> S
         comparison.height,
         escape(&comparison.reference.info.source),
         escape(&reference_settings(&comparison.reference.info)),
-        crate::metrics::RELATIVE_EPSILON
+        crate::measure::image_error::RELATIVE_EPSILON
     );
     html.push_str("<h2>Error and efficiency</h2>\n");
     for chart in charts {

@@ -6,15 +6,9 @@ use glam::{Affine3A, Vec3};
 use super::device::Device;
 use super::error::{EmbreeError, MAX_EMBREE_COORDINATE};
 use super::ray::RAY_MASK;
-use super::shared_buffer::SharedBuffer;
 use super::sys;
-
-/// A sphere primitive: Embree's `RTC_GEOMETRY_TYPE_SPHERE_POINT`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sphere {
-    pub center: Vec3,
-    pub radius: f32,
-}
+use crate::math::sphere::Sphere;
+use crate::mesh::SharedBuffer;
 
 fn within_range(p: Vec3) -> bool {
     p.is_finite() && p.abs().max_element() <= MAX_EMBREE_COORDINATE

@@ -8,17 +8,14 @@ mod geometry;
 mod query;
 mod ray;
 mod scene;
-mod shared_buffer;
 pub(crate) mod sys;
 mod thread;
 
 pub use build::{BuildOptions, BuildQuality};
 pub use device::{Device, MemoryUse};
 pub use error::EmbreeError;
-pub use geometry::Sphere;
 pub use query::Coherence;
-pub use ray::{GeometryId, Hit, Ray, RAY_MASK};
+pub use ray::RAY_MASK;
 pub use scene::{Scene, SceneBuilder};
-pub use shared_buffer::SharedBuffer;
 pub use sys::EMBREE_MAJOR;
 pub use thread::{enable_flush_to_zero, tracing_thread_pool};

@@ -4,9 +4,10 @@
 
 use glam::Vec3;
 
-use super::ray::{hit_from_parts, hit_from_single, raw_ray, raw_ray_hit, Hit, RawHitLane, Ray, RAY_MASK};
+use super::ray::{hit_from_parts, hit_from_single, raw_ray, raw_ray_hit, RawHitLane, RAY_MASK};
 use super::scene::Scene;
 use super::sys;
+use crate::math::ray::{Hit, Ray};
 
 /// Whether a packet's rays start near one another and point alike, as camera rays of
 /// neighbouring pixels do: Embree then traverses the packet together.

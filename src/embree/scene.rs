@@ -7,10 +7,11 @@ use glam::{Affine3A, Vec3};
 use super::build::BuildOptions;
 use super::device::Device;
 use super::error::EmbreeError;
-use super::geometry::{self, GeometryHandle, Sphere};
-use super::ray::GeometryId;
-use super::shared_buffer::SharedBuffer;
+use super::geometry::{self, GeometryHandle};
 use super::sys;
+use crate::math::ray::GeometryId;
+use crate::math::sphere::Sphere;
+use crate::mesh::SharedBuffer;
 
 /// One reference to an Embree scene, released on drop.
 struct SceneHandle {

@@ -4,12 +4,12 @@
 //! Multi-sample: F = Σ_i (1/n_i) Σ_j w_i(X_ij) f(X_ij) / p_i(X_ij).
 //! One-sample:   each sample picks technique i with c_i = n_i / Σ n and adds f / Σ_k c_k p_k.
 
-use super::pilot::PixelWeights;
+use super::adaptive_weights::PixelWeights;
 use super::technique::{RayCounts, ShadingPoint, Technique, TechniqueSample};
 use super::{Heuristic, Method, SampleCounts};
-use crate::color::Rgb;
-use crate::embree::{Hit, Ray};
 use crate::light::LightSampler;
+use crate::math::color::Rgb;
+use crate::math::ray::{Hit, Ray};
 use crate::sampling::Rng;
 use crate::scene::Scene;
 

@@ -1,23 +1,23 @@
 //! The MIS direct-illumination estimator and its weighting heuristics.
 
+mod adaptive_weights;
 mod direct;
 mod heuristic;
-mod pilot;
 mod technique;
 mod wavefront;
 
+pub use adaptive_weights::{PilotStatistics, PixelWeights, Solution};
 pub use direct::Estimator;
 use direct::{first_hit, FirstHit};
 pub use heuristic::Heuristic;
-pub use pilot::{PilotStatistics, PixelWeights, Solution};
 // The names the estimator is chosen by, where users of the integrator look for them.
 pub use crate::settings::{HeuristicName, Method, SampleCounts};
 pub use technique::{PendingBsdf, PendingLight, RayCounts, ShadingPoint, Technique, TechniqueSample};
 pub use wavefront::{RayMix, Wave};
 
-use crate::color::Rgb;
-use crate::embree::Ray;
 use crate::light::{LightSampler, SamplingMode};
+use crate::math::color::Rgb;
+use crate::math::ray::Ray;
 use crate::sampling::Rng;
 use crate::scene::Scene;
 use crate::settings::RenderSettings;

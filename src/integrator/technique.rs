@@ -4,9 +4,9 @@
 use glam::Vec3;
 
 use crate::bsdf::Material;
-use crate::color::Rgb;
-use crate::embree::{Hit, Ray};
 use crate::light::{LightSampler, Receiver};
+use crate::math::color::Rgb;
+use crate::math::ray::{Hit, Ray};
 use crate::sampling::Rng;
 use crate::scene::{Scene, SurfacePoint};
 

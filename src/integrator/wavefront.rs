@@ -6,12 +6,13 @@
 //! adds its contributions in the same order, through the same functions, so the image is
 //! bit-identical to the scalar path's.
 
+use super::adaptive_weights::PixelWeights;
 use super::direct::{first_hit, FirstHit};
-use super::pilot::PixelWeights;
 use super::technique::{BsdfTarget, PendingBsdf, RayCounts, ShadingPoint, TechniqueSample};
 use super::{Integrator, Method};
-use crate::color::Rgb;
-use crate::embree::{Coherence, Hit, Ray};
+use crate::embree::Coherence;
+use crate::math::color::Rgb;
+use crate::math::ray::{Hit, Ray};
 use crate::sampling::Rng;
 use crate::scene::Scene;
 

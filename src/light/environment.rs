@@ -7,7 +7,7 @@ use glam::{Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 
 use super::LightSample;
-use crate::color::{luminance, Rgb};
+use crate::math::color::{luminance, Rgb};
 use crate::sampling::Distribution2D;
 
 /// Radiance per texel, row-major, row 0 at the zenith; piecewise constant over each texel.

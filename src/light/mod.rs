@@ -9,6 +9,7 @@ mod light_split;
 mod light_tree;
 mod point;
 mod selection;
+pub mod sky;
 mod sphere;
 mod triangle;
 
@@ -22,7 +23,7 @@ pub use triangle::{TriangleLight, TriangleSampling};
 
 use glam::{Vec2, Vec3};
 
-use crate::color::Rgb;
+use crate::math::color::Rgb;
 
 /// A direction toward a point on an emitter, as seen from a shading point.
 #[derive(Debug, Clone, Copy, PartialEq)]

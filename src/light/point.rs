@@ -4,7 +4,7 @@ use glam::Vec3;
 use std::f32::consts::PI;
 
 use super::LightSample;
-use crate::color::{luminance, Rgb};
+use crate::math::color::{luminance, Rgb};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointLight {

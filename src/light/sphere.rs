@@ -5,8 +5,8 @@ use std::f32::consts::{PI, TAU};
 
 use super::light_bounds::LightBounds;
 use super::LightSample;
-use crate::color::{luminance, Rgb};
-use crate::frame::Frame;
+use crate::math::color::{luminance, Rgb};
+use crate::math::frame::Frame;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SphereLight {
@@ -76,7 +76,7 @@ impl SphereLight {
 
     /// Bound on the rounding error of a point on the sphere.
     pub fn point_error(&self) -> f32 {
-        crate::scene::offset::gamma(5) * (self.center.abs().max_element() + self.radius)
+        crate::math::float_error::gamma(5) * (self.center.abs().max_element() + self.radius)
     }
 
     pub fn pdf_solid_angle(&self, reference: Vec3) -> f32 {

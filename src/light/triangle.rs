@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 
 use super::light_bounds::LightBounds;
 use super::LightSample;
-use crate::color::{luminance, Rgb};
+use crate::math::color::{luminance, Rgb};
 use crate::sampling::warp;
 
 /// How a triangle light picks its points.
@@ -48,7 +48,7 @@ impl TriangleLight {
             vertices,
             normal: scaled.normalize(),
             area,
-            point_error: crate::scene::offset::gamma(7) * magnitude,
+            point_error: crate::math::float_error::gamma(7) * magnitude,
             radiance,
         })
     }

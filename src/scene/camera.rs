@@ -2,7 +2,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::embree::Ray;
+use crate::math::ray::Ray;
 
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum CameraError {

@@ -31,8 +31,8 @@ impl fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-impl From<super::MeshError> for SceneError {
-    fn from(e: super::MeshError) -> Self {
+impl From<crate::mesh::MeshError> for SceneError {
+    fn from(e: crate::mesh::MeshError) -> Self {
         SceneError { path: e.path, line: e.line, message: e.message }
     }
 }

@@ -13,15 +13,16 @@ use super::file::{
     CameraSection, EnvironmentSection, LightKind, LightSection, MaterialKind, MaterialSection, MeshSection,
     SceneFile, Triple,
 };
-use super::limits::{self, MIN_SCENE_EXTENT};
-use super::mesh::{load_mesh_file, MeshObject};
 use super::{
     Camera, EmitterAccel, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape,
 };
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
-use crate::embree::{BuildOptions, Device, SceneBuilder, Sphere};
+use crate::embree::{BuildOptions, Device, SceneBuilder};
+use crate::files::outputs::read_exr;
 use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
-use crate::output::read_exr;
+use crate::math::limits::{self, MIN_SCENE_EXTENT};
+use crate::math::sphere::Sphere;
+use crate::mesh::{load_mesh_file, MeshObject};
 use crate::settings::Bvh;
 
 mod instances;
@@ -104,7 +105,7 @@ pub fn read_file_settings(path: &Path) -> Result<FileSettings, SceneError> {
 }
 
 fn read_scene_file(path: &Path) -> Result<(String, SceneFile), SceneError> {
-    let bytes = crate::input::read_regular_file(path)
+    let bytes = crate::files::input::read_regular_file(path)
         .map_err(|m| SceneError::new(path, format!("the scene file {m}")))?;
     let text = String::from_utf8(bytes).map_err(|_| SceneError::new(path, "the scene file is not UTF-8"))?;
     let file: SceneFile = toml::from_str(&text).map_err(|e| {

@@ -1,24 +1,11 @@
 //! What is rendered: the scene file, meshes, camera, materials and lights in one Embree scene.
 
-pub mod blob;
 pub mod camera;
 mod error;
 pub mod file;
 mod file_settings;
-pub mod limits;
 mod load;
-pub mod mesh;
-mod mtl;
-mod numbers;
-mod obj;
-mod obj_chunk;
-pub mod offset;
-mod ply;
-mod ply_header;
-pub mod ply_write;
-pub mod sphere_mesh;
 mod surface;
-pub mod terrain;
 mod transform;
 
 use std::path::PathBuf;
@@ -30,12 +17,13 @@ pub use camera::{Camera, CameraError};
 pub use error::{line_of, SceneError};
 pub use file_settings::{FileSettings, Origin};
 pub use load::{read_file_settings, scene_loads};
-pub use mesh::{load_mesh, MeshError, TriangleMesh};
 pub use surface::{EmitterHit, SurfacePoint};
 
 use crate::bsdf::Material;
-use crate::embree::{self, Sphere};
+use crate::embree;
 use crate::light::Emitter;
+use crate::math::sphere::Sphere;
+use crate::mesh::TriangleMesh;
 
 /// A triangle mesh with one material; emissive meshes know their first emitter index.
 #[derive(Debug, Clone)]

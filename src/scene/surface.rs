@@ -2,10 +2,10 @@
 
 use glam::Vec3;
 
-use super::offset::{gamma, offset_origin, sphere_point_error, triangle_point_error};
 use super::{InstanceShape, MeshShape, Scene, Shape, SphereShape};
-use crate::embree::{Hit, Ray};
-use crate::frame::Frame;
+use crate::math::float_error::{gamma, offset_origin, sphere_point_error, triangle_point_error};
+use crate::math::frame::Frame;
+use crate::math::ray::{Hit, Ray};
 
 /// A point on a surface with everything shading needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,9 +86,10 @@ impl Scene {
     }
 
     /// Radiance from the environment seen along `direction` (zero without one).
-    pub fn environment_radiance(&self, direction: Vec3) -> crate::color::Rgb {
-        self.environment
-            .map_or(crate::color::Rgb::ZERO, |env| self.emitters[env].radiance(Vec3::INFINITY, direction))
+    pub fn environment_radiance(&self, direction: Vec3) -> crate::math::color::Rgb {
+        self.environment.map_or(crate::math::color::Rgb::ZERO, |env| {
+            self.emitters[env].radiance(Vec3::INFINITY, direction)
+        })
     }
 }
 

@@ -3,7 +3,7 @@
 use glam::{Affine3A, Mat3A, Mat4, Quat, Vec3, Vec4};
 
 use super::file::{Scale, TransformSection};
-use super::limits::MAX_COORDINATE;
+use crate::math::limits::MAX_COORDINATE;
 
 /// Below this |determinant| a transform flattens its mesh: its normals cannot be transformed.
 const MIN_DETERMINANT: f32 = 1e-12;

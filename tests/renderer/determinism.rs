@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-use veach::output::read_exr;
+use veach::files::outputs::read_exr;
 
 use crate::common::{bundled_scene, scratch};
 
@@ -86,9 +86,9 @@ fn time_budget_renders_whole_passes_and_stats_say_so() {
 fn metrics_command_compares_an_image_with_its_reference() {
     let dir = scratch("metrics");
     let (a, b, small) = (dir.join("a.exr"), dir.join("b.exr"), dir.join("small.exr"));
-    veach::output::write_exr(&a, 2, 1, &[glam::Vec3::splat(1.0), glam::Vec3::ZERO]).unwrap();
-    veach::output::write_exr(&b, 2, 1, &[glam::Vec3::splat(1.5), glam::Vec3::ZERO]).unwrap();
-    veach::output::write_exr(&small, 1, 1, &[glam::Vec3::ONE]).unwrap();
+    veach::files::outputs::write_exr(&a, 2, 1, &[glam::Vec3::splat(1.0), glam::Vec3::ZERO]).unwrap();
+    veach::files::outputs::write_exr(&b, 2, 1, &[glam::Vec3::splat(1.5), glam::Vec3::ZERO]).unwrap();
+    veach::files::outputs::write_exr(&small, 1, 1, &[glam::Vec3::ONE]).unwrap();
     let run = veach(&["metrics", b.to_str().unwrap(), "--reference", a.to_str().unwrap()]);
     assert!(run.status.success(), "{run:?}");
     let line = String::from_utf8_lossy(&run.stdout);

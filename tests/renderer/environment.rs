@@ -2,11 +2,11 @@
 //! hemispheres; and bad maps.
 
 use glam::Vec3;
+use veach::files::outputs::write_exr;
 use veach::light::LightSelection;
-use veach::output::write_exr;
+use veach::mesh::generate::sphere_mesh::uv_sphere;
+use veach::mesh::save_obj;
 use veach::scene::file::RenderSection;
-use veach::scene::mesh::save_obj;
-use veach::scene::sphere_mesh::uv_sphere;
 use veach::scene::Scene;
 
 use crate::common::{assert_within_four_sigma, every_method, pixel, render_with, scratch, write};
@@ -162,7 +162,7 @@ fn gen_sky_puts_a_small_bright_sun_where_asked_over_a_darker_ground() {
         .output()
         .unwrap();
     assert!(run.status.success(), "{run:?}");
-    let (width, height, texels) = veach::output::read_exr(&path).unwrap();
+    let (width, height, texels) = veach::files::outputs::read_exr(&path).unwrap();
     assert_eq!((width, height), (256, 128));
     let brightest = (0..texels.len()).max_by(|&a, &b| texels[a].x.total_cmp(&texels[b].x)).unwrap();
     let uv = glam::Vec2::new((brightest % 256) as f32 + 0.5, (brightest / 256) as f32 + 0.5)

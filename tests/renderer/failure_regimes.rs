@@ -1,8 +1,8 @@
 //! Where one technique fails: BSDF sampling under a tiny light, light sampling under a big
 //! light on a near-specular surface. MIS stays close to the better technique in both.
 
-use veach::color::luminance;
 use veach::integrator::{HeuristicName, Method};
+use veach::math::color::luminance;
 use veach::render::RenderResult;
 use veach::scene::file::RenderSection;
 

@@ -4,9 +4,10 @@
 //! cost about the memory of one.
 
 use glam::{Affine3A, Quat, Vec2, Vec3};
-use veach::scene::mesh::{save_mesh, MeshFormat, TriangleMesh};
-use veach::scene::ply_write::PlyFormat;
-use veach::scene::{sphere_mesh::uv_sphere, terrain::terrain, Scene};
+use veach::mesh::generate::{sphere_mesh::uv_sphere, terrain::terrain};
+use veach::mesh::ply_write::PlyFormat;
+use veach::mesh::{save_mesh, MeshFormat, TriangleMesh};
+use veach::scene::Scene;
 use veach::settings::RenderSection;
 
 use crate::common::{block_estimates, render_loaded, scratch, write};

@@ -37,8 +37,8 @@ fn packet_and_scalar_paths_give_bit_identical_images() {
 #[test]
 fn packet_path_matches_on_a_terrain_in_long_runs() {
     let dir = scratch("packets-terrain");
-    let mesh = veach::scene::terrain::terrain(20_000);
-    veach::scene::mesh::save_obj(&mesh, &dir.join("terrain.obj")).unwrap();
+    let mesh = veach::mesh::generate::terrain::terrain(20_000);
+    veach::mesh::save_obj(&mesh, &dir.join("terrain.obj")).unwrap();
     let scene = write(
         &dir,
         "terrain.toml",

@@ -62,7 +62,7 @@ fn a_render_stopped_and_resumed_three_times_gives_the_uninterrupted_bits() {
         }
         assert_eq!(run.status.code(), Some(130), "{}", stderr(&run));
         assert!(stderr(&run).contains("(continue with --resume)"), "{}", stderr(&run));
-        let saved = veach::film_file::FilmFile::read(Path::new(checkpoint)).unwrap();
+        let saved = veach::session::saved_render::FilmFile::read(Path::new(checkpoint)).unwrap();
         saved_ends.push(saved.accumulation.end);
         stops += 1;
         if args.len() == settings.len() + 4 {
@@ -89,8 +89,8 @@ fn a_checkpoint_of_another_render_is_refused() {
     let run =
         render(&scene, &["--samples", "0..16", "--partial", partial.to_str().unwrap(), "--checkpoint", c]);
     assert!(run.status.success(), "{}", stderr(&run));
-    let mut part = veach::film_file::FilmFile::read(&partial).unwrap();
-    part.kind = veach::film_file::FilmKind::Checkpoint;
+    let mut part = veach::session::saved_render::FilmFile::read(&partial).unwrap();
+    part.kind = veach::session::saved_render::FilmKind::Checkpoint;
     part.write(&checkpoint).unwrap();
 
     let resume = |extra: &[&str]| {
@@ -220,10 +220,13 @@ fn a_damaged_or_cut_part_is_refused_with_one_line() {
         assert_eq!(stderr(&run), expected);
     }
     for length in 0..bytes.len().min(300) {
-        assert!(veach::film_file::FilmFile::from_bytes(&bytes[..length]).is_err(), "cut at {length}");
+        assert!(
+            veach::session::saved_render::FilmFile::from_bytes(&bytes[..length]).is_err(),
+            "cut at {length}"
+        );
     }
     assert_eq!(
-        veach::film_file::FilmFile::from_bytes(&bytes).unwrap().to_bytes().unwrap(),
+        veach::session::saved_render::FilmFile::from_bytes(&bytes).unwrap().to_bytes().unwrap(),
         bytes,
         "a round trip is exact"
     );
@@ -234,12 +237,12 @@ fn a_damaged_or_cut_part_is_refused_with_one_line() {
 /// ordered sum, which changes the last bits of a few sums of squares only.
 #[test]
 fn merged_parts_have_the_sums_of_one_render_to_the_last_bit() {
-    use veach::accumulation::Accumulation;
-    use veach::film_file::{FilmFile, FilmKind};
     use veach::integrator::Integrator;
+    use veach::render::accumulation::Accumulation;
     use veach::render::{render_plan, RenderControl, SamplePlan};
-    use veach::render_identity::RenderIdentity;
     use veach::scene::{Origin, Scene};
+    use veach::session::identity::RenderIdentity;
+    use veach::session::saved_render::{FilmFile, FilmKind};
 
     let dir = scratch("merge-sums");
     let path = bundled_scene("tiny-light", &dir, 24, 16);
@@ -266,10 +269,10 @@ fn merged_parts_have_the_sums_of_one_render_to_the_last_bit() {
             identity: identity.clone(),
             accumulation: accumulation.unwrap(),
         };
-        veach::merge::Part { path: dir.join(format!("{}.vpart", range.start)), file }
+        veach::session::merge::Part { path: dir.join(format!("{}.vpart", range.start)), file }
     });
     assert_eq!(parts[2].file.accumulation.layers.len(), 7, "a part from sample 40 keeps its 7 passes apart");
-    let merged = veach::merge::merge(parts.into_iter().rev().collect()).unwrap();
+    let merged = veach::session::merge::merge(parts.into_iter().rev().collect()).unwrap();
     assert!(merged.film == whole, "the merged sums differ from one render's");
 }
 

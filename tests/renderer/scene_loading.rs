@@ -2,10 +2,10 @@
 
 use glam::Vec3;
 use veach::bsdf::{Diffuse, Ggx, Material, Ward};
-use veach::embree::Ray;
 use veach::integrator::Integrator;
 use veach::integrator::Method;
 use veach::light::Emitter;
+use veach::math::ray::Ray;
 use veach::scene::Origin;
 use veach::scene::Scene;
 use veach::settings::RenderSection;

@@ -69,7 +69,7 @@ pub fn obj_mtl(data: &[u8]) {
     std::fs::write(dir.join("m.mtl"), mtl).expect("writable");
     let path = dir.join("mesh.obj");
     std::fs::write(&path, obj).expect("writable");
-    match veach::scene::mesh::load_mesh_file(&path) {
+    match veach::mesh::load_mesh_file(&path) {
         Ok(file) => {
             assert_meshes_valid(&file);
             if !obj.contains(&b'\\') && !obj.contains(&b'#') {
@@ -80,7 +80,7 @@ pub fn obj_mtl(data: &[u8]) {
     }
 }
 
-fn assert_meshes_valid(file: &veach::scene::mesh::MeshFile) {
+fn assert_meshes_valid(file: &veach::mesh::MeshFile) {
     for model in &file.models {
         let count = model.mesh.positions.len();
         assert!(model.mesh.triangles.iter().flatten().all(|&v| (v as usize) < count));
@@ -91,7 +91,7 @@ fn assert_meshes_valid(file: &veach::scene::mesh::MeshFile) {
 
 /// Where tobj reads the file too, the triangles' corner positions agree (tobj has no line
 /// continuations and reads `#` differently, so those inputs are not compared).
-fn agrees_with_tobj(path: &std::path::Path, file: &veach::scene::mesh::MeshFile) {
+fn agrees_with_tobj(path: &std::path::Path, file: &veach::mesh::MeshFile) {
     let options =
         tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
     let Ok((models, _)) = tobj::load_obj(path, &options) else { return };
@@ -112,7 +112,7 @@ fn agrees_with_tobj(path: &std::path::Path, file: &veach::scene::mesh::MeshFile)
 pub fn ply(data: &[u8]) {
     let path = scratch().join("mesh.ply");
     std::fs::write(&path, data).expect("writable");
-    match veach::scene::mesh::load_mesh_file(&path) {
+    match veach::mesh::load_mesh_file(&path) {
         Ok(file) => assert_meshes_valid(&file),
         Err(error) => assert_one_line(&error),
     }
@@ -122,7 +122,7 @@ pub fn ply(data: &[u8]) {
 pub fn environment_map(data: &[u8]) {
     let path = scratch().join("map.exr");
     std::fs::write(&path, data).expect("writable");
-    let (width, height, texels) = match veach::output::read_exr(&path) {
+    let (width, height, texels) = match veach::files::outputs::read_exr(&path) {
         Ok(image) => image,
         Err(error) => return assert_one_line(&error),
     };
@@ -145,9 +145,9 @@ pub fn environment_map(data: &[u8]) {
 /// A checkpoint or part of a frame: refused in one line, or read to what it writes again; also
 /// the input with its content hash put right, so that the fuzzer reaches the header and pixels.
 pub fn film_file(data: &[u8]) {
-    use veach::film_file::FilmFile;
+    use veach::session::saved_render::FilmFile;
     let body = &data[..data.len().saturating_sub(8)];
-    let rehashed = [body, &veach::content_hash::hash_bytes(body).to_le_bytes()].concat();
+    let rehashed = [body, &veach::files::content_hash::hash_bytes(body).to_le_bytes()].concat();
     for bytes in [data, &rehashed[..]] {
         match FilmFile::from_bytes(bytes) {
             Err(message) => assert_one_line(&message),

@@ -1,0 +1,7 @@
+//! Files in and out: regular inputs only, outputs that appear together or not at all, EXR and
+//! PNG images, content hashes, and progress over long reads.
+
+pub mod content_hash;
+pub mod input;
+pub mod outputs;
+pub mod read_progress;

@@ -1,0 +1,5 @@
+//! Meshes made from parameters: spheres, blobs and terrains for tests and benchmarks.
+
+pub mod blob;
+pub mod sphere_mesh;
+pub mod terrain;

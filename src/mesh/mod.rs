@@ -1,0 +1,21 @@
+//! Triangle meshes: OBJ (with MTL) and PLY reading and writing, and generated meshes.
+
+pub mod generate;
+mod mesh_file;
+mod mtl;
+mod numbers;
+mod obj;
+mod obj_chunk;
+mod ply;
+mod ply_header;
+pub mod ply_write;
+mod read;
+mod shared_buffer;
+mod triangle_mesh;
+mod write;
+
+pub use mesh_file::{MeshError, MeshFile, MeshObject};
+pub use read::{load_mesh, load_mesh_file};
+pub use shared_buffer::SharedBuffer;
+pub use triangle_mesh::TriangleMesh;
+pub use write::{save_mesh, save_obj, MeshFormat};

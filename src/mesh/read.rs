@@ -1,0 +1,23 @@
+//! Reading a mesh file, OBJ or PLY by its extension.
+
+use std::path::Path;
+
+use super::mesh_file::{MeshError, MeshFile};
+use super::triangle_mesh::TriangleMesh;
+
+/// Loads a mesh file by its extension: every object of an OBJ file with its MTL materials, or
+/// a PLY file as one object (polygons fan-triangulated in both).
+pub fn load_mesh_file(path: &Path) -> Result<MeshFile, MeshError> {
+    let is_ply = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ply"));
+    if is_ply {
+        super::ply::read_ply(path)
+    } else {
+        super::obj::read_obj(path)
+    }
+}
+
+/// Loads every object of a mesh file into one mesh, without materials.
+pub fn load_mesh(path: &Path) -> Result<TriangleMesh, MeshError> {
+    let file = load_mesh_file(path)?;
+    Ok(TriangleMesh::merged(file.models.iter().map(|m| &m.mesh)))
+}

@@ -1,0 +1,5 @@
+//! What a run of the process is given: stop requests, memory limits, and the temporaries to
+//! remove if it is ended.
+
+pub mod interrupt;
+pub mod memory;

@@ -1,0 +1,116 @@
+//! The pilot of the optimal and variance-aware heuristics: `pilot_spp` samples per pixel, on
+//! streams of their own and not in the image, whose statistics set each pixel's weights. Any
+//! render of the frame (a part, a resumed one, any thread count) finds the same weights.
+
+use rayon::prelude::*;
+
+use crate::integrator::{Integrator, PilotStatistics, PixelWeights, RayCounts, Solution};
+use crate::render::{camera_sample, CameraSample};
+use crate::scene::Scene;
+
+/// Set in a pilot sample's stream index, above every pixel sample's index (< 2²⁴).
+const PILOT_STREAM: u64 = 1 << 31;
+
+/// What a pilot found, for `--stats`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct PilotReport {
+    pub spp: u32,
+    /// Pixels with a shaded point, whose weights the pilot set.
+    pub pixels: u64,
+    /// Of those, the ones whose system was near-singular and kept balance weights.
+    pub fallback_pixels: u64,
+    pub seconds: f64,
+}
+
+/// Every pixel's weights, row-major.
+#[derive(Debug, Clone)]
+pub struct WeightImage {
+    width: usize,
+    weights: Vec<PixelWeights>,
+}
+
+impl WeightImage {
+    pub fn at(&self, x: u32, y: u32) -> PixelWeights {
+        self.weights[y as usize * self.width + x as usize]
+    }
+}
+
+/// Pixels each side whose pilot statistics a pixel's weights pool (3 × 3 measured best of
+/// radii 0–4 on veach-mis): one pixel's few samples rarely see a technique's rare large values.
+const POOL_RADIUS: i64 = 1;
+
+/// Runs the pilot on the current thread pool; `None` if interrupted.
+pub fn run_pilot(scene: &Scene, integrator: &Integrator) -> Option<(WeightImage, PilotReport, RayCounts)> {
+    let start = std::time::Instant::now();
+    let (width, height) = (scene.camera.width(), scene.camera.height());
+    let rows: Option<Vec<(Vec<PilotStatistics>, RayCounts)>> = (0..height)
+        .into_par_iter()
+        .map(|y| {
+            if crate::process::interrupt::requested() {
+                return None;
+            }
+            let mut rays = RayCounts::default();
+            let row = (0..width).map(|x| pilot_pixel(scene, integrator, x, y, &mut rays)).collect();
+            Some((row, rays))
+        })
+        .collect();
+    let mut rays = RayCounts::default();
+    let mut statistics = Vec::with_capacity(width as usize * height as usize);
+    for (row, row_rays) in rows? {
+        statistics.extend(row);
+        rays.add(&row_rays);
+    }
+    let grid = Grid { width: width as i64, height: height as i64, statistics: &statistics };
+    let solved: Vec<(PixelWeights, Solution)> = (0..statistics.len())
+        .into_par_iter()
+        .map(|index| match statistics[index].is_empty() {
+            true => (PixelWeights::BALANCE, Solution::Unused),
+            false => integrator.pixel_weights(&grid.pooled(index)),
+        })
+        .collect();
+    let mut report = PilotReport { spp: integrator.settings.pilot_spp, ..PilotReport::default() };
+    for (_, solution) in &solved {
+        report.pixels += (*solution != Solution::Unused) as u64;
+        report.fallback_pixels += (*solution == Solution::Fallback) as u64;
+    }
+    report.seconds = start.elapsed().as_secs_f64();
+    let weights = solved.into_iter().map(|(weights, _)| weights).collect();
+    Some((WeightImage { width: width as usize, weights }, report, rays))
+}
+
+/// Every pixel's pilot statistics, row-major.
+struct Grid<'a> {
+    width: i64,
+    height: i64,
+    statistics: &'a [PilotStatistics],
+}
+
+impl Grid<'_> {
+    /// The sum over the pixels within `POOL_RADIUS` of pixel `index`, inside the image.
+    fn pooled(&self, index: usize) -> PilotStatistics {
+        let (x, y) = (index as i64 % self.width, index as i64 / self.width);
+        let mut sum = PilotStatistics::default();
+        for near_y in (y - POOL_RADIUS).max(0)..=(y + POOL_RADIUS).min(self.height - 1) {
+            for near_x in (x - POOL_RADIUS).max(0)..=(x + POOL_RADIUS).min(self.width - 1) {
+                sum += &self.statistics[(near_y * self.width + near_x) as usize];
+            }
+        }
+        sum
+    }
+}
+
+fn pilot_pixel(
+    scene: &Scene,
+    integrator: &Integrator,
+    x: u32,
+    y: u32,
+    rays: &mut RayCounts,
+) -> PilotStatistics {
+    let mut statistics = PilotStatistics::default();
+    for sample in 0..integrator.settings.pilot_spp {
+        let stream = PILOT_STREAM | sample as u64;
+        let CameraSample { ray, mut rng } = camera_sample(scene, integrator.settings.seed, x, y, stream);
+        integrator.pilot_sample(scene, &ray, &mut rng, rays, &mut statistics);
+    }
+    statistics
+}

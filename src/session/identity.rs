@@ -1,0 +1,82 @@
+//! What a render's samples depend on: the scene's files (by content) and the settings. A
+//! checkpoint or a part of a frame carries it, so that it is only ever resumed or merged with
+//! samples of the same render.
+
+use serde::{Deserialize, Serialize};
+
+use crate::files::content_hash::{hash_file, hex, ContentHasher};
+use crate::scene::Scene;
+use crate::settings::RenderSettings;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RenderIdentity {
+    pub scene: String,
+    /// Of every file the scene was made from, in load order.
+    pub scene_hash: String,
+    /// Every setting, as `--stats` writes them.
+    pub settings: serde_json::Map<String, serde_json::Value>,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// The hash of the contents of a scene's files, in load order.
+pub fn scene_hash(inputs: &[std::path::PathBuf]) -> Result<u64, String> {
+    let mut hasher = ContentHasher::new();
+    for input in inputs {
+        let hash = hash_file(input).map_err(|m| format!("{}: {m}", input.display()))?;
+        hasher.update(&hash.to_le_bytes());
+    }
+    Ok(hasher.finish())
+}
+
+/// How many samples a render takes does not change the samples themselves.
+const SAMPLE_COUNT_KEY: &str = "spp";
+
+impl RenderIdentity {
+    pub fn new(scene: &Scene, settings: &RenderSettings) -> Result<Self, String> {
+        Self::with_scene_hash(scene, settings, scene_hash(&scene.inputs)?)
+    }
+
+    /// As `new`, with the hash of the scene's files already known.
+    pub fn with_scene_hash(
+        scene: &Scene,
+        settings: &RenderSettings,
+        scene_hash: u64,
+    ) -> Result<Self, String> {
+        let serde_json::Value::Object(settings) =
+            serde_json::to_value(settings).map_err(|e| e.to_string())?
+        else {
+            return Err("the settings are not a table".into());
+        };
+        Ok(RenderIdentity {
+            scene: scene.path.display().to_string(),
+            scene_hash: hex(scene_hash),
+            settings,
+            width: scene.camera.width(),
+            height: scene.camera.height(),
+        })
+    }
+
+    /// What differs from `other`, as phrases for a message; empty when the samples are the same.
+    pub fn differences(&self, other: &RenderIdentity) -> Vec<String> {
+        let mut differences = Vec::new();
+        if self.scene_hash != other.scene_hash {
+            let (then, now) =
+                (crate::files::input::one_line(&self.scene), crate::files::input::one_line(&other.scene));
+            differences.push(format!("the scene's files differ ({then} then, {now} now)"));
+        }
+        if (self.width, self.height) != (other.width, other.height) {
+            differences.push(format!(
+                "the image is {}x{}, not {}x{}",
+                self.width, self.height, other.width, other.height
+            ));
+        }
+        for (key, value) in &self.settings {
+            let now = other.settings.get(key).unwrap_or(&serde_json::Value::Null);
+            if key != SAMPLE_COUNT_KEY && value != now {
+                differences.push(format!("{} = {value}, not {now}", crate::files::input::one_line(key)));
+            }
+        }
+        differences
+    }
+}
