@@ -41,7 +41,7 @@ enum Command {
 }
 
 fn main() {
-    veach::process::interrupt::install();
+    commands::interrupt::install();
     let result = match Cli::parse().command {
         Command::Render(args) => render::render(args),
         Command::Batch(args) => batch::batch(args),
@@ -55,7 +55,7 @@ fn main() {
     };
     if let Err(error) = result {
         eprintln!("veach: {error:#}");
-        let interrupted = veach::process::interrupt::requested();
-        std::process::exit(if interrupted { veach::process::interrupt::EXIT_CODE } else { 1 });
+        let interrupted = commands::interrupt::requested();
+        std::process::exit(if interrupted { commands::interrupt::EXIT_CODE } else { 1 });
     }
 }

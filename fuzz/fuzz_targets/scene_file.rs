@@ -6,7 +6,7 @@ use libfuzzer_sys::fuzz_target;
 
 // Each target calls one of the harness's entry points.
 #[allow(dead_code)]
-#[path = "../../tests/support/fuzz_harness.rs"]
+#[path = "../../tests/it/support/fuzz_harness.rs"]
 mod harness;
 
 fuzz_target!(|data: &[u8]| {

@@ -3,18 +3,16 @@
 
 use std::path::{Path, PathBuf};
 
+use super::job_error::JobError;
 use super::record::{self, FileHashes};
 use super::results_log::{self, ResultLine, Status};
 use super::{folder, BatchOptions, Job, JobKind, Outcome};
-use crate::files::outputs::{stage_image, Outputs};
-use crate::integrator::Integrator;
-use crate::render::accumulation::Accumulation;
-use crate::render::{render_plan, RenderControl, RenderError, RenderResult, SamplePlan};
+use crate::render::{RenderControl, SamplePlan};
 use crate::scene::{LoadedScene, Origin};
-use crate::session::checkpoint::{resume, CheckpointWriter};
-use crate::session::identity::RenderIdentity;
-use crate::session::saved_render::{FilmFile, FilmKind};
-use crate::session::stats::RenderStats;
+use crate::session::merge::read_parts;
+use crate::session::{
+    CheckpointOptions, CheckpointState, OutputFiles, Session, SessionError, SessionOptions, Start, Stopped,
+};
 use crate::settings::RenderSettings;
 
 const CHECKPOINT_FILE: &str = "checkpoint.vckpt";
@@ -24,7 +22,8 @@ const PREVIEW_FILE: &str = "image.png";
 const STATS_FILE: &str = "stats.json";
 
 /// Records a failed job in `results.jsonl`.
-pub fn failed(job: &Job, message: String, options: &BatchOptions) -> Outcome {
+pub fn failed(job: &Job, error: JobError, options: &BatchOptions) -> Outcome {
+    let message = error.to_string();
     let settings = serde_json::to_value(job.overrides).unwrap_or_default();
     let line = ResultLine {
         name: job.name.clone(),
@@ -49,48 +48,47 @@ pub fn render_job(
     job_file: &Path,
     options: &BatchOptions,
     hashes: &mut FileHashes,
-) -> Result<Outcome, String> {
+) -> Result<Outcome, JobError> {
     let dir = folder(options, job);
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+    std::fs::create_dir_all(&dir).map_err(|source| JobError::CreateDir { path: dir.clone(), source })?;
     let origin = Origin::Job { file: job_file.to_path_buf(), line: job.line, name: job.name.clone() };
     let settings = loaded.settings.resolve(&job.overrides, &origin)?;
-    let plan = plan(job, &settings)?;
-    let scene = &loaded.scene;
-    let integrator = Integrator::new(scene, settings);
-    let identity = RenderIdentity::with_scene_hash(scene, &settings, scene_hash)?;
+    let plan = match job.kind {
+        JobKind::Part { index, of } => SamplePlan::part(&settings, index, of)?,
+        _ => SamplePlan::whole(&settings, false),
+    };
     let checkpoint = dir.join(CHECKPOINT_FILE);
-    let start = match checkpoint.exists() {
-        // A checkpoint of another version of the job is started over.
-        true => resume(&checkpoint, &identity, &plan).unwrap_or_else(|_| Accumulation::new(plan.start)),
-        false => Accumulation::new(plan.start),
+    let session_options = SessionOptions {
+        plan: Some(plan),
+        control: RenderControl {
+            threads: options.threads,
+            cancel: options.cancel.clone(),
+            ..Default::default()
+        },
+        start: Start::ResumeIfThere(checkpoint.clone()),
+        checkpoint: Some(CheckpointOptions { path: checkpoint, every: Some(options.checkpoint_every) }),
+        part: matches!(job.kind, JobKind::Part { .. }),
+        scene_hash: Some(scene_hash),
     };
-    let mut writer = CheckpointWriter::new(&checkpoint, identity.clone(), Some(options.checkpoint_every));
-    let control = RenderControl { threads: options.threads, time_budget: None, progress_bar: false };
-    let accumulation = match render_plan(scene, &integrator, &control, plan, start, |a| writer.after_pass(a))
-    {
-        Err(RenderError::Interrupted(saved)) => return stopped(job, &settings, &mut writer, &saved, options),
-        other => other.map_err(|e| e.to_string())?,
+    let session = Session::new(&loaded.scene, settings, session_options)?;
+    let rendered = match session.run() {
+        Err(SessionError::Stopped(stopped)) => return stopped_job(job, &settings, &stopped, options),
+        other => other?,
     };
-    let result = RenderResult::new(&accumulation, scene.camera.width(), scene.camera.height());
-    let stats = RenderStats::new(scene, &integrator, options.threads, &result);
-    let mut outputs = Outputs::new();
-    let cannot = |path: PathBuf| move |e: std::io::Error| format!("{}: cannot write: {e}", path.display());
-    match job.kind {
-        JobKind::Part { .. } => {
-            let part = FilmFile { kind: FilmKind::Partial, identity, accumulation };
-            let bytes = part.to_bytes().map_err(cannot(dir.join(PART_FILE)))?;
-            outputs.write(&dir.join(PART_FILE), &bytes).map_err(cannot(dir.join(PART_FILE)))?;
-            hashes.forget(&dir.join(PART_FILE));
-        }
-        _ => stage_image(&mut outputs, &result.film, &dir.join(IMAGE_FILE), Some(&dir.join(PREVIEW_FILE)))
-            .map_err(cannot(dir.join(IMAGE_FILE)))?,
-    }
-    let json = serde_json::to_string_pretty(&stats).map_err(|e| e.to_string())?;
-    outputs.write(&dir.join(STATS_FILE), json.as_bytes()).map_err(cannot(dir.join(STATS_FILE)))?;
-    outputs.commit().map_err(cannot(dir.clone()))?;
-    writer.remove()?;
-    let record = record::record(job, &scene.inputs, hashes)?;
-    record::write(&record, &dir).map_err(cannot(dir.join(record::RECORD_FILE)))?;
+    let files = match job.kind {
+        JobKind::Part { .. } => OutputFiles { part: Some(dir.join(PART_FILE)), ..Default::default() },
+        _ => OutputFiles {
+            exr: Some(dir.join(IMAGE_FILE)),
+            png: Some(dir.join(PREVIEW_FILE)),
+            ..Default::default()
+        },
+    };
+    rendered.write(&OutputFiles { stats: Some(dir.join(STATS_FILE)), ..files })?;
+    hashes.forget(&dir.join(PART_FILE));
+    let record = record::record(job, &loaded.scene.inputs, hashes)?;
+    record::write(&record, &dir)
+        .map_err(|source| JobError::Write { path: dir.join(record::RECORD_FILE), source })?;
+    let stats = &rendered.stats;
     let line = ResultLine {
         name: job.name.clone(),
         hash: record.hash,
@@ -104,45 +102,27 @@ pub fn render_job(
     Ok(Outcome::Done(Status::Rendered, stats.seconds))
 }
 
-/// The samples a job takes: all of `spp`, or its part's whole passes of them.
-fn plan(job: &Job, settings: &RenderSettings) -> Result<SamplePlan, String> {
-    let JobKind::Part { index, of } = job.kind else {
-        return Ok(SamplePlan::whole(settings, false));
-    };
-    let per_pass = settings.samples_per_pass;
-    let passes = settings.spp.div_ceil(per_pass) as u64;
-    if passes < of as u64 {
-        return Err(format!(
-            "{} spp in passes of {per_pass} make {passes} passes, too few for {of} parts",
-            settings.spp
-        ));
-    }
-    let pass_at = |part: u32| (part as u64 * passes / of as u64) as u32;
-    let start = pass_at(index) * per_pass;
-    let end = (pass_at(index + 1).saturating_mul(per_pass)).min(settings.spp);
-    Ok(SamplePlan { start, end, per_pass })
-}
-
-/// A stop request during a job: its checkpoint is saved, and the batch ends.
-fn stopped(
+/// A stop request during a job: its checkpoint was saved, and the batch ends.
+fn stopped_job(
     job: &Job,
     settings: &RenderSettings,
-    writer: &mut CheckpointWriter,
-    saved: &Accumulation,
+    stopped: &Stopped,
     options: &BatchOptions,
-) -> Result<Outcome, String> {
-    let saving = writer.write(saved);
+) -> Result<Outcome, JobError> {
     let line = ResultLine {
         name: job.name.clone(),
         hash: String::new(),
         status: Status::Interrupted,
         settings: serde_json::to_value(settings).unwrap_or_default(),
-        seconds: saved.seconds,
+        seconds: stopped.seconds,
         samples_per_second: 0.0,
-        error: Some(format!("stopped after samples {}..{}", saved.start, saved.end)),
+        error: Some(format!("stopped after samples {}..{}", stopped.start, stopped.end)),
     };
     results_log::append(&options.out_dir, &line)?;
-    saving.map(|()| Outcome::Interrupted)
+    match &stopped.checkpoint {
+        CheckpointState::Failed(error) => Err(JobError::Stopped(error.to_string())),
+        _ => Ok(Outcome::Interrupted),
+    }
 }
 
 /// Merges a frame's parts once every one is done; until then it waits.
@@ -159,7 +139,7 @@ pub fn merge_job(job: &Job, jobs: &[Job], options: &BatchOptions, hashes: &mut F
         return Outcome::Waiting;
     }
     let files: Vec<PathBuf> = parts.iter().map(|part| folder(options, part).join(PART_FILE)).collect();
-    merge_files(job, &files, options, hashes).unwrap_or_else(|m| failed(job, m, options))
+    merge_files(job, &files, options, hashes).unwrap_or_else(|error| failed(job, error, options))
 }
 
 fn merge_files(
@@ -167,18 +147,10 @@ fn merge_files(
     files: &[PathBuf],
     options: &BatchOptions,
     hashes: &mut FileHashes,
-) -> Result<Outcome, String> {
+) -> Result<Outcome, JobError> {
     let started = std::time::Instant::now();
-    let parts = files
-        .iter()
-        .map(|path| FilmFile::read(path).map(|file| crate::session::merge::Part { path: path.clone(), file }))
-        .collect::<Result<Vec<_>, String>>()?;
-    let merged = crate::session::merge::merge(parts)?;
+    let merged = crate::session::merge::merge(read_parts(files)?)?;
     let dir = folder(options, job);
-    let cannot = |path: PathBuf| move |e: std::io::Error| format!("{}: cannot write: {e}", path.display());
-    let mut outputs = Outputs::new();
-    stage_image(&mut outputs, &merged.film, &dir.join(IMAGE_FILE), Some(&dir.join(PREVIEW_FILE)))
-        .map_err(cannot(dir.join(IMAGE_FILE)))?;
     let stats = serde_json::json!({
         "scene": merged.identity.scene,
         "parts": files.len(),
@@ -188,11 +160,16 @@ fn merge_files(
         "render_seconds": merged.accumulation_seconds,
         "settings": merged.identity.settings,
     });
-    let json = serde_json::to_string_pretty(&stats).map_err(|e| e.to_string())?;
-    outputs.write(&dir.join(STATS_FILE), json.as_bytes()).map_err(cannot(dir.join(STATS_FILE)))?;
-    outputs.commit().map_err(cannot(dir.clone()))?;
+    let outputs = OutputFiles {
+        exr: Some(dir.join(IMAGE_FILE)),
+        png: Some(dir.join(PREVIEW_FILE)),
+        stats: Some(dir.join(STATS_FILE)),
+        part: None,
+    };
+    merged.write(&outputs, Some(&stats))?;
     let record = record::record(job, files, hashes)?;
-    record::write(&record, &dir).map_err(cannot(dir.join(record::RECORD_FILE)))?;
+    record::write(&record, &dir)
+        .map_err(|source| JobError::Write { path: dir.join(record::RECORD_FILE), source })?;
     let seconds = started.elapsed().as_secs_f64();
     let line = ResultLine {
         name: job.name.clone(),

@@ -2,6 +2,7 @@
 //! jobs already done are skipped, a failed job does not stop the others, and `--shard K/N`
 //! takes one of N disjoint shares of the jobs.
 
+mod job_error;
 mod job_file;
 mod job_run;
 mod record;
@@ -10,12 +11,15 @@ mod slurm;
 
 use std::path::{Path, PathBuf};
 
+pub use job_error::JobError;
 pub use job_file::{read_job_file, Job, JobFileError, JobKind, MAX_PARTS};
 pub use record::{FileHashes, JobRecord, RECORD_FILE};
 pub use results_log::{ResultLine, Status, RESULTS_FILE};
 pub use slurm::{slurm_script, valid_time, SlurmOptions};
 
+use crate::process::cancel::Cancel;
 use crate::scene::Scene;
+use crate::session::identity::scene_hash;
 use crate::settings::Bvh;
 
 /// Share `index` of `count` (0-based, as Slurm numbers array tasks): the jobs whose position
@@ -41,6 +45,8 @@ pub struct BatchOptions {
     pub threads: usize,
     /// How often a job's checkpoint is saved (and always when the batch is stopped).
     pub checkpoint_every: std::time::Duration,
+    /// Asked to stop: the running job saves its checkpoint and the batch ends.
+    pub cancel: Cancel,
 }
 
 /// What became of one job.
@@ -60,41 +66,51 @@ pub enum Outcome {
     Interrupted,
 }
 
+/// What a batch did: each job's outcome, and how many scene files it loaded (each scene is
+/// loaded once for all the jobs that render it with one BVH setting).
+#[derive(Debug, Clone, Default)]
+pub struct BatchReport {
+    pub outcomes: Vec<JobOutcome>,
+    pub scene_loads: usize,
+}
+
 /// Runs this shard's jobs, then every merge whose parts are all done.
 pub fn run(
     jobs: &[Job],
     job_file: &Path,
     options: &BatchOptions,
     report: &mut dyn FnMut(&JobOutcome, usize, usize),
-) -> Vec<JobOutcome> {
+) -> BatchReport {
     let (renders, merges): (Vec<&Job>, Vec<&Job>) =
         jobs.iter().partition(|j| !matches!(j.kind, JobKind::Merge { .. }));
     let mine: Vec<&Job> =
         renders.iter().enumerate().filter(|(i, _)| options.shard.takes(*i)).map(|(_, j)| *j).collect();
-    let mut progress = Progress { outcomes: Vec::new(), total: mine.len() + merges.len(), report };
+    let mut progress =
+        Progress { outcomes: Vec::new(), total: mine.len() + merges.len(), scene_loads: 0, report };
     let mut hashes = FileHashes::default();
     let (done, to_render): (Vec<&Job>, Vec<&Job>) =
         mine.iter().partition(|j| record::done(j, &folder(options, j), &mut hashes).is_some());
     done.iter().for_each(|j| progress.finish(j, Outcome::Skipped));
     for group in by_scene(&to_render) {
         if !render_group(&group, job_file, options, &mut hashes, &mut progress) {
-            return progress.outcomes;
+            return progress.finished();
         }
     }
-    for job in merges.iter().take_while(|_| !crate::process::interrupt::requested()) {
+    for job in merges.iter().take_while(|_| !options.cancel.is_cancelled()) {
         let status = match record::done(job, &folder(options, job), &mut hashes) {
             Some(_) => Outcome::Skipped,
             None => job_run::merge_job(job, jobs, options, &mut hashes),
         };
         progress.finish(job, status);
     }
-    progress.outcomes
+    progress.finished()
 }
 
 /// The outcomes so far, each reported as it comes.
 struct Progress<'a> {
     outcomes: Vec<JobOutcome>,
     total: usize,
+    scene_loads: usize,
     report: &'a mut dyn FnMut(&JobOutcome, usize, usize),
 }
 
@@ -103,6 +119,10 @@ impl Progress<'_> {
         let outcome = JobOutcome { name: job.name.clone(), status };
         (self.report)(&outcome, self.outcomes.len() + 1, self.total);
         self.outcomes.push(outcome);
+    }
+
+    fn finished(self) -> BatchReport {
+        BatchReport { outcomes: self.outcomes, scene_loads: self.scene_loads }
     }
 }
 
@@ -114,23 +134,24 @@ fn render_group(
     hashes: &mut FileHashes,
     progress: &mut Progress,
 ) -> bool {
-    if crate::process::interrupt::requested() {
+    if options.cancel.is_cancelled() {
         return false;
     }
-    let loaded = Scene::load_with_bvh(&group.scene, group.bvh).map_err(|e| e.to_string());
-    let scene_hash = loaded
-        .as_ref()
-        .map_err(Clone::clone)
-        .and_then(|l| crate::session::identity::scene_hash(&l.scene.inputs));
+    // One failure for every job of the group: the scene, or the hash of its files.
+    progress.scene_loads += 1;
+    let prepared = match Scene::load_with_bvh(&group.scene, group.bvh) {
+        Ok(loaded) => scene_hash(&loaded.scene.inputs).map(|hash| (loaded, hash)).map_err(|e| e.to_string()),
+        Err(error) => Err(error.to_string()),
+    };
     for job in &group.jobs {
-        if crate::process::interrupt::requested() {
+        if options.cancel.is_cancelled() {
             return false;
         }
-        let rendered = match (&loaded, &scene_hash) {
-            (Ok(loaded), Ok(hash)) => job_run::render_job(job, loaded, *hash, job_file, options, hashes),
-            (Err(e), _) | (_, Err(e)) => Err(e.clone()),
+        let rendered = match &prepared {
+            Ok((loaded, hash)) => job_run::render_job(job, loaded, *hash, job_file, options, hashes),
+            Err(message) => Err(JobError::SceneUnavailable(message.clone())),
         };
-        let status = rendered.unwrap_or_else(|message| job_run::failed(job, message, options));
+        let status = rendered.unwrap_or_else(|error| job_run::failed(job, error, options));
         let stopped = status == Outcome::Interrupted;
         progress.finish(job, status);
         if stopped {

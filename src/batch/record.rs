@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::job_error::JobError;
 use super::job_file::Job;
 use crate::files::content_hash::{hash_bytes, hash_file, hex, ContentHasher};
 
@@ -32,11 +33,11 @@ pub struct FileHashes {
 }
 
 impl FileHashes {
-    pub fn hash(&mut self, path: &Path) -> Result<u64, String> {
+    pub fn hash(&mut self, path: &Path) -> Result<u64, JobError> {
         if let Some(&hash) = self.known.get(path) {
             return Ok(hash);
         }
-        let hash = hash_file(path).map_err(|m| format!("{}: {m}", path.display()))?;
+        let hash = hash_file(path).map_err(|source| JobError::Input { path: path.to_path_buf(), source })?;
         self.known.insert(path.to_path_buf(), hash);
         Ok(hash)
     }
@@ -59,7 +60,7 @@ fn definition_hash(job: &Job) -> u64 {
 }
 
 /// The job's record for these inputs, its hash computed from their contents.
-pub fn record(job: &Job, inputs: &[PathBuf], hashes: &mut FileHashes) -> Result<JobRecord, String> {
+pub fn record(job: &Job, inputs: &[PathBuf], hashes: &mut FileHashes) -> Result<JobRecord, JobError> {
     let mut hasher = ContentHasher::new();
     hasher.update(&definition_hash(job).to_le_bytes());
     let mut records = Vec::new();

@@ -2,7 +2,7 @@
 //! write, so that shards sharing the folder add whole lines.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
@@ -30,10 +30,18 @@ pub struct ResultLine {
     pub error: Option<String>,
 }
 
-pub fn append(out_dir: &Path, line: &ResultLine) -> Result<(), String> {
+/// `results.jsonl` could not be appended to.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: cannot append: {source}", path.display())]
+pub struct LogError {
+    pub path: PathBuf,
+    pub source: std::io::Error,
+}
+
+pub fn append(out_dir: &Path, line: &ResultLine) -> Result<(), LogError> {
     let path = out_dir.join(RESULTS_FILE);
-    let cannot = |e: std::io::Error| format!("{}: cannot append: {e}", path.display());
-    let mut text = serde_json::to_string(line).map_err(|e| e.to_string())?;
+    let cannot = |source: std::io::Error| LogError { path: path.clone(), source };
+    let mut text = serde_json::to_string(line).map_err(|e| cannot(e.into()))?;
     text.push('\n');
     let mut file = std::fs::OpenOptions::new().create(true).append(true).open(&path).map_err(cannot)?;
     file.lock().map_err(cannot)?;

@@ -75,6 +75,7 @@ pub fn batch(args: BatchArgs) -> anyhow::Result<()> {
         shard: args.shard.unwrap_or(Shard::WHOLE),
         threads: super::thread_count(args.threads)?,
         checkpoint_every: Duration::from_secs_f64(every),
+        cancel: super::interrupt::token(),
     };
     let bar = progress_bar(jobs.len());
     let mut report = |outcome: &JobOutcome, done: usize, total: usize| {
@@ -86,20 +87,22 @@ pub fn batch(args: BatchArgs) -> anyhow::Result<()> {
             false => bar.println(line),
         }
     };
-    let outcomes = run(&jobs, &args.jobs, &options, &mut report);
+    let report = run(&jobs, &args.jobs, &options, &mut report);
+    let outcomes = &report.outcomes;
     bar.finish_and_clear();
     let count = |wanted: fn(&Outcome) -> bool| outcomes.iter().filter(|o| wanted(&o.status)).count();
     let failed = count(|s| matches!(s, Outcome::Failed(_)));
     println!(
-        "batch: {} jobs: {} rendered, {} merged, {} skipped (done), {} waiting for parts, {failed} failed -> {}",
+        "batch: {} jobs: {} rendered, {} merged, {} skipped (done), {} waiting for parts, {failed} failed; {} scene loads -> {}",
         outcomes.len(),
         count(|s| matches!(s, Outcome::Done(Status::Rendered, _))),
         count(|s| matches!(s, Outcome::Done(Status::Merged, _))),
         count(|s| *s == Outcome::Skipped),
         count(|s| *s == Outcome::Waiting),
+        report.scene_loads,
         args.output.display()
     );
-    if veach::process::interrupt::requested() || outcomes.iter().any(|o| o.status == Outcome::Interrupted) {
+    if super::interrupt::requested() || outcomes.iter().any(|o| o.status == Outcome::Interrupted) {
         bail!("interrupted; the running job's checkpoint is saved, and the same command continues it");
     }
     if failed > 0 {

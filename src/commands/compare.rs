@@ -77,7 +77,8 @@ fn run(
     output: &std::path::Path,
 ) -> anyhow::Result<()> {
     use veach::compare::{self, Configuration};
-    let comparison = compare::compare(scene, options, output)?;
+    let loaded = veach::scene::Scene::load(scene)?;
+    let comparison = compare::compare(&loaded, options, output)?;
     let slugs: Vec<String> = options.configurations.iter().map(Configuration::slug).collect();
     compare::report::write_report(&comparison, output, &slugs)?;
     for result in &comparison.results {

@@ -30,7 +30,8 @@ pub fn convert(args: ConvertArgs) -> anyhow::Result<()> {
     let file = load_mesh_file(&mesh)?;
     let objects = file.models.len();
     let merged = TriangleMesh::merged(file.models.iter().map(|m| &m.mesh));
-    save_mesh(&merged, &output, format).with_context(|| format!("{}: cannot write", output.display()))?;
+    save_mesh(&merged, &output, format, &super::interrupt::token())
+        .with_context(|| format!("{}: cannot write", output.display()))?;
     let dropped = if objects > 1 || !file.materials.is_empty() {
         format!("; {objects} objects merged into one, their materials not kept")
     } else {

@@ -89,7 +89,8 @@ pub fn gen_mesh(args: GenMeshArgs) -> anyhow::Result<()> {
         MeshKind::Sphere => placement().map(|(center, radius)| uv_sphere(center, radius, triangles))?,
         MeshKind::Blob => placement().map(|(center, radius)| blob(center, radius, triangles))?,
     };
-    save_mesh(&mesh, &output, format).with_context(|| format!("{}: cannot write", output.display()))?;
+    save_mesh(&mesh, &output, format, &super::interrupt::token())
+        .with_context(|| format!("{}: cannot write", output.display()))?;
     println!(
         "wrote {} ({} triangles, {} vertices)",
         output.display(),
@@ -123,7 +124,7 @@ pub fn gen_sky(args: GenSkyArgs) -> anyhow::Result<()> {
         .map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
     let options = SkyOptions { width, sun_elevation, sun_azimuth, sun_size, sun_radiance };
     let map = options.map();
-    veach::files::outputs::write_exr(&output, map.width as u32, map.height as u32, &map.texels)
+    veach::files::image_file::write_exr(&output, map.width as u32, map.height as u32, &map.texels)
         .with_context(|| format!("{}: cannot write", output.display()))?;
     println!("wrote {} ({} x {} texels)", output.display(), map.width, map.height);
     Ok(())

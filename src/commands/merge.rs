@@ -2,11 +2,8 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
-
-use veach::files::outputs::Outputs;
-use veach::session::merge::{merge as merge_parts, Part};
-use veach::session::saved_render::FilmFile;
+use veach::session::merge::{merge as merge_parts, read_parts};
+use veach::session::OutputFiles;
 
 #[derive(clap::Args)]
 pub struct MergeArgs {
@@ -20,22 +17,13 @@ pub struct MergeArgs {
 
 pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let (exr, png) = super::render::image_paths(args.output.clone())?;
-    let outputs: Vec<&std::path::Path> = exr.iter().chain(&png).map(PathBuf::as_path).collect();
-    super::render::check_outputs(&outputs)?;
-    super::render::check_against_inputs(outputs.iter().copied(), &args.parts)?;
-    let parts = args
-        .parts
-        .iter()
-        .map(|path| FilmFile::read(path).map(|file| Part { path: path.clone(), file }))
-        .collect::<Result<Vec<_>, String>>()
-        .map_err(anyhow::Error::msg)?;
+    let files = OutputFiles { exr, png, ..Default::default() };
+    super::render::check_outputs(&files.all().collect::<Vec<_>>())?;
+    super::render::check_against_inputs(files.all(), &args.parts)?;
+    let parts = read_parts(&args.parts)?;
     let count = parts.len();
-    let merged = merge_parts(parts).map_err(anyhow::Error::msg)?;
-    let mut staged = Outputs::new();
-    let exr = exr.context("no EXR output")?;
-    veach::files::outputs::stage_image(&mut staged, &merged.film, &exr, png.as_deref())
-        .with_context(|| super::render::write_error(&exr))?;
-    staged.commit().context("cannot move the outputs into place")?;
+    let merged = merge_parts(parts)?;
+    merged.write(&files, None)?;
     println!(
         "{}: {count} parts, samples 0..{} of {}x{}, {:.2} s of rendering -> {}",
         merged.identity.scene,
@@ -43,7 +31,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
         merged.identity.width,
         merged.identity.height,
         merged.accumulation_seconds,
-        exr.display()
+        files.exr.as_deref().unwrap_or(std::path::Path::new("-")).display()
     );
     Ok(())
 }

@@ -12,7 +12,7 @@ pub struct MetricsArgs {
 pub fn metrics(args: MetricsArgs) -> anyhow::Result<()> {
     let MetricsArgs { image, reference } = args;
     let read = |path: &PathBuf| {
-        veach::files::outputs::read_exr(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))
+        veach::files::image_file::read_exr(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))
     };
     let (width, height, pixels) = read(&image)?;
     let (ref_width, ref_height, ref_pixels) = read(&reference)?;

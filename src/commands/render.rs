@@ -4,18 +4,14 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use anyhow::{bail, Context};
+use anyhow::bail;
 
-use veach::files::outputs::{is_special_file, Outputs};
-use veach::integrator::Integrator;
-use veach::render::accumulation::Accumulation;
-use veach::render::{render_plan, RenderControl, RenderError, RenderResult, SamplePlan};
+use veach::files::outputs::is_special_file;
+use veach::render::{RenderControl, SamplePlan};
 use veach::scene::{Origin, Scene};
-use veach::session::checkpoint::CheckpointWriter;
-use veach::session::identity::RenderIdentity;
-use veach::session::saved_render::{FilmFile, FilmKind};
-use veach::session::stats::RenderStats;
-use veach::settings::{RenderSection, RenderSettings};
+use veach::session::checkpoint::read_checkpoint;
+use veach::session::{CheckpointOptions, OutputFiles, Session, SessionOptions, Start};
+use veach::settings::RenderSection;
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -72,12 +68,9 @@ fn parse_sample_range(text: &str) -> Result<std::ops::Range<u32>, String> {
     Ok(start..end)
 }
 
-/// The files a render writes.
+/// The files a render writes, and the checkpoint it may save.
 struct OutputPaths {
-    exr: Option<PathBuf>,
-    png: Option<PathBuf>,
-    partial: Option<PathBuf>,
-    stats: Option<PathBuf>,
+    files: OutputFiles,
     checkpoint: Option<PathBuf>,
 }
 
@@ -88,22 +81,14 @@ impl OutputPaths {
             Some(_) => (None, None),
             None => image_paths(args.output.clone().unwrap_or_else(|| args.scene.with_extension("exr")))?,
         };
-        let paths = OutputPaths {
-            exr,
-            png,
-            partial: resumable.partial.clone(),
-            stats: args.stats.clone(),
-            checkpoint: resumable.checkpoint.clone(),
-        };
+        let files = OutputFiles { exr, png, part: resumable.partial.clone(), stats: args.stats.clone() };
+        let paths = OutputPaths { files, checkpoint: resumable.checkpoint.clone() };
         check_outputs(&paths.all().collect::<Vec<_>>())?;
         Ok(paths)
     }
 
     fn all(&self) -> impl Iterator<Item = &Path> {
-        [&self.exr, &self.png, &self.partial, &self.stats, &self.checkpoint]
-            .into_iter()
-            .flatten()
-            .map(PathBuf::as_path)
+        self.files.all().chain(self.checkpoint.as_deref())
     }
 }
 
@@ -154,115 +139,39 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let budget = time_budget(&args)?;
     let checkpoint_every = seconds_flag("--checkpoint-every", args.resumable.checkpoint_every)?;
     let threads = super::thread_count(args.threads)?;
-    let resumed =
-        args.resumable.resume.as_deref().map(veach::session::checkpoint::read_checkpoint).transpose();
-    let resumed = resumed.map_err(anyhow::Error::msg)?;
+    // A bad checkpoint fails before the scene is loaded.
+    let resumed = args.resumable.resume.as_deref().map(read_checkpoint).transpose()?;
     let loaded = Scene::load_with_bvh(&args.scene, args.settings.bvh)?;
     let scene = &loaded.scene;
     check_against_inputs(paths.all(), &scene.inputs)?;
-    let settings =
-        loaded.settings.resolve(&args.settings, &Origin::CommandLine).map_err(anyhow::Error::msg)?;
-    let plan = sample_plan(&settings, args.resumable.samples.clone(), budget)?;
-    let integrator = Integrator::new(scene, settings);
-    let control =
-        RenderControl { threads, time_budget: budget, progress_bar: std::io::stderr().is_terminal() };
-    let Resumption { start, mut writer, identity } =
-        resumption(&args.resumable, resumed, scene, &settings, &plan, checkpoint_every)?;
-    let after_pass = |a: &Accumulation| writer.as_mut().map_or(Ok(()), |w| w.after_pass(a));
-    let accumulation = match render_plan(scene, &integrator, &control, plan, start, after_pass) {
-        Err(RenderError::Interrupted(saved)) => return Err(stopped(writer.as_mut(), &saved)),
-        other => other?,
+    let settings = loaded.settings.resolve(&args.settings, &Origin::CommandLine)?;
+    let plan = match args.resumable.samples.clone() {
+        Some(range) => SamplePlan::samples(&settings, range)?,
+        None => SamplePlan::whole(&settings, budget.is_some()),
     };
-    let result = RenderResult::new(&accumulation, scene.camera.width(), scene.camera.height());
-    let stats = RenderStats::new(scene, &integrator, threads, &result);
-    let part = identity.map(|identity| FilmFile { kind: FilmKind::Partial, identity, accumulation });
-    write_outputs(&paths, &result, &stats, part)?;
-    if let Some(writer) = &writer {
-        writer.remove().map_err(anyhow::Error::msg)?;
-    }
-    let shown = paths.exr.as_deref().or(paths.partial.as_deref()).unwrap_or(Path::new("-"));
-    println!("{}", stats.summary(shown));
+    let start = match (resumed, &args.resumable.resume) {
+        (Some(saved), Some(path)) => Start::Resume { path: path.clone(), saved },
+        _ => Start::Fresh,
+    };
+    let options = SessionOptions {
+        plan: Some(plan),
+        control: RenderControl {
+            threads,
+            time_budget: budget,
+            progress_bar: std::io::stderr().is_terminal(),
+            cancel: super::interrupt::token(),
+        },
+        start,
+        checkpoint: paths.checkpoint.clone().map(|path| CheckpointOptions { path, every: checkpoint_every }),
+        part: paths.files.part.is_some(),
+        scene_hash: None,
+    };
+    let rendered = Session::new(scene, settings, options)?.run()?;
+    rendered.write(&paths.files)?;
+    let files = &paths.files;
+    let shown = files.exr.as_deref().or(files.part.as_deref()).unwrap_or(Path::new("-"));
+    println!("{}", rendered.stats.summary(shown));
     Ok(())
-}
-
-/// Where a render starts (from a checkpoint's sums, or from none), who saves its checkpoints,
-/// and the identity its checkpoints and part carry.
-struct Resumption {
-    start: Accumulation,
-    writer: Option<CheckpointWriter>,
-    identity: Option<RenderIdentity>,
-}
-
-fn resumption(
-    resumable: &ResumableArgs,
-    resumed: Option<FilmFile>,
-    scene: &Scene,
-    settings: &RenderSettings,
-    plan: &SamplePlan,
-    checkpoint_every: Option<Duration>,
-) -> anyhow::Result<Resumption> {
-    let needs_identity = resumable.checkpoint.is_some() || resumed.is_some() || resumable.partial.is_some();
-    let identity = needs_identity
-        .then(|| RenderIdentity::new(scene, settings))
-        .transpose()
-        .map_err(anyhow::Error::msg)?;
-    let start = match (resumed, &resumable.resume, &identity) {
-        (Some(file), Some(path), Some(identity)) => {
-            veach::session::checkpoint::continue_from(file, path, identity, plan)
-                .map_err(anyhow::Error::msg)?
-        }
-        _ => Accumulation::new(plan.start),
-    };
-    let writer = match (&resumable.checkpoint, &identity) {
-        (Some(path), Some(identity)) => Some(CheckpointWriter::new(path, identity.clone(), checkpoint_every)),
-        _ => None,
-    };
-    Ok(Resumption { start, writer, identity })
-}
-
-/// The part (with `--partial`) or the image, and the stats, all at once.
-fn write_outputs(
-    paths: &OutputPaths,
-    result: &RenderResult,
-    stats: &RenderStats,
-    part: Option<FilmFile>,
-) -> anyhow::Result<()> {
-    let mut outputs = Outputs::new();
-    if let (Some(path), Some(part)) = (&paths.partial, part) {
-        outputs.write(path, &part.to_bytes()?).with_context(|| write_error(path))?;
-    }
-    if let Some(exr) = &paths.exr {
-        veach::files::outputs::stage_image(&mut outputs, &result.film, exr, paths.png.as_deref())
-            .with_context(|| write_error(exr))?;
-    }
-    if let Some(path) = &paths.stats {
-        let json = serde_json::to_string_pretty(stats)?;
-        outputs.write(path, json.as_bytes()).with_context(|| write_error(path))?;
-    }
-    outputs.commit().context("cannot move the outputs into place")
-}
-
-pub fn write_error(path: &Path) -> String {
-    format!("{}: cannot write", path.display())
-}
-
-/// A stop request: the passes finished so far go to the checkpoint, if there is one.
-fn stopped(writer: Option<&mut CheckpointWriter>, saved: &Accumulation) -> anyhow::Error {
-    let Some(writer) = writer else {
-        return anyhow::anyhow!("interrupted");
-    };
-    match writer.write(saved) {
-        Ok(()) if saved.passes == 0 => {
-            anyhow::anyhow!("interrupted before the first pass ended; no checkpoint written")
-        }
-        Ok(()) => anyhow::anyhow!(
-            "interrupted; samples {}..{} saved in {} (continue with --resume)",
-            saved.start,
-            saved.end,
-            writer.path.display()
-        ),
-        Err(message) => anyhow::anyhow!("interrupted; {message}"),
-    }
 }
 
 fn time_budget(args: &RenderArgs) -> anyhow::Result<Option<Duration>> {
@@ -293,23 +202,4 @@ fn seconds_flag(flag: &str, seconds: Option<f64>) -> anyhow::Result<Option<Durat
         }
         other => Ok(other.map(Duration::from_secs_f64)),
     }
-}
-
-/// The samples to take: `--samples`, or all of `spp`; passes of `samples_per_pass`.
-fn sample_plan(
-    settings: &RenderSettings,
-    samples: Option<std::ops::Range<u32>>,
-    budget: Option<Duration>,
-) -> anyhow::Result<SamplePlan> {
-    let Some(range) = samples else {
-        return Ok(SamplePlan::whole(settings, budget.is_some()));
-    };
-    let per_pass = settings.samples_per_pass;
-    if range.start % per_pass != 0 {
-        bail!("--samples {}..{}: A must be a multiple of samples_per_pass ({per_pass}), so that the parts merge exactly", range.start, range.end);
-    }
-    if range.end > veach::settings::MAX_SPP {
-        bail!("--samples {}..{}: B must be at most {}", range.start, range.end, veach::settings::MAX_SPP);
-    }
-    Ok(SamplePlan { start: range.start, end: range.end, per_pass })
 }

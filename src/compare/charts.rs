@@ -122,7 +122,7 @@ fn write_both(dir: &Path, name: &str, chart: &Chart) -> Result<(), CompareError>
         area.present().map_err(|e| chart_error(e.to_string()))?;
     }
     let png_path = dir.join(format!("{name}.png"));
-    crate::files::outputs::write_rgb8_png(&png_path, SIZE.0, SIZE.1, &pixels)
+    crate::files::image_file::write_rgb8_png(&png_path, SIZE.0, SIZE.1, &pixels)
         .map_err(|e| CompareError::io(&png_path, e))
 }
 

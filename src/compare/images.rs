@@ -7,7 +7,7 @@ use glam::Vec3;
 use plotters::prelude::*;
 
 use super::{CompareError, Comparison};
-use crate::files::outputs::{srgb8, write_rgb8_png};
+use crate::files::image_file::{srgb8, write_rgb8_png};
 use crate::math::color::luminance;
 use crate::measure::image_error::RELATIVE_EPSILON;
 

@@ -7,18 +7,18 @@ mod images;
 pub mod reference;
 pub mod report;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use glam::Vec3;
 use serde::Serialize;
 
-use crate::integrator::Integrator;
 use crate::math::color::luminance;
 use crate::measure::image_error::{image_error, ImageError};
-use crate::render::{render, RenderControl};
-use crate::scene::Origin;
-use crate::scene::{LoadedScene, Scene, SceneError};
+use crate::render::{RenderControl, RenderResult};
+use crate::scene::{LoadedScene, Origin, Scene, SceneError, SettingsError};
+use crate::session::identity::IdentityError;
+use crate::session::{Session, SessionError, SessionOptions};
 use crate::settings::RenderSettings;
 pub use configuration::Configuration;
 pub use reference::{Reference, ReferenceSource};
@@ -27,14 +27,33 @@ pub use reference::{Reference, ReferenceSource};
 pub enum CompareError {
     #[error(transparent)]
     Scene(#[from] SceneError),
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
+    #[error(transparent)]
+    Session(#[from] SessionError),
+    #[error(transparent)]
+    Identity(#[from] IdentityError),
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, source: std::io::Error },
+    /// The reference does not fit the scene, or a chart or sheet cannot be drawn.
     #[error("{0}")]
     Message(String),
 }
 
 impl CompareError {
-    pub fn io(path: &Path, error: std::io::Error) -> Self {
-        CompareError::Message(format!("{}: {error}", path.display()))
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        CompareError::Io { path: path.to_path_buf(), source }
     }
+}
+
+/// One render of the scene with `settings`: the session's single flow, no checkpoints.
+fn render(
+    scene: &Scene,
+    settings: RenderSettings,
+    control: RenderControl,
+) -> Result<RenderResult, CompareError> {
+    let options = SessionOptions { control, ..Default::default() };
+    Ok(Session::new(scene, settings, options)?.run()?.result)
 }
 
 /// How much one run may spend: wall time (rendering 1-spp passes until it is spent) or samples.
@@ -119,27 +138,26 @@ pub struct Comparison {
     pub results: Vec<ConfigurationResult>,
 }
 
-/// Runs every configuration at every budget `runs` times; `report_dir` holds the reference
-/// cache. The scene is loaded (and its Embree scene built) once for all of them, and every
-/// configuration's settings are checked before anything is rendered.
+/// Runs every configuration at every budget `runs` times on one loaded scene (one Embree
+/// build for all of them); `report_dir` holds the reference cache. Every configuration's
+/// settings are checked before anything is rendered.
 pub fn compare(
-    scene_path: &Path,
+    loaded: &LoadedScene,
     options: &CompareOptions,
     report_dir: &Path,
 ) -> Result<Comparison, CompareError> {
-    let loaded = Scene::load(scene_path)?;
     for configuration in &options.configurations {
         for &budget in &options.budgets {
-            run_settings(&loaded, configuration, budget, 0)?;
+            run_settings(loaded, configuration, budget, 0)?;
         }
     }
-    let reference = reference::obtain(&loaded, &options.reference, report_dir, options.threads)?;
+    let reference = reference::obtain(loaded, &options.reference, report_dir, options.threads)?;
     let mut results = Vec::new();
     for configuration in &options.configurations {
-        results.push(compare_one(&loaded, configuration, options, &reference)?);
+        results.push(compare_one(loaded, configuration, options, &reference)?);
     }
     Ok(Comparison {
-        scene: scene_path.display().to_string(),
+        scene: loaded.scene.path.display().to_string(),
         width: reference.info.width,
         height: reference.info.height,
         reference,
@@ -190,7 +208,7 @@ fn run_settings(
         Budget::Spp(spp) => spp,
     });
     let origin = Origin::Configuration(configuration.label.clone());
-    loaded.settings.resolve(&overrides, &origin).map_err(CompareError::Message)
+    Ok(loaded.settings.resolve(&overrides, &origin)?)
 }
 
 fn render_run(
@@ -202,13 +220,13 @@ fn render_run(
     reference: &Reference,
 ) -> Result<(Run, Vec<Vec3>), CompareError> {
     let scene = &loaded.scene;
-    let integrator = Integrator::new(scene, run_settings(loaded, configuration, budget, seed)?);
+    let settings = run_settings(loaded, configuration, budget, seed)?;
     let time_budget = match budget {
         Budget::Seconds(seconds) => Some(Duration::from_secs_f64(seconds)),
         Budget::Spp(_) => None,
     };
     let control = RenderControl { threads, time_budget, ..Default::default() };
-    let result = render(scene, &integrator, &control).map_err(|e| CompareError::Message(e.to_string()))?;
+    let result = render(scene, settings, control)?;
     let pixels = result.film.means();
     let film = &result.film;
     let error =

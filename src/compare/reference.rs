@@ -8,11 +8,11 @@ use serde::{Deserialize, Serialize};
 
 use super::configuration::Configuration;
 use super::CompareError;
-use crate::files::outputs::{read_exr, write_atomically, write_exr};
-use crate::integrator::Integrator;
-use crate::render::{render, RenderControl};
-use crate::scene::LoadedScene;
-use crate::scene::Origin;
+use crate::files::content_hash::hex;
+use crate::files::image_file::{read_exr, write_exr};
+use crate::files::outputs::write_atomically;
+use crate::render::RenderControl;
+use crate::scene::{LoadedScene, Origin};
 
 /// Configuration and seed of rendered references.
 pub const REFERENCE_CONFIGURATION: &str = "mis:power";
@@ -42,14 +42,9 @@ pub struct Reference {
     pub pixels: Vec<Vec3>,
 }
 
-/// FNV-1a over the bytes of every file the scene was made from: any change makes a new reference.
+/// The hash of every file the scene was made from: any change makes a new reference.
 fn scene_hash(inputs: &[PathBuf]) -> Result<String, CompareError> {
-    let mut hash = 0xcbf2_9ce4_8422_2325u64;
-    for path in inputs {
-        let bytes = std::fs::read(path).map_err(|e| CompareError::io(path, e))?;
-        hash = bytes.iter().fold(hash, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3));
-    }
-    Ok(format!("{hash:016x}"))
+    Ok(hex(crate::session::identity::scene_hash(inputs)?))
 }
 
 pub fn obtain(
@@ -61,7 +56,7 @@ pub fn obtain(
     let reference = match source {
         ReferenceSource::Given(path) => {
             let (width, height, pixels) =
-                read_exr(path).map_err(|m| CompareError::Message(format!("{}: {m}", path.display())))?;
+                read_exr(path).map_err(|e| CompareError::Message(format!("{}: {e}", path.display())))?;
             let info = ReferenceInfo {
                 source: path.display().to_string(),
                 scene_hash: scene_hash(&loaded.scene.inputs)?,
@@ -98,7 +93,7 @@ fn render_cached(
     let mut overrides = configuration.overrides(REFERENCE_SEED);
     overrides.spp = Some(spp);
     let origin = Origin::Configuration(REFERENCE_CONFIGURATION.into());
-    let settings = loaded.settings.resolve(&overrides, &origin).map_err(CompareError::Message)?;
+    let settings = loaded.settings.resolve(&overrides, &origin)?;
     let scene = &loaded.scene;
     let info = ReferenceInfo {
         source: "rendered".into(),
@@ -116,8 +111,7 @@ fn render_cached(
         }
     }
     let control = RenderControl { threads, ..Default::default() };
-    let integrator = Integrator::new(scene, settings);
-    let result = render(scene, &integrator, &control).map_err(|e| CompareError::Message(e.to_string()))?;
+    let result = super::render(scene, settings, control)?;
     let pixels = result.film.means();
     write_exr(&image_path, info.width, info.height, &pixels).map_err(|e| CompareError::io(&image_path, e))?;
     let json = serde_json::to_string_pretty(&info).map_err(|e| CompareError::Message(e.to_string()))?;

@@ -2,6 +2,8 @@
 //! changed (job hashes, checkpoint identity) and whether a file was cut or damaged. Not a
 //! cryptographic hash.
 
+use super::input::InputError;
+
 const MULTIPLIER: u64 = 0x9e37_79b9_7f4a_7c15;
 const LANES: usize = 4;
 
@@ -74,10 +76,10 @@ pub fn hash_bytes(bytes: &[u8]) -> u64 {
 }
 
 /// The hash of a regular file's contents, read in pieces.
-pub fn hash_file(path: &std::path::Path) -> Result<u64, String> {
+pub fn hash_file(path: &std::path::Path) -> Result<u64, InputError> {
     use std::io::Read;
-    crate::files::input::check_regular_file(path)?;
-    let mut file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    super::input::check_regular_file(path)?;
+    let mut file = std::fs::File::open(path)?;
     let mut hasher = ContentHasher::new();
     let mut buffer = vec![0u8; 1 << 20];
     loop {
@@ -85,7 +87,7 @@ pub fn hash_file(path: &std::path::Path) -> Result<u64, String> {
             Ok(0) => return Ok(hasher.finish()),
             Ok(n) => hasher.update(&buffer[..n]),
             Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(format!("cannot read: {e}")),
+            Err(e) => return Err(e.into()),
         }
     }
 }

@@ -3,18 +3,25 @@
 
 use std::path::Path;
 
-/// The bytes of a regular file, or a message saying why it cannot be read.
-pub fn read_regular_file(path: &Path) -> Result<Vec<u8>, String> {
-    check_regular_file(path)?;
-    std::fs::read(path).map_err(|e| format!("cannot read: {e}"))
+/// Why an input cannot be read; callers name the file.
+#[derive(Debug, thiserror::Error)]
+pub enum InputError {
+    #[error("cannot read: {0}")]
+    Read(#[from] std::io::Error),
+    #[error("is not a regular file")]
+    NotRegular,
 }
 
-pub fn check_regular_file(path: &Path) -> Result<(), String> {
-    let metadata = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
-    if metadata.is_file() {
-        Ok(())
-    } else {
-        Err("is not a regular file".into())
+/// The bytes of a regular file.
+pub fn read_regular_file(path: &Path) -> Result<Vec<u8>, InputError> {
+    check_regular_file(path)?;
+    Ok(std::fs::read(path)?)
+}
+
+pub fn check_regular_file(path: &Path) -> Result<(), InputError> {
+    match std::fs::metadata(path)?.is_file() {
+        true => Ok(()),
+        false => Err(InputError::NotRegular),
     }
 }
 

@@ -2,6 +2,7 @@
 //! PNG images, content hashes, and progress over long reads.
 
 pub mod content_hash;
+pub mod image_file;
 pub mod input;
 pub mod outputs;
 pub mod read_progress;

@@ -5,6 +5,8 @@ use std::path::Path;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::input::InputError;
+
 /// Files smaller than this load in well under a second: no bar.
 const MIN_BYTES: u64 = 100_000_000;
 /// Bytes read between two updates of the bar.
@@ -35,15 +37,15 @@ impl LoadProgress {
     }
 
     /// The regular file at `path`, read in blocks that move the bar.
-    pub fn read(path: &Path) -> Result<(Vec<u8>, LoadProgress), String> {
-        crate::files::input::check_regular_file(path)?;
-        let mut file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
-        let size = file.metadata().map_err(|e| format!("cannot read: {e}"))?.len();
+    pub fn read(path: &Path) -> Result<(Vec<u8>, LoadProgress), InputError> {
+        super::input::check_regular_file(path)?;
+        let mut file = std::fs::File::open(path)?;
+        let size = file.metadata()?.len();
         let progress = LoadProgress::new(path, size);
         let mut bytes = Vec::with_capacity(size as usize);
         loop {
             let mut block = (&mut file).take(READ_BLOCK as u64);
-            let read = block.read_to_end(&mut bytes).map_err(|e| format!("cannot read: {e}"))?;
+            let read = block.read_to_end(&mut bytes)?;
             if read == 0 {
                 return Ok((bytes, progress));
             }

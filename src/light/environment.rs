@@ -6,7 +6,7 @@
 use glam::{Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 
-use super::LightSample;
+use super::light_sample::LightSample;
 use crate::math::color::{luminance, Rgb};
 use crate::sampling::Distribution2D;
 

@@ -7,7 +7,7 @@
 use glam::{BVec4A, Vec3, Vec4};
 
 use super::light_bounds::LightBounds;
-use super::selection::Receiver;
+use super::receiver::Receiver;
 
 /// Children per node of the light BVH.
 pub const WIDTH: usize = 4;

@@ -177,3 +177,10 @@ mod tests {
         }
     }
 }
+
+/// An emitter's index and bounds, as the build takes them.
+#[derive(Debug, Clone, Copy)]
+pub struct BoundedLight {
+    pub emitter: usize,
+    pub bounds: LightBounds,
+}

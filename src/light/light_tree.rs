@@ -6,9 +6,10 @@
 use glam::Vec4;
 
 use super::importance::{ChildBounds, WIDTH};
-use super::light_bounds::LightBounds;
+use super::light_bounds::{BoundedLight, LightBounds};
 use super::light_split::split;
-use super::selection::Receiver;
+use super::receiver::Receiver;
+use crate::math::float_error::ONE_BELOW;
 
 /// Below this many emitters, or this deep, subtrees are built on the calling thread (joining
 /// subtrees built apart copies their nodes).
@@ -43,13 +44,6 @@ impl Trail {
     fn lane(&self, depth: u32) -> usize {
         (self.bits >> (2 * depth) & 3) as usize
     }
-}
-
-/// An emitter's index and bounds, as the build takes them.
-#[derive(Debug, Clone, Copy)]
-pub struct BoundedLight {
-    pub emitter: usize,
-    pub bounds: LightBounds,
 }
 
 #[derive(Debug, Clone)]
@@ -151,9 +145,6 @@ fn choose(probabilities: [f32; WIDTH], u: f32) -> (usize, f32) {
     let (lane, start) = chosen;
     (lane, ((u - start) / probabilities[lane]).clamp(0.0, ONE_BELOW))
 }
-
-/// The largest f32 below 1.
-pub const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
 
 /// A group of lights under one child of a node, and their bounds.
 struct Group<'a> {

@@ -2,119 +2,27 @@
 //! direction toward itself from a shading point and to give the density of a direction that
 //! reached it.
 
+mod emitter;
 mod environment;
 mod importance;
 mod light_bounds;
+mod light_sample;
 mod light_split;
 mod light_tree;
 mod point;
+mod receiver;
 mod selection;
 pub mod sky;
 mod sphere;
 mod triangle;
 
+pub use emitter::Emitter;
 pub use environment::{direction_to_uv, uv_to_direction, EnvironmentLight, EnvironmentMap};
-pub use light_bounds::LightBounds;
-pub use light_tree::{BoundedLight, LightTree, TreeChoice};
+pub use light_bounds::{BoundedLight, LightBounds};
+pub use light_sample::{LightSample, SamplingMode};
+pub use light_tree::{LightTree, TreeChoice};
 pub use point::PointLight;
-pub use selection::{LightSampler, LightSelection, Receiver, SelectedLight};
+pub use receiver::Receiver;
+pub use selection::{LightSampler, LightSelection, SelectedLight};
 pub use sphere::SphereLight;
 pub use triangle::{TriangleLight, TriangleSampling};
-
-use glam::{Vec2, Vec3};
-
-use crate::math::color::Rgb;
-
-/// A direction toward a point on an emitter, as seen from a shading point.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LightSample {
-    /// Unit direction from the shading point toward the light.
-    pub direction: Vec3,
-    /// Distance to the sampled point along `direction`; infinite for the environment.
-    pub distance: f32,
-    /// Radiance arriving along `direction` (for a point light: intensity / distance²).
-    pub radiance: Rgb,
-    /// Density per steradian of this emitter's sampler; 1 for a delta light.
-    pub pdf_solid_angle: f32,
-    pub is_delta: bool,
-    /// Bound on the rounding error of the sampled point, so that shadow rays stop short of it.
-    pub point_error: f32,
-}
-
-/// How emitters draw their samples: chosen by the integrator, passed with every call.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct SamplingMode {
-    pub triangles: TriangleSampling,
-    /// MIS compensation of the environment (Karlík et al. 2019).
-    pub compensated: bool,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum Emitter {
-    Triangle(TriangleLight),
-    Sphere(SphereLight),
-    Point(PointLight),
-    Environment(EnvironmentLight),
-}
-
-impl Emitter {
-    pub fn sample(&self, reference: Vec3, u: Vec2, mode: SamplingMode) -> Option<LightSample> {
-        match self {
-            Emitter::Triangle(light) => light.sample(reference, u, mode.triangles),
-            Emitter::Sphere(light) => light.sample(reference, u),
-            Emitter::Point(light) => light.sample(reference),
-            Emitter::Environment(light) => light.sample(u, mode.compensated),
-        }
-    }
-
-    /// Density with which `sample` would produce `direction`, which reaches the emitter at
-    /// `point` (ignored by the environment, which is reached at infinity).
-    pub fn pdf_solid_angle(&self, reference: Vec3, direction: Vec3, point: Vec3, mode: SamplingMode) -> f32 {
-        match self {
-            Emitter::Triangle(light) => light.pdf_solid_angle(reference, direction, point, mode.triangles),
-            Emitter::Sphere(light) => light.pdf_solid_angle(reference),
-            Emitter::Point(_) => 0.0,
-            Emitter::Environment(light) => light.pdf_solid_angle(direction, mode.compensated),
-        }
-    }
-
-    /// Where it is and which way it emits, for the light BVH; `None` for points and the
-    /// environment, which are chosen beside it.
-    pub fn light_bounds(&self) -> Option<LightBounds> {
-        match self {
-            Emitter::Triangle(light) => Some(light.light_bounds()),
-            Emitter::Sphere(light) => Some(light.light_bounds()),
-            Emitter::Point(_) | Emitter::Environment(_) => None,
-        }
-    }
-
-    /// Bound on the rounding error of a point on the emitter (zero for points and the environment).
-    pub fn point_error(&self) -> f32 {
-        match self {
-            Emitter::Triangle(light) => light.point_error(),
-            Emitter::Sphere(light) => light.point_error(),
-            Emitter::Point(_) | Emitter::Environment(_) => 0.0,
-        }
-    }
-
-    /// Radiance leaving the emitter toward −`direction` when a ray along `direction` hits it
-    /// at `point` (ignored by the environment).
-    pub fn radiance(&self, point: Vec3, direction: Vec3) -> Rgb {
-        match self {
-            Emitter::Triangle(light) => light.radiance(direction),
-            Emitter::Sphere(light) => light.radiance(point, direction),
-            Emitter::Point(_) => Rgb::ZERO,
-            Emitter::Environment(light) => light.radiance(direction),
-        }
-    }
-
-    /// Emitted power in luminance units, for selecting lights in proportion to it.
-    pub fn power(&self) -> f32 {
-        match self {
-            Emitter::Triangle(light) => light.power(),
-            Emitter::Sphere(light) => light.power(),
-            Emitter::Point(light) => light.power(),
-            Emitter::Environment(light) => light.power(),
-        }
-    }
-}

@@ -3,7 +3,7 @@
 use glam::Vec3;
 use std::f32::consts::PI;
 
-use super::LightSample;
+use super::light_sample::LightSample;
 use crate::math::color::{luminance, Rgb};
 
 #[derive(Debug, Clone, PartialEq)]

@@ -4,8 +4,12 @@
 
 use glam::{Vec2, Vec3};
 
-use super::light_tree::ONE_BELOW;
-use super::{BoundedLight, Emitter, LightSample, LightTree, SamplingMode};
+use super::emitter::Emitter;
+use super::light_bounds::BoundedLight;
+use super::light_sample::{LightSample, SamplingMode};
+use super::light_tree::LightTree;
+use super::receiver::Receiver;
+use crate::math::float_error::ONE_BELOW;
 use crate::sampling::Discrete;
 
 #[derive(
@@ -26,14 +30,6 @@ pub enum LightSelection {
 pub struct SelectedLight {
     pub emitter: usize,
     pub sample: LightSample,
-}
-
-/// Where a light sample is taken from: the shading point and its normal.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Receiver {
-    pub point: Vec3,
-    /// Toward the side the surface reflects light from; zero for no surface (every side).
-    pub normal: Vec3,
 }
 
 #[derive(Debug, Clone)]

@@ -3,7 +3,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::light::{uv_to_direction, EnvironmentMap};
+use super::environment::{uv_to_direction, EnvironmentMap};
 use crate::math::color::Rgb;
 
 #[derive(Debug, Clone, PartialEq)]

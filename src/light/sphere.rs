@@ -4,7 +4,7 @@ use glam::{Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 
 use super::light_bounds::LightBounds;
-use super::LightSample;
+use super::light_sample::LightSample;
 use crate::math::color::{luminance, Rgb};
 use crate::math::frame::Frame;
 

@@ -5,7 +5,7 @@ use glam::{DVec3, Vec2, Vec3};
 use std::f64::consts::PI;
 
 use super::light_bounds::LightBounds;
-use super::LightSample;
+use super::light_sample::LightSample;
 use crate::math::color::{luminance, Rgb};
 use crate::sampling::warp;
 

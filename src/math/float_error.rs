@@ -3,6 +3,9 @@
 
 use glam::Vec3;
 
+/// The largest f32 below 1.
+pub const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
+
 /// γ(n) = n ε / (1 − n ε), the bound on n rounded f32 operations (ε = half an ulp of 1).
 pub fn gamma(n: u32) -> f32 {
     let n_epsilon = n as f32 * f32::EPSILON * 0.5;

@@ -17,7 +17,7 @@ pub struct BadLine {
 /// The materials of an MTL file, checked first so that a bad value is reported with its line.
 pub fn load_mtl_file(path: &Path) -> Result<Vec<tobj::Material>, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
-    let bytes = read_regular_file(path).map_err(|m| error(None, m))?;
+    let bytes = read_regular_file(path).map_err(|e| error(None, e.to_string()))?;
     // Bytes that are not UTF-8 (a Latin-1 comment, say) become U+FFFD.
     let text = String::from_utf8_lossy(&bytes);
     check_mtl(&text).map_err(|bad| error(Some(bad.line), bad.message))?;

@@ -32,7 +32,7 @@ struct JoinedFile {
 /// Loads every object of an OBJ file (polygons fan-triangulated) with its MTL materials.
 pub fn read_obj(path: &Path) -> Result<MeshFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
-    let (text, progress) = LoadProgress::read(path).map_err(|m| error(None, m))?;
+    let (text, progress) = LoadProgress::read(path).map_err(|e| error(None, e.to_string()))?;
     let chunks = parse_chunks(&text, CHUNK_BYTES, &progress);
     drop(text);
     let joined = join(chunks).map_err(|(line, message)| error(Some(line), message))?;

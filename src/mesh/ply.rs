@@ -20,7 +20,7 @@ type Parsed<T> = Result<T, (Option<usize>, String)>;
 /// Reads a PLY file as one object without materials, named after the file.
 pub fn read_ply(path: &Path) -> Result<MeshFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
-    let (bytes, progress) = LoadProgress::read(path).map_err(|m| error(None, m))?;
+    let (bytes, progress) = LoadProgress::read(path).map_err(|e| error(None, e.to_string()))?;
     let mesh = parse_ply(&bytes).map_err(|(line, message)| error(line, message))?;
     progress.parsed(bytes.len());
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();

@@ -4,6 +4,7 @@ use std::path::Path;
 
 use super::ply_write::{save_ply, PlyFormat};
 use super::triangle_mesh::TriangleMesh;
+use crate::process::cancel::{cancelled, Cancel};
 
 /// How a mesh is written: chosen by the output's extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,16 +23,21 @@ impl MeshFormat {
     }
 }
 
-/// Writes `mesh` as `format` says; a failed write leaves no partial file.
-pub fn save_mesh(mesh: &TriangleMesh, path: &Path, format: MeshFormat) -> std::io::Result<()> {
+/// Writes `mesh` as `format` says; a failed or cancelled write leaves no partial file.
+pub fn save_mesh(
+    mesh: &TriangleMesh,
+    path: &Path,
+    format: MeshFormat,
+    cancel: &Cancel,
+) -> std::io::Result<()> {
     match format {
-        MeshFormat::Obj => save_obj(mesh, path),
-        MeshFormat::Ply(ply_format) => save_ply(mesh, path, ply_format),
+        MeshFormat::Obj => save_obj(mesh, path, cancel),
+        MeshFormat::Ply(ply_format) => save_ply(mesh, path, ply_format, cancel),
     }
 }
 
 /// Writes `mesh` as OBJ; a failed write leaves no partial file.
-pub fn save_obj(mesh: &TriangleMesh, path: &Path) -> std::io::Result<()> {
+pub fn save_obj(mesh: &TriangleMesh, path: &Path, cancel: &Cancel) -> std::io::Result<()> {
     use std::io::Write;
     crate::files::outputs::write_atomically(path, |out| {
         for p in &mesh.positions {
@@ -41,8 +47,8 @@ pub fn save_obj(mesh: &TriangleMesh, path: &Path) -> std::io::Result<()> {
             writeln!(out, "vn {} {} {}", n.x, n.y, n.z)?;
         }
         for (index, t) in mesh.triangles.iter().enumerate() {
-            if index % 4096 == 0 && crate::process::interrupt::requested() {
-                return Err(crate::process::interrupt::interrupted());
+            if index % 4096 == 0 && cancel.is_cancelled() {
+                return Err(cancelled());
             }
             let [a, b, c] = t.map(|i| i + 1);
             match mesh.normals {

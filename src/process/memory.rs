@@ -17,14 +17,21 @@ pub fn peak_resident_bytes() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// Ok when `bytes` fit in the available memory; else a message naming `what` and both sizes.
-pub fn check_fits(bytes: f64, what: &str) -> Result<(), String> {
+/// A size refused before it is allocated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{what} needs about {} of memory, more than the {} available", human(*.needed), human(*.available))]
+pub struct TooLarge {
+    pub what: String,
+    pub needed: f64,
+    pub available: f64,
+}
+
+/// Ok when `bytes` fit in the available memory; else which thing did not, and both sizes.
+pub fn check_fits(bytes: f64, what: &str) -> Result<(), TooLarge> {
     match available_bytes() {
-        Some(available) if bytes > available as f64 => Err(format!(
-            "{what} needs about {} of memory, more than the {} available",
-            human(bytes),
-            human(available as f64)
-        )),
+        Some(available) if bytes > available as f64 => {
+            Err(TooLarge { what: what.to_string(), needed: bytes, available: available as f64 })
+        }
         _ => Ok(()),
     }
 }

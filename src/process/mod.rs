@@ -1,5 +1,6 @@
 //! What a run of the process is given: stop requests, memory limits, and the temporaries to
 //! remove if it is ended.
 
-pub mod interrupt;
+pub mod cancel;
 pub mod memory;
+pub mod temporaries;

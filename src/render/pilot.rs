@@ -4,8 +4,9 @@
 
 use rayon::prelude::*;
 
+use super::camera_sample::{camera_sample, CameraSample};
 use crate::integrator::{Integrator, PilotStatistics, PixelWeights, RayCounts, Solution};
-use crate::render::{camera_sample, CameraSample};
+use crate::process::cancel::Cancel;
 use crate::scene::Scene;
 
 /// Set in a pilot sample's stream index, above every pixel sample's index (< 2²⁴).
@@ -39,14 +40,18 @@ impl WeightImage {
 /// radii 0–4 on veach-mis): one pixel's few samples rarely see a technique's rare large values.
 const POOL_RADIUS: i64 = 1;
 
-/// Runs the pilot on the current thread pool; `None` if interrupted.
-pub fn run_pilot(scene: &Scene, integrator: &Integrator) -> Option<(WeightImage, PilotReport, RayCounts)> {
+/// Runs the pilot on the current thread pool; `None` if cancelled.
+pub fn run_pilot(
+    scene: &Scene,
+    integrator: &Integrator,
+    cancel: &Cancel,
+) -> Option<(WeightImage, PilotReport, RayCounts)> {
     let start = std::time::Instant::now();
     let (width, height) = (scene.camera.width(), scene.camera.height());
     let rows: Option<Vec<(Vec<PilotStatistics>, RayCounts)>> = (0..height)
         .into_par_iter()
         .map(|y| {
-            if crate::process::interrupt::requested() {
+            if cancel.is_cancelled() {
                 return None;
             }
             let mut rays = RayCounts::default();

@@ -38,6 +38,16 @@ impl Origin {
     }
 }
 
+/// A render setting refused, blamed on where it came from: the overrides' origin, or the
+/// scene file and its line.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SettingsError {
+    #[error("{}", origin.blame(error))]
+    Given { origin: Origin, error: SettingError },
+    #[error(transparent)]
+    InFile(SceneError),
+}
+
 /// A scene file's `[render]` table, checked, with the line of each key for messages.
 #[derive(Debug, Clone, Default)]
 pub struct FileSettings {
@@ -75,13 +85,18 @@ impl FileSettings {
 
     /// The file's settings overridden by `overrides`, with the defaults filled in; a bad value
     /// is blamed on where it came from: `origin`, or the file and line.
-    pub fn resolve(&self, overrides: &RenderSection, origin: &Origin) -> Result<RenderSettings, String> {
-        overrides.check().map_err(|e| origin.blame(&e))?;
+    pub fn resolve(
+        &self,
+        overrides: &RenderSection,
+        origin: &Origin,
+    ) -> Result<RenderSettings, SettingsError> {
+        let given = |error| SettingsError::Given { origin: origin.clone(), error };
+        overrides.check().map_err(given)?;
         RenderSettings::new(&self.section.overridden_by(overrides)).map_err(|e| {
             if overrides.keys_set().contains(&e.key) {
-                origin.blame(&e)
+                given(e)
             } else {
-                self.blame(&e).to_string()
+                SettingsError::InFile(self.blame(&e))
             }
         })
     }

@@ -1,7 +1,6 @@
 //! From a scene file to a render-ready `Scene`: materials, meshes, lights, one Embree scene.
 
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use glam::{Affine3A, Vec3};
 use toml::Spanned;
@@ -18,7 +17,7 @@ use super::{
 };
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::embree::{BuildOptions, Device, SceneBuilder};
-use crate::files::outputs::read_exr;
+use crate::files::image_file::read_exr;
 use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
 use crate::math::limits::{self, MIN_SCENE_EXTENT};
 use crate::math::sphere::Sphere;
@@ -29,13 +28,6 @@ mod instances;
 
 /// Used by meshes with neither a `material` key nor an MTL material (as pbrt and Mitsuba do).
 const DEFAULT_ALBEDO: f32 = 0.5;
-
-/// Scene files loaded by this process, so that tests can check that a scene is loaded once.
-static LOADS: AtomicUsize = AtomicUsize::new(0);
-
-pub fn scene_loads() -> usize {
-    LOADS.load(Ordering::Relaxed)
-}
 
 /// Collects what the file describes before it goes into Embree.
 struct Loader<'a> {
@@ -67,7 +59,6 @@ impl Scene {
 
     /// As `load`, with the BVH built as `bvh` says, or else as the file's `[render]` table does.
     pub fn load_with_bvh(path: &Path, bvh: Option<Bvh>) -> Result<LoadedScene, SceneError> {
-        LOADS.fetch_add(1, Ordering::Relaxed);
         let start = std::time::Instant::now();
         let (text, file) = read_scene_file(path)?;
         let settings = FileSettings::new(path, &text, file.render.as_ref())?;
@@ -96,12 +87,6 @@ impl Scene {
         let scene = loader.finish(camera, bvh.build_options(), start)?;
         Ok(LoadedScene { scene, settings })
     }
-}
-
-/// A scene file's `[render]` table alone, checked, without loading what the scene holds.
-pub fn read_file_settings(path: &Path) -> Result<FileSettings, SceneError> {
-    let (text, file) = read_scene_file(path)?;
-    FileSettings::new(path, &text, file.render.as_ref())
 }
 
 fn read_scene_file(path: &Path) -> Result<(String, SceneFile), SceneError> {
@@ -383,7 +368,8 @@ impl Loader<'_> {
             (Some(file), None) => {
                 let path = self.relative(file.get_ref());
                 self.inputs.push(path.clone());
-                let (width, height, texels) = read_exr(&path).map_err(|m| SceneError::new(&path, m))?;
+                let (width, height, texels) =
+                    read_exr(&path).map_err(|e| SceneError::new(&path, e.to_string()))?;
                 EnvironmentMap::from_texels(width as usize, height as usize, texels)
                     .map_err(|m| SceneError::new(&path, m))?
             }

@@ -15,8 +15,7 @@ use glam::{Affine3A, Mat3A};
 
 pub use camera::{Camera, CameraError};
 pub use error::{line_of, SceneError};
-pub use file_settings::{FileSettings, Origin};
-pub use load::{read_file_settings, scene_loads};
+pub use file_settings::{FileSettings, Origin, SettingsError};
 pub use surface::{EmitterHit, SurfacePoint};
 
 use crate::bsdf::Material;

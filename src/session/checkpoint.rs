@@ -4,10 +4,22 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use super::identity::RenderIdentity;
+use super::saved_render::{SavedKind, SavedRender, SavedRenderError};
 use crate::render::accumulation::Accumulation;
 use crate::render::SamplePlan;
-use crate::session::identity::RenderIdentity;
-use crate::session::saved_render::{FilmFile, FilmKind};
+
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    #[error("{}: cannot write the checkpoint: {source}", path.display())]
+    Write { path: PathBuf, source: std::io::Error },
+    #[error("{}: cannot remove the finished checkpoint: {source}", path.display())]
+    Remove { path: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    Read(#[from] SavedRenderError),
+    #[error("{}: cannot resume: {why}", path.display())]
+    Refused { path: PathBuf, why: String },
+}
 
 /// Writes a render's checkpoints: after every pass, or after the first pass that ends at
 /// least `every` after the last write.
@@ -30,7 +42,7 @@ impl CheckpointWriter {
         }
     }
 
-    pub fn after_pass(&mut self, accumulation: &Accumulation) -> Result<(), String> {
+    pub fn after_pass(&mut self, accumulation: &Accumulation) -> Result<(), CheckpointError> {
         match self.every {
             Some(every) if self.last_write.elapsed() < every => Ok(()),
             _ => self.write(accumulation),
@@ -38,27 +50,27 @@ impl CheckpointWriter {
     }
 
     /// Writes `accumulation` unless the file already holds it.
-    pub fn write(&mut self, accumulation: &Accumulation) -> Result<(), String> {
+    pub fn write(&mut self, accumulation: &Accumulation) -> Result<(), CheckpointError> {
         if self.written_end == Some(accumulation.end) || accumulation.passes == 0 {
             return Ok(());
         }
-        let file = FilmFile {
-            kind: FilmKind::Checkpoint,
+        let file = SavedRender {
+            kind: SavedKind::Checkpoint,
             identity: self.identity.clone(),
             accumulation: accumulation.clone(),
         };
         file.write(&self.path)
-            .map_err(|e| format!("{}: cannot write the checkpoint: {e}", self.path.display()))?;
+            .map_err(|source| CheckpointError::Write { path: self.path.clone(), source })?;
         self.written_end = Some(accumulation.end);
         self.last_write = Instant::now();
         Ok(())
     }
 
     /// Removes the checkpoint once the render's outputs are written.
-    pub fn remove(&self) -> Result<(), String> {
+    pub fn remove(&self) -> Result<(), CheckpointError> {
         match std::fs::remove_file(&self.path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                Err(format!("{}: cannot remove the finished checkpoint: {e}", self.path.display()))
+            Err(source) if source.kind() != std::io::ErrorKind::NotFound => {
+                Err(CheckpointError::Remove { path: self.path.clone(), source })
             }
             _ => Ok(()),
         }
@@ -66,30 +78,32 @@ impl CheckpointWriter {
 }
 
 /// A checkpoint file, read before the scene is loaded so that a bad one fails at once.
-pub fn read_checkpoint(path: &Path) -> Result<FilmFile, String> {
-    let file = FilmFile::read(path)?;
-    if file.kind != FilmKind::Checkpoint {
-        return Err(format!(
-            "{}: cannot resume: it is a part of a frame, not a checkpoint (merge it with veach merge)",
-            path.display()
-        ));
+pub fn read_checkpoint(path: &Path) -> Result<SavedRender, CheckpointError> {
+    let file = SavedRender::read(path)?;
+    if file.kind != SavedKind::Checkpoint {
+        let why = "it is a part of a frame, not a checkpoint (merge it with veach merge)".into();
+        return Err(CheckpointError::Refused { path: path.to_path_buf(), why });
     }
     Ok(file)
 }
 
 /// The sums of a checkpoint of the same render as `identity` and `plan`, or why it is not one.
-pub fn resume(path: &Path, identity: &RenderIdentity, plan: &SamplePlan) -> Result<Accumulation, String> {
+pub fn resume(
+    path: &Path,
+    identity: &RenderIdentity,
+    plan: &SamplePlan,
+) -> Result<Accumulation, CheckpointError> {
     continue_from(read_checkpoint(path)?, path, identity, plan)
 }
 
 /// `file`'s sums if it is a checkpoint of the render of `identity` and `plan`.
 pub fn continue_from(
-    file: FilmFile,
+    file: SavedRender,
     path: &Path,
     identity: &RenderIdentity,
     plan: &SamplePlan,
-) -> Result<Accumulation, String> {
-    let refuse = |why: String| Err(format!("{}: cannot resume: {why}", path.display()));
+) -> Result<Accumulation, CheckpointError> {
+    let refuse = |why: String| Err(CheckpointError::Refused { path: path.to_path_buf(), why });
     let differences = file.identity.differences(identity);
     if !differences.is_empty() {
         return refuse(format!("it was made from another render: {}", differences.join("; ")));

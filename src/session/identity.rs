@@ -2,9 +2,12 @@
 //! checkpoint or a part of a frame carries it, so that it is only ever resumed or merged with
 //! samples of the same render.
 
+use std::path::PathBuf;
+
 use serde::{Deserialize, Serialize};
 
 use crate::files::content_hash::{hash_file, hex, ContentHasher};
+use crate::files::input::InputError;
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 
@@ -19,11 +22,19 @@ pub struct RenderIdentity {
     pub height: u32,
 }
 
+#[derive(Debug, thiserror::Error)]
+pub enum IdentityError {
+    #[error("{}: {source}", path.display())]
+    Input { path: PathBuf, source: InputError },
+    #[error("the settings cannot be recorded: {0}")]
+    Settings(String),
+}
+
 /// The hash of the contents of a scene's files, in load order.
-pub fn scene_hash(inputs: &[std::path::PathBuf]) -> Result<u64, String> {
+pub fn scene_hash(inputs: &[PathBuf]) -> Result<u64, IdentityError> {
     let mut hasher = ContentHasher::new();
     for input in inputs {
-        let hash = hash_file(input).map_err(|m| format!("{}: {m}", input.display()))?;
+        let hash = hash_file(input).map_err(|source| IdentityError::Input { path: input.clone(), source })?;
         hasher.update(&hash.to_le_bytes());
     }
     Ok(hasher.finish())
@@ -33,7 +44,7 @@ pub fn scene_hash(inputs: &[std::path::PathBuf]) -> Result<u64, String> {
 const SAMPLE_COUNT_KEY: &str = "spp";
 
 impl RenderIdentity {
-    pub fn new(scene: &Scene, settings: &RenderSettings) -> Result<Self, String> {
+    pub fn new(scene: &Scene, settings: &RenderSettings) -> Result<Self, IdentityError> {
         Self::with_scene_hash(scene, settings, scene_hash(&scene.inputs)?)
     }
 
@@ -42,11 +53,11 @@ impl RenderIdentity {
         scene: &Scene,
         settings: &RenderSettings,
         scene_hash: u64,
-    ) -> Result<Self, String> {
-        let serde_json::Value::Object(settings) =
-            serde_json::to_value(settings).map_err(|e| e.to_string())?
-        else {
-            return Err("the settings are not a table".into());
+    ) -> Result<Self, IdentityError> {
+        let settings = match serde_json::to_value(settings) {
+            Ok(serde_json::Value::Object(table)) => table,
+            Ok(_) => return Err(IdentityError::Settings("they are not a table".into())),
+            Err(error) => return Err(IdentityError::Settings(error.to_string())),
         };
         Ok(RenderIdentity {
             scene: scene.path.display().to_string(),

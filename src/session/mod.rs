@@ -1,8 +1,15 @@
-//! A render session: from a loaded scene and settings to a film, with checkpoints, parts,
-//! merges, the identity they carry, and the stats of the render.
+//! A render session: from a loaded scene and settings to a film, with checkpoints, parts of a
+//! frame and their merge, the identity they carry, and the stats of the render.
 
 pub mod checkpoint;
 pub mod identity;
 pub mod merge;
+pub mod output_files;
+mod render_session;
 pub mod saved_render;
 pub mod stats;
+
+pub use output_files::OutputFiles;
+pub use render_session::{
+    CheckpointOptions, CheckpointState, Rendered, Session, SessionError, SessionOptions, Start, Stopped,
+};

@@ -4,7 +4,7 @@
 //! squares of R, G, B), and a u64 content hash of everything before it.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -22,9 +22,34 @@ const PIXEL_BYTES: usize = 6 * 8;
 /// Far more than any header needs; a larger length is damage, not a header.
 const MAX_HEADER_BYTES: usize = 1 << 20;
 
+/// A checkpoint or part that cannot be read: the file, and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{}: {message}", path.display())]
+pub struct SavedRenderError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+/// What is wrong with bytes that are not a checkpoint or part this veach wrote.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct Damage(pub String);
+
+impl From<&str> for Damage {
+    fn from(message: &str) -> Self {
+        Damage(message.to_string())
+    }
+}
+
+impl From<String> for Damage {
+    fn from(message: String) -> Self {
+        Damage(message)
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum FilmKind {
+pub enum SavedKind {
     /// A render stopped after a pass, to be resumed.
     Checkpoint,
     /// Samples `start..end` of a frame, finished, to be merged.
@@ -33,7 +58,7 @@ pub enum FilmKind {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct Header {
-    kind: FilmKind,
+    kind: SavedKind,
     identity: RenderIdentity,
     start: u32,
     end: u32,
@@ -45,13 +70,13 @@ struct Header {
 }
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct FilmFile {
-    pub kind: FilmKind,
+pub struct SavedRender {
+    pub kind: SavedKind,
     pub identity: RenderIdentity,
     pub accumulation: Accumulation,
 }
 
-impl FilmFile {
+impl SavedRender {
     pub fn write(&self, path: &Path) -> std::io::Result<()> {
         let bytes = self.to_bytes()?;
         crate::files::outputs::write_atomically(path, |out| out.write_all(&bytes))
@@ -87,22 +112,22 @@ impl FilmFile {
     }
 
     /// Reads a file this module wrote; anything else gets one line naming the file.
-    pub fn read(path: &Path) -> Result<FilmFile, String> {
-        let bytes =
-            crate::files::input::read_regular_file(path).map_err(|m| format!("{}: {m}", path.display()))?;
-        Self::from_bytes(&bytes).map_err(|m| format!("{}: {m}", path.display()))
+    pub fn read(path: &Path) -> Result<SavedRender, SavedRenderError> {
+        let error = |message: String| SavedRenderError { path: path.to_path_buf(), message };
+        let bytes = crate::files::input::read_regular_file(path).map_err(|e| error(e.to_string()))?;
+        Self::from_bytes(&bytes).map_err(|e| error(e.0))
     }
 
-    pub fn from_bytes(bytes: &[u8]) -> Result<FilmFile, String> {
+    pub fn from_bytes(bytes: &[u8]) -> Result<SavedRender, Damage> {
         let body_end = bytes.len().checked_sub(8).ok_or("is not a veach checkpoint or part (too short)")?;
         if bytes.len() < 16 || &bytes[..8] != MAGIC {
             return Err("is not a veach checkpoint or part".into());
         }
         let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
         if version != VERSION {
-            return Err(format!(
+            return Err(Damage(format!(
                 "was written in format version {version}; this veach reads version {VERSION}"
-            ));
+            )));
         }
         let stored_hash = u64::from_le_bytes(bytes[body_end..].try_into().expect("8 bytes"));
         if hash_bytes(&bytes[..body_end]) != stored_hash {
@@ -116,34 +141,37 @@ impl FilmFile {
         let header: Header = serde_json::from_slice(&bytes[16..header_end])
             .map_err(|e| format!("has a bad header: {}", one_line(&e.to_string())))?;
         let accumulation = accumulation(&header, &bytes[header_end..body_end])?;
-        Ok(FilmFile { kind: header.kind, identity: header.identity, accumulation })
+        Ok(SavedRender { kind: header.kind, identity: header.identity, accumulation })
     }
 }
 
 /// The header's layers from the pixel data, checked against the header's counts.
-fn accumulation(header: &Header, data: &[u8]) -> Result<Accumulation, String> {
+fn accumulation(header: &Header, data: &[u8]) -> Result<Accumulation, Damage> {
     let (width, height) = (header.identity.width, header.identity.height);
     if !(header.seconds.is_finite() && header.seconds >= 0.0) {
-        return Err(format!("says it took {} seconds", header.seconds));
+        return Err(Damage(format!("says it took {} seconds", header.seconds)));
     }
     if header.layer_samples.is_empty() || header.layer_samples.contains(&0) {
         return Err("holds a layer of no samples".into());
     }
     if width == 0 || height == 0 || width.checked_mul(height).is_none() {
-        return Err(format!("has an image of {width}x{height} pixels"));
+        return Err(Damage(format!("has an image of {width}x{height} pixels")));
     }
     let layer_bytes = (width as usize).checked_mul(height as usize).and_then(|p| p.checked_mul(PIXEL_BYTES));
     let expected = layer_bytes.and_then(|b| b.checked_mul(header.layer_samples.len()));
     if expected != Some(data.len()) {
-        return Err(format!(
+        return Err(Damage(format!(
             "holds {} bytes of pixels, not what {} layers of {width}x{height} need",
             data.len(),
             header.layer_samples.len()
-        ));
+        )));
     }
     let total: u64 = header.layer_samples.iter().map(|&s| s as u64).sum();
     if header.start > header.end || total != (header.end - header.start) as u64 {
-        return Err(format!("says samples {}..{} but its layers hold {total}", header.start, header.end));
+        return Err(Damage(format!(
+            "says samples {}..{} but its layers hold {total}",
+            header.start, header.end
+        )));
     }
     let layer_bytes = layer_bytes.expect("checked with the data length");
     let mut layers = Vec::new();
@@ -166,7 +194,7 @@ fn accumulation(header: &Header, data: &[u8]) -> Result<Accumulation, String> {
 
 /// A layer's pixels: sums are finite and sums of squares not negative (optimal MIS's values
 /// can be negative); anything else is damage.
-fn pixel_sums(layer: &[u8]) -> Result<Vec<PixelSums>, String> {
+fn pixel_sums(layer: &[u8]) -> Result<Vec<PixelSums>, Damage> {
     let value = |bytes: &[u8]| f64::from_le_bytes(bytes.try_into().expect("8 bytes"));
     let mut pixels = Vec::with_capacity(layer.len() / PIXEL_BYTES);
     for (index, pixel) in layer.chunks_exact(PIXEL_BYTES).enumerate() {
@@ -174,9 +202,9 @@ fn pixel_sums(layer: &[u8]) -> Result<Vec<PixelSums>, String> {
         let sums = PixelSums { sum: DVec3::new(v(0), v(1), v(2)), sum_squares: DVec3::new(v(3), v(4), v(5)) };
         let squares_valid = sums.sum_squares.is_finite() && sums.sum_squares.min_element() >= 0.0;
         if !(sums.sum.is_finite() && squares_valid) {
-            return Err(format!(
+            return Err(Damage(format!(
                 "holds a sum that is not finite, or a negative sum of squares, at pixel {index}"
-            ));
+            )));
         }
         pixels.push(sums);
     }

@@ -1,0 +1,124 @@
+//! Images as files: linear RGB to EXR, sRGB PNG previews, and EXR maps read back.
+
+use std::io::{self, Write};
+use std::path::Path;
+
+use super::input::InputError;
+use super::outputs::write_atomically;
+use crate::process::memory::TooLarge;
+
+/// Linear RGB as an OpenEXR file of 32-bit float R, G, B channels (row 0 at the top).
+pub fn exr_bytes(width: u32, height: u32, pixels: &[glam::Vec3]) -> io::Result<Vec<u8>> {
+    use exr::prelude::{Encoding, Image, SpecificChannels, WritableImage};
+    let channels = SpecificChannels::rgb(|position: exr::math::Vec2<usize>| {
+        let p = pixels[position.y() * width as usize + position.x()];
+        (p.x, p.y, p.z)
+    });
+    let image =
+        Image::from_encoded_channels((width as usize, height as usize), Encoding::SMALL_LOSSLESS, channels);
+    let mut bytes = io::Cursor::new(Vec::new());
+    image.write().to_buffered(&mut bytes).map_err(|e| io::Error::other(e.to_string()))?;
+    Ok(bytes.into_inner())
+}
+
+/// Writes linear RGB as an EXR file (see `exr_bytes`).
+pub fn write_exr(path: &Path, width: u32, height: u32, pixels: &[glam::Vec3]) -> io::Result<()> {
+    let bytes = exr_bytes(width, height, pixels)?;
+    write_atomically(path, |out| out.write_all(&bytes))
+}
+
+/// An 8-bit sRGB PNG preview: values clamped to [0, 1], then the sRGB curve.
+pub fn png_bytes(width: u32, height: u32, pixels: &[glam::Vec3]) -> io::Result<Vec<u8>> {
+    rgb8_png_bytes(width, height, &srgb8(pixels))
+}
+
+/// Linear RGB to 8-bit sRGB bytes, clamped to [0, 1].
+pub fn srgb8(pixels: &[glam::Vec3]) -> Vec<u8> {
+    pixels
+        .iter()
+        .flat_map(|p| p.to_array())
+        .map(|c| (255.0 * srgb_encode(c.clamp(0.0, 1.0)) + 0.5) as u8)
+        .collect()
+}
+
+/// 8-bit RGB bytes (already sRGB) as a PNG file.
+pub fn rgb8_png_bytes(width: u32, height: u32, bytes: &[u8]) -> io::Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut encoder = png::Encoder::new(&mut out, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    let mut writer = encoder.write_header().map_err(io::Error::other)?;
+    writer.write_image_data(bytes).map_err(io::Error::other)?;
+    writer.finish().map_err(io::Error::other)?;
+    Ok(out)
+}
+
+fn srgb_encode(linear: f32) -> f32 {
+    if linear <= 0.0031308 {
+        12.92 * linear
+    } else {
+        1.055 * linear.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// Why an EXR map cannot be read; callers name the file.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageReadError {
+    #[error(transparent)]
+    Input(#[from] InputError),
+    #[error("cannot read EXR: {0}")]
+    Exr(#[from] exr::error::Error),
+    #[error("the EXR has {0} pixels, more than the {MAX_READ_PIXELS} veach reads")]
+    TooManyPixels(usize),
+    #[error(transparent)]
+    Memory(#[from] TooLarge),
+}
+
+/// Reads the R, G, B channels of an EXR file as linear RGB, row 0 at the top.
+/// Largest image `read_exr` decodes: 2^28 pixels (16384 × 16384).
+pub const MAX_READ_PIXELS: usize = 1 << 28;
+/// Memory per pixel while reading a map and building its sampling distributions.
+const BYTES_PER_READ_PIXEL: f64 = 64.0;
+
+/// Errors do not repeat the path: callers name it. The header is read first, so that a file
+/// that claims a huge size is refused before anything is allocated for it.
+pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadError> {
+    super::input::check_regular_file(path)?;
+    let meta = exr::meta::MetaData::read_from_file(path, false)?;
+    let pixels: usize = meta.headers.iter().map(|h| h.layer_size.area()).fold(0, usize::saturating_add);
+    if pixels > MAX_READ_PIXELS {
+        return Err(ImageReadError::TooManyPixels(pixels));
+    }
+    crate::process::memory::check_fits(pixels as f64 * BYTES_PER_READ_PIXEL, "the EXR")?;
+    struct Pixels {
+        width: usize,
+        data: Vec<glam::Vec3>,
+    }
+    use exr::prelude::{ReadChannels, ReadLayers};
+    // One thread: a parallel decoder that fails leaves its other blocks decoding in the pool.
+    let image = exr::prelude::read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgba_channels(
+            |resolution, _| Pixels {
+                width: resolution.width(),
+                data: vec![glam::Vec3::ZERO; resolution.width() * resolution.height()],
+            },
+            |pixels: &mut Pixels, position, (r, g, b, _a): (f32, f32, f32, f32)| {
+                pixels.data[position.y() * pixels.width + position.x()] = glam::Vec3::new(r, g, b);
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .non_parallel()
+        .from_file(path)?;
+    let size = image.layer_data.size;
+    Ok((size.width() as u32, size.height() as u32, image.layer_data.channel_data.pixels.data))
+}
+
+/// Writes 8-bit RGB bytes (already sRGB) as one PNG file.
+pub fn write_rgb8_png(path: &Path, width: u32, height: u32, bytes: &[u8]) -> io::Result<()> {
+    let png = rgb8_png_bytes(width, height, bytes)?;
+    write_atomically(path, |out| out.write_all(&png))
+}

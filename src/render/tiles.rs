@@ -1,0 +1,162 @@
+//! One tile of the image, rendered pixel by pixel (the scalar path) or in waves of pixel
+//! samples traced together (the packet path).
+
+use std::ops::Range;
+
+use super::camera_sample::{camera_sample, CameraSample};
+use super::film::PixelSums;
+use super::pilot::WeightImage;
+use crate::integrator::{Integrator, PixelWeights, RayCounts, RayMix, Wave};
+use crate::process::cancel::Cancel;
+use crate::scene::Scene;
+
+/// Tiles are squares of this many pixels a side.
+pub const TILE: u32 = 16;
+
+/// A rectangle of pixels: columns `x0..x1` of rows `y0..y1`.
+pub struct Tile {
+    pub x0: u32,
+    pub y0: u32,
+    pub x1: u32,
+    pub y1: u32,
+}
+
+pub fn tiles(width: u32, height: u32) -> Vec<Tile> {
+    let mut tiles = Vec::new();
+    for y0 in (0..height).step_by(TILE as usize) {
+        for x0 in (0..width).step_by(TILE as usize) {
+            tiles.push(Tile { x0, y0, x1: (x0 + TILE).min(width), y1: (y0 + TILE).min(height) });
+        }
+    }
+    tiles
+}
+
+pub fn render_tile(
+    scene: &Scene,
+    integrator: &Integrator,
+    weights: Option<&WeightImage>,
+    tile: &Tile,
+    samples: Range<u32>,
+    cancel: &Cancel,
+) -> Option<(Vec<PixelSums>, RayCounts)> {
+    let mut rays = RayCounts::default();
+    let mut sums = Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
+    for y in tile.y0..tile.y1 {
+        for x in tile.x0..tile.x1 {
+            if cancel.is_cancelled() {
+                return None;
+            }
+            let pixel_weights = weights.map_or(PixelWeights::BALANCE, |image| image.at(x, y));
+            let mut pixel_sums = PixelSums::default();
+            for sample in samples.clone() {
+                let CameraSample { ray, mut rng } =
+                    camera_sample(scene, integrator.settings.seed, x, y, sample as u64);
+                let value = integrator.radiance(scene, &ray, &pixel_weights, &mut rng, &mut rays).as_dvec3();
+                pixel_sums.sum += value;
+                pixel_sums.sum_squares += value * value;
+            }
+            sums.push(pixel_sums);
+        }
+    }
+    Some((sums, rays))
+}
+
+/// Every ray one pass of the packet path traces, tile by tile in render order, on this thread.
+pub fn record_rays(scene: &Scene, integrator: &Integrator) -> RayMix {
+    let mut wave = Wave::recording();
+    for tile in tiles(scene.camera.width(), scene.camera.height()) {
+        let samples = 0..integrator.settings.spp;
+        let _ = render_tile_packets(scene, integrator, None, &tile, samples, &mut wave, &Cancel::default());
+    }
+    wave.recorded().cloned().unwrap_or_default()
+}
+
+/// Lanes per wave: enough for full packets, few enough that a wave's buffers stay in cache.
+const WAVE_LANES: u32 = 256;
+/// Consecutive samples of one pixel side by side in a wave, so that each packet's rays start
+/// from one pixel and share the BVH nodes they visit (renders of 1 M and 10 M triangles take
+/// 0.94 and 0.82 of the time of one sample per pixel per wave).
+pub const WAVE_RUN: u32 = 16;
+
+/// The tile in waves of a square block of pixels times a run of consecutive samples of each;
+/// every pixel still adds its samples in order.
+pub fn render_tile_packets<'a>(
+    scene: &'a Scene,
+    integrator: &'a Integrator,
+    weights: Option<&WeightImage>,
+    tile: &Tile,
+    samples: Range<u32>,
+    wave: &mut Wave<'a>,
+    cancel: &Cancel,
+) -> Option<(Vec<PixelSums>, RayCounts)> {
+    let (first_sample, end_sample) = (samples.start, samples.end);
+    let run = WAVE_RUN.min(samples.len() as u32);
+    let block = block_side(run);
+    let tile_width = tile.x1 - tile.x0;
+    let mut rays = RayCounts::default();
+    let mut sums = vec![PixelSums::default(); (tile_width * (tile.y1 - tile.y0)) as usize];
+    for block_y in (tile.y0..tile.y1).step_by(block as usize) {
+        for block_x in (tile.x0..tile.x1).step_by(block as usize) {
+            let pixels = Tile {
+                x0: block_x,
+                y0: block_y,
+                x1: (block_x + block).min(tile.x1),
+                y1: (block_y + block).min(tile.y1),
+            };
+            for run_start in (first_sample..end_sample).step_by(run as usize) {
+                if cancel.is_cancelled() {
+                    return None;
+                }
+                let samples = run_start..(run_start + run).min(end_sample);
+                fill_wave(scene, integrator, weights, &pixels, samples.clone(), wave);
+                integrator.radiance_wave(scene, wave, &mut rays);
+                add_wave(wave, &pixels, samples.len(), tile, &mut sums);
+            }
+        }
+    }
+    Some((sums, rays))
+}
+
+/// Adds each lane's value to its pixel's sums: lanes run pixel by pixel, `run_length` apiece.
+fn add_wave(wave: &Wave, pixels: &Tile, run_length: usize, tile: &Tile, sums: &mut [PixelSums]) {
+    let block_width = pixels.x1 - pixels.x0;
+    for (lane, value) in wave.values().enumerate() {
+        let in_block = (lane / run_length) as u32;
+        let (x, y) = (pixels.x0 + in_block % block_width, pixels.y0 + in_block / block_width);
+        let pixel_sums = &mut sums[((y - tile.y0) * (tile.x1 - tile.x0) + (x - tile.x0)) as usize];
+        let value = value.as_dvec3();
+        pixel_sums.sum += value;
+        pixel_sums.sum_squares += value * value;
+    }
+}
+
+/// The largest power-of-two block side whose pixels times `run` samples fit in a wave.
+fn block_side(run: u32) -> u32 {
+    let mut side = TILE;
+    while side > 1 && side * side * run > WAVE_LANES {
+        side /= 2;
+    }
+    side
+}
+
+/// One lane per (pixel, sample) of the block, pixel by pixel, each pixel's samples in order.
+fn fill_wave<'a>(
+    scene: &'a Scene,
+    integrator: &'a Integrator,
+    weights: Option<&WeightImage>,
+    pixels: &Tile,
+    samples: std::ops::Range<u32>,
+    wave: &mut Wave<'a>,
+) {
+    wave.clear();
+    for y in pixels.y0..pixels.y1 {
+        for x in pixels.x0..pixels.x1 {
+            let pixel_weights = weights.map_or(PixelWeights::BALANCE, |image| image.at(x, y));
+            for sample in samples.clone() {
+                let CameraSample { ray, rng } =
+                    camera_sample(scene, integrator.settings.seed, x, y, sample as u64);
+                wave.push(ray, rng, pixel_weights);
+            }
+        }
+    }
+}

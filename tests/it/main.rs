@@ -1,0 +1,19 @@
+//! Every integration test in one binary, linked once: one module per area, helpers in `support`.
+
+mod bad_inputs;
+mod batch;
+mod bsdf_sampling;
+mod cli_bench_rays;
+mod embree_discovery;
+mod embree_memory;
+mod embree_queries;
+mod environment_sampling;
+mod fuzz_corpus;
+mod hostile_use;
+mod light_sampling;
+mod light_tree;
+mod obj_reader;
+mod ply_reader;
+mod renderer;
+mod slurm;
+mod support;

@@ -1,0 +1,13 @@
+//! The renderer end to end: closed forms, convergence, failure regimes, determinism, bad input.
+
+mod bad_input;
+mod compare;
+mod convergence;
+mod determinism;
+mod environment;
+mod failure_regimes;
+mod instances;
+mod packets;
+mod resume;
+mod scene_loading;
+mod unbiased;

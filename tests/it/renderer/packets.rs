@@ -1,0 +1,85 @@
+//! The packet path against the scalar path it was derived from: every method, heuristic and
+//! sample count gives bit-identical pixels and the same ray counts.
+
+use veach::scene::Scene;
+use veach::settings::RenderSection;
+
+use crate::support::common::{bundled_scene, every_method, render_loaded, scratch, write};
+
+#[test]
+fn packet_and_scalar_paths_give_bit_identical_images() {
+    let dir = scratch("packets");
+    // Every method and heuristic, with n_l = 2 and n_b = 3 wherever the method uses them.
+    let configurations: Vec<RenderSection> = every_method(3)
+        .into_iter()
+        .map(|c| RenderSection { light_samples: Some(2), bsdf_samples: Some(3), ..c })
+        .collect();
+    for name in ["veach-mis", "env-spheres", "point-light"] {
+        let loaded = Scene::load(&bundled_scene(name, &dir, 24, 16)).unwrap();
+        for configuration in &configurations {
+            let render = |packets| {
+                let overrides =
+                    RenderSection { packets: Some(packets), spp: Some(3), seed: Some(5), ..*configuration };
+                render_loaded(&loaded, &overrides, 2)
+            };
+            let (packets, scalar) = (render(true), render(false));
+            let bits = |result: &veach::render::RenderResult| -> Vec<u32> {
+                result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
+            };
+            assert_eq!(bits(&packets), bits(&scalar), "{name}, {configuration:?}");
+            assert_eq!(packets.rays, scalar.rays, "{name}, {configuration:?}: ray counts");
+        }
+    }
+}
+
+/// Grazing camera and BSDF rays across a GGX terrain, with passes of 20 samples so that waves
+/// hold runs of 16 samples of a pixel and then runs of 4: still the scalar path's bits.
+#[test]
+fn packet_path_matches_on_a_terrain_in_long_runs() {
+    let dir = scratch("packets-terrain");
+    let mesh = veach::mesh::generate::terrain::terrain(20_000);
+    veach::mesh::save_obj(&mesh, &dir.join("terrain.obj"), &Default::default()).unwrap();
+    let scene = write(
+        &dir,
+        "terrain.toml",
+        r#"
+[camera]
+eye = [0.0, 0.35, 1.6]
+target = [0.0, 0.0, 0.0]
+fov = 45.0
+
+[film]
+width = 40
+height = 24
+
+[[material]]
+name = "metal"
+type = "ggx"
+reflectance = [0.8, 0.7, 0.6]
+alpha = 0.25
+
+[[mesh]]
+file = "terrain.obj"
+material = "metal"
+
+[[light]]
+type = "sphere"
+center = [0.6, 0.8, -0.4]
+radius = 0.1
+radiance = [40.0, 30.0, 20.0]
+"#,
+    );
+    let loaded = Scene::load(&scene).unwrap();
+    let render = |packets| {
+        let overrides =
+            RenderSection { packets: Some(packets), spp: Some(20), seed: Some(9), ..Default::default() };
+        render_loaded(&loaded, &overrides, 2)
+    };
+    let (packets, scalar) = (render(true), render(false));
+    let bits = |result: &veach::render::RenderResult| -> Vec<u32> {
+        result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
+    };
+    assert!(scalar.rays.bsdf * 4 > scalar.rays.camera, "the view should see the terrain: {:?}", scalar.rays);
+    assert_eq!(bits(&packets), bits(&scalar));
+    assert_eq!(packets.rays, scalar.rays);
+}

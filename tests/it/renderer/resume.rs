@@ -1,0 +1,290 @@
+//! Checkpoints and parts of a frame: a render stopped and resumed any number of times, or split
+//! into parts and merged, gives the bits of one uninterrupted render.
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use crate::support::common::{bundled_scene, scratch};
+
+fn veach(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_veach")).args(args).output().expect("veach runs")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).trim().to_string()
+}
+
+fn render(scene: &Path, extra: &[&str]) -> Output {
+    veach(&[&["render", scene.to_str().unwrap()], extra].concat())
+}
+
+fn same_bytes(a: &Path, b: &Path) -> bool {
+    std::fs::read(a).unwrap() == std::fs::read(b).unwrap()
+}
+
+/// Starts a render and sends SIGTERM once `file` exists and differs from `before`.
+fn stop_after_a_checkpoint(scene: &Path, args: &[&str], file: &Path, before: Option<Vec<u8>>) -> Output {
+    let child = Command::new(env!("CARGO_BIN_EXE_veach"))
+        .args([&["render", scene.to_str().unwrap()], args].concat())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while std::fs::read(file).ok() == before && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let kill = Command::new("sh").args(["-c", &format!("kill -TERM {}", child.id())]).status().unwrap();
+    assert!(kill.success());
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_render_stopped_and_resumed_three_times_gives_the_uninterrupted_bits() {
+    let dir = scratch("resume");
+    let scene = bundled_scene("cornell-box", &dir, 64, 64);
+    let settings = ["--spp", "1024", "--samples-per-pass", "32"];
+    let whole = dir.join("whole.exr");
+    let run = render(&scene, &[&settings[..], &["-o", whole.to_str().unwrap()]].concat());
+    assert!(run.status.success(), "{}", stderr(&run));
+
+    let (out, checkpoint) = (dir.join("resumed.exr"), dir.join("c.vckpt"));
+    let (out, checkpoint) = (out.to_str().unwrap(), checkpoint.to_str().unwrap());
+    let mut args = [&settings[..], &["-o", out, "--checkpoint", checkpoint]].concat();
+    let mut stops = 0;
+    let mut saved_ends = Vec::new();
+    for _ in 0..3 {
+        let before = std::fs::read(checkpoint).ok();
+        let run = stop_after_a_checkpoint(&scene, &args, Path::new(checkpoint), before);
+        if run.status.success() {
+            break; // it finished before the signal came
+        }
+        assert_eq!(run.status.code(), Some(130), "{}", stderr(&run));
+        assert!(stderr(&run).contains("(continue with --resume)"), "{}", stderr(&run));
+        let saved = veach::session::saved_render::SavedRender::read(Path::new(checkpoint)).unwrap();
+        saved_ends.push(saved.accumulation.end);
+        stops += 1;
+        if args.len() == settings.len() + 4 {
+            args.extend(["--resume", checkpoint]);
+        }
+    }
+    assert!(stops >= 2, "the render was stopped only {stops} times: {saved_ends:?}");
+    assert!(saved_ends.windows(2).all(|w| w[0] < w[1]), "each stop saved more: {saved_ends:?}");
+    assert!(saved_ends.iter().all(|&end| end % 32 == 0 && end < 1024), "{saved_ends:?}");
+    let run = render(&scene, &[&args[..], &["--threads", "1"]].concat());
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(same_bytes(&whole, Path::new(out)), "the resumed EXR differs from the uninterrupted one");
+    assert!(!Path::new(checkpoint).exists(), "a finished render removes its checkpoint");
+}
+
+#[test]
+fn a_checkpoint_of_another_render_is_refused() {
+    let dir = scratch("resume-refused");
+    let scene = bundled_scene("veach-mis", &dir, 16, 16);
+    let checkpoint = dir.join("c.vckpt");
+    let partial = dir.join("p.vpart");
+    let c = checkpoint.to_str().unwrap();
+    // A checkpoint of samples 0..16, as a stopped render leaves it.
+    let run =
+        render(&scene, &["--samples", "0..16", "--partial", partial.to_str().unwrap(), "--checkpoint", c]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let mut part = veach::session::saved_render::SavedRender::read(&partial).unwrap();
+    part.kind = veach::session::saved_render::SavedKind::Checkpoint;
+    part.write(&checkpoint).unwrap();
+
+    let resume = |extra: &[&str]| {
+        render(&scene, &[&["-o", dir.join("o.exr").to_str().unwrap(), "--resume", c], extra].concat())
+    };
+    let seed = resume(&["--seed", "7"]);
+    assert!(
+        stderr(&seed).ends_with("cannot resume: it was made from another render: seed = 0, not 7"),
+        "{}",
+        stderr(&seed)
+    );
+    let fewer = resume(&["--spp", "8"]);
+    assert!(
+        stderr(&fewer).ends_with("it holds 16 samples per pixel, more than the 8 asked for"),
+        "{}",
+        stderr(&fewer)
+    );
+    let grown = resume(&["--spp", "32"]);
+    assert!(grown.status.success(), "a checkpoint may be continued to more samples: {}", stderr(&grown));
+
+    let text = std::fs::read_to_string(&scene).unwrap();
+    std::fs::write(&scene, text.replace("radiance = [", "radiance = [1.5, 1.5, 1.5] # [")).unwrap();
+    let edited = resume(&[]);
+    assert!(
+        stderr(&edited).contains("cannot resume: it was made from another render: the scene's files differ"),
+        "{}",
+        stderr(&edited)
+    );
+    let not_a_checkpoint = render(&scene, &["--resume", partial.to_str().unwrap()]);
+    assert!(
+        stderr(&not_a_checkpoint).contains("is a part of a frame, not a checkpoint"),
+        "{}",
+        stderr(&not_a_checkpoint)
+    );
+}
+
+#[test]
+fn parts_merged_in_any_order_give_the_bits_of_one_render() {
+    let dir = scratch("merge");
+    let scene = bundled_scene("env-spheres", &dir, 48, 32);
+    let whole = dir.join("whole.exr");
+    let run = render(&scene, &["--spp", "64", "-o", whole.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let part = |range: &str, threads: &str| {
+        let path = dir.join(format!("{}.vpart", range.replace("..", "-")));
+        let run =
+            render(&scene, &["--samples", range, "--partial", path.to_str().unwrap(), "--threads", threads]);
+        assert!(run.status.success(), "{}", stderr(&run));
+        path.to_str().unwrap().to_string()
+    };
+    // Parts of one, two and one passes of the default 16 samples.
+    let (a, b, c) = (part("0..16", "2"), part("16..48", "1"), part("48..64", "2"));
+    let merged = dir.join("merged.exr");
+    let run = veach(&["merge", &c, &a, &b, "-o", merged.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(same_bytes(&whole, &merged), "the merged EXR differs from one render of 64 spp");
+    assert!(merged.with_extension("png").is_file());
+
+    let out = dir.join("bad.exr");
+    let out = out.to_str().unwrap();
+    let gap = veach(&["merge", &a, &c, "-o", out]);
+    assert!(
+        stderr(&gap).ends_with(&format!("samples 16..48 are in no part (the next part is {c})")),
+        "{}",
+        stderr(&gap)
+    );
+    let overlap = veach(&["merge", &a, &b, &part("32..64", "2"), "-o", out]);
+    assert!(stderr(&overlap).contains("both hold samples 32..48"), "{}", stderr(&overlap));
+    let late = veach(&["merge", &b, &c, "-o", out]);
+    assert!(
+        stderr(&late).ends_with(&format!("samples 0..16 are in no part (the next part is {b})")),
+        "{}",
+        stderr(&late)
+    );
+    let misaligned =
+        render(&scene, &["--samples", "8..16", "--partial", dir.join("x.vpart").to_str().unwrap()]);
+    assert!(
+        stderr(&misaligned)
+            .ends_with("A must be a multiple of samples_per_pass (16), so that the parts merge exactly"),
+        "{}",
+        stderr(&misaligned)
+    );
+    let other_pass = dir.join("p32.vpart");
+    let run = render(
+        &scene,
+        &["--samples", "16..64", "--samples-per-pass", "48", "--partial", other_pass.to_str().unwrap()],
+    );
+    assert!(!run.status.success(), "16 is not a multiple of 48");
+    let run = render(
+        &scene,
+        &["--samples", "16..64", "--samples-per-pass", "8", "--partial", other_pass.to_str().unwrap()],
+    );
+    assert!(run.status.success(), "{}", stderr(&run));
+    let mixed = veach(&["merge", &a, other_pass.to_str().unwrap(), "-o", out]);
+    assert!(
+        stderr(&mixed).contains("is a part of another render than")
+            && stderr(&mixed).contains("samples_per_pass = 16, not 8"),
+        "{}",
+        stderr(&mixed)
+    );
+    assert!(!Path::new(out).exists());
+}
+
+#[test]
+fn a_damaged_or_cut_part_is_refused_with_one_line() {
+    let dir = scratch("merge-damaged");
+    let scene = bundled_scene("veach-mis", &dir, 8, 8);
+    let part = dir.join("p.vpart");
+    let run = render(&scene, &["--samples", "0..16", "--partial", part.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let bytes = std::fs::read(&part).unwrap();
+    let out = dir.join("m.exr");
+    for (name, damaged) in [
+        ("cut", bytes[..bytes.len() - 100].to_vec()),
+        ("flipped", {
+            let mut b = bytes.clone();
+            b[bytes.len() / 2] ^= 4;
+            b
+        }),
+    ] {
+        let path = dir.join(format!("{name}.vpart"));
+        std::fs::write(&path, damaged).unwrap();
+        let run = veach(&["merge", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert_eq!(run.status.code(), Some(1));
+        let expected =
+            format!("veach: {}: is damaged or cut short (its content hash does not match)", path.display());
+        assert_eq!(stderr(&run), expected);
+    }
+    for length in 0..bytes.len().min(300) {
+        assert!(
+            veach::session::saved_render::SavedRender::from_bytes(&bytes[..length]).is_err(),
+            "cut at {length}"
+        );
+    }
+    assert_eq!(
+        veach::session::saved_render::SavedRender::from_bytes(&bytes).unwrap().to_bytes().unwrap(),
+        bytes,
+        "a round trip is exact"
+    );
+    assert!(!out.exists());
+}
+
+/// The film's sums themselves, f64 bit for bit: the EXR's f32 means would hide a wrongly
+/// ordered sum, which changes the last bits of a few sums of squares only.
+#[test]
+fn merged_parts_have_the_sums_of_one_render_to_the_last_bit() {
+    use veach::render::{RenderControl, SamplePlan};
+    use veach::scene::{Origin, Scene};
+    use veach::session::{Session, SessionOptions};
+
+    let dir = scratch("merge-sums");
+    let path = bundled_scene("tiny-light", &dir, 24, 16);
+    let loaded = Scene::load(&path).unwrap();
+    let overrides =
+        veach::settings::RenderSection { spp: Some(96), samples_per_pass: Some(8), ..Default::default() };
+    let settings = loaded.settings.resolve(&overrides, &Origin::CommandLine).unwrap();
+    let whole = crate::support::common::render_settings(&loaded.scene, settings, 2).film;
+    let parts = [0..24, 24..40, 40..96].map(|range| {
+        let options = SessionOptions {
+            plan: Some(SamplePlan::samples(&settings, range.clone()).unwrap()),
+            control: RenderControl { threads: 2, ..Default::default() },
+            part: true,
+            ..Default::default()
+        };
+        let rendered = Session::new(&loaded.scene, settings, options).unwrap().run().unwrap();
+        let file = rendered.part.expect("a part was asked for");
+        veach::session::merge::Part { path: dir.join(format!("{}.vpart", range.start)), file }
+    });
+    assert_eq!(parts[2].file.accumulation.layers.len(), 7, "a part from sample 40 keeps its 7 passes apart");
+    let merged = veach::session::merge::merge(parts.into_iter().rev().collect()).unwrap();
+    assert!(merged.film == whole, "the merged sums differ from one render's");
+}
+
+#[test]
+fn parts_with_pilot_weights_merge_to_the_bits_of_one_render() {
+    let dir = scratch("merge-pilot");
+    let scene = bundled_scene("veach-mis", &dir, 40, 24);
+    for heuristic in ["optimal", "variance-aware"] {
+        let common = ["--heuristic", heuristic, "--pilot-spp", "8"];
+        let whole = dir.join(format!("{heuristic}.exr"));
+        let run = render(&scene, &[&common[..], &["--spp", "48", "-o", whole.to_str().unwrap()]].concat());
+        assert!(run.status.success(), "{}", stderr(&run));
+        // Each part runs the same pilot: later parts weight their samples as one render would.
+        let part = |range: &str| {
+            let path = dir.join(format!("{heuristic}-{}.vpart", range.replace("..", "-")));
+            let args = [&common[..], &["--samples", range, "--partial", path.to_str().unwrap()]].concat();
+            let run = render(&scene, &args);
+            assert!(run.status.success(), "{}", stderr(&run));
+            path.to_str().unwrap().to_string()
+        };
+        let parts = [part("0..16"), part("16..48")];
+        let merged = dir.join(format!("{heuristic}-merged.exr"));
+        let run = veach(&["merge", &parts[1], &parts[0], "-o", merged.to_str().unwrap()]);
+        assert!(run.status.success(), "{}", stderr(&run));
+        assert!(same_bytes(&whole, &merged), "{heuristic}: the merged EXR differs from one render");
+    }
+}

@@ -1,0 +1,187 @@
+//! Every method × heuristic × triangle sampling mode agrees with closed forms: Lambert's
+//! polygon formula for a quad light and the cap formula for a sphere light.
+
+use glam::{DVec3, Vec3};
+use veach::integrator::{HeuristicName, Method};
+use veach::light::{LightSelection, TriangleSampling};
+use veach::scene::file::RenderSection;
+
+use crate::support::common::{assert_within_four_sigma, pixel, render_with, scratch, write};
+use crate::support::lambert::polygon_irradiance;
+
+const ALBEDO: f64 = 0.6;
+/// The shading point the single pixel sees.
+const POINT: [f32; 3] = [0.2, 0.0, 0.1];
+const QUAD: [[f32; 3]; 4] = [[-0.5, 1.0, -0.3], [0.5, 1.0, -0.3], [0.5, 1.0, 0.4], [-0.5, 1.0, 0.4]];
+const QUAD_RADIANCE: f64 = 2.0;
+const SPHERE_CENTER: [f32; 3] = [0.9, 1.2, -0.6];
+const SPHERE_RADIUS: f32 = 0.4;
+const SPHERE_RADIANCE: f64 = 3.0;
+
+fn expected_radiance(with_quad: bool, with_sphere: bool) -> f64 {
+    let x = Vec3::from_array(POINT).as_dvec3();
+    let mut irradiance = 0.0;
+    if with_quad {
+        let polygon: Vec<DVec3> = QUAD.iter().map(|p| Vec3::from_array(*p).as_dvec3()).collect();
+        irradiance += QUAD_RADIANCE * polygon_irradiance(x, DVec3::Y, &polygon);
+    }
+    if with_sphere {
+        let offset = Vec3::from_array(SPHERE_CENTER).as_dvec3() - x;
+        let sin2 = (SPHERE_RADIUS as f64).powi(2) / offset.length_squared();
+        irradiance += SPHERE_RADIANCE * std::f64::consts::PI * sin2 * offset.normalize().y;
+    }
+    ALBEDO / std::f64::consts::PI * irradiance
+}
+
+/// Where the test scene sits: every point p becomes p · scale + offset (radiance is unchanged).
+#[derive(Clone, Copy)]
+struct Placement {
+    scale: f32,
+    offset: Vec3,
+}
+
+const AT_ORIGIN: Placement = Placement { scale: 1.0, offset: Vec3::ZERO };
+
+impl Placement {
+    fn point(&self, p: [f32; 3]) -> String {
+        let q = Vec3::from_array(p) * self.scale + self.offset;
+        format!("{}, {}, {}", q.x, q.y, q.z)
+    }
+
+    fn vertices(&self, points: &[[f32; 3]]) -> String {
+        points.iter().map(|p| format!("v {}\n", self.point(*p).replace(',', ""))).collect()
+    }
+}
+
+/// One pixel with a 0.01° field of view looking at POINT on a diffuse plane.
+fn closed_form_scene(
+    dir: &std::path::Path,
+    with_quad: bool,
+    with_sphere: bool,
+    place: Placement,
+) -> std::path::PathBuf {
+    let plane = [[-5.0, 0.0, -5.0], [-5.0, 0.0, 5.0], [5.0, 0.0, 5.0], [5.0, 0.0, -5.0]];
+    write(dir, "plane.obj", &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&plane)));
+    // Counter-clockwise from below: the quad emits downward.
+    write(dir, "quad.obj", &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&QUAD)));
+    let eye = [POINT[0] + 1.5, POINT[1] + 1.0, POINT[2] + 1.5];
+    let mut text = format!(
+        "[camera]\neye = [{}]\ntarget = [{}]\nup = [0.0, 1.0, 0.0]\nfov = 0.01\n\n\
+         [film]\nwidth = 1\nheight = 1\n\n\
+         [[material]]\nname = \"white\"\ntype = \"diffuse\"\nalbedo = [{ALBEDO}, {ALBEDO}, {ALBEDO}]\n\n\
+         [[mesh]]\nfile = \"plane.obj\"\nmaterial = \"white\"\n",
+        place.point(eye),
+        place.point(POINT)
+    );
+    if with_quad {
+        text += &format!("\n[[mesh]]\nfile = \"quad.obj\"\nemission = [{QUAD_RADIANCE}, {QUAD_RADIANCE}, {QUAD_RADIANCE}]\n");
+    }
+    if with_sphere {
+        text += &format!(
+            "\n[[light]]\ntype = \"sphere\"\ncenter = [{}]\nradius = {}\nradiance = [{SPHERE_RADIANCE}, {SPHERE_RADIANCE}, {SPHERE_RADIANCE}]\n",
+            place.point(SPHERE_CENTER),
+            SPHERE_RADIUS * place.scale
+        );
+    }
+    write(dir, "scene.toml", &text)
+}
+
+fn configurations() -> Vec<RenderSection> {
+    let mut all = Vec::new();
+    let heuristics = [
+        HeuristicName::Balance,
+        HeuristicName::Power,
+        HeuristicName::Maximum,
+        HeuristicName::Cutoff,
+        HeuristicName::Average,
+    ];
+    for triangle_sampling in [TriangleSampling::Area, TriangleSampling::SolidAngle] {
+        let base = RenderSection {
+            triangle_sampling: Some(triangle_sampling),
+            spp: Some(20_000),
+            ..Default::default()
+        };
+        for method in [Method::Bsdf, Method::Light, Method::OneSample] {
+            all.push(RenderSection { method: Some(method), ..base });
+        }
+        for heuristic in heuristics {
+            all.push(RenderSection { method: Some(Method::Mis), heuristic: Some(heuristic), ..base });
+        }
+        all.push(RenderSection {
+            method: Some(Method::Mis),
+            light_samples: Some(2),
+            bsdf_samples: Some(1),
+            light_selection: Some(LightSelection::Uniform),
+            ..base
+        });
+        all.push(RenderSection {
+            method: Some(Method::Mis),
+            light_selection: Some(LightSelection::Bvh),
+            ..base
+        });
+        all.push(RenderSection {
+            method: Some(Method::Light),
+            light_selection: Some(LightSelection::Bvh),
+            ..base
+        });
+        all.push(RenderSection {
+            method: Some(Method::OneSample),
+            light_samples: Some(1),
+            bsdf_samples: Some(3),
+            ..base
+        });
+    }
+    // After the rest, so that adding them left the others' seeds as they were.
+    for triangle_sampling in [TriangleSampling::Area, TriangleSampling::SolidAngle] {
+        for heuristic in [HeuristicName::Optimal, HeuristicName::VarianceAware] {
+            all.push(RenderSection {
+                method: Some(Method::Mis),
+                heuristic: Some(heuristic),
+                triangle_sampling: Some(triangle_sampling),
+                spp: Some(20_000),
+                ..Default::default()
+            });
+        }
+    }
+    all
+}
+
+fn check_against_closed_form(name: &str, with_quad: bool, with_sphere: bool, place: Placement) {
+    let dir = scratch(name);
+    let scene = closed_form_scene(&dir, with_quad, with_sphere, place);
+    let expected = expected_radiance(with_quad, with_sphere);
+    for (index, overrides) in configurations().iter().enumerate() {
+        let overrides = RenderSection { seed: Some(index as u64), ..*overrides };
+        let estimate = pixel(&render_with(&scene, &overrides, 2), 0, 0);
+        let error = estimate.standard_error.x as f64;
+        assert!(error > 0.0 && error < 0.05 * expected, "{name} {overrides:?}: σ = {error}");
+        assert_within_four_sigma(&estimate, expected, &format!("{name} {overrides:?}"));
+    }
+}
+
+#[test]
+fn quad_light_matches_lamberts_formula() {
+    check_against_closed_form("quad", true, false, AT_ORIGIN);
+}
+
+#[test]
+fn sphere_light_matches_the_cap_formula() {
+    check_against_closed_form("sphere", false, true, AT_ORIGIN);
+}
+
+#[test]
+fn quad_and_sphere_together_match_the_sum() {
+    check_against_closed_form("both", true, true, AT_ORIGIN);
+}
+
+#[test]
+fn ray_offsets_work_for_tiny_huge_and_far_away_scenes() {
+    let placements = [
+        ("tiny", Placement { scale: 1e-3, offset: Vec3::ZERO }),
+        ("huge", Placement { scale: 1e3, offset: Vec3::ZERO }),
+        ("far", Placement { scale: 1.0, offset: Vec3::new(1e3, -7e2, 4e2) }),
+    ];
+    for (name, place) in placements {
+        check_against_closed_form(name, true, true, place);
+    }
+}

@@ -1,0 +1,182 @@
+//! What the fuzz targets do with an input, shared with `fuzz_corpus`, which replays
+//! the committed corpus on the stable toolchain. Each function panics only on a real defect:
+//! a panic inside veach, an error of more than one line, or a non-finite pixel.
+
+use std::path::PathBuf;
+
+use veach::integrator::HeuristicName;
+use veach::light::EnvironmentLight;
+use veach::render::RenderControl;
+use veach::scene::Origin;
+use veach::scene::Scene;
+use veach::session::{Session, SessionOptions};
+use veach::settings::RenderSection;
+
+/// The two files of an input, split at its first line `----`.
+fn split(data: &[u8]) -> (&[u8], &[u8]) {
+    let marker = b"\n----\n";
+    match data.windows(marker.len()).position(|w| w == marker) {
+        Some(at) => (&data[..at + 1], &data[at + marker.len()..]),
+        None => (data, &[]),
+    }
+}
+
+/// A folder of this process's own for the input's files.
+fn scratch() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("veach-fuzz-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("the temporary folder is writable");
+    dir
+}
+
+fn assert_one_line(error: &impl std::fmt::Display) {
+    let text = error.to_string();
+    assert!(!text.contains('\n') && !text.is_empty(), "an error is one line: {text:?}");
+}
+
+/// A scene file (before `----`) naming `mesh.obj` (after it).
+pub fn scene_file(data: &[u8]) {
+    let (scene_text, obj) = split(data);
+    let dir = scratch();
+    std::fs::write(dir.join("mesh.obj"), obj).expect("writable");
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, scene_text).expect("writable");
+    let loaded = match Scene::load(&path) {
+        Ok(loaded) => loaded,
+        Err(error) => return assert_one_line(&error),
+    };
+    let settings = match loaded
+        .settings
+        .resolve(&RenderSection { spp: Some(1), ..Default::default() }, &Origin::CommandLine)
+    {
+        Ok(settings) => settings,
+        Err(error) => return assert_one_line(&error),
+    };
+    let camera = &loaded.scene.camera;
+    let small = camera.width() * camera.height() <= 64 && settings.light_samples + settings.bsdf_samples <= 8;
+    if small {
+        // Optimal MIS weights may be negative, and so may its pixels; every other estimator's are not.
+        let may_be_negative = settings.heuristic == HeuristicName::Optimal;
+        let control = RenderControl { threads: 1, ..Default::default() };
+        let options = SessionOptions { control, ..Default::default() };
+        let session = Session::new(&loaded.scene, settings, options).expect("a fresh session needs no files");
+        let result = session.run().expect("one thread starts").result;
+        for pixel in result.film.means() {
+            assert!(pixel.is_finite(), "pixel {pixel}");
+            assert!(may_be_negative || pixel.min_element() >= 0.0, "pixel {pixel}");
+        }
+    }
+}
+
+/// An OBJ file (before `----`) and `m.mtl` (after it).
+pub fn obj_mtl(data: &[u8]) {
+    let (obj, mtl) = split(data);
+    let dir = scratch();
+    std::fs::write(dir.join("m.mtl"), mtl).expect("writable");
+    let path = dir.join("mesh.obj");
+    std::fs::write(&path, obj).expect("writable");
+    match veach::mesh::load_mesh_file(&path) {
+        Ok(file) => {
+            assert_meshes_valid(&file);
+            if !obj.contains(&b'\\') && !obj.contains(&b'#') {
+                agrees_with_tobj(&path, &file);
+            }
+        }
+        Err(error) => assert_one_line(&error),
+    }
+}
+
+fn assert_meshes_valid(file: &veach::mesh::MeshFile) {
+    for model in &file.models {
+        let count = model.mesh.positions.len();
+        assert!(model.mesh.triangles.iter().flatten().all(|&v| (v as usize) < count));
+        assert!(model.mesh.positions.iter().all(|p| p.is_finite()));
+        assert!(model.mesh.normals.as_ref().is_none_or(|n| n.len() == count));
+    }
+}
+
+/// Where tobj reads the file too, the triangles' corner positions agree (tobj has no line
+/// continuations and reads `#` differently, so those inputs are not compared).
+fn agrees_with_tobj(path: &std::path::Path, file: &veach::mesh::MeshFile) {
+    let options =
+        tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
+    let Ok((models, _)) = tobj::load_obj(path, &options) else { return };
+    let corners_of_tobj: Vec<[f32; 3]> = models
+        .iter()
+        .flat_map(|m| m.mesh.indices.iter().map(|&v| [0, 1, 2].map(|k| m.mesh.positions[3 * v as usize + k])))
+        .collect();
+    let corners_of_ours: Vec<[f32; 3]> = file
+        .models
+        .iter()
+        .flat_map(|m| m.mesh.triangles.iter().flatten().map(|&v| m.mesh.positions[v as usize].to_array()))
+        .collect();
+    let bits = |corners: &[[f32; 3]]| corners.iter().map(|c| c.map(f32::to_bits)).collect::<Vec<_>>();
+    assert!(bits(&corners_of_ours) == bits(&corners_of_tobj), "the triangles differ from tobj's");
+}
+
+/// A PLY file.
+pub fn ply(data: &[u8]) {
+    let path = scratch().join("mesh.ply");
+    std::fs::write(&path, data).expect("writable");
+    match veach::mesh::load_mesh_file(&path) {
+        Ok(file) => assert_meshes_valid(&file),
+        Err(error) => assert_one_line(&error),
+    }
+}
+
+/// An EXR file read as an environment map and sampled.
+pub fn environment_map(data: &[u8]) {
+    let path = scratch().join("map.exr");
+    std::fs::write(&path, data).expect("writable");
+    let (width, height, texels) = match veach::files::image_file::read_exr(&path) {
+        Ok(image) => image,
+        Err(error) => return assert_one_line(&error),
+    };
+    let map = match veach::light::EnvironmentMap::from_texels(width as usize, height as usize, texels) {
+        Ok(map) => map,
+        Err(error) => return assert_one_line(&error),
+    };
+    let light = EnvironmentLight::new(map, 1.0, 1.0);
+    assert!(light.power().is_finite());
+    for compensated in [false, true] {
+        for u in [glam::Vec2::new(0.1, 0.3), glam::Vec2::new(0.7, 0.9)] {
+            if let Some(sample) = light.sample(u, compensated) {
+                assert!(sample.pdf_solid_angle.is_finite() && sample.pdf_solid_angle > 0.0);
+                assert!(sample.radiance.is_finite());
+            }
+        }
+    }
+}
+
+/// A checkpoint or part of a frame: refused in one line, or read to what it writes again; also
+/// the input with its content hash put right, so that the fuzzer reaches the header and pixels.
+pub fn film_file(data: &[u8]) {
+    use veach::session::saved_render::SavedRender;
+    let body = &data[..data.len().saturating_sub(8)];
+    let rehashed = [body, &veach::files::content_hash::hash_bytes(body).to_le_bytes()].concat();
+    for bytes in [data, &rehashed[..]] {
+        match SavedRender::from_bytes(bytes) {
+            Err(message) => assert_one_line(&message),
+            Ok(file) => {
+                let again =
+                    SavedRender::from_bytes(&file.to_bytes().expect("serialisable")).expect("readable");
+                assert!(again == file, "a file read and written reads the same");
+            }
+        }
+    }
+}
+
+/// A job file of `veach batch`: refused in one line, or jobs with folder-safe names.
+pub fn job_file(data: &[u8]) {
+    let path = scratch().join("jobs.toml");
+    std::fs::write(&path, data).expect("writable");
+    match veach::batch::read_job_file(&path) {
+        Err(error) => assert_one_line(&error),
+        Ok(jobs) => {
+            assert!(!jobs.is_empty());
+            for job in jobs {
+                let safe = job.name.split('/').all(|part| !part.is_empty() && !part.starts_with('.'));
+                assert!(safe, "job name {:?} leaves the output folder", job.name);
+            }
+        }
+    }
+}
