@@ -18,3 +18,4 @@ pub mod sampling;
 pub mod scene;
 pub mod session;
 pub mod settings;
+pub mod tracer;

@@ -20,7 +20,7 @@ pub use slurm::{slurm_script, valid_time, SlurmOptions};
 use crate::process::cancel::Cancel;
 use crate::scene::Scene;
 use crate::session::identity::scene_hash;
-use crate::settings::Bvh;
+use crate::tracer::Bvh;
 
 /// Share `index` of `count` (0-based, as Slurm numbers array tasks): the jobs whose position
 /// among the rendering jobs of the file, modulo `count`, is `index`.

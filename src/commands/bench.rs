@@ -10,6 +10,7 @@ use veach::measure::ray_throughput::{self, BenchOptions, BenchReport};
 use veach::mesh::load_mesh;
 use veach::scene::{Origin, Scene};
 use veach::settings::RenderSection;
+use veach::tracer::throughput::Target;
 
 #[derive(clap::Args)]
 pub struct BenchArgs {
@@ -74,15 +75,13 @@ fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::
     veach::process::memory::check_fits(bytes, "the render's rays").map_err(anyhow::Error::msg)?;
     let integrator = Integrator::new(&loaded.scene, settings);
     let mix = veach::render::record_rays(&loaded.scene, &integrator);
-    let scene = &loaded.scene;
     // BSDF rays are traced in the emitters' own scene; their shadow rays are among `shadow`.
-    let emitters = scene.emitter_accel.as_ref().map_or(&scene.accel, |emitters| &emitters.accel);
     let sets = [
-        (RayKind::Primary, &scene.accel, mix.camera.as_slice()),
-        (RayKind::Shadow, &scene.accel, mix.shadow.as_slice()),
-        (RayKind::Secondary, emitters, mix.bsdf.as_slice()),
+        (RayKind::Primary, Target::Scene, mix.camera.as_slice()),
+        (RayKind::Shadow, Target::Scene, mix.shadow.as_slice()),
+        (RayKind::Secondary, Target::Emitters, mix.bsdf.as_slice()),
     ];
-    let throughputs = ray_throughput::measure_rays(sets, options);
+    let throughputs = ray_throughput::measure_rays(&loaded.scene.tracer, sets, options);
     println!(
         "scene {}: {} triangles; the rays of one {}-spp pass of its render (primary = camera, secondary = BSDF)",
         path.display(),
@@ -110,7 +109,7 @@ fn print_report(mesh: &std::path::Path, load_seconds: f64, options: &BenchOption
     println!(
         "OBJ load {load_seconds:.2} s, Embree build {:.3} s (Embree {})",
         report.build_seconds,
-        veach::embree::EMBREE_MAJOR
+        veach::tracer::BACKEND_MAJOR_VERSION
     );
     print_throughputs(options, &report.throughputs);
 }

@@ -36,7 +36,7 @@ impl Estimator {
         rays: &mut RayCounts,
     ) -> Rgb {
         rays.camera += 1;
-        match first_hit(scene, lights, ray, scene.accel.intersect(ray), self.heuristic.is_adaptive()) {
+        match first_hit(scene, lights, ray, scene.tracer.intersect(ray), self.heuristic.is_adaptive()) {
             FirstHit::Done(radiance) => radiance,
             FirstHit::Shade(shading) => match self.method {
                 Method::OneSample => self.one_sample(&shading, rng, rays),

@@ -71,7 +71,7 @@ impl Integrator {
         statistics: &mut PilotStatistics,
     ) {
         rays.camera += 1;
-        let hit = scene.accel.intersect(ray);
+        let hit = scene.tracer.intersect(ray);
         let FirstHit::Shade(shading) = first_hit(scene, &self.lights, ray, hit, true) else {
             return;
         };

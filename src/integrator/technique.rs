@@ -85,19 +85,18 @@ impl<'a> ShadingPoint<'a> {
     pub fn sample_light(&self, rng: &mut Rng, rays: &mut RayCounts) -> Option<TechniqueSample> {
         let pending = self.draw_light(rng)?;
         rays.shadow += 1;
-        (!self.scene.accel.occluded(&pending.shadow_ray)).then_some(pending.sample)
+        (!self.scene.tracer.occluded(&pending.shadow_ray)).then_some(pending.sample)
     }
 
     /// Samples the BSDF and follows the ray; it counts when it reaches an emitter.
     pub fn sample_bsdf(&self, rng: &mut Rng, rays: &mut RayCounts) -> Option<TechniqueSample> {
         let pending = self.draw_bsdf(rng)?;
-        let emitter_hit = self.scene.emitter_accel.as_ref().and_then(|emitters| {
-            rays.bsdf += 1;
-            emitters.accel.intersect(&pending.ray)
-        });
+        let tracer = &self.scene.tracer;
+        rays.bsdf += tracer.has_emitters() as u64;
+        let emitter_hit = tracer.intersect_emitters(&pending.ray);
         let target = self.bsdf_target(&pending, emitter_hit)?;
         rays.shadow += 1;
-        (!self.scene.accel.occluded(&target.visibility)).then(|| self.finish_bsdf(&pending, &target))
+        (!tracer.occluded(&target.visibility)).then(|| self.finish_bsdf(&pending, &target))
     }
 
     /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.

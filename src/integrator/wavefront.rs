@@ -10,7 +10,6 @@ use super::adaptive_weights::PixelWeights;
 use super::direct::{first_hit, FirstHit};
 use super::technique::{BsdfTarget, PendingBsdf, RayCounts, ShadingPoint, TechniqueSample};
 use super::{Integrator, Method};
-use crate::embree::Coherence;
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
 use crate::sampling::Rng;
@@ -93,7 +92,7 @@ impl<'a> Wave<'a> {
         self.hits.resize(self.rays.len(), None);
         // Embree's coherent traversal measured 3–5 % faster here, but it can resolve an
         // edge hit differently from a single ray, and the scalar path would no longer match.
-        scene.accel.intersect_batch(&self.rays, &mut self.hits, Coherence::Incoherent);
+        scene.tracer.intersect_batch(&self.rays, &mut self.hits);
         if let Some(mix) = &mut self.recorded {
             mix.camera.extend_from_slice(&self.rays);
         }
@@ -142,7 +141,7 @@ impl<'a> Wave<'a> {
         }
         self.occluded.clear();
         self.occluded.resize(self.rays.len(), false);
-        scene.accel.occluded_batch(&self.rays, &mut self.occluded, Coherence::Incoherent);
+        scene.tracer.occluded_batch(&self.rays, &mut self.occluded);
         let (light_occluded, target_occluded) = self.occluded.split_at(self.light_samples.len());
         for ((&index, sample), &occluded) in
             self.light_lanes.iter().zip(&self.light_samples).zip(light_occluded)
@@ -167,9 +166,9 @@ impl<'a> Wave<'a> {
     fn aim_bsdf_rays(&mut self, scene: &Scene, rays: &mut RayCounts) {
         self.hits.clear();
         self.hits.resize(self.bsdf_rays.len(), None);
-        if let Some(emitters) = &scene.emitter_accel {
+        if scene.tracer.has_emitters() {
             rays.bsdf += self.bsdf_rays.len() as u64;
-            emitters.accel.intersect_batch(&self.bsdf_rays, &mut self.hits, Coherence::Incoherent);
+            scene.tracer.intersect_emitters_batch(&self.bsdf_rays, &mut self.hits);
             if let Some(mix) = &mut self.recorded {
                 mix.bsdf.extend_from_slice(&self.bsdf_rays);
             }

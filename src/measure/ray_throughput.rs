@@ -6,12 +6,13 @@ use std::time::Instant;
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
-use crate::embree::{tracing_thread_pool, Coherence, Device, EmbreeError, Scene, SceneBuilder};
 use crate::math::frame::Frame;
 use crate::math::ray::Ray;
 use crate::mesh::TriangleMesh;
 use crate::sampling::{warp, Rng};
 use crate::scene::Camera;
+use crate::tracer::throughput::{answer, QueryForm, Target};
+use crate::tracer::{thread_pool, Bvh, Tracer, TracerBuilder, TracerError};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RayKind {
@@ -21,33 +22,6 @@ pub enum RayKind {
     Secondary,
     /// From the primary hits to random points of a quad above the mesh; any-hit queries.
     Shadow,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum QueryForm {
-    Single,
-    Packet8,
-    Packet16,
-    /// Packets traced with Embree's coherent flag, which suits camera rays.
-    Coherent8,
-    Coherent16,
-}
-
-impl QueryForm {
-    pub const ALL: [QueryForm; 5] = [
-        QueryForm::Single,
-        QueryForm::Packet8,
-        QueryForm::Packet16,
-        QueryForm::Coherent8,
-        QueryForm::Coherent16,
-    ];
-
-    fn coherence(self) -> Coherence {
-        match self {
-            QueryForm::Coherent8 | QueryForm::Coherent16 => Coherence::Coherent,
-            _ => Coherence::Incoherent,
-        }
-    }
 }
 
 /// Memory per primary ray: the ray and its secondary and shadow rays.
@@ -81,32 +55,37 @@ pub struct BenchReport {
     pub throughputs: Vec<Throughput>,
 }
 
-pub fn run(mesh: &TriangleMesh, options: &BenchOptions) -> Result<BenchReport, EmbreeError> {
-    let device = Device::new()?;
+pub fn run(mesh: &TriangleMesh, options: &BenchOptions) -> Result<BenchReport, TracerError> {
     let start = Instant::now();
-    let mut builder = SceneBuilder::new(&device)?;
-    builder.add_triangle_mesh(&mesh.positions, &mesh.triangles)?;
-    let scene = builder.commit()?;
+    let mut builder = TracerBuilder::new(Bvh::Balanced)?;
+    builder.add_mesh(mesh, false)?;
+    let tracer = builder.commit()?;
     let build_seconds = start.elapsed().as_secs_f64();
 
-    let ray_sets = RaySets::new(&scene, mesh, options.image_side);
-    let throughputs = measure_rays(ray_sets.all().map(|(kind, rays)| (kind, &scene, rays)), options);
+    let ray_sets = RaySets::new(&tracer, mesh, options.image_side);
+    let throughputs =
+        measure_rays(&tracer, ray_sets.all().map(|(kind, rays)| (kind, Target::Scene, rays)), options);
     Ok(BenchReport { triangles: mesh.triangles.len(), build_seconds, throughputs })
 }
 
 /// Every form of query on each set of rays, against the scene that set is traced in.
-pub fn measure_rays(sets: [(RayKind, &Scene, &[Ray]); 3], options: &BenchOptions) -> Vec<Throughput> {
+pub fn measure_rays(
+    tracer: &Tracer,
+    sets: [(RayKind, Target, &[Ray]); 3],
+    options: &BenchOptions,
+) -> Vec<Throughput> {
     let mut throughputs = Vec::new();
-    for (kind, scene, rays) in sets {
+    for (kind, target, rays) in sets {
         for form in QueryForm::ALL {
-            throughputs.push(measure(scene, kind, form, rays, options));
+            throughputs.push(measure(tracer, target, kind, form, rays, options));
         }
     }
     throughputs
 }
 
 fn measure(
-    scene: &Scene,
+    tracer: &Tracer,
+    target: Target,
     kind: RayKind,
     form: QueryForm,
     rays: &[Ray],
@@ -115,12 +94,17 @@ fn measure(
     let mut answered = 0;
     let mut mrays_per_second = Vec::new();
     for &threads in &options.thread_counts {
-        let Ok(pool) = tracing_thread_pool(threads) else {
+        let Ok(pool) = thread_pool(threads) else {
             mrays_per_second.push(f64::NAN);
             continue;
         };
-        let pass =
-            || pool.install(|| rays.par_chunks(1024).map(|chunk| answer(scene, kind, form, chunk)).sum());
+        let pass = || {
+            pool.install(|| {
+                rays.par_chunks(1024)
+                    .map(|chunk| answer(tracer, target, form, kind == RayKind::Shadow, chunk))
+                    .sum()
+            })
+        };
         answered = pass(); // untimed: starts the pool's threads and warms the caches
         let mut seconds: Vec<f64> = (0..options.repeats.max(1))
             .map(|_| {
@@ -135,42 +119,6 @@ fn measure(
     Throughput { kind, form, rays: rays.len(), answered, mrays_per_second }
 }
 
-/// Traces `rays` and counts hits (or occlusions, for shadow rays).
-fn answer(scene: &Scene, kind: RayKind, form: QueryForm, rays: &[Ray]) -> usize {
-    let any_hit = kind == RayKind::Shadow;
-    let count = |answers: &[bool]| answers.iter().filter(|&&a| a).count();
-    let coherence = form.coherence();
-    match (form, any_hit) {
-        (QueryForm::Single, false) => rays.iter().filter(|r| scene.intersect(r).is_some()).count(),
-        (QueryForm::Single, true) => rays.iter().filter(|r| scene.occluded(r)).count(),
-        (QueryForm::Packet8 | QueryForm::Coherent8, false) => {
-            in_packets::<8>(rays, |p, a| count(&scene.intersect8(p, a, coherence).map(|h| h.is_some())))
-        }
-        (QueryForm::Packet8 | QueryForm::Coherent8, true) => {
-            in_packets::<8>(rays, |p, a| count(&scene.occluded8(p, a, coherence)))
-        }
-        (QueryForm::Packet16 | QueryForm::Coherent16, false) => {
-            in_packets::<16>(rays, |p, a| count(&scene.intersect16(p, a, coherence).map(|h| h.is_some())))
-        }
-        (QueryForm::Packet16 | QueryForm::Coherent16, true) => {
-            in_packets::<16>(rays, |p, a| count(&scene.occluded16(p, a, coherence)))
-        }
-    }
-}
-
-/// Calls `query` on packets of N rays; the last packet's missing lanes are inactive.
-fn in_packets<const N: usize>(rays: &[Ray], mut query: impl FnMut(&[Ray; N], &[bool; N]) -> usize) -> usize {
-    rays.chunks(N)
-        .map(|chunk| {
-            let mut packet = [chunk[0]; N];
-            let mut active = [false; N];
-            packet[..chunk.len()].copy_from_slice(chunk);
-            active[..chunk.len()].fill(true);
-            query(&packet, &active)
-        })
-        .sum()
-}
-
 /// The three ray sets, made once and shared by every measurement.
 struct RaySets {
     primary: Vec<Ray>,
@@ -179,7 +127,7 @@ struct RaySets {
 }
 
 impl RaySets {
-    fn new(scene: &Scene, mesh: &TriangleMesh, image_side: u32) -> Self {
+    fn new(tracer: &Tracer, mesh: &TriangleMesh, image_side: u32) -> Self {
         let (lo, hi) = mesh.bounds().unwrap_or((Vec3::ZERO, Vec3::ONE));
         let centre = (lo + hi) / 2.0;
         let extent = (hi - lo).max_element().max(1e-6);
@@ -193,7 +141,7 @@ impl RaySets {
         let mut rng = Rng::new(0x5eed, 0);
         let (mut secondary, mut shadow) = (Vec::new(), Vec::new());
         for ray in &primary {
-            let Some(hit) = scene.intersect(ray) else {
+            let Some(hit) = tracer.intersect(ray) else {
                 continue;
             };
             let normal = hit.geometric_normal * -hit.geometric_normal.dot(ray.direction).signum();

@@ -12,10 +12,10 @@ use super::film::{Film, PixelSums};
 use super::pilot::{run_pilot, PilotReport};
 use super::sample_plan::SamplePlan;
 use super::tiles::{render_tile, render_tile_packets, tiles};
-use crate::embree::tracing_thread_pool;
 use crate::integrator::{Integrator, RayCounts, Wave};
 use crate::process::cancel::Cancel;
 use crate::scene::Scene;
+use crate::tracer::thread_pool;
 
 /// How long to render and what to show while doing it.
 #[derive(Debug, Clone, Default)]
@@ -71,7 +71,7 @@ pub fn render_plan<E: std::error::Error + Send + Sync + 'static>(
     mut accumulation: Accumulation,
     mut after_pass: impl FnMut(&Accumulation) -> Result<(), E>,
 ) -> Result<Accumulation, RenderError> {
-    let pool = tracing_thread_pool(control.threads)?;
+    let pool = thread_pool(control.threads)?;
     let cancel = &control.cancel;
     let (width, height) = (scene.camera.width(), scene.camera.height());
     let tiles = tiles(width, height);

@@ -12,17 +12,14 @@ use super::file::{
     CameraSection, EnvironmentSection, LightKind, LightSection, MaterialKind, MaterialSection, MeshSection,
     SceneFile, Triple,
 };
-use super::{
-    Camera, EmitterAccel, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape,
-};
+use super::{Camera, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
-use crate::embree::{BuildOptions, Device, SceneBuilder};
 use crate::files::image_file::read_exr;
 use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
 use crate::math::limits::{self, MIN_SCENE_EXTENT};
 use crate::math::sphere::Sphere;
 use crate::mesh::{load_mesh_file, MeshObject};
-use crate::settings::Bvh;
+use crate::tracer::{Bvh, TracerBuilder, TracerError};
 
 mod instances;
 
@@ -84,7 +81,7 @@ impl Scene {
             loader.environment = Some(loader.environment(section)?);
         }
         let bvh = bvh.or(settings.section.bvh).unwrap_or_default();
-        let scene = loader.finish(camera, bvh.build_options(), start)?;
+        let scene = loader.finish(camera, bvh, start)?;
         Ok(LoadedScene { scene, settings })
     }
 }
@@ -393,39 +390,29 @@ impl Loader<'_> {
         Ok(Environment { map, scale })
     }
 
-    fn finish(
-        mut self,
-        camera: Camera,
-        options: BuildOptions,
-        start: std::time::Instant,
-    ) -> Result<Scene, SceneError> {
-        let embree_error = |e: crate::embree::EmbreeError| {
-            SceneError::new(self.path, format!("cannot build the Embree scene: {e}"))
-        };
+    fn finish(mut self, camera: Camera, bvh: Bvh, start: std::time::Instant) -> Result<Scene, SceneError> {
+        let tracer_error = |e: TracerError| SceneError::new(self.path, e.to_string());
         if self.shapes.is_empty() && self.instances.is_empty() {
             return Err(SceneError::new(self.path, "the scene has no geometry"));
         }
         let read_seconds = start.elapsed().as_secs_f64();
-        let device = Device::new().map_err(embree_error)?;
-        let prototypes = instances::build_prototypes(&device, options, std::mem::take(&mut self.prototypes))
-            .map_err(embree_error)?;
-        let mut builder = SceneBuilder::with_options(&device, options).map_err(embree_error)?;
+        let mut builder = TracerBuilder::new(bvh).map_err(tracer_error)?;
+        let prototypes = instances::build_prototypes(&mut builder, std::mem::take(&mut self.prototypes))
+            .map_err(tracer_error)?;
         let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         let mut triangle_count: usize =
             prototypes.iter().flat_map(|p| &p.shapes).map(|s| s.mesh.triangles.len()).sum();
         for shape in &self.shapes {
             match shape {
                 Shape::Mesh(m) => {
-                    builder
-                        .add_shared_triangle_mesh(&m.mesh.positions, &m.mesh.triangles)
-                        .map_err(embree_error)?;
+                    builder.add_mesh(&m.mesh, m.first_emitter.is_some()).map_err(tracer_error)?;
                     if let Some((lo, hi)) = m.mesh.bounds() {
                         bounds = (bounds.0.min(lo), bounds.1.max(hi));
                     }
                     triangle_count += m.mesh.triangles.len();
                 }
                 Shape::Spheres(s) => {
-                    builder.add_spheres(&s.spheres).map_err(embree_error)?;
+                    builder.add_spheres(&s.spheres).map_err(tracer_error)?;
                     for sphere in &s.spheres {
                         bounds = (
                             bounds.0.min(sphere.center - sphere.radius),
@@ -437,7 +424,7 @@ impl Loader<'_> {
             }
         }
         let (instance_shapes, instance_bounds) =
-            instances::place(&mut builder, &prototypes, &self.instances).map_err(embree_error)?;
+            instances::place(&mut builder, &prototypes, &self.instances).map_err(tracer_error)?;
         self.shapes.extend(instance_shapes);
         bounds = (bounds.0.min(instance_bounds.0), bounds.1.max(instance_bounds.1));
         let extent = (bounds.1 - bounds.0).max_element();
@@ -445,13 +432,12 @@ impl Loader<'_> {
             let message = format!("the scene is {extent:e} across, below {MIN_SCENE_EXTENT:e}: scale it up");
             return Err(SceneError::new(self.path, message));
         }
-        let accel = builder.commit().map_err(embree_error)?;
-        let emitter_accel = emitter_accel(&device, &self.shapes).map_err(embree_error)?;
-        let memory = device.memory();
+        let tracer = builder.commit().map_err(tracer_error)?;
+        let memory = tracer.memory();
         let load = LoadReport {
             read_seconds,
             build_seconds: start.elapsed().as_secs_f64() - read_seconds,
-            bvh_bytes: memory.current_bytes,
+            bvh_bytes: memory.bytes,
             bvh_peak_bytes: memory.peak_bytes,
         };
         if let Some(env) = self.environment.take() {
@@ -466,38 +452,12 @@ impl Loader<'_> {
             prototypes,
             environment: self.emitters.iter().position(|e| matches!(e, Emitter::Environment(_))),
             emitters: self.emitters,
-            accel,
-            emitter_accel,
+            tracer,
             triangle_count,
             inputs: self.inputs,
             load,
         })
     }
-}
-
-/// The emissive meshes and the sphere lights in a scene of their own; `None` without any.
-fn emitter_accel(
-    device: &Device,
-    shapes: &[Shape],
-) -> Result<Option<EmitterAccel>, crate::embree::EmbreeError> {
-    let mut builder = SceneBuilder::new(device)?;
-    let mut emissive = Vec::new();
-    for (index, shape) in shapes.iter().enumerate() {
-        match shape {
-            Shape::Mesh(m) if m.first_emitter.is_some() => {
-                builder.add_shared_triangle_mesh(&m.mesh.positions, &m.mesh.triangles)?;
-            }
-            Shape::Spheres(s) => {
-                builder.add_spheres(&s.spheres)?;
-            }
-            Shape::Mesh(_) | Shape::Instance(_) => continue,
-        }
-        emissive.push(index);
-    }
-    if emissive.is_empty() {
-        return Ok(None);
-    }
-    Ok(Some(EmitterAccel { accel: builder.commit()?, shapes: emissive }))
 }
 
 fn span_of<T>(value: &Option<Spanned<T>>) -> Option<std::ops::Range<usize>> {

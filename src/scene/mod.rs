@@ -9,7 +9,6 @@ mod surface;
 mod transform;
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
 use glam::{Affine3A, Mat3A};
 
@@ -19,10 +18,10 @@ pub use file_settings::{FileSettings, Origin, SettingsError};
 pub use surface::{EmitterHit, SurfacePoint};
 
 use crate::bsdf::Material;
-use crate::embree;
 use crate::light::Emitter;
 use crate::math::sphere::Sphere;
 use crate::mesh::TriangleMesh;
+use crate::tracer::Tracer;
 
 /// A triangle mesh with one material; emissive meshes know their first emitter index.
 #[derive(Debug, Clone)]
@@ -48,14 +47,13 @@ pub struct InstanceShape {
     pub normal_to_world: Mat3A,
 }
 
-/// A named `[[mesh]]` that instances place: its objects in an Embree scene of their own,
+/// A named `[[mesh]]` that instances place: its objects, traced as a prototype of their own and
 /// indexed by the `GeometryId` of a hit inside an instance.
 pub struct Prototype {
     pub shapes: Vec<MeshShape>,
-    pub accel: Arc<embree::Scene>,
 }
 
-/// One shape per Embree geometry, indexed by `GeometryId`.
+/// One shape per traced geometry, indexed by `GeometryId`.
 #[derive(Debug, Clone)]
 pub enum Shape {
     Mesh(MeshShape),
@@ -74,9 +72,8 @@ pub struct Scene {
     pub emitters: Vec<Emitter>,
     /// Index of the environment among `emitters`, if the scene has one.
     pub environment: Option<usize>,
-    pub accel: embree::Scene,
-    /// The emissive shapes alone, when there are any.
-    pub emitter_accel: Option<EmitterAccel>,
+    /// Traces rays through the shapes; its hits name them by index.
+    pub tracer: Tracer,
     /// Triangles held in memory (an instanced mesh counts once).
     pub triangle_count: usize,
     /// The files the scene was made from: the scene file, its OBJ files and its map.
@@ -92,15 +89,6 @@ pub struct LoadReport {
     /// What Embree holds after the build (BVHs and geometry buffers), and its peak during it.
     pub bvh_bytes: u64,
     pub bvh_peak_bytes: u64,
-}
-
-/// The emissive shapes in an Embree scene of their own: a BSDF ray asks it which emitter it
-/// would reach (a few emitters trace much faster than the whole scene), and then one shadow ray
-/// through the whole scene says whether anything is in the way.
-pub struct EmitterAccel {
-    pub accel: embree::Scene,
-    /// The index in `Scene::shapes` of each of its geometries.
-    pub shapes: Vec<usize>,
 }
 
 /// A scene file's contents: the scene, and its `[render]` table for the integrator.

@@ -30,13 +30,13 @@ pub struct EmitterHit {
 }
 
 impl Scene {
-    /// The first emitter along `ray`, from the emitters' own scene: the light-sampling pdf
-    /// needs no shading frame. Whether the rest of the scene hides it is the caller's to test.
+    /// The emitter of a hit from `Tracer::intersect_emitters` (which ignores all else): the
+    /// light-sampling pdf needs no shading frame. Whether the rest of the scene hides it is the
+    /// caller's to test.
     pub fn first_emitter(&self, ray: &Ray, hit: Option<Hit>) -> Option<EmitterHit> {
         let hit = hit?;
-        let shape = *self.emitter_accel.as_ref()?.shapes.get(hit.geometry.0 as usize)?;
         let primitive = hit.primitive as usize;
-        let (emitter, position) = match &self.shapes[shape] {
+        let (emitter, position) = match self.shapes.get(hit.geometry.0 as usize)? {
             Shape::Mesh(mesh) => (mesh.first_emitter? + primitive, triangle_position(mesh, &hit).0),
             Shape::Spheres(spheres) => {
                 (spheres.first_emitter + primitive, sphere_position(spheres, ray, &hit).0)

@@ -2,17 +2,16 @@
 //! name), its command-line flag (the same name in kebab case), its help, its default, its valid
 //! range and its field in `--stats`.
 
-mod bvh;
 mod heuristic_name;
 mod method;
 
-pub use bvh::Bvh;
 pub use heuristic_name::HeuristicName;
 pub use method::{Method, SampleCounts};
 
 use clap::ValueEnum;
 
 use crate::light::{LightSelection, TriangleSampling};
+use crate::tracer::Bvh;
 
 /// A value out of its range: the key (or flag) it came from and why.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -1,7 +1,5 @@
-//! `[[instance]]` sections: named meshes become prototypes in Embree scenes of their own, and
-//! each transform places one more copy of a prototype through an Embree instance.
-
-use std::sync::Arc;
+//! `[[instance]]` sections: named meshes become prototypes traced on their own, and each
+//! transform places one more copy of a prototype through an instance.
 
 use glam::{Affine3A, Vec3};
 use toml::Spanned;
@@ -10,7 +8,7 @@ use super::super::file::{InstanceSection, SceneFile};
 use super::super::transform::{normal_to_world, object_to_world};
 use super::super::{InstanceShape, MeshShape, Prototype, Shape};
 use super::{Loader, SceneError};
-use crate::embree::{BuildOptions, Device, EmbreeError, SceneBuilder};
+use crate::tracer::{TracerBuilder, TracerError};
 
 /// A named mesh's objects, waiting for their Embree scene.
 pub struct PrototypeMeshes {
@@ -62,35 +60,31 @@ impl Loader<'_> {
     }
 }
 
-/// Each prototype's objects in a committed Embree scene of its own.
+/// Each prototype's objects traced as a prototype of their own.
 pub fn build_prototypes(
-    device: &Device,
-    options: BuildOptions,
+    builder: &mut TracerBuilder,
     prototypes: Vec<PrototypeMeshes>,
-) -> Result<Vec<Prototype>, EmbreeError> {
+) -> Result<Vec<Prototype>, TracerError> {
     prototypes
         .into_iter()
         .map(|prototype| {
-            let mut builder = SceneBuilder::with_options(device, options)?;
-            for shape in &prototype.shapes {
-                builder.add_shared_triangle_mesh(&shape.mesh.positions, &shape.mesh.triangles)?;
-            }
-            Ok(Prototype { shapes: prototype.shapes, accel: Arc::new(builder.commit()?) })
+            builder.add_prototype(prototype.shapes.iter().map(|shape| &shape.mesh))?;
+            Ok(Prototype { shapes: prototype.shapes })
         })
         .collect()
 }
 
-/// Adds one Embree instance per placement; the shapes for them, in geometry order, and the
+/// Adds one instance per placement; the shapes for them, in geometry order, and the
 /// bounds of what they place.
 pub fn place(
-    builder: &mut SceneBuilder,
+    builder: &mut TracerBuilder,
     prototypes: &[Prototype],
     instances: &[(usize, Affine3A)],
-) -> Result<(Vec<Shape>, (Vec3, Vec3)), EmbreeError> {
+) -> Result<(Vec<Shape>, (Vec3, Vec3)), TracerError> {
     let mut bounds = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
     let mut shapes = Vec::with_capacity(instances.len());
     for &(prototype, object_to_world) in instances {
-        builder.add_instance(&prototypes[prototype].accel, &object_to_world)?;
+        builder.add_instance(prototype, &object_to_world)?;
         for (lo, hi) in prototypes[prototype].shapes.iter().filter_map(|s| s.mesh.bounds()) {
             for corner in 0..8 {
                 let pick = |bit: usize, low: f32, high: f32| if corner & bit == 0 { low } else { high };

@@ -15,7 +15,7 @@ fn sees_sharp_ward(scene: &Scene, x: u32, y: u32, alpha: f32) -> bool {
     [(0.5, 0.5), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)].iter().any(|&(dx, dy)| {
         let ray = scene.camera.ray(Vec2::new(x as f32 + dx, y as f32 + dy));
         scene
-            .accel
+            .tracer
             .intersect(&ray)
             .and_then(|hit| scene.surface(&ray, &hit).material)
             .is_some_and(|m| matches!(&scene.materials[m], Material::Ward(ward) if ward.alpha <= alpha))

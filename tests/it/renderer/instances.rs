@@ -96,7 +96,7 @@ fn instanced_hits_match_the_flattened_copies() {
     for y in 0..64 {
         for x in 0..96 {
             let ray = instanced.camera.ray(Vec2::new(x as f32 + 0.5, y as f32 + 0.5) * 0.5);
-            let (a, b) = (instanced.accel.intersect(&ray), flat.accel.intersect(&ray));
+            let (a, b) = (instanced.tracer.intersect(&ray), flat.tracer.intersect(&ray));
             let (Some(a), Some(b)) = (a, b) else {
                 assert_eq!(a.is_some(), b.is_some(), "pixel {x},{y}: hit in one scene only");
                 continue;

@@ -70,7 +70,7 @@ fn obj_vertex_normals_are_the_shading_normals() {
     let path = write(&dir, "scene.toml", &format!("{HEADER}\n[[mesh]]\nfile = \"n.obj\"\n"));
     let scene = Scene::load(&path).unwrap().scene;
     let ray = Ray::new(Vec3::new(-0.5, 1.0, 0.5), -Vec3::Y);
-    let hit = scene.accel.intersect(&ray).expect("the triangle is hit");
+    let hit = scene.tracer.intersect(&ray).expect("the triangle is hit");
     let point = scene.surface(&ray, &hit);
     assert!((point.shading.normal - tilted).length() < 1e-5, "{}", point.shading.normal);
     assert!((point.geometric_normal - Vec3::Y).length() < 1e-5);

@@ -1,0 +1,95 @@
+//! Building the tracer from a scene's shapes, in the order that names them: every triangle mesh
+//! and sphere set is one geometry, and so is every instance of a prototype.
+
+use std::sync::Arc;
+
+use glam::Affine3A;
+
+use super::bvh::Bvh;
+use super::scene_tracer::{BvhMemory, EmitterScene, Tracer, TracerError};
+use crate::embree::{self, BuildOptions, Device, SceneBuilder};
+use crate::math::ray::GeometryId;
+use crate::math::sphere::Sphere;
+use crate::mesh::TriangleMesh;
+
+/// Collects geometry on one thread; `commit` builds every BVH.
+pub struct TracerBuilder {
+    device: Device,
+    options: BuildOptions,
+    scene: SceneBuilder,
+    emitters: SceneBuilder,
+    emitter_geometries: Vec<GeometryId>,
+    prototypes: Vec<Arc<embree::Scene>>,
+}
+
+impl TracerBuilder {
+    pub fn new(bvh: Bvh) -> Result<Self, TracerError> {
+        let device = Device::new()?;
+        let options = bvh.build_options();
+        let scene = SceneBuilder::with_options(&device, options)?;
+        let emitters = SceneBuilder::new(&device)?;
+        Ok(TracerBuilder {
+            device,
+            options,
+            scene,
+            emitters,
+            emitter_geometries: Vec::new(),
+            prototypes: Vec::new(),
+        })
+    }
+
+    /// Meshes built into a BVH of their own, for `add_instance` to place; returns its index.
+    pub fn add_prototype<'a>(
+        &mut self,
+        meshes: impl IntoIterator<Item = &'a TriangleMesh>,
+    ) -> Result<usize, TracerError> {
+        let mut builder = SceneBuilder::with_options(&self.device, self.options)?;
+        for mesh in meshes {
+            builder.add_shared_triangle_mesh(&mesh.positions, &mesh.triangles)?;
+        }
+        self.prototypes.push(Arc::new(builder.commit()?));
+        Ok(self.prototypes.len() - 1)
+    }
+
+    /// A triangle mesh, shared with the tracer without a copy; an emissive one is also found
+    /// by `Tracer::intersect_emitters`.
+    pub fn add_mesh(&mut self, mesh: &TriangleMesh, emissive: bool) -> Result<GeometryId, TracerError> {
+        let id = self.scene.add_shared_triangle_mesh(&mesh.positions, &mesh.triangles)?;
+        if emissive {
+            self.emitters.add_shared_triangle_mesh(&mesh.positions, &mesh.triangles)?;
+            self.emitter_geometries.push(id);
+        }
+        Ok(id)
+    }
+
+    /// Sphere lights, one geometry; a hit's primitive is the sphere's index.
+    pub fn add_spheres(&mut self, spheres: &[Sphere]) -> Result<GeometryId, TracerError> {
+        let id = self.scene.add_spheres(spheres)?;
+        self.emitters.add_spheres(spheres)?;
+        self.emitter_geometries.push(id);
+        Ok(id)
+    }
+
+    /// A copy of prototype `prototype`; hits inside it name this geometry as their instance
+    /// and the prototype's own geometry.
+    pub fn add_instance(
+        &mut self,
+        prototype: usize,
+        object_to_world: &Affine3A,
+    ) -> Result<GeometryId, TracerError> {
+        Ok(self.scene.add_instance(&self.prototypes[prototype], object_to_world)?)
+    }
+
+    pub fn commit(self) -> Result<Tracer, TracerError> {
+        let scene = self.scene.commit()?;
+        let emitters = match self.emitter_geometries.is_empty() {
+            true => None,
+            false => {
+                Some(EmitterScene { scene: self.emitters.commit()?, geometries: self.emitter_geometries })
+            }
+        };
+        let memory = self.device.memory();
+        let memory = BvhMemory { bytes: memory.current_bytes, peak_bytes: memory.peak_bytes };
+        Ok(Tracer { scene, emitters, memory })
+    }
+}
