@@ -2,7 +2,6 @@
 
 use glam::Vec3;
 
-use super::triangle::TriangleSampling;
 use crate::math::color::Rgb;
 
 /// A direction toward a point on an emitter, as seen from a shading point.
@@ -27,4 +26,17 @@ pub struct SamplingMode {
     pub triangles: TriangleSampling,
     /// MIS compensation of the environment (Karlík et al. 2019).
     pub compensated: bool,
+}
+
+/// How a triangle light picks its points.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum TriangleSampling {
+    /// Uniform in area; the pdf is converted to solid angle, ‖x − y‖² / (A cos θy).
+    #[default]
+    Area,
+    /// Uniform in the solid angle the triangle subtends.
+    SolidAngle,
 }

@@ -5,22 +5,9 @@ use glam::{DVec3, Vec2, Vec3};
 use std::f64::consts::PI;
 
 use super::light_bounds::LightBounds;
-use super::light_sample::LightSample;
+use super::light_sample::{LightSample, TriangleSampling};
 use crate::math::color::{luminance, Rgb};
 use crate::sampling::warp;
-
-/// How a triangle light picks its points.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum TriangleSampling {
-    /// Uniform in area; the pdf is converted to solid angle, ‖x − y‖² / (A cos θy).
-    #[default]
-    Area,
-    /// Uniform in the solid angle the triangle subtends.
-    SolidAngle,
-}
 
 /// Below this solid angle (sr) Arvo's construction loses precision and area sampling is used.
 const MIN_SOLID_ANGLE: f64 = 1e-6;

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 
 use super::identity::RenderIdentity;
 use super::output_files::OutputFiles;
-use super::render_session::SessionError;
 use super::saved_render::{SavedKind, SavedRender, SavedRenderError};
+use super::session_error::SessionError;
 use crate::files::outputs::Outputs;
 use crate::render::accumulation::Accumulation;
 use crate::render::film::Film;

@@ -7,9 +7,9 @@ pub mod merge;
 pub mod output_files;
 mod render_session;
 pub mod saved_render;
+mod session_error;
 pub mod stats;
 
 pub use output_files::OutputFiles;
-pub use render_session::{
-    CheckpointOptions, CheckpointState, Rendered, Session, SessionError, SessionOptions, Start, Stopped,
-};
+pub use render_session::{CheckpointOptions, Rendered, Session, SessionOptions, Start};
+pub use session_error::{CheckpointState, SessionError, Stopped};

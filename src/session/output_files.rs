@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::render_session::SessionError;
+use super::session_error::SessionError;
 use crate::files::image_file::{exr_bytes, png_bytes};
 use crate::files::outputs::Outputs;
 use crate::render::film::Film;

@@ -5,10 +5,11 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use super::checkpoint::{continue_from, resume, CheckpointError, CheckpointWriter};
-use super::identity::{IdentityError, RenderIdentity};
+use super::checkpoint::{continue_from, resume, CheckpointWriter};
+use super::identity::RenderIdentity;
 use super::output_files::OutputFiles;
 use super::saved_render::{SavedKind, SavedRender};
+use super::session_error::{CheckpointState, SessionError, Stopped};
 use super::stats::RenderStats;
 use crate::integrator::Integrator;
 use crate::render::accumulation::Accumulation;
@@ -46,59 +47,6 @@ pub struct SessionOptions {
     pub part: bool,
     /// The hash of the scene's files, when the caller already knows it.
     pub scene_hash: Option<u64>,
-}
-
-/// A render stopped by its token, and what became of its checkpoint.
-#[derive(Debug)]
-pub struct Stopped {
-    pub start: u32,
-    pub end: u32,
-    pub passes: u32,
-    pub seconds: f64,
-    pub checkpoint: CheckpointState,
-}
-
-#[derive(Debug)]
-pub enum CheckpointState {
-    /// The session saves no checkpoints.
-    None,
-    Saved(PathBuf),
-    Failed(CheckpointError),
-}
-
-impl std::fmt::Display for Stopped {
-    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        match &self.checkpoint {
-            CheckpointState::None => write!(f, "interrupted"),
-            CheckpointState::Saved(_) if self.passes == 0 => {
-                write!(f, "interrupted before the first pass ended; no checkpoint written")
-            }
-            CheckpointState::Saved(path) => write!(
-                f,
-                "interrupted; samples {}..{} saved in {} (continue with --resume)",
-                self.start,
-                self.end,
-                path.display()
-            ),
-            CheckpointState::Failed(error) => write!(f, "interrupted; {error}"),
-        }
-    }
-}
-
-#[derive(Debug, thiserror::Error)]
-pub enum SessionError {
-    #[error(transparent)]
-    Render(#[from] RenderError),
-    #[error("{0}")]
-    Stopped(Box<Stopped>),
-    #[error(transparent)]
-    Identity(#[from] IdentityError),
-    #[error(transparent)]
-    Checkpoint(#[from] CheckpointError),
-    #[error("{}: cannot write: {source}", path.display())]
-    Write { path: PathBuf, source: std::io::Error },
-    #[error("cannot move the outputs into place: {0}")]
-    Commit(std::io::Error),
 }
 
 /// A render ready to run: the integrator built from the settings, the sums it starts from,
