@@ -20,27 +20,37 @@ pub struct Configuration {
     pub light_selection: Option<LightSelection>,
 }
 
+/// A configuration that cannot be parsed, and why.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct ConfigurationError(pub String);
+
 /// The configurations `veach compare` runs when none are named.
 pub const DEFAULT_CONFIGURATIONS: &str =
     "bsdf,light,mis:balance,mis:power,mis:optimal,mis:variance-aware,one-sample";
 
 /// `text` without its `MARKER VALUE` ending, and the value, named as the user types it.
-fn suffix<'a, T: ValueEnum>(text: &'a str, marker: char, what: &str) -> Result<(&'a str, Option<T>), String> {
+fn suffix<'a, T: ValueEnum>(
+    text: &'a str,
+    marker: char,
+    what: &str,
+) -> Result<(&'a str, Option<T>), ConfigurationError> {
     let Some((body, name)) = text.split_once(marker) else {
         return Ok((text, None));
     };
-    let value = T::from_str(name, false).map_err(|_| format!("unknown {what} {name:?}"))?;
+    let value =
+        T::from_str(name, false).map_err(|_| ConfigurationError(format!("unknown {what} {name:?}")))?;
     Ok((body, Some(value)))
 }
 
 impl Configuration {
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, ConfigurationError> {
         let label = text.trim().to_string();
-        let bad = |why: String| format!("configuration {label:?}: {why}");
+        let bad = |why: String| ConfigurationError(format!("configuration {label:?}: {why}"));
         let (body, light_selection) =
-            suffix::<LightSelection>(&label, '#', "light selection").map_err(bad)?;
+            suffix::<LightSelection>(&label, '#', "light selection").map_err(|e| bad(e.0))?;
         let (body, triangle_sampling) =
-            suffix::<TriangleSampling>(body, '@', "triangle sampling").map_err(bad)?;
+            suffix::<TriangleSampling>(body, '@', "triangle sampling").map_err(|e| bad(e.0))?;
         let mut parts = body.split(':');
         let method_name = parts.next().unwrap_or_default();
         let method = Method::from_str(method_name, false)
@@ -69,11 +79,11 @@ impl Configuration {
     }
 
     /// Comma-separated configurations; at least one.
-    pub fn parse_list(text: &str) -> Result<Vec<Self>, String> {
+    pub fn parse_list(text: &str) -> Result<Vec<Self>, ConfigurationError> {
         let list: Vec<Self> =
             text.split(',').filter(|t| !t.trim().is_empty()).map(Self::parse).collect::<Result<_, _>>()?;
         if list.is_empty() {
-            return Err("no configurations to compare".into());
+            return Err(ConfigurationError("no configurations to compare".into()));
         }
         Ok(list)
     }

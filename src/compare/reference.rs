@@ -89,7 +89,8 @@ fn render_cached(
     threads: usize,
 ) -> Result<Reference, CompareError> {
     let (image_path, info_path) = (report_dir.join("reference.exr"), report_dir.join("reference.json"));
-    let configuration = Configuration::parse(REFERENCE_CONFIGURATION).map_err(CompareError::Message)?;
+    let configuration =
+        Configuration::parse(REFERENCE_CONFIGURATION).map_err(|e| CompareError::Message(e.0))?;
     let mut overrides = configuration.overrides(REFERENCE_SEED);
     overrides.spp = Some(spp);
     let origin = Origin::Configuration(REFERENCE_CONFIGURATION.into());

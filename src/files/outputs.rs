@@ -100,14 +100,23 @@ fn temporary_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.tmp"))
 }
 
-/// Why `path` cannot be written, checked before any work: a folder, or a missing folder.
-pub fn check_writable(path: &Path) -> Result<(), String> {
+/// Why an output cannot be written; callers name the file.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NotWritable {
+    #[error("is a directory")]
+    Directory,
+    #[error("its folder {} does not exist", .0.display())]
+    NoFolder(PathBuf),
+}
+
+/// Whether `path` can be written, checked before any work: not a folder, and in one.
+pub fn check_writable(path: &Path) -> Result<(), NotWritable> {
     if path.is_dir() {
-        return Err("is a directory".into());
+        return Err(NotWritable::Directory);
     }
     let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !parent.is_dir() {
-        return Err(format!("its folder {} does not exist", parent.display()));
+        return Err(NotWritable::NoFolder(parent.to_path_buf()));
     }
     Ok(())
 }

@@ -11,6 +11,11 @@ use crate::math::color::{luminance, Rgb};
 use crate::sampling::Distribution2D;
 
 /// Radiance per texel, row-major, row 0 at the zenith; piecewise constant over each texel.
+/// A map that cannot light a scene, and why.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct MapError(pub String);
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnvironmentMap {
     pub width: usize,
@@ -25,13 +30,13 @@ impl EnvironmentMap {
 
     /// Checks a map read from a file: it must have texels, all finite; negative components
     /// (left by some filtering tools) are clamped to 0.
-    pub fn from_texels(width: usize, height: usize, texels: Vec<Rgb>) -> Result<Self, String> {
+    pub fn from_texels(width: usize, height: usize, texels: Vec<Rgb>) -> Result<Self, MapError> {
         if width == 0 || height == 0 || texels.len() != width * height {
-            return Err(format!("the map has no texels ({width} x {height})"));
+            return Err(MapError(format!("the map has no texels ({width} x {height})")));
         }
         if let Some(index) = texels.iter().position(|t| !t.is_finite()) {
             let (x, y) = (index % width, index / width);
-            return Err(format!("texel ({x}, {y}) is {}, not a finite radiance", texels[index]));
+            return Err(MapError(format!("texel ({x}, {y}) is {}, not a finite radiance", texels[index])));
         }
         let texels = texels.into_iter().map(|t| t.max(Rgb::ZERO)).collect();
         Ok(EnvironmentMap { width, height, texels })

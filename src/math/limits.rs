@@ -10,38 +10,45 @@ pub const MAX_RADIANCE: f32 = 1e10;
 /// Smallest extent of a whole scene: below it squared distances fall out of f32's normal range.
 pub const MIN_SCENE_EXTENT: f32 = 1e-12;
 
+/// A value outside the range it must lie in, and what it was.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct OutOfRange(pub String);
+
 /// A point with every coordinate finite and within ±`MAX_COORDINATE`.
-pub fn point(value: [f32; 3], what: &str) -> Result<Vec3, String> {
+pub fn point(value: [f32; 3], what: &str) -> Result<Vec3, OutOfRange> {
     if value.iter().all(|c| c.is_finite() && c.abs() <= MAX_COORDINATE) {
         Ok(Vec3::from_array(value))
     } else {
-        Err(format!("{what} must have finite coordinates within ±{MAX_COORDINATE:e}, not {value:?}"))
+        Err(OutOfRange(format!(
+            "{what} must have finite coordinates within ±{MAX_COORDINATE:e}, not {value:?}"
+        )))
     }
 }
 
 /// A colour with every component finite, in [0, `MAX_RADIANCE`].
-pub fn color(value: [f32; 3], what: &str) -> Result<Vec3, String> {
+pub fn color(value: [f32; 3], what: &str) -> Result<Vec3, OutOfRange> {
     if value.iter().all(|c| (0.0..=MAX_RADIANCE).contains(c)) {
         Ok(Vec3::from_array(value))
     } else {
-        Err(format!("{what} must be finite and in [0, {MAX_RADIANCE:e}], not {value:?}"))
+        Err(OutOfRange(format!("{what} must be finite and in [0, {MAX_RADIANCE:e}], not {value:?}")))
     }
 }
 
 /// A radius in (0, `MAX_COORDINATE`].
-pub fn radius(value: f32) -> Result<f32, String> {
+pub fn radius(value: f32) -> Result<f32, OutOfRange> {
     if value > 0.0 && value <= MAX_COORDINATE {
         Ok(value)
     } else {
-        Err(format!("radius must be in (0, {MAX_COORDINATE:e}], not {value:?}"))
+        Err(OutOfRange(format!("radius must be in (0, {MAX_COORDINATE:e}], not {value:?}")))
     }
 }
 
 /// A microfacet roughness in (0, 1].
-pub fn roughness(value: f32) -> Result<f32, String> {
+pub fn roughness(value: f32) -> Result<f32, OutOfRange> {
     if value > 0.0 && value <= 1.0 {
         Ok(value)
     } else {
-        Err(format!("alpha must be in (0, 1], not {value:?}"))
+        Err(OutOfRange(format!("alpha must be in (0, 1], not {value:?}")))
     }
 }

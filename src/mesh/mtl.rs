@@ -35,7 +35,7 @@ fn check_mtl(text: &str) -> Result<(), BadLine> {
         match key {
             "Kd" | "Ks" | "Ke" => {
                 let rgb = numbers(words, 3).map_err(bad)?.values;
-                limits::color([rgb[0], rgb[1], rgb[2]], key).map_err(bad)?;
+                limits::color([rgb[0], rgb[1], rgb[2]], key).map_err(|e| bad(e.0))?;
             }
             // Unused, but tobj needs its three numbers.
             "Ka" => {

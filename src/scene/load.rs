@@ -16,7 +16,7 @@ use super::{Camera, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Sha
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::files::image_file::read_exr;
 use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
-use crate::math::limits::{self, MIN_SCENE_EXTENT};
+use crate::math::limits::{self, OutOfRange, MIN_SCENE_EXTENT};
 use crate::math::sphere::Sphere;
 use crate::mesh::{load_mesh_file, MeshObject};
 use crate::tracer::{Bvh, TracerBuilder, TracerError};
@@ -105,8 +105,11 @@ impl Loader<'_> {
         SceneError::at_line(self.path, line_of(self.text, span.start), message)
     }
 
-    fn line_error(&self, span: std::ops::Range<usize>) -> impl Fn(String) -> SceneError + '_ {
-        move |message| self.error_at(span.clone(), message)
+    fn line_error<E: std::fmt::Display>(
+        &self,
+        span: std::ops::Range<usize>,
+    ) -> impl Fn(E) -> SceneError + '_ {
+        move |error| self.error_at(span.clone(), error.to_string())
     }
 
     fn camera(&self, file: &SceneFile) -> Result<Camera, SceneError> {
@@ -327,7 +330,7 @@ impl Loader<'_> {
         &self,
         value: &Option<Spanned<T>>,
         absent: T,
-        check: impl FnOnce(T) -> Result<U, String>,
+        check: impl FnOnce(T) -> Result<U, OutOfRange>,
     ) -> Result<U, SceneError> {
         match value {
             Some(v) => check(*v.get_ref()).map_err(self.line_error(v.span())),
@@ -368,7 +371,7 @@ impl Loader<'_> {
                 let (width, height, texels) =
                     read_exr(&path).map_err(|e| SceneError::new(&path, e.to_string()))?;
                 EnvironmentMap::from_texels(width as usize, height as usize, texels)
-                    .map_err(|m| SceneError::new(&path, m))?
+                    .map_err(|e| SceneError::new(&path, e.to_string()))?
             }
             (None, Some(radiance)) => EnvironmentMap::constant(
                 limits::color(radiance.get_ref().0, "radiance").map_err(self.line_error(radiance.span()))?,

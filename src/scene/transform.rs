@@ -8,12 +8,19 @@ use crate::math::limits::MAX_COORDINATE;
 /// Below this |determinant| a transform flattens its mesh: its normals cannot be transformed.
 const MIN_DETERMINANT: f32 = 1e-12;
 
+/// A transform that cannot place a mesh, and why.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct TransformError(pub String);
+
 /// The object-to-world transform a section describes, checked.
-pub fn object_to_world(section: &TransformSection) -> Result<Affine3A, String> {
+pub fn object_to_world(section: &TransformSection) -> Result<Affine3A, TransformError> {
     let transform = match &section.matrix {
         Some(values) => {
             if section.translate.is_some() || section.rotate.is_some() || section.scale.is_some() {
-                return Err("matrix cannot be combined with translate, rotate or scale".into());
+                return Err(TransformError(
+                    "matrix cannot be combined with translate, rotate or scale".into(),
+                ));
             }
             from_rows(values)?
         }
@@ -28,10 +35,10 @@ pub fn object_to_world(section: &TransformSection) -> Result<Affine3A, String> {
                 Some([x, y, z, degrees]) => {
                     let axis = Vec3::new(x, y, z);
                     let axis = axis.try_normalize().filter(|_| degrees.is_finite());
-                    let axis = axis.ok_or(format!(
+                    let axis = axis.ok_or(TransformError(format!(
                         "rotate must be a non-zero axis and finite degrees, not {:?}",
                         [x, y, z, degrees]
-                    ))?;
+                    )))?;
                     Quat::from_axis_angle(axis, degrees.to_radians())
                 }
             };
@@ -44,24 +51,30 @@ pub fn object_to_world(section: &TransformSection) -> Result<Affine3A, String> {
 }
 
 /// 16 numbers, row by row, the last row 0, 0, 0, 1.
-fn from_rows(values: &[f32]) -> Result<Affine3A, String> {
-    let rows: [f32; 16] =
-        values.try_into().map_err(|_| format!("matrix needs 16 numbers, not {}", values.len()))?;
+fn from_rows(values: &[f32]) -> Result<Affine3A, TransformError> {
+    let rows: [f32; 16] = values
+        .try_into()
+        .map_err(|_| TransformError(format!("matrix needs 16 numbers, not {}", values.len())))?;
     if rows[12..] != [0.0, 0.0, 0.0, 1.0] {
-        return Err(format!("the matrix's last row must be 0, 0, 0, 1, not {:?}", &rows[12..]));
+        return Err(TransformError(format!(
+            "the matrix's last row must be 0, 0, 0, 1, not {:?}",
+            &rows[12..]
+        )));
     }
     let row = |i: usize| Vec4::from_slice(&rows[4 * i..4 * i + 4]);
     Ok(Affine3A::from_mat4(Mat4::from_cols(row(0), row(1), row(2), row(3)).transpose()))
 }
 
-fn check(transform: &Affine3A) -> Result<(), String> {
+fn check(transform: &Affine3A) -> Result<(), TransformError> {
     let values = transform.to_cols_array();
     if !values.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE) {
-        return Err(format!("the transform must be finite, within ±{MAX_COORDINATE:e}: {values:?}"));
+        return Err(TransformError(format!(
+            "the transform must be finite, within ±{MAX_COORDINATE:e}: {values:?}"
+        )));
     }
     let determinant = transform.matrix3.determinant();
     if determinant.abs() < MIN_DETERMINANT || !determinant.is_finite() {
-        return Err(format!("the transform flattens the mesh (determinant {determinant:e})"));
+        return Err(TransformError(format!("the transform flattens the mesh (determinant {determinant:e})")));
     }
     Ok(())
 }
@@ -144,7 +157,7 @@ mod tests {
             ),
         ];
         for (section, expected) in bad {
-            let message = object_to_world(&section).unwrap_err();
+            let message = object_to_world(&section).unwrap_err().to_string();
             assert!(message.contains(expected), "{message}");
         }
     }

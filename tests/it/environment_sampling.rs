@@ -96,10 +96,10 @@ fn compensation_never_samples_below_the_mean_and_constant_maps_are_uniform() {
 
 #[test]
 fn map_texels_are_checked() {
-    assert!(EnvironmentMap::from_texels(0, 4, vec![]).unwrap_err().contains("no texels"));
+    assert!(EnvironmentMap::from_texels(0, 4, vec![]).unwrap_err().0.contains("no texels"));
     assert!(EnvironmentMap::from_texels(2, 1, vec![Vec3::ONE]).is_err());
     let inf = EnvironmentMap::from_texels(2, 1, vec![Vec3::ONE, Vec3::splat(f32::INFINITY)]);
-    assert!(inf.unwrap_err().contains("texel (1, 0)"));
+    assert!(inf.unwrap_err().0.contains("texel (1, 0)"));
     let clamped = EnvironmentMap::from_texels(1, 1, vec![Vec3::new(-1.0, 0.5, -0.0)]).unwrap();
     assert_eq!(clamped.texels[0], Vec3::new(0.0, 0.5, 0.0), "negative components become 0");
 }
