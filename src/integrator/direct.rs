@@ -5,7 +5,8 @@
 //! One-sample:   each sample picks technique i with c_i = n_i / Σ n and adds f / Σ_k c_k p_k.
 
 use super::adaptive_weights::PixelWeights;
-use super::technique::{RayCounts, ShadingPoint, Technique, TechniqueSample};
+use super::ray_counts::RayCounts;
+use super::technique::{ShadingPoint, Technique, TechniqueSample};
 use super::{Heuristic, Method, SampleCounts};
 use crate::light::LightSampler;
 use crate::math::color::Rgb;

@@ -3,6 +3,7 @@
 mod adaptive_weights;
 mod direct;
 mod heuristic;
+mod ray_counts;
 mod technique;
 mod wavefront;
 
@@ -12,7 +13,8 @@ use direct::{first_hit, FirstHit};
 pub use heuristic::Heuristic;
 // The names the estimator is chosen by, where users of the integrator look for them.
 pub use crate::settings::{HeuristicName, Method, SampleCounts};
-pub use technique::{PendingBsdf, PendingLight, RayCounts, ShadingPoint, Technique, TechniqueSample};
+pub use ray_counts::RayCounts;
+pub use technique::{PendingBsdf, PendingLight, ShadingPoint, Technique, TechniqueSample};
 pub use wavefront::{RayMix, Wave};
 
 use crate::light::{LightSampler, SamplingMode};

@@ -3,6 +3,7 @@
 
 use glam::Vec3;
 
+use super::ray_counts::RayCounts;
 use crate::bsdf::Material;
 use crate::light::{LightSampler, Receiver};
 use crate::math::color::Rgb;
@@ -23,26 +24,6 @@ pub struct TechniqueSample {
     pub integrand: Rgb,
     pub pdf_light: f32,
     pub pdf_bsdf: f32,
-}
-
-/// Rays traced, by kind.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct RayCounts {
-    pub camera: u64,
-    pub shadow: u64,
-    pub bsdf: u64,
-}
-
-impl RayCounts {
-    pub fn total(&self) -> u64 {
-        self.camera + self.shadow + self.bsdf
-    }
-
-    pub fn add(&mut self, other: &RayCounts) {
-        self.camera += other.camera;
-        self.shadow += other.shadow;
-        self.bsdf += other.bsdf;
-    }
 }
 
 /// A shading point with its material and outgoing direction (local frame).
@@ -99,7 +80,6 @@ impl<'a> ShadingPoint<'a> {
         (!tracer.occluded(&target.visibility)).then(|| self.finish_bsdf(&pending, &target))
     }
 
-    /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.
     /// The point and normal light selection sees; both techniques must use the same. The
     /// normal faces ωo's side: these materials reflect only light arriving on that side.
     fn receiver(&self) -> Receiver {
@@ -107,6 +87,7 @@ impl<'a> ShadingPoint<'a> {
         Receiver { point: self.origin, normal: if self.wo.z < 0.0 { -normal } else { normal } }
     }
 
+    /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.
     pub fn draw_light(&self, rng: &mut Rng) -> Option<PendingLight> {
         let emitters = &self.scene.emitters;
         let selected = self.lights.sample(emitters, self.receiver(), rng.next_f32(), rng.next_vec2())?;

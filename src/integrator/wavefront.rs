@@ -1,6 +1,7 @@
-//! The packet path: one pixel sample for every pixel of a tile at a time, stage by stage
-//! (camera rays, shading points, light samples and their shadow rays, BSDF samples and their
-//! rays), each stage's rays traced together in Embree packets, inactive lanes left out.
+//! The packet path: a wave of pixel samples (a square block of a tile's pixels times a run of
+//! consecutive samples of each, as `render::tiles` fills it) shaded stage by stage (camera
+//! rays, shading points, light samples and their shadow rays, BSDF samples and their rays),
+//! each stage's rays traced together in packets, inactive lanes left out.
 //!
 //! Every lane draws from its own pixel sample's stream in the scalar estimator's order and
 //! adds its contributions in the same order, through the same functions, so the image is
@@ -8,7 +9,8 @@
 
 use super::adaptive_weights::PixelWeights;
 use super::direct::{first_hit, FirstHit};
-use super::technique::{BsdfTarget, PendingBsdf, RayCounts, ShadingPoint, TechniqueSample};
+use super::ray_counts::RayCounts;
+use super::technique::{BsdfTarget, PendingBsdf, ShadingPoint, TechniqueSample};
 use super::{Integrator, Method};
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
