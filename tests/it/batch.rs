@@ -2,13 +2,12 @@
 //! failures, shards that together render every job once, split frames, stops and resumes, and
 //! one scene load for all the jobs of a scene.
 
-use crate::support::batch_files;
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use batch_files::{images, results, scratch, small_scene, stderr, veach};
+use crate::support::batch_files::{images, results, small_scene};
+use crate::support::common::{scratch, stderr, veach};
 
 fn path(p: &Path) -> &str {
     p.to_str().unwrap()

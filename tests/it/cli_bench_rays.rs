@@ -1,18 +1,8 @@
 //! `veach gen-mesh` and `veach bench-rays` as a user runs them.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn veach(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_veach")).args(args).output().expect("veach runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("veach-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use crate::support::common::{scratch, veach};
 
 fn stderr_line(output: &Output) -> String {
     let text = String::from_utf8_lossy(&output.stderr).trim_end().to_string();

@@ -10,7 +10,7 @@ use glam::Vec3;
 use veach::integrator::Method;
 use veach::render::RenderResult;
 
-use crate::support::common::render_settings;
+use crate::support::common::{assert_lit, render_settings, scratch, stderr, veach};
 use veach::scene::Origin;
 use veach::scene::Scene;
 use veach::settings::RenderSection;
@@ -19,25 +19,10 @@ const HEADER: &str =
     "[camera]\neye = [0.0, 1.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\nfov = 40.0\n\n[film]\nwidth = 8\nheight = 8\n";
 const QUAD: &str = "v -1 0 -1\nv -1 0 1\nv 1 0 1\nv 1 0 -1\nf 1 2 3\nf 1 3 4\n";
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("veach-hostile-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
-}
-
-fn veach(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_veach")).args(args).output().unwrap()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).trim_end().to_string()
 }
 
 /// A quad under a sphere light and a point light.
@@ -227,6 +212,7 @@ fn one_far_triangle_does_not_change_a_nearby_image() {
     let dir = scratch("far");
     let base = lit_quad(&dir);
     let near = render_file(&base, &RenderSection { spp: Some(16), ..Default::default() });
+    assert_lit(&near, 25, "the quad");
     for far in ["1e6", "1e11"] {
         write(&dir, &format!("far-{far}.obj"), &format!("v {far} 0 0\nv {far} 1 0\nv {far} 0 1\nf 1 2 3\n"));
         let text = std::fs::read_to_string(&base).unwrap();
@@ -258,6 +244,7 @@ fn up_vectors_of_any_length_and_tiny_distances_are_valid() {
     let base = lit_quad(&dir);
     let text = std::fs::read_to_string(&base).unwrap();
     let reference = render_file(&base, &RenderSection { spp: Some(4), ..Default::default() });
+    assert_lit(&reference, 25, "the quad");
     for up in ["[0.0, 1e30, 0.0]", "[0.0, 1e-30, 0.0]"] {
         let path = write(&dir, "up.toml", &text.replace("fov = 40.0", &format!("up = {up}\nfov = 40.0")));
         let result = render_file(&path, &RenderSection { spp: Some(4), ..Default::default() });

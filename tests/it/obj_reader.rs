@@ -6,11 +6,7 @@ use std::path::{Path, PathBuf};
 
 use veach::mesh::{load_mesh_file, MeshFile};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("veach-obj-reader-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use crate::support::common::scratch;
 
 /// Each triangle as its corners' positions and normals.
 type Corners = Vec<[([f32; 3], Option<[f32; 3]>); 3]>;

@@ -1,7 +1,7 @@
 //! PLY: round trips through `save_mesh` and `veach convert` in every encoding, files written by
 //! hand with the property types and layouts other exporters use, and files cut short or wrong.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use glam::Vec3;
@@ -9,13 +9,9 @@ use veach::mesh::generate::{sphere_mesh::uv_sphere, terrain::terrain};
 use veach::mesh::ply_write::PlyFormat;
 use veach::mesh::{load_mesh, load_mesh_file, save_mesh, MeshFormat, TriangleMesh};
 
-const FORMATS: [PlyFormat; 3] = [PlyFormat::Ascii, PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian];
+use crate::support::common::scratch;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("veach-ply-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+const FORMATS: [PlyFormat; 3] = [PlyFormat::Ascii, PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian];
 
 fn assert_same_mesh(a: &TriangleMesh, b: &TriangleMesh, what: &str) {
     let bits = |points: &[Vec3]| points.iter().map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>();

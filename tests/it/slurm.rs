@@ -3,13 +3,12 @@
 //! only the jobs it left. Ignored by `cargo test`: `scripts/slurm-test run` starts a one-node
 //! cluster on this machine and runs them.
 
-use crate::support::batch_files;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use batch_files::{images, results, scratch, small_scene, stderr, veach};
+use crate::support::batch_files::{images, results, small_scene};
+use crate::support::common::{scratch, stderr, veach};
 
 fn path(p: &Path) -> &str {
     p.to_str().unwrap()

@@ -22,6 +22,9 @@ fn sees_sharp_ward(scene: &Scene, x: u32, y: u32, alpha: f32) -> bool {
     })
 }
 
+/// Percent of the image's blocks that each method's comparison must reach.
+const MIN_COMPARED: usize = 90;
+
 /// Renders `scene` at `width` × `height` with every method and compares block means. Light
 /// sampling alone skips the pixels of Ward surfaces with α ≤ `light_blind_alpha`: there it finds
 /// the sky's reflection with a probability of about 10⁻⁵ per sample, so no affordable sample
@@ -66,11 +69,13 @@ fn every_method_converges(scene_name: &str, width: u32, height: u32, light_blind
         let blocks = block_estimates(&render(method, heuristic, seed as u64, spp, compensation), &counted);
         let reference_blocks = block_estimates(&reference, &counted);
         let mut worst: f64 = 0.0;
+        let mut compared = 0;
         for (block, reference_block) in blocks.iter().zip(&reference_blocks) {
             let (Some((mean, error)), Some((ref_mean, ref_error))) = (block, reference_block) else {
                 continue;
             };
             let sigma = (*error * *error + *ref_error * *ref_error).powf(0.5);
+            compared += (0..3).any(|c| sigma[c] > 0.0) as usize;
             for c in 0..3 {
                 if sigma[c] > 0.0 {
                     worst = worst.max((mean[c] - ref_mean[c]).abs() / sigma[c]);
@@ -78,7 +83,13 @@ fn every_method_converges(scene_name: &str, width: u32, height: u32, light_blind
             }
         }
         let what = format!("{scene_name}, {method:?} {heuristic:?}, compensation {compensation}");
-        println!("{what}: worst block differs by {worst:.2} σ");
+        println!("{what}: {compared} of {} blocks compared, the worst differs by {worst:.2} σ", blocks.len());
+        // A test that compared no block would pass for any image.
+        assert!(
+            compared >= MIN_COMPARED * blocks.len() / 100,
+            "{what}: only {compared} of {} blocks compared",
+            blocks.len()
+        );
         assert!(worst < 5.0, "{what}: a block differs by {worst:.2} σ");
     }
 }

@@ -1,15 +1,9 @@
 //! The same scene, seed and spp give bit-identical images for any thread count; the command
 //! line writes the EXR, the PNG and the stats it promises.
 
-use std::process::Command;
-
 use veach::files::image_file::read_exr;
 
-use crate::support::common::{bundled_scene, scratch};
-
-fn veach(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_veach")).args(args).output().expect("veach runs")
-}
+use crate::support::common::{bundled_scene, scratch, veach};
 
 #[test]
 fn one_and_two_threads_give_bit_identical_exr_data() {

@@ -1,10 +1,11 @@
 //! The packet path against the scalar path it was derived from: every method, heuristic and
 //! sample count gives bit-identical pixels and the same ray counts.
 
+use veach::integrator::Method;
 use veach::scene::Scene;
 use veach::settings::RenderSection;
 
-use crate::support::common::{bundled_scene, every_method, render_loaded, scratch, write};
+use crate::support::common::{assert_lit, bundled_scene, every_method, render_loaded, scratch, write};
 
 #[test]
 fn packet_and_scalar_paths_give_bit_identical_images() {
@@ -26,6 +27,11 @@ fn packet_and_scalar_paths_give_bit_identical_images() {
             let bits = |result: &veach::render::RenderResult| -> Vec<u32> {
                 result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
             };
+            // BSDF sampling cannot find a point light: that image is black by design.
+            let finds_no_light = name == "point-light" && configuration.method == Some(Method::Bsdf);
+            if !finds_no_light {
+                assert_lit(&scalar, 25, &format!("{name}, {configuration:?}"));
+            }
             assert_eq!(bits(&packets), bits(&scalar), "{name}, {configuration:?}");
             assert_eq!(packets.rays, scalar.rays, "{name}, {configuration:?}: ray counts");
         }
@@ -80,6 +86,7 @@ radiance = [40.0, 30.0, 20.0]
         result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
     };
     assert!(scalar.rays.bsdf * 4 > scalar.rays.camera, "the view should see the terrain: {:?}", scalar.rays);
+    assert_lit(&scalar, 25, "the terrain");
     assert_eq!(bits(&packets), bits(&scalar));
     assert_eq!(packets.rays, scalar.rays);
 }

@@ -5,15 +5,7 @@ use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::support::common::{bundled_scene, scratch};
-
-fn veach(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_veach")).args(args).output().expect("veach runs")
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).trim().to_string()
-}
+use crate::support::common::{bundled_scene, scratch, stderr, veach};
 
 fn render(scene: &Path, extra: &[&str]) -> Output {
     veach(&[&["render", scene.to_str().unwrap()], extra].concat())

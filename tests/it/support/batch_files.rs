@@ -2,14 +2,6 @@
 //! tests and the Slurm tests.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("veach-batch-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// A bundled scene written to `dir/NAME.toml` at `width` × `height`, its files named absolutely.
 pub fn small_scene(name: &str, dir: &Path, width: u32, height: u32) -> PathBuf {
@@ -29,14 +21,6 @@ pub fn small_scene(name: &str, dir: &Path, width: u32, height: u32) -> PathBuf {
     let path = dir.join(format!("{name}.toml"));
     std::fs::write(&path, lines.join("\n")).unwrap();
     path
-}
-
-pub fn veach(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_veach")).args(args).output().expect("veach runs")
-}
-
-pub fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).trim().to_string()
 }
 
 /// The `results.jsonl` lines of a folder, parsed.

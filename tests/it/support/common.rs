@@ -1,6 +1,7 @@
 //! Helpers shared by the renderer's integration tests.
 
 use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 use glam::{DVec3, Vec3};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -19,6 +20,15 @@ pub fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// Runs the `veach` binary of this build.
+pub fn veach(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_veach")).args(args).output().expect("veach runs")
+}
+
+pub fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).trim().to_string()
 }
 
 pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -145,4 +155,12 @@ pub fn block_estimates(
         }
     }
     blocks
+}
+
+/// Fails unless at least `percent` % of the image's pixels carry light: two black images are
+/// bit-identical too, and a comparison of them shows nothing.
+pub fn assert_lit(result: &RenderResult, percent: usize, what: &str) {
+    let pixels = result.film.means();
+    let lit = pixels.iter().filter(|p| p.to_array().iter().any(|&c| c != 0.0)).count();
+    assert!(lit * 100 >= percent * pixels.len(), "{what}: only {lit} of {} pixels are lit", pixels.len());
 }
