@@ -15,5 +15,6 @@ mod light_tree;
 mod obj_reader;
 mod ply_reader;
 mod renderer;
+mod session;
 mod slurm;
 mod support;
