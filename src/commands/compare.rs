@@ -59,7 +59,8 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
         None => ReferenceSource::Render { spp: args.reference_spp },
     };
     let threads = super::thread_count(args.threads)?;
-    let options = CompareOptions { configurations, budgets, runs: args.runs, threads, reference };
+    let cancel = super::interrupt::token();
+    let options = CompareOptions { configurations, budgets, runs: args.runs, threads, reference, cancel };
     let created = !args.output.exists();
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("{}: cannot create", args.output.display()))?;

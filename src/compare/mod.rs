@@ -15,6 +15,7 @@ use serde::Serialize;
 
 use crate::math::color::luminance;
 use crate::measure::image_error::{image_error, ImageError};
+use crate::process::cancel::Cancel;
 use crate::render::{RenderControl, RenderResult};
 use crate::scene::{LoadedScene, Origin, Scene, SceneError, SettingsError};
 use crate::session::identity::IdentityError;
@@ -76,6 +77,15 @@ pub struct CompareOptions {
     pub runs: usize,
     pub threads: usize,
     pub reference: ReferenceSource,
+    /// Asked to stop: the running render ends within a pixel, and the comparison fails.
+    pub cancel: Cancel,
+}
+
+impl CompareOptions {
+    /// How every render of the comparison runs, but for its time budget.
+    fn control(&self) -> RenderControl {
+        RenderControl { threads: self.threads, cancel: self.cancel.clone(), ..Default::default() }
+    }
 }
 
 /// One render of one configuration at one budget.
@@ -151,7 +161,7 @@ pub fn compare(
             run_settings(loaded, configuration, budget, 0)?;
         }
     }
-    let reference = reference::obtain(loaded, &options.reference, report_dir, options.threads)?;
+    let reference = reference::obtain(loaded, &options.reference, report_dir, options.control())?;
     let mut results = Vec::new();
     for configuration in &options.configurations {
         results.push(compare_one(loaded, configuration, options, &reference)?);
@@ -177,7 +187,8 @@ fn compare_one(
         let mut runs = Vec::new();
         for run_index in 0..options.runs {
             let seed = 1 + (budget_index * 1000 + run_index) as u64;
-            let (run, pixels) = render_run(loaded, configuration, budget, seed, options.threads, reference)?;
+            let (run, pixels) =
+                render_run(loaded, configuration, budget, seed, options.control(), reference)?;
             if run_index == 0 {
                 image = pixels;
             }
@@ -216,7 +227,7 @@ fn render_run(
     configuration: &Configuration,
     budget: Budget,
     seed: u64,
-    threads: usize,
+    control: RenderControl,
     reference: &Reference,
 ) -> Result<(Run, Vec<Vec3>), CompareError> {
     let scene = &loaded.scene;
@@ -225,7 +236,7 @@ fn render_run(
         Budget::Seconds(seconds) => Some(Duration::from_secs_f64(seconds)),
         Budget::Spp(_) => None,
     };
-    let control = RenderControl { threads, time_budget, ..Default::default() };
+    let control = RenderControl { time_budget, ..control };
     let result = render(scene, settings, control)?;
     let pixels = result.film.means();
     let film = &result.film;

@@ -51,7 +51,7 @@ pub fn obtain(
     loaded: &LoadedScene,
     source: &ReferenceSource,
     report_dir: &Path,
-    threads: usize,
+    control: RenderControl,
 ) -> Result<Reference, CompareError> {
     let reference = match source {
         ReferenceSource::Given(path) => {
@@ -67,7 +67,7 @@ pub fn obtain(
             };
             Reference { info, pixels }
         }
-        ReferenceSource::Render { spp } => render_cached(loaded, *spp, report_dir, threads)?,
+        ReferenceSource::Render { spp } => render_cached(loaded, *spp, report_dir, control)?,
     };
     if let Some(index) = reference.pixels.iter().position(|p| !p.is_finite()) {
         let width = reference.info.width.max(1) as usize;
@@ -86,7 +86,7 @@ fn render_cached(
     loaded: &LoadedScene,
     spp: u32,
     report_dir: &Path,
-    threads: usize,
+    control: RenderControl,
 ) -> Result<Reference, CompareError> {
     let (image_path, info_path) = (report_dir.join("reference.exr"), report_dir.join("reference.json"));
     let configuration =
@@ -111,7 +111,6 @@ fn render_cached(
             return Ok(Reference { info, pixels });
         }
     }
-    let control = RenderControl { threads, ..Default::default() };
     let result = super::render(scene, settings, control)?;
     let pixels = result.film.means();
     write_exr(&image_path, info.width, info.height, &pixels).map_err(|e| CompareError::io(&image_path, e))?;

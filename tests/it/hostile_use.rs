@@ -160,6 +160,25 @@ fn ctrl_c_stops_a_render_at_once_and_leaves_nothing() {
 }
 
 #[test]
+fn ctrl_c_stops_a_comparison_at_once() {
+    let dir = scratch("ctrl-c-compare");
+    let scene = lit_quad(&dir);
+    let report = dir.join("report");
+    let child = Command::new(env!("CARGO_BIN_EXE_veach"))
+        .args(["compare", scene.to_str().unwrap(), "-o", report.to_str().unwrap()])
+        .args(["--reference-spp", "16000000", "--runs", "1", "--spp", "1"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    let (output, took) = interrupt_when(child, || started.elapsed() > Duration::from_millis(700));
+    assert_eq!(output.status.code(), Some(130), "{}", stderr(&output));
+    assert!(took < Duration::from_secs(2), "stopped {took:?} after the signal");
+    assert!(!report.join("reference.exr").exists(), "no reference is cached from a stopped render");
+}
+
+#[test]
 fn ctrl_c_during_gen_mesh_removes_the_temporary_file() {
     let dir = scratch("ctrl-c-mesh");
     let out = dir.join("m.obj");

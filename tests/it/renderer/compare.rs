@@ -28,6 +28,7 @@ fn run(
         runs,
         threads: 2,
         reference: ReferenceSource::Render { spp: reference_spp },
+        cancel: Default::default(),
     };
     compare(&Scene::load(&path).unwrap(), &options, &dir).unwrap()
 }
@@ -186,6 +187,7 @@ fn a_changed_mesh_makes_a_new_reference() {
         runs: 1,
         threads: 1,
         reference: ReferenceSource::Render { spp: 8 },
+        cancel: Default::default(),
     };
     let key = || compare(&Scene::load(&scene).unwrap(), &options, &dir).unwrap().reference.info.scene_hash;
     let first = key();
