@@ -78,21 +78,8 @@ impl<'a> Session<'a> {
     ) -> Result<Self, SessionError> {
         let plan =
             options.plan.unwrap_or(SamplePlan::whole(&settings, options.control.time_budget.is_some()));
-        let needs_identity =
-            options.checkpoint.is_some() || options.part || !matches!(options.start, Start::Fresh);
-        let identity = match (needs_identity, options.scene_hash) {
-            (false, _) => None,
-            (true, Some(hash)) => Some(RenderIdentity::with_scene_hash(scene, &settings, hash)?),
-            (true, None) => Some(RenderIdentity::new(scene, &settings)?),
-        };
-        let start = match (options.start, &identity) {
-            (Start::Resume { path, saved }, Some(identity)) => continue_from(saved, &path, identity, &plan)?,
-            (Start::ResumeIfThere(path), Some(identity)) if path.exists() => {
-                // A checkpoint of another version of the render is started over.
-                resume(&path, identity, &plan).unwrap_or_else(|_| Accumulation::new(plan.start))
-            }
-            _ => Accumulation::new(plan.start),
-        };
+        let identity = identity(scene, &settings, &options)?;
+        let start = starting_sums(options.start, identity.as_ref(), &plan)?;
         let writer = match (options.checkpoint, &identity) {
             (Some(checkpoint), Some(identity)) => {
                 Some(CheckpointWriter::new(&checkpoint.path, identity.clone(), checkpoint.every))
@@ -102,10 +89,6 @@ impl<'a> Session<'a> {
         let integrator = Integrator::new(scene, settings);
         let control = options.control;
         Ok(Session { scene, integrator, plan, control, start, identity, writer, part: options.part })
-    }
-
-    pub fn settings(&self) -> &RenderSettings {
-        &self.integrator.settings
     }
 
     /// Renders what the plan lacks; a cancelled render first saves its checkpoint.
@@ -124,6 +107,36 @@ impl<'a> Session<'a> {
         };
         Ok(Rendered { result, stats, part, writer })
     }
+}
+
+/// What checkpoints and parts carry: needed only when the session saves or reads one.
+fn identity(
+    scene: &Scene,
+    settings: &RenderSettings,
+    options: &SessionOptions,
+) -> Result<Option<RenderIdentity>, SessionError> {
+    let needed = options.checkpoint.is_some() || options.part || !matches!(options.start, Start::Fresh);
+    Ok(match (needed, options.scene_hash) {
+        (false, _) => None,
+        (true, Some(hash)) => Some(RenderIdentity::with_scene_hash(scene, settings, hash)?),
+        (true, None) => Some(RenderIdentity::new(scene, settings)?),
+    })
+}
+
+/// The sums the session starts from: a checkpoint's, or none.
+fn starting_sums(
+    start: Start,
+    identity: Option<&RenderIdentity>,
+    plan: &SamplePlan,
+) -> Result<Accumulation, SessionError> {
+    Ok(match (start, identity) {
+        (Start::Resume { path, saved }, Some(identity)) => continue_from(saved, &path, identity, plan)?,
+        (Start::ResumeIfThere(path), Some(identity)) if path.exists() => {
+            // A checkpoint of another version of the render is started over.
+            resume(&path, identity, plan).unwrap_or_else(|_| Accumulation::new(plan.start))
+        }
+        _ => Accumulation::new(plan.start),
+    })
 }
 
 fn cannot_write(path: &Path, source: std::io::Error) -> SessionError {
