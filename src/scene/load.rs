@@ -1,4 +1,4 @@
-//! From a scene file to a render-ready `Scene`: materials, meshes, lights, one Embree scene.
+//! From a scene file to a render-ready `Scene`: materials, meshes, lights, and the tracer.
 
 use std::path::Path;
 
@@ -26,7 +26,7 @@ mod instances;
 /// Used by meshes with neither a `material` key nor an MTL material (as pbrt and Mitsuba do).
 const DEFAULT_ALBEDO: f32 = 0.5;
 
-/// Collects what the file describes before it goes into Embree.
+/// Collects what the file describes before the tracer is built.
 struct Loader<'a> {
     path: &'a Path,
     text: &'a str,

@@ -1,4 +1,4 @@
-//! What is rendered: the scene file, meshes, camera, materials and lights in one Embree scene.
+//! What is rendered: camera, materials, shapes and emitters, and the tracer over the shapes.
 
 pub mod camera;
 mod error;

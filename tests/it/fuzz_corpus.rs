@@ -43,8 +43,8 @@ fn ply_inputs() {
 }
 
 #[test]
-fn film_file_inputs() {
-    replay("film_file", harness::film_file);
+fn saved_render_inputs() {
+    replay("saved_render", harness::saved_render);
 }
 
 #[test]

@@ -10,7 +10,7 @@ use super::super::{InstanceShape, MeshShape, Prototype, Shape};
 use super::{Loader, SceneError};
 use crate::tracer::{TracerBuilder, TracerError};
 
-/// A named mesh's objects, waiting for their Embree scene.
+/// A named mesh's objects, waiting to be traced as a prototype.
 pub struct PrototypeMeshes {
     name: String,
     shapes: Vec<MeshShape>,

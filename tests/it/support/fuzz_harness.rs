@@ -149,7 +149,7 @@ pub fn environment_map(data: &[u8]) {
 
 /// A checkpoint or part of a frame: refused in one line, or read to what it writes again; also
 /// the input with its content hash put right, so that the fuzzer reaches the header and pixels.
-pub fn film_file(data: &[u8]) {
+pub fn saved_render(data: &[u8]) {
     use veach::session::saved_render::SavedRender;
     let body = &data[..data.len().saturating_sub(8)];
     let rehashed = [body, &veach::files::content_hash::hash_bytes(body).to_le_bytes()].concat();

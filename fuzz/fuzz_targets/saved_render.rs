@@ -9,5 +9,5 @@ use libfuzzer_sys::fuzz_target;
 mod harness;
 
 fuzz_target!(|data: &[u8]| {
-    harness::film_file(data);
+    harness::saved_render(data);
 });
