@@ -11,8 +11,8 @@ use crate::session::SessionError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum JobError {
-    #[error("{}: cannot create: {source}", path.display())]
-    CreateDir { path: PathBuf, source: std::io::Error },
+    #[error("{}: cannot create: {cause}", path.display())]
+    CreateDir { path: PathBuf, cause: std::io::Error },
     /// The scene of the job's group did not load, or its files could not be hashed.
     #[error("{0}")]
     SceneUnavailable(String),
@@ -24,10 +24,10 @@ pub enum JobError {
     Session(#[from] SessionError),
     #[error(transparent)]
     Merge(#[from] MergeError),
-    #[error("{}: {source}", path.display())]
-    Input { path: PathBuf, source: InputError },
-    #[error("{}: cannot write: {source}", path.display())]
-    Write { path: PathBuf, source: std::io::Error },
+    #[error("{}: {cause}", path.display())]
+    Input { path: PathBuf, cause: InputError },
+    #[error("{}: cannot write: {cause}", path.display())]
+    Write { path: PathBuf, cause: std::io::Error },
     #[error(transparent)]
     Log(#[from] LogError),
     /// Stopped, and its checkpoint could not be saved.

@@ -50,7 +50,7 @@ pub fn render_job(
     hashes: &mut FileHashes,
 ) -> Result<Outcome, JobError> {
     let dir = folder(options, job);
-    std::fs::create_dir_all(&dir).map_err(|source| JobError::CreateDir { path: dir.clone(), source })?;
+    std::fs::create_dir_all(&dir).map_err(|cause| JobError::CreateDir { path: dir.clone(), cause })?;
     let origin = Origin::Job { file: job_file.to_path_buf(), line: job.line, name: job.name.clone() };
     let settings = loaded.settings.resolve(&job.overrides, &origin)?;
     let plan = match job.kind {
@@ -87,7 +87,7 @@ pub fn render_job(
     hashes.forget(&dir.join(PART_FILE));
     let record = record::record(job, &loaded.scene.inputs, hashes)?;
     record::write(&record, &dir)
-        .map_err(|source| JobError::Write { path: dir.join(record::RECORD_FILE), source })?;
+        .map_err(|cause| JobError::Write { path: dir.join(record::RECORD_FILE), cause })?;
     let stats = &rendered.stats;
     let line = ResultLine {
         name: job.name.clone(),
@@ -169,7 +169,7 @@ fn merge_files(
     merged.write(&outputs, Some(&stats))?;
     let record = record::record(job, files, hashes)?;
     record::write(&record, &dir)
-        .map_err(|source| JobError::Write { path: dir.join(record::RECORD_FILE), source })?;
+        .map_err(|cause| JobError::Write { path: dir.join(record::RECORD_FILE), cause })?;
     let seconds = started.elapsed().as_secs_f64();
     let line = ResultLine {
         name: job.name.clone(),

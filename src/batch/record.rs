@@ -37,7 +37,7 @@ impl FileHashes {
         if let Some(&hash) = self.known.get(path) {
             return Ok(hash);
         }
-        let hash = hash_file(path).map_err(|source| JobError::Input { path: path.to_path_buf(), source })?;
+        let hash = hash_file(path).map_err(|cause| JobError::Input { path: path.to_path_buf(), cause })?;
         self.known.insert(path.to_path_buf(), hash);
         Ok(hash)
     }

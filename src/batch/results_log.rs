@@ -32,15 +32,15 @@ pub struct ResultLine {
 
 /// `results.jsonl` could not be appended to.
 #[derive(Debug, thiserror::Error)]
-#[error("{}: cannot append: {source}", path.display())]
+#[error("{}: cannot append: {cause}", path.display())]
 pub struct LogError {
     pub path: PathBuf,
-    pub source: std::io::Error,
+    pub cause: std::io::Error,
 }
 
 pub fn append(out_dir: &Path, line: &ResultLine) -> Result<(), LogError> {
     let path = out_dir.join(RESULTS_FILE);
-    let cannot = |source: std::io::Error| LogError { path: path.clone(), source };
+    let cannot = |cause: std::io::Error| LogError { path: path.clone(), cause };
     let mut text = serde_json::to_string(line).map_err(|e| cannot(e.into()))?;
     text.push('\n');
     let mut file = std::fs::OpenOptions::new().create(true).append(true).open(&path).map_err(cannot)?;

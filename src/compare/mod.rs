@@ -34,16 +34,16 @@ pub enum CompareError {
     Session(#[from] SessionError),
     #[error(transparent)]
     Identity(#[from] IdentityError),
-    #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, source: std::io::Error },
+    #[error("{}: {cause}", path.display())]
+    Io { path: PathBuf, cause: std::io::Error },
     /// The reference does not fit the scene, or a chart or sheet cannot be drawn.
     #[error("{0}")]
     Message(String),
 }
 
 impl CompareError {
-    pub fn io(path: &Path, source: std::io::Error) -> Self {
-        CompareError::Io { path: path.to_path_buf(), source }
+    pub fn io(path: &Path, cause: std::io::Error) -> Self {
+        CompareError::Io { path: path.to_path_buf(), cause }
     }
 }
 

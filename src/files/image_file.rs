@@ -68,11 +68,17 @@ pub enum ImageReadError {
     #[error(transparent)]
     Input(#[from] InputError),
     #[error("cannot read EXR: {0}")]
-    Exr(#[from] exr::error::Error),
+    Exr(exr::error::Error),
     #[error("the EXR has {0} pixels, more than the {MAX_READ_PIXELS} veach reads")]
     TooManyPixels(usize),
     #[error(transparent)]
     Memory(#[from] TooLarge),
+}
+
+impl From<exr::error::Error> for ImageReadError {
+    fn from(error: exr::error::Error) -> Self {
+        ImageReadError::Exr(error)
+    }
 }
 
 /// Reads the R, G, B channels of an EXR file as linear RGB, row 0 at the top.

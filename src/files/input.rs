@@ -7,9 +7,16 @@ use std::path::Path;
 #[derive(Debug, thiserror::Error)]
 pub enum InputError {
     #[error("cannot read: {0}")]
-    Read(#[from] std::io::Error),
+    Read(std::io::Error),
     #[error("is not a regular file")]
     NotRegular,
+}
+
+// The message includes the cause: it is not also a `source`, or chains would print it twice.
+impl From<std::io::Error> for InputError {
+    fn from(error: std::io::Error) -> Self {
+        InputError::Read(error)
+    }
 }
 
 /// The bytes of a regular file.

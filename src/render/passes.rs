@@ -53,13 +53,19 @@ impl RenderResult {
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
     #[error("cannot start the render threads: {0}")]
-    Threads(#[from] rayon::ThreadPoolBuildError),
+    Threads(rayon::ThreadPoolBuildError),
     /// Stopped by a request; what the passes before it had taken.
     #[error("interrupted")]
     Interrupted(Box<Accumulation>),
     /// What the caller does after each pass (saving a checkpoint) failed.
     #[error("{0}")]
     AfterPass(Box<dyn std::error::Error + Send + Sync>),
+}
+
+impl From<rayon::ThreadPoolBuildError> for RenderError {
+    fn from(error: rayon::ThreadPoolBuildError) -> Self {
+        RenderError::Threads(error)
+    }
 }
 
 /// Renders what `accumulation` lacks of `plan`, calling `after_pass` once each pass is added.

@@ -11,10 +11,10 @@ use crate::render::SamplePlan;
 
 #[derive(Debug, thiserror::Error)]
 pub enum CheckpointError {
-    #[error("{}: cannot write the checkpoint: {source}", path.display())]
-    Write { path: PathBuf, source: std::io::Error },
-    #[error("{}: cannot remove the finished checkpoint: {source}", path.display())]
-    Remove { path: PathBuf, source: std::io::Error },
+    #[error("{}: cannot write the checkpoint: {cause}", path.display())]
+    Write { path: PathBuf, cause: std::io::Error },
+    #[error("{}: cannot remove the finished checkpoint: {cause}", path.display())]
+    Remove { path: PathBuf, cause: std::io::Error },
     #[error(transparent)]
     Read(#[from] SavedRenderError),
     #[error("{}: cannot resume: {why}", path.display())]
@@ -59,8 +59,7 @@ impl CheckpointWriter {
             identity: self.identity.clone(),
             accumulation: accumulation.clone(),
         };
-        file.write(&self.path)
-            .map_err(|source| CheckpointError::Write { path: self.path.clone(), source })?;
+        file.write(&self.path).map_err(|cause| CheckpointError::Write { path: self.path.clone(), cause })?;
         self.written_end = Some(accumulation.end);
         self.last_write = Instant::now();
         Ok(())
@@ -69,8 +68,8 @@ impl CheckpointWriter {
     /// Removes the checkpoint once the render's outputs are written.
     pub fn remove(&self) -> Result<(), CheckpointError> {
         match std::fs::remove_file(&self.path) {
-            Err(source) if source.kind() != std::io::ErrorKind::NotFound => {
-                Err(CheckpointError::Remove { path: self.path.clone(), source })
+            Err(cause) if cause.kind() != std::io::ErrorKind::NotFound => {
+                Err(CheckpointError::Remove { path: self.path.clone(), cause })
             }
             _ => Ok(()),
         }

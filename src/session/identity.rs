@@ -24,8 +24,8 @@ pub struct RenderIdentity {
 
 #[derive(Debug, thiserror::Error)]
 pub enum IdentityError {
-    #[error("{}: {source}", path.display())]
-    Input { path: PathBuf, source: InputError },
+    #[error("{}: {cause}", path.display())]
+    Input { path: PathBuf, cause: InputError },
     #[error("the settings cannot be recorded: {0}")]
     Settings(String),
 }
@@ -34,7 +34,7 @@ pub enum IdentityError {
 pub fn scene_hash(inputs: &[PathBuf]) -> Result<u64, IdentityError> {
     let mut hasher = ContentHasher::new();
     for input in inputs {
-        let hash = hash_file(input).map_err(|source| IdentityError::Input { path: input.clone(), source })?;
+        let hash = hash_file(input).map_err(|cause| IdentityError::Input { path: input.clone(), cause })?;
         hasher.update(&hash.to_le_bytes());
     }
     Ok(hasher.finish())

@@ -94,7 +94,7 @@ impl Merged {
         let mut outputs = Outputs::new();
         files.stage_image(&mut outputs, &self.film)?;
         if let (Some(path), Some(stats)) = (&files.stats, stats) {
-            let cannot = |source| SessionError::Write { path: path.clone(), source };
+            let cannot = |cause| SessionError::Write { path: path.clone(), cause };
             let json = serde_json::to_string_pretty(stats).map_err(|e| cannot(e.into()))?;
             outputs.write(path, json.as_bytes()).map_err(cannot)?;
         }

@@ -28,7 +28,7 @@ impl OutputFiles {
         let Some(exr) = &self.exr else {
             return Ok(());
         };
-        let cannot = |source| SessionError::Write { path: exr.clone(), source };
+        let cannot = |cause| SessionError::Write { path: exr.clone(), cause };
         let pixels = film.means();
         outputs.write(exr, &exr_bytes(film.width, film.height, &pixels).map_err(cannot)?).map_err(cannot)?;
         if let Some(png) = &self.png {

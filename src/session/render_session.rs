@@ -139,8 +139,8 @@ fn starting_sums(
     })
 }
 
-fn cannot_write(path: &Path, source: std::io::Error) -> SessionError {
-    SessionError::Write { path: path.to_path_buf(), source }
+fn cannot_write(path: &Path, cause: std::io::Error) -> SessionError {
+    SessionError::Write { path: path.to_path_buf(), cause }
 }
 
 /// The passes finished before a stop go to the checkpoint, if there is one.
@@ -163,14 +163,14 @@ impl Rendered {
         let mut outputs = crate::files::outputs::Outputs::new();
         match (&files.part, &self.part) {
             (Some(path), Some(part)) => {
-                let bytes = part.to_bytes().map_err(|source| cannot_write(path, source))?;
-                outputs.write(path, &bytes).map_err(|source| cannot_write(path, source))?;
+                let bytes = part.to_bytes().map_err(|cause| cannot_write(path, cause))?;
+                outputs.write(path, &bytes).map_err(|cause| cannot_write(path, cause))?;
             }
             _ => files.stage_image(&mut outputs, &self.result.film)?,
         }
         if let Some(path) = &files.stats {
             let json = serde_json::to_string_pretty(&self.stats).map_err(|e| cannot_write(path, e.into()))?;
-            outputs.write(path, json.as_bytes()).map_err(|source| cannot_write(path, source))?;
+            outputs.write(path, json.as_bytes()).map_err(|cause| cannot_write(path, cause))?;
         }
         outputs.commit().map_err(SessionError::Commit)?;
         if let Some(writer) = &self.writer {

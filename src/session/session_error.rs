@@ -54,8 +54,8 @@ pub enum SessionError {
     Identity(#[from] IdentityError),
     #[error(transparent)]
     Checkpoint(#[from] CheckpointError),
-    #[error("{}: cannot write: {source}", path.display())]
-    Write { path: PathBuf, source: std::io::Error },
+    #[error("{}: cannot write: {cause}", path.display())]
+    Write { path: PathBuf, cause: std::io::Error },
     #[error("cannot move the outputs into place: {0}")]
     Commit(std::io::Error),
 }

@@ -8,7 +8,14 @@ pub const BACKEND_MAJOR_VERSION: &str = embree::EMBREE_MAJOR;
 
 #[derive(Debug, thiserror::Error)]
 #[error("cannot build the Embree scene: {0}")]
-pub struct TracerError(#[from] pub(super) EmbreeError);
+pub struct TracerError(pub(super) EmbreeError);
+
+// The message includes the cause: it is not also a `source`, or chains would print it twice.
+impl From<EmbreeError> for TracerError {
+    fn from(error: EmbreeError) -> Self {
+        TracerError(error)
+    }
+}
 
 /// What the tracer's BVHs and geometry buffers hold after the build, and their peak during it.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

@@ -58,7 +58,15 @@ fn device_outputs_are_written_in_place_and_never_replaced() {
     assert!(is_char_device("/dev/null") && !Path::new("/dev/null.png").exists());
     let full = veach(&["render", scene, "-o", "/dev/full", "--spp", "1"]);
     assert_eq!(full.status.code(), Some(1));
-    assert!(stderr(&full).starts_with("veach: /dev/full: cannot write"), "{}", stderr(&full));
+    // The cause once: a message that names its cause does not also chain it.
+    assert_eq!(stderr(&full), "veach: /dev/full: cannot write: No space left on device (os error 28)");
+    let part = veach(&["render", scene, "--samples", "0..1", "--partial", "/dev/full", "--spp", "1"]);
+    assert_eq!(stderr(&part), "veach: /dev/full: cannot write: No space left on device (os error 28)");
+    let part_path = dir.join("p.vpart");
+    let args = ["--samples-per-pass", "1", "--samples", "0..1", "--partial", part_path.to_str().unwrap()];
+    assert!(veach(&[&["render", scene, "--spp", "1"], &args[..]].concat()).status.success());
+    let merge = veach(&["merge", part_path.to_str().unwrap(), "-o", "/dev/full"]);
+    assert_eq!(stderr(&merge), "veach: /dev/full: cannot write: No space left on device (os error 28)");
     assert!(is_char_device("/dev/full"));
     let stats = veach(&["render", scene, "-o", "/dev/null", "--stats", "/dev/null", "--spp", "1"]);
     assert!(!stats.status.success(), "the same device twice is a collision");
