@@ -1,11 +1,12 @@
 //! A configuration to compare, named as on the command line:
-//! `METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING][#LIGHT_SELECTION]`, e.g.
-//! `mis:power:2+1@solid-angle`, `mis:power#uniform`.
+//! `METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING][#LIGHT_SELECTION][~SAMPLER]`, e.g.
+//! `mis:power:2+1@solid-angle`, `mis:power#uniform`, `mis:power~sobol`.
 
 use clap::ValueEnum;
 
 use crate::integrator::{HeuristicName, Method};
 use crate::light::{LightSelection, TriangleSampling};
+use crate::sampling::Sampler;
 use crate::scene::file::RenderSection;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -18,6 +19,7 @@ pub struct Configuration {
     pub bsdf_samples: Option<u32>,
     pub triangle_sampling: Option<TriangleSampling>,
     pub light_selection: Option<LightSelection>,
+    pub sampler: Option<Sampler>,
 }
 
 /// A configuration that cannot be parsed, and why.
@@ -47,8 +49,9 @@ impl Configuration {
     pub fn parse(text: &str) -> Result<Self, ConfigurationError> {
         let label = text.trim().to_string();
         let bad = |why: String| ConfigurationError(format!("configuration {label:?}: {why}"));
+        let (body, sampler) = suffix::<Sampler>(&label, '~', "sampler").map_err(|e| bad(e.0))?;
         let (body, light_selection) =
-            suffix::<LightSelection>(&label, '#', "light selection").map_err(|e| bad(e.0))?;
+            suffix::<LightSelection>(body, '#', "light selection").map_err(|e| bad(e.0))?;
         let (body, triangle_sampling) =
             suffix::<TriangleSampling>(body, '@', "triangle sampling").map_err(|e| bad(e.0))?;
         let mut parts = body.split(':');
@@ -63,6 +66,7 @@ impl Configuration {
             bsdf_samples: None,
             triangle_sampling,
             light_selection,
+            sampler,
         };
         for part in parts {
             if let Some((light, bsdf)) = part.split_once('+') {
@@ -97,6 +101,7 @@ impl Configuration {
             bsdf_samples: self.bsdf_samples,
             triangle_sampling: self.triangle_sampling,
             light_selection: self.light_selection,
+            sampler: self.sampler,
             seed: Some(seed),
             ..Default::default()
         }
@@ -127,6 +132,13 @@ mod tests {
             (uniform.heuristic, uniform.light_selection),
             (Some(HeuristicName::Power), Some(LightSelection::Uniform))
         );
+        let sobol = Configuration::parse("mis:power#uniform~sobol").unwrap();
+        assert_eq!(
+            (sobol.light_selection, sobol.sampler),
+            (Some(LightSelection::Uniform), Some(Sampler::Sobol))
+        );
+        assert_eq!(sobol.overrides(3).sampler, Some(Sampler::Sobol));
+        assert!(Configuration::parse("mis~halton").is_err());
         assert_eq!(Configuration::parse_list(DEFAULT_CONFIGURATIONS).unwrap().len(), 7);
         for bad in ["best", "mis:strong", "mis:2+x", "light@nowhere", "mis#everywhere"] {
             assert!(Configuration::parse(bad).is_err(), "{bad}");

@@ -11,7 +11,7 @@ use super::{Heuristic, Method, SampleCounts};
 use crate::light::LightSampler;
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
-use crate::sampling::Rng;
+use crate::sampling::PixelSampler;
 use crate::scene::Scene;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,15 +33,17 @@ impl Estimator {
         lights: &LightSampler,
         ray: &Ray,
         pixel: &PixelWeights,
-        rng: &mut Rng,
+        sampler: &mut PixelSampler,
         rays: &mut RayCounts,
     ) -> Rgb {
         rays.camera += 1;
         match first_hit(scene, lights, ray, scene.tracer.intersect(ray), self.heuristic.is_adaptive()) {
             FirstHit::Done(radiance) => radiance,
             FirstHit::Shade(shading) => match self.method {
-                Method::OneSample => self.one_sample(&shading, rng, rays),
-                Method::Bsdf | Method::Light | Method::Mis => self.multi_sample(&shading, pixel, rng, rays),
+                Method::OneSample => self.one_sample(&shading, sampler, rays),
+                Method::Bsdf | Method::Light | Method::Mis => {
+                    self.multi_sample(&shading, pixel, sampler, rays)
+                }
             },
         }
     }
@@ -50,34 +52,34 @@ impl Estimator {
         &self,
         shading: &ShadingPoint,
         pixel: &PixelWeights,
-        rng: &mut Rng,
+        sampler: &mut PixelSampler,
         rays: &mut RayCounts,
     ) -> Rgb {
         let mut total = Rgb::ZERO;
 
         // 2. Light sampling.
         for _ in 0..self.counts.light {
-            if let Some(s) = shading.sample_light(rng, rays) {
+            if let Some(s) = shading.sample_light(sampler, rays) {
                 total += self.weighted_light(&s, pixel);
             }
         }
 
         // 3. BSDF sampling.
         for _ in 0..self.counts.bsdf {
-            if let Some(s) = shading.sample_bsdf(rng, rays) {
+            if let Some(s) = shading.sample_bsdf(sampler, rays) {
                 total += self.weighted_bsdf(&s, pixel);
             }
         }
         total
     }
 
-    fn one_sample(&self, shading: &ShadingPoint, rng: &mut Rng, rays: &mut RayCounts) -> Rgb {
+    fn one_sample(&self, shading: &ShadingPoint, sampler: &mut PixelSampler, rays: &mut RayCounts) -> Rgb {
         let mut total = Rgb::ZERO;
         for _ in 0..self.one_sample_count() {
-            let sample: Option<TechniqueSample> = if rng.next_f32() < self.light_fraction() {
-                shading.sample_light(rng, rays)
+            let sample: Option<TechniqueSample> = if sampler.next_f32() < self.light_fraction() {
+                shading.sample_light(sampler, rays)
             } else {
-                shading.sample_bsdf(rng, rays)
+                shading.sample_bsdf(sampler, rays)
             };
             if let Some(s) = sample {
                 total += self.one_sample_weighted(&s);

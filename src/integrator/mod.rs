@@ -20,7 +20,7 @@ pub use wavefront::{RayMix, Wave};
 use crate::light::{LightSampler, SamplingMode};
 use crate::math::color::Rgb;
 use crate::math::ray::Ray;
-use crate::sampling::Rng;
+use crate::sampling::PixelSampler;
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 
@@ -50,10 +50,10 @@ impl Integrator {
         scene: &Scene,
         ray: &Ray,
         pixel: &PixelWeights,
-        rng: &mut Rng,
+        sampler: &mut PixelSampler,
         rays: &mut RayCounts,
     ) -> Rgb {
-        self.estimator.radiance(scene, &self.lights, ray, pixel, rng, rays)
+        self.estimator.radiance(scene, &self.lights, ray, pixel, sampler, rays)
     }
 
     /// Whether the weights need a pilot: an adaptive heuristic with both techniques sampled.
@@ -68,7 +68,7 @@ impl Integrator {
         &self,
         scene: &Scene,
         ray: &Ray,
-        rng: &mut Rng,
+        sampler: &mut PixelSampler,
         rays: &mut RayCounts,
         statistics: &mut PilotStatistics,
     ) {
@@ -80,10 +80,10 @@ impl Integrator {
         statistics.add_shading_point();
         let counts = self.estimator.counts;
         for _ in 0..counts.light {
-            statistics.add(Technique::Light, shading.sample_light(rng, rays).as_ref(), counts);
+            statistics.add(Technique::Light, shading.sample_light(sampler, rays).as_ref(), counts);
         }
         for _ in 0..counts.bsdf {
-            statistics.add(Technique::Bsdf, shading.sample_bsdf(rng, rays).as_ref(), counts);
+            statistics.add(Technique::Bsdf, shading.sample_bsdf(sampler, rays).as_ref(), counts);
         }
     }
 

@@ -8,7 +8,7 @@ use crate::bsdf::Material;
 use crate::light::{LightSampler, Receiver};
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
-use crate::sampling::Rng;
+use crate::sampling::PixelSampler;
 use crate::scene::{Scene, SurfacePoint};
 
 /// The two techniques of the multi-sample estimator.
@@ -63,15 +63,15 @@ impl<'a> ShadingPoint<'a> {
     }
 
     /// Picks an emitter and a point on it, then traces a shadow ray to it.
-    pub fn sample_light(&self, rng: &mut Rng, rays: &mut RayCounts) -> Option<TechniqueSample> {
-        let pending = self.draw_light(rng)?;
+    pub fn sample_light(&self, sampler: &mut PixelSampler, rays: &mut RayCounts) -> Option<TechniqueSample> {
+        let pending = self.draw_light(sampler)?;
         rays.shadow += 1;
         (!self.scene.tracer.occluded(&pending.shadow_ray)).then_some(pending.sample)
     }
 
     /// Samples the BSDF and follows the ray; it counts when it reaches an emitter.
-    pub fn sample_bsdf(&self, rng: &mut Rng, rays: &mut RayCounts) -> Option<TechniqueSample> {
-        let pending = self.draw_bsdf(rng)?;
+    pub fn sample_bsdf(&self, sampler: &mut PixelSampler, rays: &mut RayCounts) -> Option<TechniqueSample> {
+        let pending = self.draw_bsdf(sampler)?;
         let tracer = &self.scene.tracer;
         rays.bsdf += tracer.has_emitters() as u64;
         let emitter_hit = tracer.intersect_emitters(&pending.ray);
@@ -88,9 +88,10 @@ impl<'a> ShadingPoint<'a> {
     }
 
     /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.
-    pub fn draw_light(&self, rng: &mut Rng) -> Option<PendingLight> {
+    pub fn draw_light(&self, sampler: &mut PixelSampler) -> Option<PendingLight> {
         let emitters = &self.scene.emitters;
-        let selected = self.lights.sample(emitters, self.receiver(), rng.next_f32(), rng.next_vec2())?;
+        let selected =
+            self.lights.sample(emitters, self.receiver(), sampler.next_f32(), sampler.next_vec2())?;
         let light = selected.sample;
         let wi = self.point.shading.to_local(light.direction);
         let f = self.material.eval(self.wo, wi);
@@ -112,9 +113,9 @@ impl<'a> ShadingPoint<'a> {
     }
 
     /// A BSDF sample before its ray is traced.
-    pub fn draw_bsdf(&self, rng: &mut Rng) -> Option<PendingBsdf> {
-        let u = rng.next_vec2();
-        let sample = self.material.sample(self.wo, u, rng.next_f32())?;
+    pub fn draw_bsdf(&self, sampler: &mut PixelSampler) -> Option<PendingBsdf> {
+        let u = sampler.next_vec2();
+        let sample = self.material.sample(self.wo, u, sampler.next_f32())?;
         let direction = self.point.shading.to_world(sample.wi);
         Some(PendingBsdf {
             ray: Ray::new(self.origin, direction),

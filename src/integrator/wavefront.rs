@@ -14,13 +14,13 @@ use super::technique::{BsdfTarget, PendingBsdf, ShadingPoint, TechniqueSample};
 use super::{Integrator, Method};
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
-use crate::sampling::Rng;
+use crate::sampling::PixelSampler;
 use crate::scene::Scene;
 
 /// One pixel sample in flight.
 struct Lane<'a> {
     camera_ray: Ray,
-    rng: Rng,
+    sampler: PixelSampler,
     /// The MIS parameters of the lane's pixel.
     weights: PixelWeights,
     value: Rgb,
@@ -78,8 +78,8 @@ impl<'a> Wave<'a> {
 
     /// Adds a pixel sample: its camera ray, its stream (already past the film position) and
     /// its pixel's MIS parameters.
-    pub fn push(&mut self, camera_ray: Ray, rng: Rng, weights: PixelWeights) {
-        self.lanes.push(Lane { camera_ray, rng, weights, value: Rgb::ZERO, shading: None });
+    pub fn push(&mut self, camera_ray: Ray, sampler: PixelSampler, weights: PixelWeights) {
+        self.lanes.push(Lane { camera_ray, sampler, weights, value: Rgb::ZERO, shading: None });
     }
 
     /// Each lane's radiance, in the order the lanes were pushed.
@@ -113,7 +113,7 @@ impl<'a> Wave<'a> {
         &mut self,
         scene: &Scene,
         rays: &mut RayCounts,
-        choose_light: impl Fn(&mut Rng) -> bool,
+        choose_light: impl Fn(&mut PixelSampler) -> bool,
         add: impl Fn(&mut Rgb, &PixelWeights, &TechniqueSample),
     ) {
         self.light_lanes.clear();
@@ -124,13 +124,13 @@ impl<'a> Wave<'a> {
         self.bsdf_rays.clear();
         for (index, lane) in self.lanes.iter_mut().enumerate() {
             let Some(shading) = &lane.shading else { continue };
-            if choose_light(&mut lane.rng) {
-                if let Some(pending) = shading.draw_light(&mut lane.rng) {
+            if choose_light(&mut lane.sampler) {
+                if let Some(pending) = shading.draw_light(&mut lane.sampler) {
                     self.light_lanes.push(index);
                     self.light_samples.push(pending.sample);
                     self.rays.push(pending.shadow_ray);
                 }
-            } else if let Some(pending) = shading.draw_bsdf(&mut lane.rng) {
+            } else if let Some(pending) = shading.draw_bsdf(&mut lane.sampler) {
                 self.bsdf_lanes.push(index);
                 self.bsdf_rays.push(pending.ray);
                 self.bsdf_samples.push(pending);
@@ -199,7 +199,7 @@ impl Integrator {
                 // 2 and 3 at once: each draw picks its technique with c_l = n_l / (n_l + n_b).
                 let light_fraction = estimator.light_fraction();
                 for _ in 0..estimator.one_sample_count() {
-                    let choose = |rng: &mut Rng| rng.next_f32() < light_fraction;
+                    let choose = |sampler: &mut PixelSampler| sampler.next_f32() < light_fraction;
                     wave.sample_stage(scene, rays, choose, |value, _, s| {
                         *value += estimator.one_sample_weighted(s)
                     });

@@ -2,9 +2,12 @@
 
 pub mod discrete;
 pub mod distribution2d;
+pub mod pixel_sampler;
 pub mod rng;
+pub mod sobol;
 pub mod warp;
 
 pub use discrete::{Discrete, DiscreteSample};
 pub use distribution2d::{Distribution2D, PlanarSample};
+pub use pixel_sampler::{PixelSampler, Sampler};
 pub use rng::Rng;

@@ -10,7 +10,7 @@ pub struct Rng {
 const MULTIPLIER: u64 = 6364136223846793005;
 
 /// SplitMix64's finaliser: a bijective hash whose outputs look independent for nearby inputs.
-fn mix64(mut x: u64) -> u64 {
+pub(super) fn mix64(mut x: u64) -> u64 {
     x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     x ^ (x >> 31)

@@ -11,6 +11,7 @@ pub use method::{Method, SampleCounts};
 use clap::ValueEnum;
 
 use crate::light::{LightSelection, TriangleSampling};
+use crate::sampling::Sampler;
 use crate::tracer::Bvh;
 
 /// A value out of its range: the key (or flag) it came from and why.
@@ -106,6 +107,8 @@ render_settings! {
     cutoff: f32 = 0.1, |alpha| if (0.0..=1.0).contains(&alpha) { Ok(()) } else { Err(format!("must be in [0, 1], not {alpha}")) };
     /// Seed of every pixel sample's random stream
     seed: u64 = 0, |_| Ok(());
+    /// The values pixel samples draw: independent random numbers, or scrambled Sobol points
+    sampler: Sampler = Sampler::Independent, |_| Ok(());
     /// How emissive triangles are sampled
     triangle_sampling: TriangleSampling = TriangleSampling::Area, |_| Ok(());
     /// How a light sample picks its emitter
@@ -171,7 +174,7 @@ macro_rules! typed_by_name {
     ($($type:ty),*) => { $( impl SettingValue for $type { fn as_typed(&self) -> String { value_name(*self) } } )* };
 }
 typed_by_display!(u32, u64, f32, bool);
-typed_by_name!(Method, HeuristicName, TriangleSampling, LightSelection, Bvh);
+typed_by_name!(Method, HeuristicName, TriangleSampling, LightSelection, Bvh, Sampler);
 
 /// An enum value as the user types it: `one-sample`, `solid-angle`.
 pub fn value_name(value: impl ValueEnum) -> String {

@@ -2,6 +2,7 @@
 //! sample count gives bit-identical pixels and the same ray counts.
 
 use veach::integrator::Method;
+use veach::sampling::Sampler;
 use veach::scene::Scene;
 use veach::settings::RenderSection;
 
@@ -35,6 +36,32 @@ fn packet_and_scalar_paths_give_bit_identical_images() {
             assert_eq!(bits(&packets), bits(&scalar), "{name}, {configuration:?}");
             assert_eq!(packets.rays, scalar.rays, "{name}, {configuration:?}: ray counts");
         }
+    }
+}
+
+#[test]
+fn packet_and_scalar_paths_agree_under_the_sobol_sampler() {
+    let dir = scratch("packets-sobol");
+    let loaded = Scene::load(&bundled_scene("veach-mis", &dir, 24, 16)).unwrap();
+    for configuration in every_method(3) {
+        let render = |packets| {
+            let overrides = RenderSection {
+                packets: Some(packets),
+                sampler: Some(Sampler::Sobol),
+                light_samples: Some(2),
+                bsdf_samples: Some(3),
+                seed: Some(5),
+                ..configuration
+            };
+            render_loaded(&loaded, &overrides, 2)
+        };
+        let (packets, scalar) = (render(true), render(false));
+        let bits = |result: &veach::render::RenderResult| -> Vec<u32> {
+            result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
+        };
+        assert_lit(&scalar, 25, &format!("{configuration:?}"));
+        assert_eq!(bits(&packets), bits(&scalar), "{configuration:?}");
+        assert_eq!(packets.rays, scalar.rays, "{configuration:?}: ray counts");
     }
 }
 

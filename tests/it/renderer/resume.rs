@@ -236,24 +236,34 @@ fn merged_parts_have_the_sums_of_one_render_to_the_last_bit() {
     let dir = scratch("merge-sums");
     let path = bundled_scene("tiny-light", &dir, 24, 16);
     let loaded = Scene::load(&path).unwrap();
-    let overrides =
-        veach::settings::RenderSection { spp: Some(96), samples_per_pass: Some(8), ..Default::default() };
-    let settings = loaded.settings.resolve(&overrides, &Origin::CommandLine).unwrap();
-    let whole = crate::support::common::render_settings(&loaded.scene, settings, 2).film;
-    let parts = [0..24, 24..40, 40..96].map(|range| {
-        let options = SessionOptions {
-            plan: Some(SamplePlan::samples(&settings, range.clone()).unwrap()),
-            control: RenderControl { threads: 2, ..Default::default() },
-            part: true,
+    for sampler in [veach::sampling::Sampler::Independent, veach::sampling::Sampler::Sobol] {
+        let overrides = veach::settings::RenderSection {
+            spp: Some(96),
+            samples_per_pass: Some(8),
+            sampler: Some(sampler),
             ..Default::default()
         };
-        let rendered = Session::new(&loaded.scene, settings, options).unwrap().run().unwrap();
-        let file = rendered.part.expect("a part was asked for");
-        veach::session::merge::Part { path: dir.join(format!("{}.vpart", range.start)), file }
-    });
-    assert_eq!(parts[2].file.accumulation.layers.len(), 7, "a part from sample 40 keeps its 7 passes apart");
-    let merged = veach::session::merge::merge(parts.into_iter().rev().collect()).unwrap();
-    assert!(merged.film == whole, "the merged sums differ from one render's");
+        let settings = loaded.settings.resolve(&overrides, &Origin::CommandLine).unwrap();
+        let whole = crate::support::common::render_settings(&loaded.scene, settings, 2).film;
+        let parts = [0..24, 24..40, 40..96].map(|range| {
+            let options = SessionOptions {
+                plan: Some(SamplePlan::samples(&settings, range.clone()).unwrap()),
+                control: RenderControl { threads: 2, ..Default::default() },
+                part: true,
+                ..Default::default()
+            };
+            let rendered = Session::new(&loaded.scene, settings, options).unwrap().run().unwrap();
+            let file = rendered.part.expect("a part was asked for");
+            veach::session::merge::Part { path: dir.join(format!("{}.vpart", range.start)), file }
+        });
+        assert_eq!(
+            parts[2].file.accumulation.layers.len(),
+            7,
+            "a part from sample 40 keeps its 7 passes apart"
+        );
+        let merged = veach::session::merge::merge(parts.into_iter().rev().collect()).unwrap();
+        assert!(merged.film == whole, "{sampler:?}: the merged sums differ from one render's");
+    }
 }
 
 #[test]

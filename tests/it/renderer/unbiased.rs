@@ -4,9 +4,13 @@
 use glam::{DVec3, Vec3};
 use veach::integrator::{HeuristicName, Method};
 use veach::light::{LightSelection, TriangleSampling};
+use veach::sampling::Sampler;
 use veach::scene::file::RenderSection;
+use veach::scene::{LoadedScene, Scene};
 
-use crate::support::common::{assert_within_four_sigma, pixel, render_with, scratch, write};
+use crate::support::common::{
+    assert_within_four_sigma, every_method, pixel, render_loaded, render_with, scratch, write,
+};
 use crate::support::lambert::polygon_irradiance;
 
 const ALBEDO: f64 = 0.6;
@@ -184,4 +188,83 @@ fn ray_offsets_work_for_tiny_huge_and_far_away_scenes() {
     for (name, place) in placements {
         check_against_closed_form(name, true, true, place);
     }
+}
+
+/// A pixel's mean over independent scrambles and the standard error of that mean, from their
+/// spread: within one scrambled run the samples are correlated, so their own spread says nothing.
+fn over_seeds(loaded: &LoadedScene, overrides: &RenderSection, seeds: u64) -> (f64, f64) {
+    let values: Vec<f64> = (0..seeds)
+        .map(|seed| {
+            let overrides = RenderSection { seed: Some(1000 + seed), ..*overrides };
+            render_loaded(loaded, &overrides, 1).film.mean(0, 0).x as f64
+        })
+        .collect();
+    let mean = values.iter().sum::<f64>() / seeds as f64;
+    let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (seeds - 1) as f64;
+    (mean, (variance / seeds as f64).sqrt())
+}
+
+#[test]
+fn sobol_matches_the_closed_forms_for_every_method() {
+    let dir = scratch("sobol-closed-form");
+    let loaded = Scene::load(&closed_form_scene(&dir, true, true, AT_ORIGIN)).unwrap();
+    let expected = expected_radiance(true, true);
+    let mut configurations = every_method(64);
+    configurations.push(RenderSection {
+        method: Some(Method::Mis),
+        light_samples: Some(2),
+        bsdf_samples: Some(3),
+        spp: Some(64),
+        ..Default::default()
+    });
+    configurations.push(RenderSection {
+        triangle_sampling: Some(TriangleSampling::SolidAngle),
+        spp: Some(64),
+        ..Default::default()
+    });
+    for configuration in configurations {
+        let overrides = RenderSection { sampler: Some(Sampler::Sobol), ..configuration };
+        let (mean, error) = over_seeds(&loaded, &overrides, 32);
+        assert!(error > 0.0 && error < 0.05 * expected, "{overrides:?}: σ = {error}");
+        let sigmas = (mean - expected) / error;
+        assert!(sigmas.abs() < 4.0, "{overrides:?}: {mean} ± {error}, expected {expected} ({sigmas:.1} σ)");
+    }
+}
+
+/// Least-squares slope of log(error) against log(spp).
+fn log_log_slope(points: &[(f64, f64)]) -> f64 {
+    let logs: Vec<(f64, f64)> = points.iter().map(|(x, y)| (x.ln(), y.ln())).collect();
+    let n = logs.len() as f64;
+    let (mean_x, mean_y) =
+        (logs.iter().map(|p| p.0).sum::<f64>() / n, logs.iter().map(|p| p.1).sum::<f64>() / n);
+    let covariance: f64 = logs.iter().map(|(x, y)| (x - mean_x) * (y - mean_y)).sum();
+    let variance: f64 = logs.iter().map(|(x, _)| (x - mean_x).powi(2)).sum();
+    covariance / variance
+}
+
+#[test]
+fn sobol_error_falls_faster_with_spp_than_independent_error() {
+    let dir = scratch("sobol-rate");
+    let loaded = Scene::load(&closed_form_scene(&dir, false, true, AT_ORIGIN)).unwrap();
+    let expected = expected_radiance(false, true);
+    // Mean squared error over 48 scrambles at each spp; each spp's mean must also be unbiased
+    // (which fails when the scrambles are dropped or two draws share one).
+    let slope = |sampler| {
+        let points: Vec<(f64, f64)> = [16, 64, 256, 1024]
+            .iter()
+            .map(|&spp| {
+                let overrides =
+                    RenderSection { sampler: Some(sampler), spp: Some(spp), ..Default::default() };
+                let (mean, error) = over_seeds(&loaded, &overrides, 48);
+                let sigmas = (mean - expected) / error;
+                assert!(error > 0.0 && sigmas.abs() < 4.0, "{sampler:?} at {spp} spp: {sigmas:.1} σ");
+                (spp as f64, error * error * 48.0 + (mean - expected).powi(2))
+            })
+            .collect();
+        log_log_slope(&points)
+    };
+    let (independent, sobol) = (slope(Sampler::Independent), slope(Sampler::Sobol));
+    println!("mean squared error against spp: slope {independent:.2} independent, {sobol:.2} sobol");
+    assert!((-1.25..=-0.75).contains(&independent), "independent sampling's slope is {independent:.2}");
+    assert!(sobol <= -1.3, "sobol's slope is {sobol:.2}");
 }
