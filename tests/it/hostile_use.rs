@@ -149,21 +149,34 @@ fn interrupt_when(mut child: std::process::Child, ready: impl Fn() -> bool) -> (
     (output, sent.elapsed())
 }
 
+/// `veach ARGS` started with its output captured.
+fn spawn_veach(args: &[&str]) -> std::process::Child {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_veach"));
+    command.args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
+}
+
+/// Interrupts `veach ARGS` 0.7 s after its start; it must end with code 130 within 2 s.
+fn interrupt_after_start(args: &[&str]) {
+    let started = Instant::now();
+    let child = spawn_veach(args);
+    let (output, took) = interrupt_when(child, || started.elapsed() > Duration::from_millis(700));
+    assert_eq!(output.status.code(), Some(130), "{}", stderr(&output));
+    assert!(took < Duration::from_secs(2), "stopped {took:?} after the signal");
+}
+
 #[test]
 fn ctrl_c_stops_a_render_at_once_and_leaves_nothing() {
     let dir = scratch("ctrl-c-render");
     let scene = lit_quad(&dir);
     let out = dir.join("out.exr");
-    let child = Command::new(env!("CARGO_BIN_EXE_veach"))
-        .args(["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--spp", "16000000"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let started = Instant::now();
-    let (output, took) = interrupt_when(child, || started.elapsed() > Duration::from_millis(700));
-    assert_eq!(output.status.code(), Some(130), "{}", stderr(&output));
-    assert!(took < Duration::from_secs(2), "stopped {took:?} after the signal");
+    interrupt_after_start(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--spp",
+        "16000000",
+    ]);
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2, "no image, no temporary");
 }
 
@@ -172,17 +185,19 @@ fn ctrl_c_stops_a_comparison_at_once() {
     let dir = scratch("ctrl-c-compare");
     let scene = lit_quad(&dir);
     let report = dir.join("report");
-    let child = Command::new(env!("CARGO_BIN_EXE_veach"))
-        .args(["compare", scene.to_str().unwrap(), "-o", report.to_str().unwrap()])
-        .args(["--reference-spp", "16000000", "--runs", "1", "--spp", "1"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let started = Instant::now();
-    let (output, took) = interrupt_when(child, || started.elapsed() > Duration::from_millis(700));
-    assert_eq!(output.status.code(), Some(130), "{}", stderr(&output));
-    assert!(took < Duration::from_secs(2), "stopped {took:?} after the signal");
+    let (scene, report_dir) = (scene.to_str().unwrap(), report.to_str().unwrap());
+    interrupt_after_start(&[
+        "compare",
+        scene,
+        "-o",
+        report_dir,
+        "--reference-spp",
+        "16000000",
+        "--runs",
+        "1",
+        "--spp",
+        "1",
+    ]);
     assert!(!report.join("reference.exr").exists(), "no reference is cached from a stopped render");
 }
 
@@ -190,12 +205,7 @@ fn ctrl_c_stops_a_comparison_at_once() {
 fn ctrl_c_during_gen_mesh_removes_the_temporary_file() {
     let dir = scratch("ctrl-c-mesh");
     let out = dir.join("m.obj");
-    let child = Command::new(env!("CARGO_BIN_EXE_veach"))
-        .args(["gen-mesh", "terrain", "--triangles", "20000000", "-o", out.to_str().unwrap()])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_veach(&["gen-mesh", "terrain", "--triangles", "20000000", "-o", out.to_str().unwrap()]);
     let temporary = dir.join(".m.obj.tmp");
     let (output, _) = interrupt_when(child, || temporary.metadata().is_ok_and(|m| m.len() > 1 << 20));
     assert_eq!(output.status.code(), Some(130), "{}", stderr(&output));
