@@ -10,7 +10,7 @@ use glam::Vec3;
 use veach::integrator::Method;
 use veach::render::RenderResult;
 
-use crate::support::common::{assert_lit, render_settings, scratch, stderr, veach};
+use crate::support::common::{assert_lit, bits, render_settings, scratch, stderr, veach};
 use veach::scene::Origin;
 use veach::scene::Scene;
 use veach::settings::RenderSection;
@@ -37,10 +37,6 @@ fn render_file(path: &Path, overrides: &RenderSection) -> RenderResult {
     let loaded = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
     let settings = loaded.settings.resolve(overrides, &Origin::CommandLine).unwrap();
     render_settings(&loaded.scene, settings, 2)
-}
-
-fn bits(result: &RenderResult) -> Vec<u32> {
-    result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
 }
 
 fn is_char_device(path: &str) -> bool {

@@ -6,7 +6,7 @@ use veach::sampling::Sampler;
 use veach::scene::Scene;
 use veach::settings::RenderSection;
 
-use crate::support::common::{assert_lit, bundled_scene, every_method, render_loaded, scratch, write};
+use crate::support::common::{assert_lit, bits, bundled_scene, every_method, render_loaded, scratch, write};
 
 #[test]
 fn packet_and_scalar_paths_give_bit_identical_images() {
@@ -25,9 +25,6 @@ fn packet_and_scalar_paths_give_bit_identical_images() {
                 render_loaded(&loaded, &overrides, 2)
             };
             let (packets, scalar) = (render(true), render(false));
-            let bits = |result: &veach::render::RenderResult| -> Vec<u32> {
-                result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
-            };
             // BSDF sampling cannot find a point light: that image is black by design.
             let finds_no_light = name == "point-light" && configuration.method == Some(Method::Bsdf);
             if !finds_no_light {
@@ -56,9 +53,6 @@ fn packet_and_scalar_paths_agree_under_the_sobol_sampler() {
             render_loaded(&loaded, &overrides, 2)
         };
         let (packets, scalar) = (render(true), render(false));
-        let bits = |result: &veach::render::RenderResult| -> Vec<u32> {
-            result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
-        };
         assert_lit(&scalar, 25, &format!("{configuration:?}"));
         assert_eq!(bits(&packets), bits(&scalar), "{configuration:?}");
         assert_eq!(packets.rays, scalar.rays, "{configuration:?}: ray counts");
@@ -109,9 +103,6 @@ radiance = [40.0, 30.0, 20.0]
         render_loaded(&loaded, &overrides, 2)
     };
     let (packets, scalar) = (render(true), render(false));
-    let bits = |result: &veach::render::RenderResult| -> Vec<u32> {
-        result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
-    };
     assert!(scalar.rays.bsdf * 4 > scalar.rays.camera, "the view should see the terrain: {:?}", scalar.rays);
     assert_lit(&scalar, 25, "the terrain");
     assert_eq!(bits(&packets), bits(&scalar));

@@ -164,3 +164,8 @@ pub fn assert_lit(result: &RenderResult, percent: usize, what: &str) {
     let lit = pixels.iter().filter(|p| p.to_array().iter().any(|&c| c != 0.0)).count();
     assert!(lit * 100 >= percent * pixels.len(), "{what}: only {lit} of {} pixels are lit", pixels.len());
 }
+
+/// The image's f32 means as bits, for comparisons that must hold to the last bit.
+pub fn bits(result: &RenderResult) -> Vec<u32> {
+    result.film.means().iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
+}
