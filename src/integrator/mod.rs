@@ -20,17 +20,19 @@ pub use wavefront::{RayMix, Wave};
 use crate::light::{LightSampler, SamplingMode};
 use crate::math::color::Rgb;
 use crate::math::ray::Ray;
-use crate::sampling::PixelSampler;
+use crate::sampling::{PixelSampler, SampleSource};
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 
-/// How a scene is rendered: the estimator and the light sampler, built from the settings
-/// over one scene's emitters (as pbrt-v4's integrators build their light samplers).
+/// How a scene is rendered: the estimator, the light sampler and the pixel samples' source,
+/// built from the settings over one scene's emitters (as pbrt-v4's integrators build their
+/// light samplers).
 #[derive(Debug, Clone)]
 pub struct Integrator {
     pub settings: RenderSettings,
     pub estimator: Estimator,
     pub lights: LightSampler,
+    pub samples: SampleSource,
 }
 
 impl Integrator {
@@ -41,7 +43,8 @@ impl Integrator {
         let mode =
             SamplingMode { triangles: settings.triangle_sampling, compensated: settings.compensates() };
         let lights = LightSampler::new(&scene.emitters, settings.light_selection, mode);
-        Integrator { settings, estimator, lights }
+        let samples = SampleSource::new(settings.sampler, settings.seed, settings.spp);
+        Integrator { settings, estimator, lights, samples }
     }
 
     /// Radiance arriving along a camera ray through a pixel with these MIS parameters.

@@ -90,8 +90,7 @@ impl<'a> ShadingPoint<'a> {
     /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.
     pub fn draw_light(&self, sampler: &mut PixelSampler) -> Option<PendingLight> {
         let emitters = &self.scene.emitters;
-        let selected =
-            self.lights.sample(emitters, self.receiver(), sampler.next_f32(), sampler.next_vec2())?;
+        let selected = self.lights.sample(emitters, self.receiver(), sampler.next_light_values())?;
         let light = selected.sample;
         let wi = self.point.shading.to_local(light.direction);
         let f = self.material.eval(self.wo, wi);

@@ -58,6 +58,8 @@ pub struct LightTree {
 pub struct TreeChoice {
     pub emitter: usize,
     pub probability: f32,
+    /// Where u fell within the chosen emitter's share, rescaled to [0, 1).
+    pub remapped: f32,
 }
 
 struct Subtree {
@@ -88,7 +90,7 @@ impl LightTree {
             probability *= probabilities[lane];
             let link = self.nodes[index].links[lane];
             if link & LEAF != 0 {
-                return Some(TreeChoice { emitter: (link & !LEAF) as usize, probability });
+                return Some(TreeChoice { emitter: (link & !LEAF) as usize, probability, remapped });
             }
             (index, u) = (link as usize, remapped);
         }

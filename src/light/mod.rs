@@ -23,6 +23,6 @@ pub use light_sample::{LightSample, SamplingMode, TriangleSampling};
 pub use light_tree::{LightTree, TreeChoice};
 pub use point::PointLight;
 pub use receiver::Receiver;
-pub use selection::{LightSampler, LightSelection, SelectedLight};
+pub use selection::{EmitterChoice, LightSampler, LightSelection, SelectedLight};
 pub use sphere::SphereLight;
 pub use triangle::TriangleLight;

@@ -10,7 +10,7 @@ use super::light_sample::{LightSample, SamplingMode};
 use super::light_tree::LightTree;
 use super::receiver::Receiver;
 use crate::math::float_error::ONE_BELOW;
-use crate::sampling::Discrete;
+use crate::sampling::{Discrete, LightValues, PointValues};
 
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
@@ -23,6 +23,15 @@ pub enum LightSelection {
     /// In proportion to each emitter's power.
     Power,
     Uniform,
+}
+
+/// An emitter chosen for a light sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EmitterChoice {
+    pub emitter: usize,
+    pub probability: f32,
+    /// Where the selection value fell within the emitter's share, rescaled to [0, 1).
+    pub remapped: f32,
 }
 
 /// A light sample with the emitter it came from; its pdf includes the selection probability.
@@ -73,11 +82,15 @@ impl LightSampler {
     }
 
     /// An emitter for a light sample from `receiver`, and the probability of choosing it.
-    pub fn select(&self, receiver: Receiver, u_select: f32) -> Option<(usize, f32)> {
+    pub fn select(&self, receiver: Receiver, u_select: f32) -> Option<EmitterChoice> {
         match self.selector.as_ref()? {
             Selector::Table(table) => {
                 let chosen = table.sample(u_select);
-                Some((chosen.index, chosen.probability))
+                Some(EmitterChoice {
+                    emitter: chosen.index,
+                    probability: chosen.probability,
+                    remapped: chosen.remapped,
+                })
             }
             Selector::Tree(tree) => tree.choose(receiver, u_select),
         }
@@ -97,14 +110,17 @@ impl LightSampler {
         &self,
         emitters: &[Emitter],
         receiver: Receiver,
-        u_select: f32,
-        u: Vec2,
+        values: LightValues,
     ) -> Option<SelectedLight> {
-        let (emitter, probability) = self.select(receiver, u_select)?;
-        let mut sample = emitters[emitter].sample(receiver.point, u, self.mode)?;
+        let choice = self.select(receiver, values.select)?;
+        let u = match values.point {
+            PointValues::Drawn(u) => u,
+            PointValues::SharedWithChoice { y } => Vec2::new(choice.remapped, y),
+        };
+        let mut sample = emitters[choice.emitter].sample(receiver.point, u, self.mode)?;
         // For a delta light (pdf 1) this leaves the discrete probability of choosing it.
-        sample.pdf_solid_angle *= probability;
-        Some(SelectedLight { emitter, sample })
+        sample.pdf_solid_angle *= choice.probability;
+        Some(SelectedLight { emitter: choice.emitter, sample })
     }
 
     /// p_light of a direction from the receiver that reached `emitters[emitter]` at `point`.
@@ -146,16 +162,26 @@ impl TreeSelector {
         1.0 - self.beside.len() as f32 * self.beside_probability
     }
 
-    fn choose(&self, receiver: Receiver, u: f32) -> Option<(usize, f32)> {
+    fn choose(&self, receiver: Receiver, u: f32) -> Option<EmitterChoice> {
         let beside_total = self.beside.len() as f32 * self.beside_probability;
         if u < beside_total || self.tree.is_none() {
-            let index = ((u / self.beside_probability) as usize).min(self.beside.len() - 1);
-            return Some((self.beside[index], self.beside_probability));
+            let scaled = u / self.beside_probability;
+            let index = (scaled as usize).min(self.beside.len() - 1);
+            let remapped = (scaled - index as f32).clamp(0.0, ONE_BELOW);
+            return Some(EmitterChoice {
+                emitter: self.beside[index],
+                probability: self.beside_probability,
+                remapped,
+            });
         }
         let tree_probability = self.tree_probability();
         let remapped = ((u - beside_total) / tree_probability).min(ONE_BELOW);
         let choice = self.tree.as_ref()?.sample(receiver, remapped)?;
-        Some((choice.emitter, choice.probability * tree_probability))
+        Some(EmitterChoice {
+            emitter: choice.emitter,
+            probability: choice.probability * tree_probability,
+            remapped: choice.remapped,
+        })
     }
 
     fn probability(&self, receiver: Receiver, emitter: usize) -> f32 {

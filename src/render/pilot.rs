@@ -114,8 +114,7 @@ fn pilot_pixel(
     let mut statistics = PilotStatistics::default();
     for sample in 0..integrator.settings.pilot_spp {
         let stream = PILOT_STREAM | sample as u64;
-        let CameraSample { ray, mut sampler } =
-            camera_sample(scene, integrator.settings.sampler, integrator.settings.seed, x, y, stream);
+        let CameraSample { ray, mut sampler } = camera_sample(scene, &integrator.samples, x, y, stream);
         integrator.pilot_sample(scene, &ray, &mut sampler, rays, &mut statistics);
     }
     statistics

@@ -49,14 +49,8 @@ pub fn render_tile(
             let pixel_weights = weights.map_or(PixelWeights::BALANCE, |image| image.at(x, y));
             let mut pixel_sums = PixelSums::default();
             for sample in samples.clone() {
-                let CameraSample { ray, mut sampler } = camera_sample(
-                    scene,
-                    integrator.settings.sampler,
-                    integrator.settings.seed,
-                    x,
-                    y,
-                    sample as u64,
-                );
+                let CameraSample { ray, mut sampler } =
+                    camera_sample(scene, &integrator.samples, x, y, sample as u64);
                 let value =
                     integrator.radiance(scene, &ray, &pixel_weights, &mut sampler, &mut rays).as_dvec3();
                 pixel_sums.sum += value;
@@ -160,14 +154,8 @@ fn fill_wave<'a>(
         for x in pixels.x0..pixels.x1 {
             let pixel_weights = weights.map_or(PixelWeights::BALANCE, |image| image.at(x, y));
             for sample in samples.clone() {
-                let CameraSample { ray, sampler } = camera_sample(
-                    scene,
-                    integrator.settings.sampler,
-                    integrator.settings.seed,
-                    x,
-                    y,
-                    sample as u64,
-                );
+                let CameraSample { ray, sampler } =
+                    camera_sample(scene, &integrator.samples, x, y, sample as u64);
                 wave.push(ray, sampler, pixel_weights);
             }
         }

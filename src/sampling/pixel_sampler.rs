@@ -1,11 +1,12 @@
 //! The values one pixel sample draws, dimension after dimension: independent PCG32 numbers, or
-//! padded Owen-scrambled Sobol points. Either way a value is a pure function of (seed, pixel,
-//! sample index, dimension), so renders are exact for any thread count, pass split or part.
+//! Owen-scrambled Sobol points, per pixel (padded) or over the film in Z order. Either way a
+//! value is a pure function of (seed, spp, pixel, sample index, dimension), so renders are
+//! exact for any thread count, pass split or part.
 
 use glam::Vec2;
 
 use super::rng::{mix64, Rng};
-use super::sobol::{owen_scramble, sobol_bits, unit_float};
+use super::sobol::{scrambled_first, scrambled_second, shuffle_mirrored_index, unit_float};
 
 /// Which values pixel samples draw.
 #[derive(
@@ -20,6 +21,20 @@ pub enum Sampler {
     /// index shuffled and the point Owen-scrambled per (pixel, draw), as pbrt-v4's padded Sobol
     /// but with a shuffle that keeps every power-of-two prefix of samples stratified.
     Sobol,
+    /// One Sobol sequence over the whole film, pixels in Morton order (Ahmed & Wonka 2020, as
+    /// pbrt-v4's ZSobol): neighbouring pixels' samples are stratified together, so the error is
+    /// blue noise. Laid out for the render's spp; samples beyond it start a fresh scramble.
+    Zsobol,
+}
+
+/// The sampler as a render runs it: its kind, the seed and the spp its points are laid out for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleSource {
+    sampler: Sampler,
+    seed: u64,
+    /// log2 of the spp rounded up to a power of two: the bits of a Z-order index a pixel's
+    /// samples take.
+    sample_bits: u32,
 }
 
 /// One pixel sample's values.
@@ -29,34 +44,77 @@ pub enum PixelSampler {
     Sobol(SobolStream),
 }
 
-/// Point `index` of the pixel's Sobol points; `dimension` counts the values drawn so far.
+/// Point `index` of a Sobol sequence whose scrambles `key` picks; `draw` counts the draws so far.
 #[derive(Debug, Clone)]
 pub struct SobolStream {
-    pixel_seed: u64,
-    index: u32,
-    dimension: u32,
+    key: u64,
+    mirrored_index: u32,
+    draw: u32,
+}
+
+impl SampleSource {
+    pub fn new(sampler: Sampler, seed: u64, spp: u32) -> Self {
+        SampleSource { sampler, seed, sample_bits: (spp.max(1) as u64).next_power_of_two().trailing_zeros() }
+    }
+
+    /// The values of sample `sample` of pixel (x, y) of a film `width` wide. `sample` may carry
+    /// flags above its index (the pilot's); they pick other points, never the image's.
+    pub fn pixel(&self, x: u32, y: u32, width: u32, sample: u64) -> PixelSampler {
+        let pixel = y as u64 * width as u64 + x as u64;
+        match self.sampler {
+            Sampler::Independent => PixelSampler::Independent(Rng::new(self.seed, (pixel << 32) | sample)),
+            Sampler::Sobol => PixelSampler::Sobol(SobolStream::new(
+                mix64(self.seed ^ mix64(pixel.wrapping_add(0x5851_f42d_4c95_7f2d))),
+                sample as u32,
+            )),
+            Sampler::Zsobol => {
+                let epoch = sample >> self.sample_bits;
+                let within = sample & ((1 << self.sample_bits) - 1);
+                let z_index = (morton(x, y) << self.sample_bits) | within;
+                // The index's bits above 32 and the epoch pick the scramble; the sequence's 32
+                // bits of resolution cannot tell those points apart.
+                let block = mix64((z_index >> 32) ^ mix64(epoch.wrapping_add(0x2545_f491_4f6c_dd1d)));
+                PixelSampler::Sobol(SobolStream::new(mix64(self.seed ^ block), z_index as u32))
+            }
+        }
+    }
+}
+
+/// x's and y's bits interleaved, x's lowest first.
+fn morton(x: u32, y: u32) -> u64 {
+    let spread = |v: u32| {
+        let mut v = v as u64;
+        v = (v | v << 16) & 0x0000_ffff_0000_ffff;
+        v = (v | v << 8) & 0x00ff_00ff_00ff_00ff;
+        v = (v | v << 4) & 0x0f0f_0f0f_0f0f_0f0f;
+        v = (v | v << 2) & 0x3333_3333_3333_3333;
+        (v | v << 1) & 0x5555_5555_5555_5555
+    };
+    spread(x) | spread(y) << 1
 }
 
 impl PixelSampler {
-    /// The values of sample `sample` of pixel `pixel`. `sample` may carry flags above its
-    /// index (the pilot's); they pick other points of the pixel's sequence, never the image's.
-    pub fn new(sampler: Sampler, seed: u64, pixel: u64, sample: u64) -> Self {
-        match sampler {
-            Sampler::Independent => PixelSampler::Independent(Rng::new(seed, (pixel << 32) | sample)),
-            Sampler::Sobol => PixelSampler::Sobol(SobolStream {
-                pixel_seed: mix64(seed ^ mix64(pixel.wrapping_add(0x5851_f42d_4c95_7f2d))),
-                index: sample as u32,
-                dimension: 0,
-            }),
-        }
-    }
-
     pub fn next_f32(&mut self) -> f32 {
         match self {
             PixelSampler::Independent(rng) => rng.next_f32(),
             PixelSampler::Sobol(stream) => {
                 let draw = stream.next_draw();
-                unit_float(owen_scramble(sobol_bits(draw.index, 0), draw.scramble as u32))
+                unit_float(scrambled_first(draw.index, draw.scramble as u32))
+            }
+        }
+    }
+
+    /// Independent numbers draw the choice and the point apart (as they always have); Sobol
+    /// points take both from one pair.
+    pub fn next_light_values(&mut self) -> LightValues {
+        match self {
+            PixelSampler::Independent(_) => {
+                let select = self.next_f32();
+                LightValues { select, point: PointValues::Drawn(self.next_vec2()) }
+            }
+            PixelSampler::Sobol(_) => {
+                let pair = self.next_vec2();
+                LightValues { select: pair.x, point: PointValues::SharedWithChoice { y: pair.y } }
             }
         }
     }
@@ -66,12 +124,29 @@ impl PixelSampler {
             PixelSampler::Independent(rng) => rng.next_vec2(),
             PixelSampler::Sobol(stream) => {
                 let draw = stream.next_draw();
-                let x = owen_scramble(sobol_bits(draw.index, 0), draw.scramble as u32);
-                let y = owen_scramble(sobol_bits(draw.index, 1), (draw.scramble >> 32) as u32);
+                let x = scrambled_first(draw.index, draw.scramble as u32);
+                let y = scrambled_second(draw.index, (draw.scramble >> 32) as u32);
                 Vec2::new(unit_float(x), unit_float(y))
             }
         }
     }
+}
+
+/// A light sample's values: the emitter choice, then the point on the chosen emitter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightValues {
+    pub select: f32,
+    pub point: PointValues,
+}
+
+/// The 2D value of the point on the light.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PointValues {
+    /// Drawn apart from the choice.
+    Drawn(Vec2),
+    /// The choice's pair: x is the choice's value rescaled within the chosen emitter's share,
+    /// so the samples that pick one emitter keep the pair's stratification on it.
+    SharedWithChoice { y: f32 },
 }
 
 /// One draw's point of the sequence and the scrambles of its two dimensions.
@@ -81,15 +156,20 @@ struct Draw {
 }
 
 impl SobolStream {
-    /// The next draw, hashed from the pixel and the draw's number. Its sample index is shuffled
+    fn new(key: u64, index: u32) -> Self {
+        SobolStream { key, mirrored_index: index.reverse_bits(), draw: 0 }
+    }
+
+    /// The next draw, hashed from the key and the draw's number. Its sample index is shuffled
     /// by a nested scramble of the index's bits: unshuffled, every draw of a sample would take
     /// the same point, and two draws' scrambled points would be correlated bit for bit. The
     /// shuffle maps each aligned block of 2^k indices onto another, so the first 2^k samples of
-    /// each draw are still a (0, k, 2)-net.
+    /// each draw are still a (0, k, 2)-net. The two hashes are apart so that they run at once.
     fn next_draw(&mut self) -> Draw {
-        let hash = mix64(self.pixel_seed ^ (self.dimension as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
-        self.dimension += 1;
-        let index = owen_scramble(self.index, (mix64(hash) >> 32) as u32);
-        Draw { index, scramble: hash }
+        let salted = self.key ^ (self.draw as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        self.draw += 1;
+        let index_seed = (mix64(salted ^ 0xd1b5_4a32_d192_ed03) >> 32) as u32;
+        let index = shuffle_mirrored_index(self.mirrored_index, index_seed);
+        Draw { index, scramble: mix64(salted) }
     }
 }

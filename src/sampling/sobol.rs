@@ -2,11 +2,6 @@
 //! 2011; Burley 2020, "Practical Hash-based Owen Scrambling"). Any prefix of 2^k points of one
 //! scrambled dimension pair is stratified like a (0, 2)-sequence in base 2.
 
-/// Dimension 0: the van der Corput sequence, the index's bits mirrored.
-fn van_der_corput(index: u32) -> u32 {
-    index.reverse_bits()
-}
-
 /// Dimension 1's generator columns, from the primitive polynomial x + 1: v_k = v_{k-1} ⊕ (v_{k-1} >> 1).
 const fn second_columns() -> [u32; 32] {
     let (mut columns, mut column, mut k) = ([0u32; 32], 1u32 << 31, 0);
@@ -18,8 +13,8 @@ const fn second_columns() -> [u32; 32] {
     columns
 }
 
-/// For each byte of the index, the XOR of the columns of its set bits: four lookups a point
-/// instead of a loop over 32 bits (a shuffled index has random high bits).
+/// For each byte of the index, the XOR of the columns of its set bits, bit-mirrored: four
+/// lookups a point instead of a loop over 32 bits (a shuffled index has random high bits).
 const fn second_by_byte() -> [[u32; 256]; 4] {
     let columns = second_columns();
     let mut table = [[0u32; 256]; 4];
@@ -34,7 +29,7 @@ const fn second_by_byte() -> [[u32; 256]; 4] {
                 }
                 bit += 1;
             }
-            table[byte][value] = bits;
+            table[byte][value] = bits.reverse_bits();
             value += 1;
         }
         byte += 1;
@@ -44,8 +39,8 @@ const fn second_by_byte() -> [[u32; 256]; 4] {
 
 static SECOND_BY_BYTE: [[u32; 256]; 4] = second_by_byte();
 
-/// Dimension 1 of the Sobol sequence.
-fn sobol_second(index: u32) -> u32 {
+/// Dimension 1 of the Sobol sequence, bit-mirrored.
+fn mirrored_second(index: u32) -> u32 {
     let [a, b, c, d] = index.to_le_bytes();
     let table = &SECOND_BY_BYTE;
     table[0][a as usize] ^ table[1][b as usize] ^ table[2][c as usize] ^ table[3][d as usize]
@@ -67,12 +62,20 @@ pub fn owen_scramble(value: u32, seed: u32) -> u32 {
     laine_karras_permutation(value.reverse_bits(), seed).reverse_bits()
 }
 
-/// Point `index` of Sobol dimension `dimension` (0 or 1) as 32 fractional bits.
-pub fn sobol_bits(index: u32, dimension: u32) -> u32 {
-    match dimension {
-        0 => van_der_corput(index),
-        _ => sobol_second(index),
-    }
+/// Owen-scrambles an index given bit-mirrored: aligned blocks of 2^k indices go to aligned
+/// blocks, shuffled within.
+pub fn shuffle_mirrored_index(mirrored_index: u32, seed: u32) -> u32 {
+    laine_karras_permutation(mirrored_index, seed).reverse_bits()
+}
+
+/// Point `index` of Sobol dimension 0 (van der Corput: the index mirrored), Owen-scrambled.
+pub fn scrambled_first(index: u32, seed: u32) -> u32 {
+    laine_karras_permutation(index, seed).reverse_bits()
+}
+
+/// Point `index` of Sobol dimension 1, Owen-scrambled.
+pub fn scrambled_second(index: u32, seed: u32) -> u32 {
+    laine_karras_permutation(mirrored_second(index), seed).reverse_bits()
 }
 
 /// 32 fractional bits as a float in [0, 1): the top 24, so 1.0 is never returned.
@@ -83,6 +86,24 @@ pub fn unit_float(bits: u32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Point `index` of Sobol dimension 0 or 1, unscrambled, from the generator columns.
+    fn sobol_bits(index: u32, dimension: u32) -> u32 {
+        match dimension {
+            0 => index.reverse_bits(),
+            _ => (0..32).filter(|k| index >> k & 1 == 1).fold(0, |bits, k| bits ^ second_columns()[k]),
+        }
+    }
+
+    #[test]
+    fn the_fast_forms_are_the_scrambles_of_the_sequence() {
+        for (index, seed) in [(0u32, 0u32), (1, 7), (255, 0xdead_beef), (0x8000_0001, 3), (u32::MAX, 1 << 31)]
+        {
+            assert_eq!(scrambled_first(index, seed), owen_scramble(sobol_bits(index, 0), seed));
+            assert_eq!(scrambled_second(index, seed), owen_scramble(sobol_bits(index, 1), seed));
+            assert_eq!(shuffle_mirrored_index(index.reverse_bits(), seed), owen_scramble(index, seed));
+        }
+    }
 
     /// Every 2^k-point prefix of the pair falls one point per elementary interval of each shape.
     fn is_zero_two_net(points: &[(u32, u32)]) -> bool {
@@ -129,10 +150,8 @@ mod tests {
 
     #[test]
     fn the_byte_tables_give_the_generator_matrix_product() {
-        let columns = second_columns();
         for index in [0u32, 1, 2, 3, 255, 256, 0x8000_0001, 0xdead_beef, u32::MAX] {
-            let direct = (0..32).filter(|k| index >> k & 1 == 1).fold(0, |bits, k| bits ^ columns[k]);
-            assert_eq!(sobol_second(index), direct, "index {index:x}");
+            assert_eq!(mirrored_second(index).reverse_bits(), sobol_bits(index, 1), "index {index:x}");
         }
     }
 

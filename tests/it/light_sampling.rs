@@ -7,7 +7,7 @@ use veach::light::{
     Emitter, LightSampler, LightSelection, PointLight, Receiver, SamplingMode, SphereLight, TriangleLight,
     TriangleSampling,
 };
-use veach::sampling::Rng;
+use veach::sampling::{LightValues, PointValues, Rng};
 
 struct Estimate {
     mean: f64,
@@ -140,8 +140,14 @@ fn selection_probability_is_part_of_the_pdf() {
     let mut rng = Rng::new(1, 2);
     let mut point_count = 0;
     let n = 20_000;
-    for _ in 0..n {
-        let selected = set.sample(&emitters, AT_ORIGIN, rng.next_f32(), rng.next_vec2()).unwrap();
+    for i in 0..n {
+        // Both forms of the point's value: drawn apart, and shared with the choice.
+        let select = rng.next_f32();
+        let point = match i % 2 {
+            0 => PointValues::Drawn(rng.next_vec2()),
+            _ => PointValues::SharedWithChoice { y: rng.next_f32() },
+        };
+        let selected = set.sample(&emitters, AT_ORIGIN, LightValues { select, point }).unwrap();
         let p_select = (powers[selected.emitter] / (powers[0] + powers[1])) as f32;
         if selected.emitter == 0 {
             point_count += 1;

@@ -6,7 +6,8 @@ use crate::support::chi_square;
 
 use glam::Vec3;
 use veach::light::{
-    Emitter, LightSampler, LightSelection, PointLight, Receiver, SamplingMode, SphereLight, TriangleLight,
+    Emitter, EmitterChoice, LightSampler, LightSelection, PointLight, Receiver, SamplingMode, SphereLight,
+    TriangleLight,
 };
 use veach::sampling::Rng;
 
@@ -80,8 +81,13 @@ fn sampled_emitters_follow_their_probabilities() {
             (0..emitters.len()).map(|e| sampler.selection_probability(receiver, e) as f64).collect();
         let n = 400_000;
         let mut observed = vec![0.0; emitters.len()];
+        // Where u fell within the chosen share: uniform, as the point on the light takes it.
+        let mut remapped = vec![0.0; 16];
         for _ in 0..n {
-            let Some((emitter, probability)) = sampler.select(receiver, rng.next_f32()) else { continue };
+            let Some(choice) = sampler.select(receiver, rng.next_f32()) else { continue };
+            let (emitter, probability) = (choice.emitter, choice.probability);
+            assert!((0.0..1.0).contains(&choice.remapped), "remapped to {}", choice.remapped);
+            remapped[(choice.remapped * 16.0) as usize] += 1.0;
             let again = expected[emitter] as f32;
             assert!(
                 (probability - again).abs() <= 1e-5 * again,
@@ -91,6 +97,8 @@ fn sampled_emitters_follow_their_probabilities() {
         }
         let expected_counts: Vec<f64> = expected.iter().map(|p| p * n as f64).collect();
         chi_square::assert_fits(&observed, &expected_counts, &format!("light BVH, receiver {case}"));
+        let uniform = vec![remapped.iter().sum::<f64>() / 16.0; 16];
+        chi_square::assert_fits(&remapped, &uniform, &format!("remapped u, receiver {case}"));
     }
 }
 
@@ -102,14 +110,19 @@ fn one_light_or_only_points_still_sample() {
     let below = Receiver { point: Vec3::new(0.2, -1.0, 0.2), normal: Vec3::Y };
     let above = Receiver { point: Vec3::new(0.2, 1.0, 0.2), normal: Vec3::NEG_Y };
     let facing = if sampler.select(above, 0.5).is_some() { above } else { below };
-    assert_eq!(sampler.select(facing, 0.5), Some((0, 1.0)));
+    assert_eq!(
+        sampler.select(facing, 0.5),
+        Some(EmitterChoice { emitter: 0, probability: 1.0, remapped: 0.5 })
+    );
     assert_eq!(sampler.selection_probability(facing, 0), 1.0);
     let behind = if facing == above { below } else { above };
     assert_eq!(sampler.select(behind, 0.5), None, "a one-sided light seen from behind");
     assert_eq!(sampler.selection_probability(behind, 0), 0.0);
     let points = vec![Emitter::Point(PointLight { position: Vec3::Y, intensity: Vec3::ONE }); 3];
     let sampler = LightSampler::new(&points, LightSelection::Bvh, SamplingMode::default());
-    assert_eq!(sampler.select(below, 0.7), Some((2, 1.0 / 3.0)));
+    let choice = sampler.select(below, 0.7).unwrap();
+    assert_eq!((choice.emitter, choice.probability), (2, 1.0 / 3.0));
+    assert!((choice.remapped - 0.1).abs() < 1e-6, "0.7 is 0.1 into the third share: {}", choice.remapped);
 }
 
 /// Facades: rows of small one-sided quads in a plane, their normals tilted by up to 1e-4 rad.

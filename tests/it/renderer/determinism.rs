@@ -10,10 +10,16 @@ fn one_and_two_threads_give_bit_identical_exr_data() {
     let dir = scratch("threads");
     let scene = bundled_scene("veach-mis", &dir, 64, 40);
     // The pilot's weights too: every thread count and path must find the same ones.
-    for (heuristic, packets) in [("power", "true"), ("optimal", "true"), ("variance-aware", "false")] {
+    let runs = [
+        ("power", "true", "independent"),
+        ("optimal", "true", "sobol"),
+        ("variance-aware", "false", "zsobol"),
+    ];
+    let runs = runs.into_iter().chain([("power", "true", "sobol"), ("power", "false", "zsobol")]);
+    for (heuristic, packets, sampler) in runs {
         let mut images = Vec::new();
         for threads in ["1", "2"] {
-            let out = dir.join(format!("{heuristic}-t{threads}.exr"));
+            let out = dir.join(format!("{heuristic}-{sampler}-{packets}-t{threads}.exr"));
             let run = veach(&[
                 "render",
                 scene.to_str().unwrap(),
@@ -27,6 +33,8 @@ fn one_and_two_threads_give_bit_identical_exr_data() {
                 heuristic,
                 "--packets",
                 packets,
+                "--sampler",
+                sampler,
             ]);
             assert!(run.status.success(), "{run:?}");
             assert!(out.with_extension("png").is_file());
@@ -34,11 +42,14 @@ fn one_and_two_threads_give_bit_identical_exr_data() {
         }
         let (w, h, pixels) = &images[0];
         assert_eq!((*w, *h), (64, 40));
-        assert!(pixels.iter().any(|p| p.max_element() > 0.0), "{heuristic}: the image is not black");
+        assert!(
+            pixels.iter().any(|p| p.max_element() > 0.0),
+            "{heuristic} {sampler}: the image is not black"
+        );
         let bits = |pixels: &[glam::Vec3]| {
             pixels.iter().flat_map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<u32>>()
         };
-        assert_eq!(bits(pixels), bits(&images[1].2), "{heuristic}");
+        assert_eq!(bits(pixels), bits(&images[1].2), "{heuristic} {sampler}");
     }
 }
 

@@ -1,6 +1,7 @@
 //! The packet path against the scalar path it was derived from: every method, heuristic and
 //! sample count gives bit-identical pixels and the same ray counts.
 
+use clap::ValueEnum;
 use veach::integrator::Method;
 use veach::sampling::Sampler;
 use veach::scene::Scene;
@@ -37,14 +38,16 @@ fn packet_and_scalar_paths_give_bit_identical_images() {
 }
 
 #[test]
-fn packet_and_scalar_paths_agree_under_the_sobol_sampler() {
-    let dir = scratch("packets-sobol");
+fn packet_and_scalar_paths_agree_under_every_sampler() {
+    let dir = scratch("packets-samplers");
     let loaded = Scene::load(&bundled_scene("veach-mis", &dir, 24, 16)).unwrap();
-    for configuration in every_method(3) {
+    let every =
+        every_method(3).into_iter().flat_map(|c| Sampler::value_variants().iter().map(move |&s| (c, s)));
+    for (configuration, sampler) in every {
         let render = |packets| {
             let overrides = RenderSection {
                 packets: Some(packets),
-                sampler: Some(Sampler::Sobol),
+                sampler: Some(sampler),
                 light_samples: Some(2),
                 bsdf_samples: Some(3),
                 seed: Some(5),
@@ -53,9 +56,9 @@ fn packet_and_scalar_paths_agree_under_the_sobol_sampler() {
             render_loaded(&loaded, &overrides, 2)
         };
         let (packets, scalar) = (render(true), render(false));
-        assert_lit(&scalar, 25, &format!("{configuration:?}"));
-        assert_eq!(bits(&packets), bits(&scalar), "{configuration:?}");
-        assert_eq!(packets.rays, scalar.rays, "{configuration:?}: ray counts");
+        assert_lit(&scalar, 25, &format!("{sampler:?} {configuration:?}"));
+        assert_eq!(bits(&packets), bits(&scalar), "{sampler:?} {configuration:?}");
+        assert_eq!(packets.rays, scalar.rays, "{sampler:?} {configuration:?}: ray counts");
     }
 }
 

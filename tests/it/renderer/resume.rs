@@ -34,9 +34,15 @@ fn stop_after_a_checkpoint(scene: &Path, args: &[&str], file: &Path, before: Opt
 
 #[test]
 fn a_render_stopped_and_resumed_three_times_gives_the_uninterrupted_bits() {
-    let dir = scratch("resume");
+    for sampler in ["independent", "sobol", "zsobol"] {
+        stop_and_resume_three_times(sampler);
+    }
+}
+
+fn stop_and_resume_three_times(sampler: &str) {
+    let dir = scratch(&format!("resume-{sampler}"));
     let scene = bundled_scene("cornell-box", &dir, 64, 64);
-    let settings = ["--spp", "1024", "--samples-per-pass", "32"];
+    let settings = ["--spp", "1024", "--samples-per-pass", "32", "--sampler", sampler];
     let whole = dir.join("whole.exr");
     let run = render(&scene, &[&settings[..], &["-o", whole.to_str().unwrap()]].concat());
     assert!(run.status.success(), "{}", stderr(&run));
@@ -236,7 +242,7 @@ fn merged_parts_have_the_sums_of_one_render_to_the_last_bit() {
     let dir = scratch("merge-sums");
     let path = bundled_scene("tiny-light", &dir, 24, 16);
     let loaded = Scene::load(&path).unwrap();
-    for sampler in [veach::sampling::Sampler::Independent, veach::sampling::Sampler::Sobol] {
+    for &sampler in <veach::sampling::Sampler as clap::ValueEnum>::value_variants() {
         let overrides = veach::settings::RenderSection {
             spp: Some(96),
             samples_per_pass: Some(8),

@@ -1,6 +1,7 @@
 //! Every method × heuristic × triangle sampling mode agrees with closed forms: Lambert's
 //! polygon formula for a quad light and the cap formula for a sphere light.
 
+use clap::ValueEnum;
 use glam::{DVec3, Vec3};
 use veach::integrator::{HeuristicName, Method};
 use veach::light::{LightSelection, TriangleSampling};
@@ -204,8 +205,13 @@ fn over_seeds(loaded: &LoadedScene, overrides: &RenderSection, seeds: u64) -> (f
     (mean, (variance / seeds as f64).sqrt())
 }
 
+/// Every sampler but independent numbers, whose tests are the rest of this file.
+fn low_discrepancy_samplers() -> impl Iterator<Item = Sampler> {
+    Sampler::value_variants().iter().copied().filter(|&s| s != Sampler::Independent)
+}
+
 #[test]
-fn sobol_matches_the_closed_forms_for_every_method() {
+fn low_discrepancy_samplers_match_the_closed_forms_for_every_method() {
     let dir = scratch("sobol-closed-form");
     let loaded = Scene::load(&closed_form_scene(&dir, true, true, AT_ORIGIN)).unwrap();
     let expected = expected_radiance(true, true);
@@ -222,8 +228,10 @@ fn sobol_matches_the_closed_forms_for_every_method() {
         spp: Some(64),
         ..Default::default()
     });
-    for configuration in configurations {
-        let overrides = RenderSection { sampler: Some(Sampler::Sobol), ..configuration };
+    for (configuration, sampler) in
+        configurations.into_iter().flat_map(|c| low_discrepancy_samplers().map(move |s| (c, s)))
+    {
+        let overrides = RenderSection { sampler: Some(sampler), ..configuration };
         let (mean, error) = over_seeds(&loaded, &overrides, 32);
         assert!(error > 0.0 && error < 0.05 * expected, "{overrides:?}: σ = {error}");
         let sigmas = (mean - expected) / error;
@@ -243,7 +251,7 @@ fn log_log_slope(points: &[(f64, f64)]) -> f64 {
 }
 
 #[test]
-fn sobol_error_falls_faster_with_spp_than_independent_error() {
+fn low_discrepancy_error_falls_faster_with_spp_than_independent_error() {
     let dir = scratch("sobol-rate");
     let loaded = Scene::load(&closed_form_scene(&dir, false, true, AT_ORIGIN)).unwrap();
     let expected = expected_radiance(false, true);
@@ -263,8 +271,12 @@ fn sobol_error_falls_faster_with_spp_than_independent_error() {
             .collect();
         log_log_slope(&points)
     };
-    let (independent, sobol) = (slope(Sampler::Independent), slope(Sampler::Sobol));
-    println!("mean squared error against spp: slope {independent:.2} independent, {sobol:.2} sobol");
+    let independent = slope(Sampler::Independent);
+    println!("mean squared error against spp: slope {independent:.2} independent");
     assert!((-1.25..=-0.75).contains(&independent), "independent sampling's slope is {independent:.2}");
-    assert!(sobol <= -1.3, "sobol's slope is {sobol:.2}");
+    for sampler in low_discrepancy_samplers() {
+        let steeper = slope(sampler);
+        println!("mean squared error against spp: slope {steeper:.2} {sampler:?}");
+        assert!(steeper <= -1.3, "{sampler:?}'s slope is {steeper:.2}");
+    }
 }
