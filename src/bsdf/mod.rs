@@ -9,9 +9,10 @@ pub use diffuse::Diffuse;
 pub use ggx::Ggx;
 pub use ward::Ward;
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 use crate::math::color::Rgb;
+use crate::sampling::BsdfValues;
 
 /// A sampled incident direction with the BSDF value and density that go with it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,16 +75,16 @@ impl Material {
 
     /// Draws ωi from two uniform numbers (and a third to choose a lobe); `None` when the
     /// drawn direction falls below the surface (that mass is what the pdf does not cover).
-    pub fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Option<BsdfSample> {
+    pub fn sample(&self, wo: Vec3, values: BsdfValues) -> Option<BsdfSample> {
         if wo.z == 0.0 {
             return None;
         }
         let flip = wo.z < 0.0;
         let wo_upper = to_upper(wo, flip);
         let wi_upper = match self {
-            Material::Diffuse(m) => m.sample(u),
-            Material::Ward(m) => m.sample(wo_upper, u, u_lobe),
-            Material::Ggx(m) => m.sample(wo_upper, u),
+            Material::Diffuse(m) => m.sample(values.direction),
+            Material::Ward(m) => m.sample(wo_upper, values),
+            Material::Ggx(m) => m.sample(wo_upper, values.direction),
         };
         if wi_upper.z <= 0.0 {
             return None;

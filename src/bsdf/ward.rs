@@ -5,7 +5,8 @@ use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, PI, TAU};
 
 use crate::math::color::{luminance, Rgb};
-use crate::sampling::warp;
+use crate::math::float_error::ONE_BELOW;
+use crate::sampling::{warp, BsdfValues, LobeValue};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ward {
@@ -22,6 +23,19 @@ impl Ward {
             s / (d + s)
         } else {
             0.5
+        }
+    }
+
+    /// Whether the specular lobe is sampled, and the 2D value its direction takes.
+    fn choose_lobe(&self, values: BsdfValues) -> (bool, Vec2) {
+        let p = self.specular_probability();
+        let u = values.direction;
+        match values.lobe {
+            LobeValue::Drawn(u_lobe) => (u_lobe < p, u),
+            LobeValue::SharedWithDirection if u.x < p => (true, Vec2::new((u.x / p).min(ONE_BELOW), u.y)),
+            LobeValue::SharedWithDirection => {
+                (false, Vec2::new(((u.x - p) / (1.0 - p)).clamp(0.0, ONE_BELOW), u.y))
+            }
         }
     }
 
@@ -50,8 +64,9 @@ impl Ward {
         (1.0 - p_specular) * wi.z * FRAC_1_PI + p_specular * specular
     }
 
-    pub fn sample(&self, wo: Vec3, u: Vec2, u_lobe: f32) -> Vec3 {
-        if u_lobe >= self.specular_probability() {
+    pub fn sample(&self, wo: Vec3, values: BsdfValues) -> Vec3 {
+        let (specular, u) = self.choose_lobe(values);
+        if !specular {
             return warp::cosine_hemisphere(u).direction;
         }
         // tan θh = α √(−ln u), with 1 − u so that u = 0 stays finite.

@@ -84,8 +84,9 @@ fn run(
     compare::report::write_report(&comparison, output, &slugs)?;
     for result in &comparison.results {
         if let Some(last) = result.budgets.last() {
+            let slope = result.error_slope.map_or(String::new(), |s| format!("  slope {s:.2}"));
             println!(
-                "{:<24} relMSE {:.3e} [{:.2e} – {:.2e}]  {:.2} s  {:.0} spp  efficiency {:.3e}",
+                "{:<24} relMSE {:.3e} [{:.2e} – {:.2e}]  {:.2} s  {:.0} spp  efficiency {:.3e}{slope}",
                 result.label,
                 last.relmse.mean,
                 last.relmse.min,

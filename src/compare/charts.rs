@@ -67,7 +67,10 @@ pub fn write_charts(comparison: &Comparison, dir: &Path) -> Result<Vec<String>, 
         Chart::Lines { title: "relMSE against render time", x_label: "time [s]", series: &by_time };
     write_both(dir, "error_vs_time", &time_chart)?;
     names.push("error_vs_time".to_string());
-    let by_spp = series(comparison, |b| b.spp.mean);
+    let mut by_spp = series(comparison, |b| b.spp.mean);
+    for (series, result) in by_spp.iter_mut().zip(&comparison.results) {
+        series.label = slope_label(&series.label, result.error_slope);
+    }
     let spp_chart = Chart::Lines {
         title: "relMSE against samples per pixel",
         x_label: "samples per pixel",
@@ -88,6 +91,14 @@ pub fn write_charts(comparison: &Comparison, dir: &Path) -> Result<Vec<String>, 
     write_both(dir, "efficiency", &Chart::Bars { title, bars: &bars })?;
     names.push("efficiency".to_string());
     Ok(names)
+}
+
+/// A configuration's label with its fitted slope, as the error-vs-spp chart's legend shows it.
+fn slope_label(label: &str, slope: Option<f64>) -> String {
+    match slope {
+        Some(slope) => format!("{label} (slope {slope:.2})"),
+        None => label.to_string(),
+    }
 }
 
 const SIZE: (u32, u32) = (900, 560);

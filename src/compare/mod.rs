@@ -135,6 +135,8 @@ pub struct BudgetResult {
 pub struct ConfigurationResult {
     pub label: String,
     pub budgets: Vec<BudgetResult>,
+    /// The fitted slope of log(mean relMSE) against log(mean spp) over the budgets.
+    pub error_slope: Option<f64>,
     /// The first run's image at the largest budget.
     #[serde(skip)]
     pub image: Vec<Vec3>,
@@ -203,7 +205,9 @@ fn compare_one(
             runs,
         });
     }
-    Ok(ConfigurationResult { label: configuration.label.clone(), budgets, image })
+    let points: Vec<(f64, f64)> = budgets.iter().map(|b| (b.spp.mean, b.relmse.mean)).collect();
+    let error_slope = crate::measure::convergence_rate::log_log_slope(&points);
+    Ok(ConfigurationResult { label: configuration.label.clone(), budgets, error_slope, image })
 }
 
 /// The scene file's settings with the configuration's, the budget's spp and the seed.

@@ -105,7 +105,7 @@ fn index_html(comparison: &Comparison, slugs: &[String], charts: &[String]) -> S
             let _ = write!(html, "<th>{}</th>", budget_label(&budget.budget));
         }
     }
-    html.push_str("</tr>\n");
+    html.push_str("<th>slope of relMSE against spp</th></tr>\n");
     let budget_count = comparison.results.first().map_or(0, |r| r.budgets.len());
     let best: Vec<Option<usize>> = (0..budget_count)
         .map(|b| {
@@ -122,7 +122,8 @@ fn index_html(comparison: &Comparison, slugs: &[String], charts: &[String]) -> S
         for (b, budget) in result.budgets.iter().enumerate() {
             html.push_str(&cell(budget, best[b] == Some(index)));
         }
-        html.push_str("</tr>\n");
+        let slope = result.error_slope.map_or("–".to_string(), |s| format!("{s:.2}"));
+        let _ = writeln!(html, "<td>{slope}</td></tr>");
     }
     html.push_str("</table>\n<h2>Images at the largest budget</h2>\n<p>Each image beside its relative error |x − r| / (r + ε) \
                    (black: none, white: 100 % or more).</p>\n");

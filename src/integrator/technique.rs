@@ -113,8 +113,7 @@ impl<'a> ShadingPoint<'a> {
 
     /// A BSDF sample before its ray is traced.
     pub fn draw_bsdf(&self, sampler: &mut PixelSampler) -> Option<PendingBsdf> {
-        let u = sampler.next_vec2();
-        let sample = self.material.sample(self.wo, u, sampler.next_f32())?;
+        let sample = self.material.sample(self.wo, sampler.next_bsdf_values())?;
         let direction = self.point.shading.to_world(sample.wi);
         Some(PendingBsdf {
             ray: Ray::new(self.origin, direction),

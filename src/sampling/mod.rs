@@ -9,5 +9,7 @@ pub mod warp;
 
 pub use discrete::{Discrete, DiscreteSample};
 pub use distribution2d::{Distribution2D, PlanarSample};
-pub use pixel_sampler::{LightValues, PixelSampler, PointValues, SampleSource, Sampler};
+pub use pixel_sampler::{
+    BsdfValues, LightValues, LobeValue, PixelSampler, PointValues, SampleSource, Sampler,
+};
 pub use rng::Rng;

@@ -119,6 +119,16 @@ impl PixelSampler {
         }
     }
 
+    /// As for lights: independent numbers draw the lobe apart, Sobol points share the pair.
+    pub fn next_bsdf_values(&mut self) -> BsdfValues {
+        let direction = self.next_vec2();
+        let lobe = match self {
+            PixelSampler::Independent(rng) => LobeValue::Drawn(rng.next_f32()),
+            PixelSampler::Sobol(_) => LobeValue::SharedWithDirection,
+        };
+        BsdfValues { direction, lobe }
+    }
+
     pub fn next_vec2(&mut self) -> Vec2 {
         match self {
             PixelSampler::Independent(rng) => rng.next_vec2(),
@@ -147,6 +157,22 @@ pub enum PointValues {
     /// The choice's pair: x is the choice's value rescaled within the chosen emitter's share,
     /// so the samples that pick one emitter keep the pair's stratification on it.
     SharedWithChoice { y: f32 },
+}
+
+/// A BSDF sample's values: the direction's 2D value, and the lobe choice where there are two.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BsdfValues {
+    pub direction: Vec2,
+    pub lobe: LobeValue,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LobeValue {
+    /// Drawn apart from the direction.
+    Drawn(f32),
+    /// The direction's x chooses the lobe and is rescaled within its share, so that each
+    /// lobe's samples keep the pair's stratification.
+    SharedWithDirection,
 }
 
 /// One draw's point of the sequence and the scrambles of its two dimensions.

@@ -6,7 +6,7 @@ use crate::support::chi_square;
 use glam::{Vec2, Vec3};
 use std::f64::consts::TAU;
 use veach::bsdf::{Diffuse, Ggx, Material, Ward};
-use veach::sampling::Rng;
+use veach::sampling::{BsdfValues, LobeValue, Rng};
 
 const COS_BINS: usize = 10;
 const PHI_BINS: usize = 20;
@@ -68,16 +68,24 @@ fn integrated_bins(material: &Material, wo: Vec3) -> Vec<f64> {
     bins
 }
 
+/// The lobe drawn apart (independent numbers) or shared with the direction (Sobol points).
+fn values(rng: &mut Rng, shared: bool) -> BsdfValues {
+    let direction = rng.next_vec2();
+    let lobe = if shared { LobeValue::SharedWithDirection } else { LobeValue::Drawn(rng.next_f32()) };
+    BsdfValues { direction, lobe }
+}
+
 #[test]
 fn samplers_match_their_pdfs() {
-    for (name, material) in materials() {
+    for (name, material, shared) in
+        materials().into_iter().flat_map(|(n, m)| [(n, m.clone(), false), (n, m, true)])
+    {
         for wo in outgoing_directions() {
             let mut rng = Rng::new(11, 3);
             let mut observed = vec![0.0f64; COS_BINS * PHI_BINS];
             let mut kept = 0usize;
             for _ in 0..SAMPLES {
-                let u = rng.next_vec2();
-                if let Some(s) = material.sample(wo, u, rng.next_f32()) {
+                if let Some(s) = material.sample(wo, values(&mut rng, shared)) {
                     kept += 1;
                     observed[bin_of(s.wi)] += 1.0;
                     let pdf = material.pdf(wo, s.wi);
@@ -114,7 +122,7 @@ fn materials_are_two_sided_and_reflect_only() {
         assert_eq!(material.pdf(wo, below(wi)), 0.0, "{name}: transmission pdf");
         let mut rng = Rng::new(5, 5);
         for _ in 0..1000 {
-            if let Some(s) = material.sample(below(wo), rng.next_vec2(), rng.next_f32()) {
+            if let Some(s) = material.sample(below(wo), values(&mut rng, false)) {
                 assert!(s.wi.z < 0.0, "{name}: a sample from below stays below");
                 assert!(s.f.is_finite() && s.pdf_solid_angle.is_finite());
             }
@@ -122,6 +130,7 @@ fn materials_are_two_sided_and_reflect_only() {
         // Grazing and degenerate directions give finite values.
         let grazing = Vec3::new(1.0, 0.0, 1e-7).normalize();
         assert!(material.eval(grazing, wi).is_finite() && material.pdf(grazing, wi).is_finite(), "{name}");
-        assert!(material.sample(Vec3::X, Vec2::splat(0.5), 0.5).is_none(), "{name}");
+        let half = BsdfValues { direction: Vec2::splat(0.5), lobe: LobeValue::Drawn(0.5) };
+        assert!(material.sample(Vec3::X, half).is_none(), "{name}");
     }
 }

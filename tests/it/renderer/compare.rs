@@ -42,8 +42,8 @@ fn relmse(comparison: &Comparison, label: &str) -> Vec<f64> {
 #[test]
 fn relmse_of_mis_power_falls_as_one_over_spp_on_cornell_box() {
     let spp = [2, 4, 8, 16, 32, 64];
-    let comparison = run("cornell-box", 64, 64, "mis:power", &spp, 2048, 4);
-    let errors = relmse(&comparison, "mis:power");
+    let comparison = run("cornell-box", 64, 64, "mis:power~independent", &spp, 2048, 4);
+    let errors = relmse(&comparison, "mis:power~independent");
     // Least-squares slope of log relMSE against log spp.
     let points: Vec<(f64, f64)> = spp.iter().zip(&errors).map(|(&s, &e)| ((s as f64).ln(), e.ln())).collect();
     let n = points.len() as f64;
@@ -52,6 +52,8 @@ fn relmse_of_mis_power_falls_as_one_over_spp_on_cornell_box() {
         / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
     println!("cornell-box mis:power relMSE {errors:?}, slope {slope:.3}");
     assert!((-1.2..=-0.8).contains(&slope), "slope {slope}");
+    let reported = comparison.results[0].error_slope.expect("six budgets have a slope");
+    assert!((reported - slope).abs() < 1e-9, "the report's slope {reported}, fitted here {slope}");
 }
 
 /// relMSE at the largest budget of bsdf, light and mis:power.
