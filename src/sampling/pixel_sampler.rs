@@ -63,8 +63,9 @@ impl SampleSource {
         let pixel = y as u64 * width as u64 + x as u64;
         match self.sampler {
             Sampler::Independent => PixelSampler::Independent(Rng::new(self.seed, (pixel << 32) | sample)),
+            // Past 2^32 samples of a pixel the index wraps, and a fresh scramble begins.
             Sampler::Sobol => PixelSampler::Sobol(SobolStream::new(
-                mix64(self.seed ^ mix64(pixel.wrapping_add(0x5851_f42d_4c95_7f2d))),
+                mix64(self.seed ^ mix64(pixel.wrapping_add(0x5851_f42d_4c95_7f2d)) ^ mix64(sample >> 32)),
                 sample as u32,
             )),
             Sampler::Zsobol => {
@@ -197,5 +198,96 @@ impl SobolStream {
         let index_seed = (mix64(salted ^ 0xd1b5_4a32_d192_ed03) >> 32) as u32;
         let index = shuffle_mirrored_index(self.mirrored_index, index_seed);
         Draw { index, scramble: mix64(salted) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::sobol::is_zero_two_net;
+
+    const LOW_DISCREPANCY: [Sampler; 2] = [Sampler::Sobol, Sampler::Zsobol];
+
+    /// The first `count` draws of every sample of pixel (x, y), as 24-bit integers.
+    fn draws(
+        source: &SampleSource,
+        x: u32,
+        y: u32,
+        samples: std::ops::Range<u64>,
+        count: usize,
+    ) -> Vec<Vec<(u32, u32)>> {
+        let bits = |v: f32| ((v * (1u32 << 24) as f32) as u32) << 8;
+        samples
+            .map(|sample| {
+                let mut sampler = source.pixel(x, y, 64, sample);
+                (0..count).map(|_| sampler.next_vec2()).map(|v| (bits(v.x), bits(v.y))).collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_power_of_two_prefix_of_every_draw_is_a_net() {
+        for sampler in LOW_DISCREPANCY {
+            let source = SampleSource::new(sampler, 7, 1024);
+            let samples = draws(&source, 5, 9, 0..256, 4);
+            for draw in 0..4 {
+                for size in [1, 2, 16, 64, 256] {
+                    let points: Vec<(u32, u32)> = samples[..size].iter().map(|s| s[draw]).collect();
+                    assert!(is_zero_two_net(&points), "{sampler:?}: draw {draw}, {size} samples");
+                }
+            }
+        }
+    }
+
+    /// Pearson's correlation of two draws' x over a pixel's samples: near 0, unless they collide.
+    #[test]
+    fn the_draws_of_a_sample_are_uncorrelated() {
+        for sampler in LOW_DISCREPANCY {
+            let source = SampleSource::new(sampler, 3, 4096);
+            let samples = draws(&source, 1, 2, 0..4096, 5);
+            for (a, b) in [(0, 1), (1, 2), (1, 4), (2, 3)] {
+                let pairs: Vec<(f64, f64)> = samples.iter().map(|s| (s[a].0 as f64, s[b].0 as f64)).collect();
+                let n = pairs.len() as f64;
+                let (ma, mb) =
+                    (pairs.iter().map(|p| p.0).sum::<f64>() / n, pairs.iter().map(|p| p.1).sum::<f64>() / n);
+                let cov: f64 = pairs.iter().map(|p| (p.0 - ma) * (p.1 - mb)).sum();
+                let va: f64 = pairs.iter().map(|p| (p.0 - ma).powi(2)).sum();
+                let vb: f64 = pairs.iter().map(|p| (p.1 - mb).powi(2)).sum();
+                let r = cov / (va * vb).sqrt();
+                assert!(r.abs() < 4.0 / n.sqrt(), "{sampler:?}: draws {a} and {b} correlate, r = {r:.3}");
+            }
+        }
+    }
+
+    /// One sample per pixel: the four pixels of each aligned 2 × 2 block put their film
+    /// jitter in four different quadrants (the blue noise of Z order); padded points need not.
+    #[test]
+    fn zsobol_stratifies_each_two_by_two_block_of_pixels_together() {
+        let source = SampleSource::new(Sampler::Zsobol, 11, 1);
+        for (bx, by) in [(0, 0), (2, 0), (6, 10), (30, 12)] {
+            let mut quadrants: Vec<u32> = [(0, 0), (1, 0), (0, 1), (1, 1)]
+                .iter()
+                .map(|&(dx, dy)| {
+                    let u = source.pixel(bx + dx, by + dy, 64, 0).next_vec2();
+                    (u.x >= 0.5) as u32 * 2 + (u.y >= 0.5) as u32
+                })
+                .collect();
+            quadrants.sort_unstable();
+            assert_eq!(quadrants, [0, 1, 2, 3], "block at ({bx}, {by})");
+        }
+    }
+
+    /// Past its period (2^32 samples for padded points, the spp for Z order) a sampler starts
+    /// a fresh scramble: new points, not the first ones again.
+    #[test]
+    fn samples_past_the_period_are_new_points() {
+        for (sampler, period) in [(Sampler::Sobol, 1u64 << 32), (Sampler::Zsobol, 64)] {
+            let source = SampleSource::new(sampler, 5, 64);
+            let first = draws(&source, 3, 4, 0..64, 2);
+            let next = draws(&source, 3, 4, period..period + 64, 2);
+            assert!(first.iter().zip(&next).all(|(a, b)| a != b), "{sampler:?}");
+            let points: Vec<(u32, u32)> = next.iter().map(|s| s[1]).collect();
+            assert!(is_zero_two_net(&points), "{sampler:?}: the next period is stratified too");
+        }
     }
 }

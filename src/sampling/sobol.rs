@@ -83,6 +83,20 @@ pub fn unit_float(bits: u32) -> f32 {
     (bits >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
 }
 
+/// Whether 2^k points (32-bit coordinates) fall one per elementary interval of every shape.
+#[cfg(test)]
+pub(super) fn is_zero_two_net(points: &[(u32, u32)]) -> bool {
+    let bits = points.len().trailing_zeros();
+    (0..=bits).all(|x_bits| {
+        let y_bits = bits - x_bits;
+        let mut seen = vec![false; points.len()];
+        points.iter().all(|&(x, y)| {
+            let cell = ((x as u64 >> (32 - x_bits)) << y_bits | (y as u64 >> (32 - y_bits))) as usize;
+            !std::mem::replace(&mut seen[cell % points.len()], true)
+        })
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,19 +117,6 @@ mod tests {
             assert_eq!(scrambled_second(index, seed), owen_scramble(sobol_bits(index, 1), seed));
             assert_eq!(shuffle_mirrored_index(index.reverse_bits(), seed), owen_scramble(index, seed));
         }
-    }
-
-    /// Every 2^k-point prefix of the pair falls one point per elementary interval of each shape.
-    fn is_zero_two_net(points: &[(u32, u32)]) -> bool {
-        let bits = points.len().trailing_zeros();
-        (0..=bits).all(|x_bits| {
-            let y_bits = bits - x_bits;
-            let mut seen = vec![false; points.len()];
-            points.iter().all(|&(x, y)| {
-                let cell = ((x as u64 >> (32 - x_bits)) << y_bits | (y as u64 >> (32 - y_bits))) as usize;
-                !std::mem::replace(&mut seen[cell % points.len()], true)
-            })
-        })
     }
 
     #[test]

@@ -255,18 +255,23 @@ fn low_discrepancy_error_falls_faster_with_spp_than_independent_error() {
     let dir = scratch("sobol-rate");
     let loaded = Scene::load(&closed_form_scene(&dir, false, true, AT_ORIGIN)).unwrap();
     let expected = expected_radiance(false, true);
-    // Mean squared error over 48 scrambles at each spp; each spp's mean must also be unbiased
-    // (which fails when the scrambles are dropped or two draws share one).
+    // Mean squared error over 48 scrambles; the mean must also be unbiased (which fails when
+    // the scrambles are dropped).
+    let mse = |overrides: RenderSection| {
+        let (mean, error) = over_seeds(&loaded, &overrides, 48);
+        let sigmas = (mean - expected) / error;
+        assert!(error > 0.0 && sigmas.abs() < 4.0, "{overrides:?}: {sigmas:.1} σ");
+        error * error * 48.0 + (mean - expected).powi(2)
+    };
+    const SPP: [u32; 4] = [16, 64, 256, 1024];
     let slope = |sampler| {
-        let points: Vec<(f64, f64)> = [16, 64, 256, 1024]
+        let points: Vec<(f64, f64)> = SPP
             .iter()
             .map(|&spp| {
-                let overrides =
-                    RenderSection { sampler: Some(sampler), spp: Some(spp), ..Default::default() };
-                let (mean, error) = over_seeds(&loaded, &overrides, 48);
-                let sigmas = (mean - expected) / error;
-                assert!(error > 0.0 && sigmas.abs() < 4.0, "{sampler:?} at {spp} spp: {sigmas:.1} σ");
-                (spp as f64, error * error * 48.0 + (mean - expected).powi(2))
+                (
+                    spp as f64,
+                    mse(RenderSection { sampler: Some(sampler), spp: Some(spp), ..Default::default() }),
+                )
             })
             .collect();
         log_log_slope(&points)
@@ -278,5 +283,21 @@ fn low_discrepancy_error_falls_faster_with_spp_than_independent_error() {
         let steeper = slope(sampler);
         println!("mean squared error against spp: slope {steeper:.2} {sampler:?}");
         assert!(steeper <= -1.3, "{sampler:?}'s slope is {steeper:.2}");
+        // Two light samples of one pixel sample are two draws: uncorrelated, they halve the
+        // error; drawn from colliding dimensions, they are one sample twice and do not.
+        for spp in SPP {
+            let light = |n| RenderSection {
+                sampler: Some(sampler),
+                spp: Some(spp),
+                method: Some(Method::Light),
+                light_samples: Some(n),
+                ..Default::default()
+            };
+            let (one, two) = (mse(light(1)), mse(light(2)));
+            assert!(
+                two < 0.75 * one,
+                "{sampler:?} at {spp} spp: MSE {two:.3e} with 2 light samples, {one:.3e} with 1"
+            );
+        }
     }
 }
