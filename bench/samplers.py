@@ -145,7 +145,35 @@ def main():
             rows.append({"scene": name, "spp": spp, "results": results, "ratio": ratio})
             with open(os.path.join(OUT, "results.json"), "w") as f:
                 json.dump({"machine": machine(), "rows": rows}, f, indent=1)
+    with open(os.path.join(OUT, "table.md"), "w") as f:
+        f.write(markdown_table(rows, args.default))
     chart(rows)
+
+
+def markdown_table(rows, default):
+    """Per scene and spp: relMSE / seconds of each sampler, and veach's default against Mitsuba's
+    best by efficiency, split into its error ratio and its time ratio."""
+    veach = sorted({k for r in rows for k in r["results"] if k.startswith("veach")})
+    header = ["scene", "spp", "Mitsuba's best", *veach, f"veach {default} ÷ best: efficiency (error × time)"]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for r in rows:
+        results = r["results"]
+        cells = [f"`{r['scene']}`", str(r["spp"])]
+        mitsuba = {k: v for k, v in results.items() if k.startswith("mitsuba")}
+        mine = results[f"veach {default}"]
+        if mitsuba:
+            best = max(mitsuba, key=lambda k: 1 / (mitsuba[k][0] * mitsuba[k][1]))
+            e, t, taken = mitsuba[best]
+            cells.append(f"`{best.split()[1]}`{'' if taken == r['spp'] else f' ({taken})'}: {e:.2e} / {t:.2f} s")
+        else:
+            cells.append("–")
+        cells += [f"{results[k][0]:.2e} / {results[k][1]:.2f} s" for k in veach]
+        if mitsuba:
+            cells.append(f"**{r['ratio']:.2f}×** ({e / mine[0]:.2f} × {t / mine[1]:.2f})")
+        else:
+            cells.append("–")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def chart(rows, path=os.path.join(OUT, "efficiency.png")):

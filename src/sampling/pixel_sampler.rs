@@ -9,13 +9,10 @@ use super::rng::{mix64, Rng};
 use super::sobol::{scrambled_first, scrambled_second, shuffle_mirrored_index, unit_float};
 
 /// Which values pixel samples draw.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Sampler {
     /// Independent uniform numbers (PCG32), one stream per pixel sample.
-    #[default]
     Independent,
     /// Sobol points of each pixel, every 1D or 2D draw its own pair of dimensions: the sample
     /// index shuffled and the point Owen-scrambled per (pixel, draw), as pbrt-v4's padded Sobol
@@ -55,6 +52,12 @@ pub struct SobolStream {
 impl SampleSource {
     pub fn new(sampler: Sampler, seed: u64, spp: u32) -> Self {
         SampleSource { sampler, seed, sample_bits: (spp.max(1) as u64).next_power_of_two().trailing_zeros() }
+    }
+
+    /// The spp the points are laid out for, where that changes them: under `zsobol`, the spp
+    /// rounded up to a power of two. Samples of one layout never mix with another's.
+    pub fn layout_spp(&self) -> Option<u64> {
+        (self.sampler == Sampler::Zsobol).then_some(1 << self.sample_bits)
     }
 
     /// The values of sample `sample` of pixel (x, y) of a film `width` wide. `sample` may carry

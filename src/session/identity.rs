@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::files::content_hash::{hash_file, hex, ContentHasher};
 use crate::files::input::InputError;
+use crate::sampling::SampleSource;
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 
@@ -40,8 +41,10 @@ pub fn scene_hash(inputs: &[PathBuf]) -> Result<u64, IdentityError> {
     Ok(hasher.finish())
 }
 
-/// How many samples a render takes does not change the samples themselves.
+/// How many samples a render takes does not change the samples themselves...
 const SAMPLE_COUNT_KEY: &str = "spp";
+/// ...except through the layout of Z-ordered points, which it records apart.
+const LAYOUT_KEY: &str = "zsobol_layout_spp";
 
 impl RenderIdentity {
     pub fn new(scene: &Scene, settings: &RenderSettings) -> Result<Self, IdentityError> {
@@ -54,15 +57,19 @@ impl RenderIdentity {
         settings: &RenderSettings,
         scene_hash: u64,
     ) -> Result<Self, IdentityError> {
-        let settings = match serde_json::to_value(settings) {
+        let mut table = match serde_json::to_value(settings) {
             Ok(serde_json::Value::Object(table)) => table,
             Ok(_) => return Err(IdentityError::Settings("they are not a table".into())),
             Err(error) => return Err(IdentityError::Settings(error.to_string())),
         };
+        let source = SampleSource::new(settings.sampler, settings.seed, settings.spp);
+        if let Some(layout) = source.layout_spp() {
+            table.insert(LAYOUT_KEY.to_string(), layout.into());
+        }
         Ok(RenderIdentity {
             scene: scene.path.display().to_string(),
             scene_hash: hex(scene_hash),
-            settings,
+            settings: table,
             width: scene.camera.width(),
             height: scene.camera.height(),
         })
@@ -82,10 +89,15 @@ impl RenderIdentity {
                 self.width, self.height, other.width, other.height
             ));
         }
-        for (key, value) in &self.settings {
-            let now = other.settings.get(key).unwrap_or(&serde_json::Value::Null);
-            if key != SAMPLE_COUNT_KEY && value != now {
-                differences.push(format!("{} = {value}, not {now}", crate::files::input::one_line(key)));
+        // Both ways: a key one side lacks (a file from before the key existed) is a difference.
+        let keys: std::collections::BTreeSet<&String> =
+            self.settings.keys().chain(other.settings.keys()).collect();
+        for key in keys.into_iter().filter(|&key| key != SAMPLE_COUNT_KEY) {
+            let missing = serde_json::Value::String("not set".to_string());
+            let then = self.settings.get(key).unwrap_or(&missing);
+            let now = other.settings.get(key).unwrap_or(&missing);
+            if then != now {
+                differences.push(format!("{} = {then}, not {now}", crate::files::input::one_line(key)));
             }
         }
         differences

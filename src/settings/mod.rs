@@ -107,8 +107,8 @@ render_settings! {
     cutoff: f32 = 0.1, |alpha| if (0.0..=1.0).contains(&alpha) { Ok(()) } else { Err(format!("must be in [0, 1], not {alpha}")) };
     /// Seed of every pixel sample's random stream
     seed: u64 = 0, |_| Ok(());
-    /// The values pixel samples draw: independent random numbers, or scrambled Sobol points
-    sampler: Sampler = Sampler::Independent, |_| Ok(());
+    /// The values pixel samples draw: scrambled Sobol points, per pixel (sobol) or in Z order over the film (zsobol), or independent random numbers
+    sampler: Sampler = Sampler::Sobol, |_| Ok(());
     /// How emissive triangles are sampled
     triangle_sampling: TriangleSampling = TriangleSampling::Area, |_| Ok(());
     /// How a light sample picks its emitter

@@ -100,6 +100,89 @@ fn a_checkpoint_of_another_render_is_refused() {
         "{}",
         stderr(&seed)
     );
+    // From before a key existed: today's default for it is not what made the samples.
+    let mut older = veach::session::saved_render::SavedRender::read(&checkpoint).unwrap();
+    older.identity.settings.remove("sampler").expect("the checkpoint records its sampler");
+    let older_path = dir.join("older.vckpt");
+    older.write(&older_path).unwrap();
+    let run = render(
+        &scene,
+        &["-o", dir.join("o.exr").to_str().unwrap(), "--resume", older_path.to_str().unwrap()],
+    );
+    assert!(
+        stderr(&run)
+            .ends_with(r#"cannot resume: it was made from another render: sampler = "not set", not "sobol""#),
+        "{}",
+        stderr(&run)
+    );
+    // Z-ordered points are laid out for the spp: a zsobol checkpoint grows only within it.
+    let zsobol = dir.join("z.vckpt");
+    let z = zsobol.to_str().unwrap();
+    let run = render(
+        &scene,
+        &[
+            "--sampler",
+            "zsobol",
+            "--samples-per-pass",
+            "4",
+            "--samples",
+            "0..8",
+            "--spp",
+            "12",
+            "--partial",
+            partial.to_str().unwrap(),
+        ],
+    );
+    assert!(run.status.success(), "{}", stderr(&run));
+    let mut part = veach::session::saved_render::SavedRender::read(&partial).unwrap();
+    part.kind = veach::session::saved_render::SavedKind::Checkpoint;
+    part.write(&zsobol).unwrap();
+    let out = dir.join("z.exr");
+    let grown = render(
+        &scene,
+        &[
+            "--sampler",
+            "zsobol",
+            "--samples-per-pass",
+            "4",
+            "--spp",
+            "16",
+            "--resume",
+            z,
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(grown.status.success(), "12 and 16 spp share a layout: {}", stderr(&grown));
+    let fresh = dir.join("z-fresh.exr");
+    let run = render(
+        &scene,
+        &["--sampler", "zsobol", "--samples-per-pass", "4", "--spp", "16", "-o", fresh.to_str().unwrap()],
+    );
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(same_bytes(&out, &fresh), "the grown zsobol checkpoint differs from a fresh render");
+    part.write(&zsobol).unwrap();
+    let outgrown = render(
+        &scene,
+        &[
+            "--sampler",
+            "zsobol",
+            "--samples-per-pass",
+            "4",
+            "--spp",
+            "32",
+            "--resume",
+            z,
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        stderr(&outgrown)
+            .ends_with("cannot resume: it was made from another render: zsobol_layout_spp = 16, not 32"),
+        "{}",
+        stderr(&outgrown)
+    );
     let fewer = resume(&["--spp", "8"]);
     assert!(
         stderr(&fewer).ends_with("it holds 16 samples per pixel, more than the 8 asked for"),

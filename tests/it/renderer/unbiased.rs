@@ -301,3 +301,62 @@ fn low_discrepancy_error_falls_faster_with_spp_than_independent_error() {
         }
     }
 }
+
+/// Mean and standard error over 16 seeds of pixel (0, 0), each render made by `render`.
+fn over_sixteen_seeds(render: impl Fn(u64) -> f64) -> (f64, f64) {
+    let values: Vec<f64> = (0..16).map(|seed| render(2000 + seed)).collect();
+    let mean = values.iter().sum::<f64>() / 16.0;
+    let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 15.0;
+    (mean, (variance / 16.0).sqrt())
+}
+
+#[test]
+fn every_sampler_is_unbiased_at_the_limits_of_spp_and_sample_counts() {
+    use veach::render::{RenderControl, SamplePlan};
+    use veach::scene::Origin;
+    use veach::session::{Session, SessionOptions};
+
+    let dir = scratch("sampler-limits");
+    let loaded = Scene::load(&closed_form_scene(&dir, true, true, AT_ORIGIN)).unwrap();
+    let expected = expected_radiance(true, true);
+    for &sampler in Sampler::value_variants() {
+        // The last 64 samples of a 2^24-spp frame, as a part renders them.
+        let last_samples = |seed| {
+            let overrides = RenderSection {
+                sampler: Some(sampler),
+                spp: Some(1 << 24),
+                seed: Some(seed),
+                ..Default::default()
+            };
+            let settings = loaded.settings.resolve(&overrides, &Origin::CommandLine).unwrap();
+            let plan = SamplePlan::samples(&settings, (1 << 24) - 64..1 << 24).unwrap();
+            let control = RenderControl { threads: 2, ..Default::default() };
+            let options = SessionOptions { plan: Some(plan), control, part: true, ..Default::default() };
+            let rendered = Session::new(&loaded.scene, settings, options).unwrap().run().unwrap();
+            rendered.result.film.mean(0, 0).x as f64
+        };
+        // n_l = n_b = 65536 draws in one pixel sample.
+        let most_draws = |seed| {
+            let overrides = RenderSection {
+                sampler: Some(sampler),
+                spp: Some(1),
+                light_samples: Some(65536),
+                bsdf_samples: Some(65536),
+                seed: Some(seed),
+                ..Default::default()
+            };
+            render_loaded(&loaded, &overrides, 2).film.mean(0, 0).x as f64
+        };
+        for (name, (mean, error)) in [
+            ("last samples of 2^24", over_sixteen_seeds(last_samples)),
+            ("65536 + 65536", over_sixteen_seeds(most_draws)),
+        ] {
+            let sigmas = (mean - expected) / error;
+            assert!(error > 0.0 && error < 0.05 * expected, "{sampler:?}, {name}: σ = {error}");
+            assert!(
+                sigmas.abs() < 4.0,
+                "{sampler:?}, {name}: {mean} ± {error}, expected {expected} ({sigmas:.1} σ)"
+            );
+        }
+    }
+}

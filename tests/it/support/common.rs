@@ -8,6 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use veach::integrator::{HeuristicName, Method};
 use veach::render::{RenderControl, RenderResult};
+use veach::sampling::Sampler;
 use veach::scene::{LoadedScene, Origin, Scene};
 use veach::session::{Session, SessionOptions};
 use veach::settings::{RenderSection, RenderSettings};
@@ -63,9 +64,13 @@ pub fn render_with(path: &Path, overrides: &RenderSection, threads: usize) -> Re
     render_loaded(&loaded, overrides, threads)
 }
 
-/// Renders a scene loaded once with the file's settings overridden by `overrides`.
+/// Renders a scene loaded once with the file's settings overridden by `overrides`. A sampler
+/// left unset is `independent`: the tests that take a standard error from one run's spread of
+/// samples need independent samples, and the others name the sampler they test.
 pub fn render_loaded(loaded: &LoadedScene, overrides: &RenderSection, threads: usize) -> RenderResult {
-    let settings = loaded.settings.resolve(overrides, &Origin::CommandLine).unwrap_or_else(|e| panic!("{e}"));
+    let overrides = RenderSection { sampler: overrides.sampler.or(Some(Sampler::Independent)), ..*overrides };
+    let settings =
+        loaded.settings.resolve(&overrides, &Origin::CommandLine).unwrap_or_else(|e| panic!("{e}"));
     render_settings(&loaded.scene, settings, threads)
 }
 
