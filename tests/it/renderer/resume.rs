@@ -115,74 +115,6 @@ fn a_checkpoint_of_another_render_is_refused() {
         "{}",
         stderr(&run)
     );
-    // Z-ordered points are laid out for the spp: a zsobol checkpoint grows only within it.
-    let zsobol = dir.join("z.vckpt");
-    let z = zsobol.to_str().unwrap();
-    let run = render(
-        &scene,
-        &[
-            "--sampler",
-            "zsobol",
-            "--samples-per-pass",
-            "4",
-            "--samples",
-            "0..8",
-            "--spp",
-            "12",
-            "--partial",
-            partial.to_str().unwrap(),
-        ],
-    );
-    assert!(run.status.success(), "{}", stderr(&run));
-    let mut part = veach::session::saved_render::SavedRender::read(&partial).unwrap();
-    part.kind = veach::session::saved_render::SavedKind::Checkpoint;
-    part.write(&zsobol).unwrap();
-    let out = dir.join("z.exr");
-    let grown = render(
-        &scene,
-        &[
-            "--sampler",
-            "zsobol",
-            "--samples-per-pass",
-            "4",
-            "--spp",
-            "16",
-            "--resume",
-            z,
-            "-o",
-            out.to_str().unwrap(),
-        ],
-    );
-    assert!(grown.status.success(), "12 and 16 spp share a layout: {}", stderr(&grown));
-    let fresh = dir.join("z-fresh.exr");
-    let run = render(
-        &scene,
-        &["--sampler", "zsobol", "--samples-per-pass", "4", "--spp", "16", "-o", fresh.to_str().unwrap()],
-    );
-    assert!(run.status.success(), "{}", stderr(&run));
-    assert!(same_bytes(&out, &fresh), "the grown zsobol checkpoint differs from a fresh render");
-    part.write(&zsobol).unwrap();
-    let outgrown = render(
-        &scene,
-        &[
-            "--sampler",
-            "zsobol",
-            "--samples-per-pass",
-            "4",
-            "--spp",
-            "32",
-            "--resume",
-            z,
-            "-o",
-            out.to_str().unwrap(),
-        ],
-    );
-    assert!(
-        stderr(&outgrown)
-            .ends_with("cannot resume: it was made from another render: zsobol_layout_spp = 16, not 32"),
-        "{}",
-        stderr(&outgrown)
-    );
     let fewer = resume(&["--spp", "8"]);
     assert!(
         stderr(&fewer).ends_with("it holds 16 samples per pixel, more than the 8 asked for"),
@@ -205,6 +137,38 @@ fn a_checkpoint_of_another_render_is_refused() {
         stderr(&not_a_checkpoint).contains("is a part of a frame, not a checkpoint"),
         "{}",
         stderr(&not_a_checkpoint)
+    );
+}
+
+/// Z-ordered points are laid out for the spp: a zsobol checkpoint grows only within its layout.
+#[test]
+fn a_zsobol_checkpoint_grows_only_within_its_layout() {
+    let dir = scratch("resume-zsobol");
+    let scene = bundled_scene("veach-mis", &dir, 16, 16);
+    let (partial, checkpoint) = (dir.join("z.vpart"), dir.join("z.vckpt"));
+    let zsobol = |extra: &[&str]| {
+        render(&scene, &[&["--sampler", "zsobol", "--samples-per-pass", "4"], extra].concat())
+    };
+    let run = zsobol(&["--samples", "0..8", "--spp", "12", "--partial", partial.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let mut part = veach::session::saved_render::SavedRender::read(&partial).unwrap();
+    part.kind = veach::session::saved_render::SavedKind::Checkpoint;
+    let (out, fresh) = (dir.join("grown.exr"), dir.join("fresh.exr"));
+    let resumed_to = |spp: &str| {
+        part.write(&checkpoint).unwrap();
+        zsobol(&["--spp", spp, "--resume", checkpoint.to_str().unwrap(), "-o", out.to_str().unwrap()])
+    };
+    let grown = resumed_to("16");
+    assert!(grown.status.success(), "12 and 16 spp share a layout: {}", stderr(&grown));
+    let run = zsobol(&["--spp", "16", "-o", fresh.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(same_bytes(&out, &fresh), "the grown zsobol checkpoint differs from a fresh render");
+    let outgrown = resumed_to("32");
+    assert!(
+        stderr(&outgrown)
+            .ends_with("cannot resume: it was made from another render: zsobol_layout_spp = 16, not 32"),
+        "{}",
+        stderr(&outgrown)
     );
 }
 
