@@ -5,7 +5,7 @@ the two images agree. Not part of `cargo test`; see the README's "Against Mitsub
 
 Each row renders one scene with veach's packet path, veach's scalar path (`--packets false`),
 Mitsuba's llvm_ad_rgb and Mitsuba's scalar_rgb (`direct` integrator, 1 emitter + 1 BSDF sample,
-against veach's `mis` 1 + 1 with the power heuristic), timing each whole process, and for
+against veach's `mis` 1 + 1 with the power heuristic, both with independent samples), timing each whole process, and for
 veach's packet path and Mitsuba llvm also the render alone (veach's `--stats` seconds; Mitsuba's
 `mi.render`, with its JIT compilation), which leaves scene loading out.
 """
@@ -155,7 +155,8 @@ def main():
         spp = max(1, int(spp * args.scale))
         out = lambda tag: os.path.join(OUT, f"{name}-{tag}.exr")  # noqa: E731
         veach = [args.veach, "render", scene, "--spp", str(spp), "--method", "mis", "--heuristic", "power",
-                 "--light-samples", "1", "--bsdf-samples", "1", "--threads", str(args.threads)]
+                 "--light-samples", "1", "--bsdf-samples", "1", "--threads", str(args.threads),
+                 "--sampler", "independent"]
         stats = os.path.join(OUT, f"{name}-veach-stats.json")
         packet, packet_render = timed_with_render(veach + ["-o", out("veach"), "--stats", stats])
         scalar = timed(veach + ["-o", out("veach-scalar"), "--packets", "false"])
