@@ -73,7 +73,7 @@ impl RenderStats {
     /// The one summary line printed after a render.
     pub fn summary(&self, output: &Path) -> String {
         format!(
-            "{}: {}x{}, {} spp ({}/{}, {}+{}), {} threads: {:.2} s, {:.3} Msamples/s, {:.2} Mrays/s; load {:.2} s + build {:.2} s, peak {} -> {}",
+            "{}: {}x{}, {} spp ({}/{}, {}+{}, {}), {} threads: {:.2} s, {:.3} Msamples/s, {:.2} Mrays/s; load {:.2} s + build {:.2} s, peak {} -> {}",
             self.scene,
             self.width,
             self.height,
@@ -82,6 +82,7 @@ impl RenderStats {
             value_name(self.settings.heuristic),
             self.light_samples,
             self.bsdf_samples,
+            value_name(self.settings.sampler),
             self.threads,
             self.seconds,
             self.samples_per_second / 1e6,

@@ -37,6 +37,11 @@ fn one_and_two_threads_give_bit_identical_exr_data() {
                 sampler,
             ]);
             assert!(run.status.success(), "{run:?}");
+            let summary = String::from_utf8_lossy(&run.stdout);
+            assert!(
+                summary.contains(&format!(", 1+1, {sampler}), ")),
+                "the summary names the sampler: {summary}"
+            );
             assert!(out.with_extension("png").is_file());
             images.push(read_exr(&out).unwrap());
         }
