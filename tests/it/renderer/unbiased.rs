@@ -5,6 +5,7 @@ use clap::ValueEnum;
 use glam::{DVec3, Vec3};
 use veach::integrator::{HeuristicName, Method};
 use veach::light::{LightSelection, TriangleSampling};
+use veach::measure::convergence_rate::log_log_slope;
 use veach::sampling::Sampler;
 use veach::scene::file::RenderSection;
 use veach::scene::{LoadedScene, Scene};
@@ -191,8 +192,16 @@ fn ray_offsets_work_for_tiny_huge_and_far_away_scenes() {
     }
 }
 
-/// A pixel's mean over independent scrambles and the standard error of that mean, from their
-/// spread: within one scrambled run the samples are correlated, so their own spread says nothing.
+/// The mean of independent estimates and the standard error of that mean, from their spread:
+/// within one scrambled run the samples are correlated, so their own spread says nothing.
+fn mean_and_standard_error(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (variance / n).sqrt())
+}
+
+/// Pixel (0, 0) over `seeds` independent scrambles: its mean and standard error.
 fn over_seeds(loaded: &LoadedScene, overrides: &RenderSection, seeds: u64) -> (f64, f64) {
     let values: Vec<f64> = (0..seeds)
         .map(|seed| {
@@ -200,9 +209,7 @@ fn over_seeds(loaded: &LoadedScene, overrides: &RenderSection, seeds: u64) -> (f
             render_loaded(loaded, &overrides, 1).film.mean(0, 0).x as f64
         })
         .collect();
-    let mean = values.iter().sum::<f64>() / seeds as f64;
-    let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (seeds - 1) as f64;
-    (mean, (variance / seeds as f64).sqrt())
+    mean_and_standard_error(&values)
 }
 
 /// Every sampler but independent numbers, whose tests are the rest of this file.
@@ -239,17 +246,6 @@ fn low_discrepancy_samplers_match_the_closed_forms_for_every_method() {
     }
 }
 
-/// Least-squares slope of log(error) against log(spp).
-fn log_log_slope(points: &[(f64, f64)]) -> f64 {
-    let logs: Vec<(f64, f64)> = points.iter().map(|(x, y)| (x.ln(), y.ln())).collect();
-    let n = logs.len() as f64;
-    let (mean_x, mean_y) =
-        (logs.iter().map(|p| p.0).sum::<f64>() / n, logs.iter().map(|p| p.1).sum::<f64>() / n);
-    let covariance: f64 = logs.iter().map(|(x, y)| (x - mean_x) * (y - mean_y)).sum();
-    let variance: f64 = logs.iter().map(|(x, _)| (x - mean_x).powi(2)).sum();
-    covariance / variance
-}
-
 #[test]
 fn low_discrepancy_error_falls_faster_with_spp_than_independent_error() {
     let dir = scratch("sobol-rate");
@@ -274,7 +270,7 @@ fn low_discrepancy_error_falls_faster_with_spp_than_independent_error() {
                 )
             })
             .collect();
-        log_log_slope(&points)
+        log_log_slope(&points).expect("four spp and positive errors have a slope")
     };
     let independent = slope(Sampler::Independent);
     println!("mean squared error against spp: slope {independent:.2} independent");
@@ -305,9 +301,7 @@ fn low_discrepancy_error_falls_faster_with_spp_than_independent_error() {
 /// Mean and standard error over 16 seeds of pixel (0, 0), each render made by `render`.
 fn over_sixteen_seeds(render: impl Fn(u64) -> f64) -> (f64, f64) {
     let values: Vec<f64> = (0..16).map(|seed| render(2000 + seed)).collect();
-    let mean = values.iter().sum::<f64>() / 16.0;
-    let variance = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 15.0;
-    (mean, (variance / 16.0).sqrt())
+    mean_and_standard_error(&values)
 }
 
 #[test]
