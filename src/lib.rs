@@ -18,4 +18,5 @@ pub mod sampling;
 pub mod scene;
 pub mod session;
 pub mod settings;
+pub mod simd;
 pub mod tracer;

@@ -42,7 +42,13 @@ enum Command {
 
 fn main() {
     commands::interrupt::install();
-    let result = match Cli::parse().command {
+    let command = Cli::parse().command;
+    // A bad level is refused before any work, so that no render falls back to another.
+    if let Err(error) = veach::simd::Isa::from_environment() {
+        eprintln!("veach: {error}");
+        std::process::exit(2);
+    }
+    let result = match command {
         Command::Render(args) => render::render(args),
         Command::Batch(args) => batch::batch(args),
         Command::Merge(args) => merge::merge(args),

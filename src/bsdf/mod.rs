@@ -50,6 +50,7 @@ fn upper_pair(wo: Vec3, wi: Vec3) -> Option<(Vec3, Vec3)> {
 
 impl Material {
     /// f(ωo, ωi); zero unless both directions are on the same side of the surface.
+    #[inline(always)]
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
         let Some((wo, wi)) = upper_pair(wo, wi) else {
             return Rgb::ZERO;
@@ -62,6 +63,7 @@ impl Material {
     }
 
     /// Density (per steradian) with which `sample` returns ωi.
+    #[inline(always)]
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         let Some((wo, wi)) = upper_pair(wo, wi) else {
             return 0.0;
@@ -75,6 +77,7 @@ impl Material {
 
     /// Draws ωi from two uniform numbers (and a third to choose a lobe); `None` when the
     /// drawn direction falls below the surface (that mass is what the pdf does not cover).
+    #[inline(always)]
     pub fn sample(&self, wo: Vec3, values: BsdfValues) -> Option<BsdfSample> {
         if wo.z == 0.0 {
             return None;

@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
+use veach::simd::Isa;
 
 use anyhow::bail;
 
@@ -160,6 +161,7 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
             time_budget: budget,
             progress_bar: std::io::stderr().is_terminal(),
             cancel: super::interrupt::token(),
+            isa: Isa::selected(),
         },
         start,
         checkpoint: paths.checkpoint.clone().map(|path| CheckpointOptions { path, every: checkpoint_every }),

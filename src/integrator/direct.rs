@@ -152,6 +152,7 @@ pub enum FirstHit<'a> {
 /// 1. Emitters seen directly (the environment, on a miss, behind everything); they reflect nothing.
 ///
 /// `keeps_dark`: the shading point keeps samples that carry no light.
+#[inline(always)]
 pub fn first_hit<'a>(
     scene: &'a Scene,
     lights: &'a LightSampler,

@@ -88,6 +88,7 @@ impl<'a> ShadingPoint<'a> {
     }
 
     /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.
+    #[inline(always)]
     pub fn draw_light(&self, sampler: &mut PixelSampler) -> Option<PendingLight> {
         let emitters = &self.scene.emitters;
         let selected = self.lights.sample(emitters, self.receiver(), sampler.next_light_values())?;
@@ -112,6 +113,7 @@ impl<'a> ShadingPoint<'a> {
     }
 
     /// A BSDF sample before its ray is traced.
+    #[inline(always)]
     pub fn draw_bsdf(&self, sampler: &mut PixelSampler) -> Option<PendingBsdf> {
         let sample = self.material.sample(self.wo, sampler.next_bsdf_values())?;
         let direction = self.point.shading.to_world(sample.wi);
@@ -126,6 +128,7 @@ impl<'a> ShadingPoint<'a> {
     /// What a BSDF ray would reach (`emitter_hit`: the first emitter along it, from the
     /// emitters' own scene; else the environment, past everything) and the shadow ray that
     /// decides whether it does; `None` when nothing along it shines back.
+    #[inline(always)]
     pub fn bsdf_target(&self, pending: &PendingBsdf, emitter_hit: Option<Hit>) -> Option<BsdfTarget> {
         let ray = &pending.ray;
         let emitters = &self.scene.emitters;
@@ -151,6 +154,7 @@ impl<'a> ShadingPoint<'a> {
 
     /// A BSDF sample whose ray reached its target unblocked; the emitter's light-sampling
     /// density enters the weight.
+    #[inline(always)]
     pub fn finish_bsdf(&self, pending: &PendingBsdf, target: &BsdfTarget) -> TechniqueSample {
         let emitters = &self.scene.emitters;
         let direction = pending.ray.direction;

@@ -87,6 +87,7 @@ impl<'a> Wave<'a> {
         self.lanes.iter().map(|lane| lane.value)
     }
 
+    #[inline(always)]
     fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator) {
         self.rays.clear();
         self.rays.extend(self.lanes.iter().map(|lane| lane.camera_ray));
@@ -109,6 +110,7 @@ impl<'a> Wave<'a> {
 
     /// Draws one light sample (or, with `choose`, one technique's sample) in every shading
     /// lane, traces the rays together and hands each lane's traced sample to `add`.
+    #[inline(always)]
     fn sample_stage(
         &mut self,
         scene: &Scene,
@@ -165,6 +167,7 @@ impl<'a> Wave<'a> {
 
     /// Finds the emitter each BSDF ray would reach (in the emitters' own scene) and appends
     /// the shadow rays that decide whether they do to the light samples' in `rays`.
+    #[inline(always)]
     fn aim_bsdf_rays(&mut self, scene: &Scene, rays: &mut RayCounts) {
         self.hits.clear();
         self.hits.resize(self.bsdf_rays.len(), None);
@@ -190,6 +193,7 @@ impl<'a> Wave<'a> {
 
 impl Integrator {
     /// The radiance of every lane of `wave`, as `radiance` gives it for each camera ray alone.
+    #[inline(always)]
     pub fn radiance_wave<'a>(&'a self, scene: &'a Scene, wave: &mut Wave<'a>, rays: &mut RayCounts) {
         rays.camera += wave.lanes.len() as u64;
         wave.trace_camera_rays(scene, self);

@@ -82,6 +82,7 @@ impl LightTree {
     }
 
     /// `None` when no emitter in the tree can light the receiver.
+    #[inline(always)]
     pub fn sample(&self, receiver: Receiver, u: f32) -> Option<TreeChoice> {
         let (mut index, mut probability, mut u) = (0, 1.0, u);
         loop {
@@ -116,6 +117,7 @@ impl LightTree {
     /// The probabilities of a node's children: by importance, or by power where none has any
     /// (the parent's bounds are looser than its children's), so that the probabilities of all
     /// emitters sum to one. `None` at the root when no child has importance.
+    #[inline(always)]
     fn child_probabilities(&self, index: usize, receiver: Receiver) -> Option<[f32; WIDTH]> {
         let children = &self.nodes[index].children;
         let normalized = |weights: Vec4| {

@@ -15,6 +15,7 @@ use super::tiles::{render_tile, render_tile_packets, tiles};
 use crate::integrator::{Integrator, RayCounts, Wave};
 use crate::process::cancel::Cancel;
 use crate::scene::Scene;
+use crate::simd::Isa;
 use crate::tracer::thread_pool;
 
 /// How long to render and what to show while doing it.
@@ -27,6 +28,8 @@ pub struct RenderControl {
     pub progress_bar: bool,
     /// Asked to stop: the render ends within a pixel and returns what its passes took.
     pub cancel: Cancel,
+    /// The instruction set the tile kernels run with; the image is the same at every level.
+    pub isa: Isa,
 }
 
 #[derive(Debug, Clone)]
@@ -110,10 +113,10 @@ pub fn render_plan<E: std::error::Error + Send + Sync + 'static>(
                 .par_iter()
                 .map_init(Wave::new, |wave, tile| {
                     let samples = samples.clone();
-                    let result = match integrator.settings.packets {
+                    let result = control.isa.run(|| match integrator.settings.packets {
                         true => render_tile_packets(scene, integrator, weights, tile, samples, wave, cancel),
                         false => render_tile(scene, integrator, weights, tile, samples, cancel),
-                    };
+                    });
                     bar.inc(1);
                     result
                 })

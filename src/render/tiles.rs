@@ -31,6 +31,7 @@ pub fn tiles(width: u32, height: u32) -> Vec<Tile> {
     tiles
 }
 
+#[inline(always)]
 pub fn render_tile(
     scene: &Scene,
     integrator: &Integrator,
@@ -81,6 +82,7 @@ pub const WAVE_RUN: u32 = 16;
 
 /// The tile in waves of a square block of pixels times a run of consecutive samples of each;
 /// every pixel still adds its samples in order.
+#[inline(always)]
 pub fn render_tile_packets<'a>(
     scene: &'a Scene,
     integrator: &'a Integrator,
@@ -119,6 +121,7 @@ pub fn render_tile_packets<'a>(
 }
 
 /// Adds each lane's value to its pixel's sums: lanes run pixel by pixel, `run_length` apiece.
+#[inline(always)]
 fn add_wave(wave: &Wave, pixels: &Tile, run_length: usize, tile: &Tile, sums: &mut [PixelSums]) {
     let block_width = pixels.x1 - pixels.x0;
     for (lane, value) in wave.values().enumerate() {
@@ -141,6 +144,7 @@ fn block_side(run: u32) -> u32 {
 }
 
 /// One lane per (pixel, sample) of the block, pixel by pixel, each pixel's samples in order.
+#[inline(always)]
 fn fill_wave<'a>(
     scene: &'a Scene,
     integrator: &'a Integrator,

@@ -62,6 +62,7 @@ impl SampleSource {
 
     /// The values of sample `sample` of pixel (x, y) of a film `width` wide. `sample` may carry
     /// flags above its index (the pilot's); they pick other points, never the image's.
+    #[inline(always)]
     pub fn pixel(&self, x: u32, y: u32, width: u32, sample: u64) -> PixelSampler {
         let pixel = y as u64 * width as u64 + x as u64;
         match self.sampler {
@@ -133,6 +134,7 @@ impl PixelSampler {
         BsdfValues { direction, lobe }
     }
 
+    #[inline(always)]
     pub fn next_vec2(&mut self) -> Vec2 {
         match self {
             PixelSampler::Independent(rng) => rng.next_vec2(),

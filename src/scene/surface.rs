@@ -46,6 +46,7 @@ impl Scene {
         Some(EmitterHit { emitter, position, distance: hit.t })
     }
 
+    #[inline(always)]
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
         if let Some(Shape::Instance(instance)) = hit.instance.map(|id| &self.shapes[id.0 as usize]) {
             let shape = &self.prototypes[instance.prototype].shapes[hit.geometry.0 as usize];
@@ -102,6 +103,7 @@ fn sphere_position(shape: &SphereShape, ray: &Ray, hit: &Hit) -> (Vec3, Vec3) {
 
 /// Where a hit on a triangle lies and the bound on its error: from the barycentrics (accurate
 /// to the vertices' precision, unlike ray.at(t)).
+#[inline(always)]
 fn triangle_position(shape: &MeshShape, hit: &Hit) -> (Vec3, Vec3) {
     let vertices = shape.mesh.triangle(hit.primitive as usize);
     let barycentrics = [1.0 - hit.u - hit.v, hit.u, hit.v];
@@ -111,6 +113,7 @@ fn triangle_position(shape: &MeshShape, hit: &Hit) -> (Vec3, Vec3) {
 }
 
 /// The point on a triangle of `shape`, in the mesh's own space.
+#[inline(always)]
 fn mesh_surface(shape: &MeshShape, hit: &Hit) -> SurfacePoint {
     let (position, error) = triangle_position(shape, hit);
     let triangle = hit.primitive as usize;

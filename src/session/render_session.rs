@@ -100,7 +100,7 @@ impl<'a> Session<'a> {
             other => other?,
         };
         let result = RenderResult::new(&accumulation, scene.camera.width(), scene.camera.height());
-        let stats = RenderStats::new(scene, &integrator, control.threads, &result);
+        let stats = RenderStats::new(scene, &integrator, &control, &result);
         let part = match (part, identity) {
             (true, Some(identity)) => Some(SavedRender { kind: SavedKind::Partial, identity, accumulation }),
             _ => None,

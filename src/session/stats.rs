@@ -6,9 +6,10 @@ use serde::Serialize;
 
 use crate::integrator::{Integrator, RayCounts};
 use crate::render::pilot::PilotReport;
-use crate::render::RenderResult;
+use crate::render::{RenderControl, RenderResult};
 use crate::scene::{LoadReport, Scene};
 use crate::settings::{value_name, RenderSettings};
+use crate::simd::{cpu_model, Isa};
 
 #[derive(Debug, Clone, Serialize)]
 pub struct RenderStats {
@@ -22,6 +23,11 @@ pub struct RenderStats {
     /// Whether the environment's sampling was compensated (only while BSDF sampling is used).
     pub compensated: bool,
     pub threads: usize,
+    /// The instruction-set level the tile kernels ran with (`x86-64`, `x86-64-v3`, `x86-64-v4`).
+    pub kernels: &'static str,
+    /// The highest level this CPU has, and its model name.
+    pub cpu_level: &'static str,
+    pub cpu_model: String,
     pub width: u32,
     pub height: u32,
     /// Pixel samples in all passes.
@@ -43,7 +49,12 @@ pub struct RenderStats {
 }
 
 impl RenderStats {
-    pub fn new(scene: &Scene, integrator: &Integrator, threads: usize, result: &RenderResult) -> Self {
+    pub fn new(
+        scene: &Scene,
+        integrator: &Integrator,
+        control: &RenderControl,
+        result: &RenderResult,
+    ) -> Self {
         let samples = result.film.samples as f64 * result.film.width as f64 * result.film.height as f64;
         let seconds = result.seconds.max(1e-9);
         RenderStats {
@@ -53,7 +64,10 @@ impl RenderStats {
             light_samples: integrator.estimator.counts.light,
             bsdf_samples: integrator.estimator.counts.bsdf,
             compensated: integrator.lights.mode.compensated && scene.environment.is_some(),
-            threads,
+            threads: control.threads,
+            kernels: control.isa.name(),
+            cpu_level: Isa::detected().name(),
+            cpu_model: cpu_model(),
             width: result.film.width,
             height: result.film.height,
             spp: result.film.samples,
@@ -73,7 +87,7 @@ impl RenderStats {
     /// The one summary line printed after a render.
     pub fn summary(&self, output: &Path) -> String {
         format!(
-            "{}: {}x{}, {} spp ({}/{}, {}+{}, {}), {} threads: {:.2} s, {:.3} Msamples/s, {:.2} Mrays/s; load {:.2} s + build {:.2} s, peak {} -> {}",
+            "{}: {}x{}, {} spp ({}/{}, {}+{}, {}), {} threads, {}: {:.2} s, {:.3} Msamples/s, {:.2} Mrays/s; load {:.2} s + build {:.2} s, peak {} -> {}",
             self.scene,
             self.width,
             self.height,
@@ -84,6 +98,7 @@ impl RenderStats {
             self.bsdf_samples,
             value_name(self.settings.sampler),
             self.threads,
+            self.kernels,
             self.seconds,
             self.samples_per_second / 1e6,
             self.rays_per_second / 1e6,

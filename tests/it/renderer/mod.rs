@@ -7,6 +7,7 @@ mod determinism;
 mod environment;
 mod failure_regimes;
 mod instances;
+mod kernel_levels;
 mod packets;
 mod resume;
 mod scene_loading;
