@@ -93,6 +93,19 @@ def timed_with_render(command, env=None):
         return seconds, json.load(f)["seconds"]
 
 
+def machine(stats_path):
+    """The CPU model, its vector extensions and the kernel level veach ran, for every table."""
+    with open("/proc/cpuinfo") as f:
+        info = f.read()
+    model = next((line.split(":", 1)[1].strip() for line in info.splitlines() if line.startswith("model name")),
+                 "unknown")
+    flags = set(next((line.split(":", 1)[1].split() for line in info.splitlines() if line.startswith("flags")), []))
+    vectors = [name for name in ("avx2", "fma", "avx512f", "avx512bw", "avx512vl") if name in flags]
+    with open(stats_path) as f:
+        kernels = json.load(f).get("kernels", "unknown")
+    return {"cpu": model, "vector_extensions": vectors, "veach_kernels": kernels, "cores": os.cpu_count()}
+
+
 def read_exr(path):
     import mitsuba as mi
 
@@ -166,9 +179,14 @@ def main():
         mscalar = None if args.skip_scalar else timed(mitsuba + [out("mitsuba-scalar"), "scalar_rgb"], env)
         z, mean_difference = agreement(read_exr(out("veach")), read_exr(out("veach-seed1")),
                                        read_exr(out("mitsuba-llvm")))
+        if not results:
+            described = machine(stats)
+            print(f"machine: {described['cpu']}, {described['cores']} cores, "
+                  f"{' '.join(described['vector_extensions'])}; veach kernels {described['veach_kernels']}",
+                  flush=True)
         results.append((name, spp, packet, scalar, llvm, mscalar, z, mean_difference, packet_render, llvm_render))
         with open(os.path.join(OUT, "results.json"), "w") as f:
-            json.dump(results, f)
+            json.dump({"machine": described, "rows": results}, f)
         ms = f"{mscalar:>18.2f}" if mscalar else f"{'-':>18}"
         print(f"{name:<14}{spp:>6}{packet:>16.2f}{scalar:>16.2f}{llvm:>16.2f}{ms}"
               f"{llvm / packet:>18.2f}x{packet_render:>11.2f} /{llvm_render:>6.2f}{llvm_render / packet_render:>13.2f}x"

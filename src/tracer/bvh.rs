@@ -13,8 +13,11 @@ pub enum Bvh {
     /// Embree's default SAH build.
     #[default]
     Balanced,
-    /// SAH with spatial splits and robust traversal: for long renders.
+    /// SAH with spatial splits (Embree's `HIGH`): for long renders.
     Quality,
+    /// Embree's default SAH build traced watertight: no ray slips between two triangles.
+    /// (Embree builds a robust scene without spatial splits, whatever quality it is given.)
+    Robust,
 }
 
 impl Bvh {
@@ -22,7 +25,8 @@ impl Bvh {
         match self {
             Bvh::Fast => BuildOptions { quality: BuildQuality::Medium, compact: true, robust: false },
             Bvh::Balanced => BuildOptions { quality: BuildQuality::Medium, compact: false, robust: false },
-            Bvh::Quality => BuildOptions { quality: BuildQuality::High, compact: false, robust: true },
+            Bvh::Quality => BuildOptions { quality: BuildQuality::High, compact: false, robust: false },
+            Bvh::Robust => BuildOptions { quality: BuildQuality::Medium, compact: false, robust: true },
         }
     }
 }

@@ -226,3 +226,33 @@ fn device_config_errors_are_results() {
     ));
     assert!(Device::with_config("threads=1,verbose=0").is_ok());
 }
+
+/// Every `bvh` choice (compact leaves, spatial splits, robust traversal) builds a scene that
+/// finds the default build's hits, ray by ray.
+#[test]
+fn every_bvh_choice_finds_the_same_hits() {
+    use clap::ValueEnum;
+    use veach::embree::BuildQuality;
+    use veach::tracer::Bvh;
+    let mesh = terrain(20_000);
+    let device = Device::new().unwrap();
+    let build = |bvh: Bvh| {
+        let mut builder = SceneBuilder::with_options(&device, bvh.build_options()).unwrap();
+        builder.add_triangle_mesh(&mesh.positions, &mesh.triangles).unwrap();
+        builder.commit().unwrap()
+    };
+    let rays = random_rays(20_000);
+    let default = build(Bvh::default());
+    let expected: Vec<Option<Hit>> = rays.iter().map(|ray| default.intersect(ray)).collect();
+    let hits = expected.iter().filter(|hit| hit.is_some()).count();
+    assert!(hits > 2_000, "only {hits} rays hit the terrain");
+    for &bvh in Bvh::value_variants() {
+        let scene = build(bvh);
+        let differing = rays.iter().zip(&expected).filter(|(ray, hit)| !same_hit(&scene.intersect(ray), hit));
+        assert_eq!(differing.count(), 0, "{bvh:?}");
+    }
+    // Embree ignores HIGH in a robust scene, so `quality` must not ask for robust traversal.
+    let quality = Bvh::Quality.build_options();
+    assert_eq!((quality.quality, quality.robust), (BuildQuality::High, false));
+    assert!(Bvh::Robust.build_options().robust);
+}
