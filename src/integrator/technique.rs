@@ -7,6 +7,7 @@ use super::ray_counts::RayCounts;
 use crate::bsdf::Material;
 use crate::light::{LightSampler, Receiver};
 use crate::math::color::Rgb;
+use crate::math::frame::Frame;
 use crate::math::ray::{Hit, Ray};
 use crate::sampling::PixelSampler;
 use crate::scene::{Scene, SurfacePoint};
@@ -30,7 +31,8 @@ pub struct TechniqueSample {
 pub struct ShadingPoint<'a> {
     pub scene: &'a Scene,
     pub lights: &'a LightSampler,
-    pub point: SurfacePoint,
+    /// The shading frame: the point itself is not needed once `origin` is known.
+    pub frame: Frame,
     /// Where every ray from this point starts, just off the surface on the side of ωo; both
     /// techniques sample directions from here, so their densities describe the same rays.
     pub origin: Vec3,
@@ -57,7 +59,7 @@ impl<'a> ShadingPoint<'a> {
             keeps_dark,
             origin: scene.spawn_origin(&point, wo_world),
             wo: point.shading.to_local(wo_world),
-            point,
+            frame: point.shading,
             material,
         }
     }
@@ -83,7 +85,7 @@ impl<'a> ShadingPoint<'a> {
     /// The point and normal light selection sees; both techniques must use the same. The
     /// normal faces ωo's side: these materials reflect only light arriving on that side.
     fn receiver(&self) -> Receiver {
-        let normal = self.point.shading.normal;
+        let normal = self.frame.normal;
         Receiver { point: self.origin, normal: if self.wo.z < 0.0 { -normal } else { normal } }
     }
 
@@ -93,7 +95,7 @@ impl<'a> ShadingPoint<'a> {
         let emitters = &self.scene.emitters;
         let selected = self.lights.sample(emitters, self.receiver(), sampler.next_light_values())?;
         let light = selected.sample;
-        let wi = self.point.shading.to_local(light.direction);
+        let wi = self.frame.to_local(light.direction);
         let f = self.material.eval(self.wo, wi);
         let dark = f == Rgb::ZERO || light.radiance == Rgb::ZERO;
         if dark && !self.keeps_dark {
@@ -116,7 +118,7 @@ impl<'a> ShadingPoint<'a> {
     #[inline(always)]
     pub fn draw_bsdf(&self, sampler: &mut PixelSampler) -> Option<PendingBsdf> {
         let sample = self.material.sample(self.wo, sampler.next_bsdf_values())?;
-        let direction = self.point.shading.to_world(sample.wi);
+        let direction = self.frame.to_world(sample.wi);
         Some(PendingBsdf {
             ray: Ray::new(self.origin, direction),
             f: sample.f,

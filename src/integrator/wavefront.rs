@@ -17,15 +17,31 @@ use crate::math::ray::{Hit, Ray};
 use crate::sampling::PixelSampler;
 use crate::scene::Scene;
 
-/// One pixel sample in flight.
-struct Lane<'a> {
-    camera_ray: Ray,
-    sampler: PixelSampler,
-    /// The MIS parameters of the lane's pixel.
-    weights: PixelWeights,
-    value: Rgb,
-    /// The camera ray's shading point; `None` once the value is final.
-    shading: Option<ShadingPoint<'a>>,
+/// The pixel samples in flight, one lane each, field by field: stages read and write the
+/// fields they need, and no record of a whole lane is ever moved.
+#[derive(Default)]
+struct Lanes<'a> {
+    camera_rays: Vec<Ray>,
+    samplers: Vec<PixelSampler>,
+    /// The MIS parameters of each lane's pixel.
+    weights: Vec<PixelWeights>,
+    values: Vec<Rgb>,
+    /// Each camera ray's shading point; `None` once the lane's value is final.
+    shading: Vec<Option<ShadingPoint<'a>>>,
+}
+
+impl Lanes<'_> {
+    fn len(&self) -> usize {
+        self.camera_rays.len()
+    }
+
+    fn clear(&mut self) {
+        self.camera_rays.clear();
+        self.samplers.clear();
+        self.weights.clear();
+        self.values.clear();
+        self.shading.clear();
+    }
 }
 
 /// The rays of each kind a render traced, kept when asked for (`bench-rays --scene`).
@@ -40,7 +56,7 @@ pub struct RayMix {
 /// from tile to tile so that the stages allocate nothing once warm.
 #[derive(Default)]
 pub struct Wave<'a> {
-    lanes: Vec<Lane<'a>>,
+    lanes: Lanes<'a>,
     rays: Vec<Ray>,
     hits: Vec<Option<Hit>>,
     occluded: Vec<bool>,
@@ -79,32 +95,35 @@ impl<'a> Wave<'a> {
     /// Adds a pixel sample: its camera ray, its stream (already past the film position) and
     /// its pixel's MIS parameters.
     pub fn push(&mut self, camera_ray: Ray, sampler: PixelSampler, weights: PixelWeights) {
-        self.lanes.push(Lane { camera_ray, sampler, weights, value: Rgb::ZERO, shading: None });
+        self.lanes.camera_rays.push(camera_ray);
+        self.lanes.samplers.push(sampler);
+        self.lanes.weights.push(weights);
     }
 
     /// Each lane's radiance, in the order the lanes were pushed.
-    pub fn values(&self) -> impl Iterator<Item = Rgb> + '_ {
-        self.lanes.iter().map(|lane| lane.value)
+    pub fn values(&self) -> &[Rgb] {
+        &self.lanes.values
     }
 
     #[inline(always)]
     fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator) {
-        self.rays.clear();
-        self.rays.extend(self.lanes.iter().map(|lane| lane.camera_ray));
+        let lanes = &mut self.lanes;
         self.hits.clear();
-        self.hits.resize(self.rays.len(), None);
+        self.hits.resize(lanes.len(), None);
         // Embree's coherent traversal measured 3–5 % faster here, but it can resolve an
         // edge hit differently from a single ray, and the scalar path would no longer match.
-        scene.tracer.intersect_batch(&self.rays, &mut self.hits);
+        scene.tracer.intersect_batch(&lanes.camera_rays, &mut self.hits);
         if let Some(mix) = &mut self.recorded {
-            mix.camera.extend_from_slice(&self.rays);
+            mix.camera.extend_from_slice(&lanes.camera_rays);
         }
         let keeps_dark = integrator.estimator.heuristic.is_adaptive();
-        for (lane, hit) in self.lanes.iter_mut().zip(&self.hits) {
-            match first_hit(scene, &integrator.lights, &lane.camera_ray, *hit, keeps_dark) {
-                FirstHit::Done(radiance) => lane.value = radiance,
-                FirstHit::Shade(shading) => lane.shading = Some(shading),
-            }
+        for (ray, hit) in lanes.camera_rays.iter().zip(&self.hits) {
+            let (value, shading) = match first_hit(scene, &integrator.lights, ray, *hit, keeps_dark) {
+                FirstHit::Done(radiance) => (radiance, None),
+                FirstHit::Shade(shading) => (Rgb::ZERO, Some(shading)),
+            };
+            lanes.values.push(value);
+            lanes.shading.push(shading);
         }
     }
 
@@ -124,15 +143,16 @@ impl<'a> Wave<'a> {
         self.bsdf_lanes.clear();
         self.bsdf_samples.clear();
         self.bsdf_rays.clear();
-        for (index, lane) in self.lanes.iter_mut().enumerate() {
-            let Some(shading) = &lane.shading else { continue };
-            if choose_light(&mut lane.sampler) {
-                if let Some(pending) = shading.draw_light(&mut lane.sampler) {
+        let lanes = &mut self.lanes;
+        for (index, (shading, sampler)) in lanes.shading.iter().zip(&mut lanes.samplers).enumerate() {
+            let Some(shading) = shading else { continue };
+            if choose_light(sampler) {
+                if let Some(pending) = shading.draw_light(sampler) {
                     self.light_lanes.push(index);
                     self.light_samples.push(pending.sample);
                     self.rays.push(pending.shadow_ray);
                 }
-            } else if let Some(pending) = shading.draw_bsdf(&mut lane.sampler) {
+            } else if let Some(pending) = shading.draw_bsdf(sampler) {
                 self.bsdf_lanes.push(index);
                 self.bsdf_rays.push(pending.ray);
                 self.bsdf_samples.push(pending);
@@ -147,20 +167,21 @@ impl<'a> Wave<'a> {
         self.occluded.resize(self.rays.len(), false);
         scene.tracer.occluded_batch(&self.rays, &mut self.occluded);
         let (light_occluded, target_occluded) = self.occluded.split_at(self.light_samples.len());
+        let lanes = &mut self.lanes;
         for ((&index, sample), &occluded) in
             self.light_lanes.iter().zip(&self.light_samples).zip(light_occluded)
         {
             if !occluded {
-                let lane = &mut self.lanes[index];
-                add(&mut lane.value, &lane.weights, sample);
+                add(&mut lanes.values[index], &lanes.weights[index], sample);
             }
         }
         for ((&sample, target), &occluded) in
             self.target_samples.iter().zip(&self.targets).zip(target_occluded)
         {
-            let lane = &mut self.lanes[self.bsdf_lanes[sample]];
-            if let (false, Some(shading)) = (occluded, &lane.shading) {
-                add(&mut lane.value, &lane.weights, &shading.finish_bsdf(&self.bsdf_samples[sample], target));
+            let index = self.bsdf_lanes[sample];
+            if let (false, Some(shading)) = (occluded, &lanes.shading[index]) {
+                let finished = shading.finish_bsdf(&self.bsdf_samples[sample], target);
+                add(&mut lanes.values[index], &lanes.weights[index], &finished);
             }
         }
     }
@@ -181,7 +202,7 @@ impl<'a> Wave<'a> {
         self.target_samples.clear();
         self.targets.clear();
         for (sample, (pending, hit)) in self.bsdf_samples.iter().zip(&self.hits).enumerate() {
-            let shading = self.lanes[self.bsdf_lanes[sample]].shading.as_ref();
+            let shading = self.lanes.shading[self.bsdf_lanes[sample]].as_ref();
             if let Some(target) = shading.and_then(|shading| shading.bsdf_target(pending, *hit)) {
                 self.target_samples.push(sample);
                 self.rays.push(target.visibility);
@@ -209,8 +230,9 @@ impl Integrator {
                     });
                 }
                 let count = estimator.one_sample_count().max(1) as f32;
-                for lane in wave.lanes.iter_mut().filter(|lane| lane.shading.is_some()) {
-                    lane.value /= count;
+                let lanes = &mut wave.lanes;
+                for (value, _) in lanes.values.iter_mut().zip(&lanes.shading).filter(|(_, s)| s.is_some()) {
+                    *value /= count;
                 }
             }
             Method::Bsdf | Method::Light | Method::Mis => {

@@ -19,6 +19,7 @@ pub enum Emitter {
 }
 
 impl Emitter {
+    #[inline(always)]
     pub fn sample(&self, reference: Vec3, u: Vec2, mode: SamplingMode) -> Option<LightSample> {
         match self {
             Emitter::Triangle(light) => light.sample(reference, u, mode.triangles),

@@ -128,6 +128,7 @@ impl ChildBounds {
 
     /// Bounds the light arriving at the receiver from each child. The receiver's normal faces
     /// the side it reflects toward (zero: no surface, light from every side counts).
+    #[inline(always)]
     pub fn importances(&self, receiver: Receiver) -> Vec4 {
         let p = receiver.point;
         let offset = Lanes3 {

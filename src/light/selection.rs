@@ -75,13 +75,15 @@ impl LightSampler {
         };
         let start = std::time::Instant::now();
         let selector = match selection {
-            LightSelection::Bvh => TreeSelector::new(emitters).map(Selector::Tree),
+            // One emitter is chosen with probability one: no importance decides anything.
+            LightSelection::Bvh if emitters.len() > 1 => TreeSelector::new(emitters).map(Selector::Tree),
             _ => Discrete::new(&emitters.iter().map(weight).collect::<Vec<_>>()).map(Selector::Table),
         };
         LightSampler { selector, mode, build_seconds: start.elapsed().as_secs_f64() }
     }
 
     /// An emitter for a light sample from `receiver`, and the probability of choosing it.
+    #[inline(always)]
     pub fn select(&self, receiver: Receiver, u_select: f32) -> Option<EmitterChoice> {
         match self.selector.as_ref()? {
             Selector::Table(table) => {
@@ -106,6 +108,7 @@ impl LightSampler {
     }
 
     /// `emitters` are the ones the sampler was built over.
+    #[inline(always)]
     pub fn sample(
         &self,
         emitters: &[Emitter],
@@ -162,6 +165,7 @@ impl TreeSelector {
         1.0 - self.beside.len() as f32 * self.beside_probability
     }
 
+    #[inline(always)]
     fn choose(&self, receiver: Receiver, u: f32) -> Option<EmitterChoice> {
         let beside_total = self.beside.len() as f32 * self.beside_probability;
         if u < beside_total || self.tree.is_none() {

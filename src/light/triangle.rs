@@ -84,6 +84,7 @@ impl TriangleLight {
         (spherical.solid_angle > MIN_SOLID_ANGLE).then_some(spherical)
     }
 
+    #[inline(always)]
     pub fn sample(&self, reference: Vec3, u: Vec2, mode: TriangleSampling) -> Option<LightSample> {
         if !self.faces(reference) {
             return None;

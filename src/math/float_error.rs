@@ -25,6 +25,7 @@ pub fn sphere_point_error(point: Vec3) -> Vec3 {
 
 /// `point` moved along ±`normal` (toward `direction`) past its error bound, then rounded
 /// away from the surface, so that a ray from it cannot hit the surface it left.
+#[inline(always)]
 pub fn offset_origin(point: Vec3, error: Vec3, normal: Vec3, direction: Vec3) -> Vec3 {
     let distance = normal.abs().dot(error);
     let offset = if normal.dot(direction) < 0.0 { -distance * normal } else { distance * normal };

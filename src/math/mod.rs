@@ -7,3 +7,4 @@ pub mod frame;
 pub mod limits;
 pub mod ray;
 pub mod sphere;
+pub mod trig;

@@ -124,7 +124,7 @@ pub fn render_tile_packets<'a>(
 #[inline(always)]
 fn add_wave(wave: &Wave, pixels: &Tile, run_length: usize, tile: &Tile, sums: &mut [PixelSums]) {
     let block_width = pixels.x1 - pixels.x0;
-    for (lane, value) in wave.values().enumerate() {
+    for (lane, value) in wave.values().iter().enumerate() {
         let in_block = (lane / run_length) as u32;
         let (x, y) = (pixels.x0 + in_block % block_width, pixels.y0 + in_block / block_width);
         let pixel_sums = &mut sums[((y - tile.y0) * (tile.x1 - tile.x0) + (x - tile.x0)) as usize];

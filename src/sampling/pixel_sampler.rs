@@ -99,6 +99,7 @@ fn morton(x: u32, y: u32) -> u64 {
 }
 
 impl PixelSampler {
+    #[inline(always)]
     pub fn next_f32(&mut self) -> f32 {
         match self {
             PixelSampler::Independent(rng) => rng.next_f32(),
@@ -111,6 +112,7 @@ impl PixelSampler {
 
     /// Independent numbers draw the choice and the point apart (as they always have); Sobol
     /// points take both from one pair.
+    #[inline(always)]
     pub fn next_light_values(&mut self) -> LightValues {
         match self {
             PixelSampler::Independent(_) => {
@@ -125,6 +127,7 @@ impl PixelSampler {
     }
 
     /// As for lights: independent numbers draw the lobe apart, Sobol points share the pair.
+    #[inline(always)]
     pub fn next_bsdf_values(&mut self) -> BsdfValues {
         let direction = self.next_vec2();
         let lobe = match self {

@@ -4,12 +4,12 @@
 
 use crate::support::chi_square;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use veach::light::{
     Emitter, EmitterChoice, LightSampler, LightSelection, PointLight, Receiver, SamplingMode, SphereLight,
     TriangleLight,
 };
-use veach::sampling::Rng;
+use veach::sampling::{LightValues, PointValues, Rng};
 
 /// 400 small triangles of random places, orientations and colours, 3 spheres and 2 points.
 fn many_emitters(rng: &mut Rng) -> Vec<Emitter> {
@@ -103,21 +103,23 @@ fn sampled_emitters_follow_their_probabilities() {
 }
 
 #[test]
-fn one_light_or_only_points_still_sample() {
+fn one_light_is_chosen_without_importance_and_only_points_still_sample() {
     let triangle = TriangleLight::new([Vec3::ZERO, Vec3::X, Vec3::Z], Vec3::ONE).unwrap();
     let one = vec![Emitter::Triangle(triangle)];
     let sampler = LightSampler::new(&one, LightSelection::Bvh, SamplingMode::default());
     let below = Receiver { point: Vec3::new(0.2, -1.0, 0.2), normal: Vec3::Y };
     let above = Receiver { point: Vec3::new(0.2, 1.0, 0.2), normal: Vec3::NEG_Y };
-    let facing = if sampler.select(above, 0.5).is_some() { above } else { below };
-    assert_eq!(
-        sampler.select(facing, 0.5),
-        Some(EmitterChoice { emitter: 0, probability: 1.0, remapped: 0.5 })
-    );
-    assert_eq!(sampler.selection_probability(facing, 0), 1.0);
-    let behind = if facing == above { below } else { above };
-    assert_eq!(sampler.select(behind, 0.5), None, "a one-sided light seen from behind");
-    assert_eq!(sampler.selection_probability(behind, 0), 0.0);
+    for receiver in [above, below] {
+        assert_eq!(
+            sampler.select(receiver, 0.5),
+            Some(EmitterChoice { emitter: 0, probability: 1.0, remapped: 0.5 })
+        );
+        assert_eq!(sampler.selection_probability(receiver, 0), 1.0);
+    }
+    // The one-sided triangle itself refuses the side it does not light.
+    let values = LightValues { select: 0.5, point: PointValues::Drawn(Vec2::splat(0.3)) };
+    let lit: Vec<bool> = [above, below].iter().map(|&r| sampler.sample(&one, r, values).is_some()).collect();
+    assert_eq!(lit.iter().filter(|&&lit| lit).count(), 1, "lit from one side only: {lit:?}");
     let points = vec![Emitter::Point(PointLight { position: Vec3::Y, intensity: Vec3::ONE }); 3];
     let sampler = LightSampler::new(&points, LightSelection::Bvh, SamplingMode::default());
     let choice = sampler.select(below, 0.7).unwrap();
