@@ -24,18 +24,42 @@ pub fn sphere_point_error(point: Vec3) -> Vec3 {
 }
 
 /// `point` moved along ±`normal` (toward `direction`) past its error bound, then rounded
-/// away from the surface, so that a ray from it cannot hit the surface it left.
+/// away from the surface, so that a ray from it cannot hit the surface it left. Branch-free:
+/// which side a hit leaves from is a coin toss to the branch predictor.
 #[inline(always)]
 pub fn offset_origin(point: Vec3, error: Vec3, normal: Vec3, direction: Vec3) -> Vec3 {
     let distance = normal.abs().dot(error);
-    let offset = if normal.dot(direction) < 0.0 { -distance * normal } else { distance * normal };
+    let side = if normal.dot(direction) < 0.0 { -1.0 } else { 1.0 };
+    let offset = (side * distance) * normal;
     let moved = point + offset;
-    let round = |p: f32, o: f32| match o.partial_cmp(&0.0) {
-        Some(std::cmp::Ordering::Greater) => p.next_up(),
-        Some(std::cmp::Ordering::Less) => p.next_down(),
-        _ => p,
-    };
-    Vec3::new(round(moved.x, offset.x), round(moved.y, offset.y), round(moved.z, offset.z))
+    Vec3::new(
+        one_ulp_toward(moved.x, offset.x),
+        one_ulp_toward(moved.y, offset.y),
+        one_ulp_toward(moved.z, offset.z),
+    )
+}
+
+/// The finite `value` one ulp up where `sign` is positive, down where it is negative, as is
+/// where it is zero: `next_up` / `next_down` on the floats' ordered integer keys.
+#[inline(always)]
+fn one_ulp_toward(value: f32, sign: f32) -> f32 {
+    let step = (sign > 0.0) as i32 - (sign < 0.0) as i32;
+    let stepped = f32::from_bits(ordered_key(ordered_key(value.to_bits() as i32) + step) as u32);
+    if step == 0 {
+        value
+    } else {
+        stepped
+    }
+}
+
+/// Maps f32 bit patterns (as i32) to integers in the floats' order, ±0 to 0; its own inverse.
+#[inline(always)]
+fn ordered_key(bits: i32) -> i32 {
+    if bits < 0 {
+        i32::MIN.wrapping_sub(bits)
+    } else {
+        bits
+    }
 }
 
 #[cfg(test)]
@@ -49,5 +73,17 @@ mod tests {
         let off = offset_origin(point, error, Vec3::X, -Vec3::X);
         assert!(off.x < 1e6 - 1.0 + 0.1, "{off}");
         assert_eq!((off.y, off.z), (0.0, 0.0));
+    }
+
+    #[test]
+    fn one_ulp_toward_is_next_up_and_next_down() {
+        let mut rng = crate::sampling::Rng::new(7, 0);
+        let specials = [0.0, -0.0, f32::MIN_POSITIVE, -f32::MIN_POSITIVE, 1e-45, -1e-45, f32::MAX, -f32::MAX];
+        let randoms = (0..100_000).map(|_| f32::from_bits(rng.next_u32())).filter(|v| v.is_finite());
+        for value in specials.into_iter().chain(randoms) {
+            assert_eq!(one_ulp_toward(value, 0.5), value.next_up(), "up from {value:e}");
+            assert_eq!(one_ulp_toward(value, -2.0), value.next_down(), "down from {value:e}");
+            assert_eq!(one_ulp_toward(value, 0.0).to_bits(), value.to_bits(), "still at {value:e}");
+        }
     }
 }

@@ -17,7 +17,7 @@ const HALF_PI_LOW: f32 = 7.549_79e-8;
 #[inline(always)]
 pub fn sin_cos(x: f32) -> (f32, f32) {
     // x = k·π/2 + r with |r| ≤ π/4; the quadrant k mod 4 swaps and negates the results.
-    let k = (x * FRAC_2_PI).round();
+    let k = round_to_integer(x * FRAC_2_PI);
     let r = ((x - k * HALF_PI_HIGH) - k * HALF_PI_MID) - k * HALF_PI_LOW;
     let (sin_r, cos_r) = (sin_quarter(r), cos_quarter(r));
     let quadrant = (k as i32) & 3;
@@ -25,6 +25,14 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     let sin = if quadrant >= 2 { -sin } else { sin };
     let cos = if quadrant == 1 || quadrant == 2 { -cos } else { cos };
     (sin, cos)
+}
+
+/// The nearest integer (ties to even) for |y| < 2²²: adding 1.5·2²³ leaves no fraction bits.
+/// Plain arithmetic, where `f32::round` is a libm call below SSE4.1.
+#[inline(always)]
+fn round_to_integer(y: f32) -> f32 {
+    const SHIFT: f32 = 12_582_912.0;
+    (y + SHIFT) - SHIFT
 }
 
 /// Taylor series to r⁹ on [−π/4, π/4]: the first term left out is below 2e-9.
