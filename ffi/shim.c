@@ -20,6 +20,8 @@ void veach_intersect8(const int *valid, RTCScene scene, struct RTCRayHit8 *rayhi
 void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray, int coherent) { VEACH_ARGUMENTS(Occluded, args, coherent); rtcOccluded8(valid, scene, ray, &args); }
 void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit, int coherent) { VEACH_ARGUMENTS(Intersect, args, coherent); rtcIntersect16(valid, scene, rayhit, &args); }
 void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray, int coherent) { VEACH_ARGUMENTS(Occluded, args, coherent); rtcOccluded16(valid, scene, ray, &args); }
+int veach_intersect_stream(RTCScene scene, struct RTCRayHit *rayhits, unsigned int count) { return 0; }
+int veach_occluded_stream(RTCScene scene, struct RTCRay *rays, unsigned int count) { return 0; }
 
 #else
 
@@ -34,6 +36,8 @@ void veach_intersect8(const int *valid, RTCScene scene, struct RTCRayHit8 *rayhi
 void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray, int coherent) { VEACH_CONTEXT(ctx, coherent); rtcOccluded8(valid, scene, &ctx, ray); }
 void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit, int coherent) { VEACH_CONTEXT(ctx, coherent); rtcIntersect16(valid, scene, &ctx, rayhit); }
 void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray, int coherent) { VEACH_CONTEXT(ctx, coherent); rtcOccluded16(valid, scene, &ctx, ray); }
+int veach_intersect_stream(RTCScene scene, struct RTCRayHit *rayhits, unsigned int count) { VEACH_CONTEXT(ctx, 0); rtcIntersect1M(scene, &ctx, rayhits, count, sizeof(struct RTCRayHit)); return 1; }
+int veach_occluded_stream(RTCScene scene, struct RTCRay *rays, unsigned int count) { VEACH_CONTEXT(ctx, 0); rtcOccluded1M(scene, &ctx, rays, count, sizeof(struct RTCRay)); return 1; }
 
 #endif
 

@@ -20,6 +20,11 @@ void veach_occluded8(const int *valid, RTCScene scene, struct RTCRay8 *ray, int 
 void veach_intersect16(const int *valid, RTCScene scene, struct RTCRayHit16 *rayhit, int coherent);
 void veach_occluded16(const int *valid, RTCScene scene, struct RTCRay16 *ray, int coherent);
 
+/* Streams of single rays, Embree 3's stream API (rtcIntersect1M, rtcOccluded1M), measured by
+ * bench-rays. Embree 4 has no stream API: these return 0 there and trace nothing, 1 otherwise. */
+int veach_intersect_stream(RTCScene scene, struct RTCRayHit *rayhits, unsigned int count);
+int veach_occluded_stream(RTCScene scene, struct RTCRay *rays, unsigned int count);
+
 /* Scene flags as a bit set (the bindings see RTCSceneFlags as an enum of single flags). */
 void veach_set_scene_flags(RTCScene scene, unsigned int flags);
 

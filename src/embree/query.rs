@@ -176,6 +176,37 @@ impl Scene {
         occluded
     }
 
+    /// Closest hits for a stream of single rays (Embree 3's stream API); `false`, with `hits`
+    /// untouched, on an Embree without one. For measurement: it allocates its ray buffer.
+    pub fn intersect_stream(&self, rays: &[Ray], hits: &mut [Option<Hit>]) -> bool {
+        assert_eq!(rays.len(), hits.len(), "one hit slot per ray");
+        let mut raw: Vec<sys::RTCRayHit> = rays.iter().map(raw_ray_hit).collect();
+        let count = u32::try_from(raw.len()).expect("a stream of at most 2³² rays");
+        // SAFETY: the scene is committed and immutable; raw holds `count` valid RTCRayHits.
+        if unsafe { sys::veach_intersect_stream(self.raw(), raw.as_mut_ptr(), count) } == 0 {
+            return false;
+        }
+        for (hit, answered) in hits.iter_mut().zip(&raw) {
+            *hit = hit_from_single(answered);
+        }
+        true
+    }
+
+    /// Occlusion for a stream of single rays; `false` on an Embree without a stream API.
+    pub fn occluded_stream(&self, rays: &[Ray], occluded: &mut [bool]) -> bool {
+        assert_eq!(rays.len(), occluded.len(), "one result slot per ray");
+        let mut raw: Vec<sys::RTCRay> = rays.iter().map(raw_ray).collect();
+        let count = u32::try_from(raw.len()).expect("a stream of at most 2³² rays");
+        // SAFETY: the scene is committed and immutable; raw holds `count` valid RTCRays.
+        if unsafe { sys::veach_occluded_stream(self.raw(), raw.as_mut_ptr(), count) } == 0 {
+            return false;
+        }
+        for (out, answered) in occluded.iter_mut().zip(&raw) {
+            *out = answered.tfar == f32::NEG_INFINITY;
+        }
+        true
+    }
+
     /// Closest hits for any number of rays, traced in packets of the width that suits `coherence`.
     pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>], coherence: Coherence) {
         assert_eq!(rays.len(), hits.len(), "one hit slot per ray");

@@ -76,7 +76,7 @@ pub fn measure_rays(
 ) -> Vec<Throughput> {
     let mut throughputs = Vec::new();
     for (kind, target, rays) in sets {
-        for form in QueryForm::ALL {
+        for form in QueryForm::available() {
             throughputs.push(measure(tracer, target, kind, form, rays, options));
         }
     }

@@ -1,5 +1,5 @@
-//! The tracer measured as it is: single rays and packets of 8 and 16, with and without the
-//! coherent flag, for the ray-query yardstick (`veach bench-rays`).
+//! The tracer measured as it is: single rays, packets of 8 and 16 with and without the
+//! coherent flag, and (on Embree 3) streams, for the ray-query yardstick (`veach bench-rays`).
 
 use super::scene_tracer::Tracer;
 use crate::embree::Coherence;
@@ -21,16 +21,25 @@ pub enum QueryForm {
     /// Packets traced with Embree's coherent flag, which suits camera rays.
     Coherent8,
     Coherent16,
+    /// Embree 3's stream API: the rays of a chunk handed over at once, as single rays.
+    Stream,
 }
 
 impl QueryForm {
-    pub const ALL: [QueryForm; 5] = [
+    const ALL: [QueryForm; 6] = [
         QueryForm::Single,
         QueryForm::Packet8,
         QueryForm::Packet16,
         QueryForm::Coherent8,
         QueryForm::Coherent16,
+        QueryForm::Stream,
     ];
+
+    /// The forms this Embree has: Embree 4 dropped the stream API.
+    pub fn available() -> impl Iterator<Item = QueryForm> {
+        let has_streams = crate::embree::EMBREE_MAJOR == "3";
+        Self::ALL.into_iter().filter(move |&form| form != QueryForm::Stream || has_streams)
+    }
 
     fn coherence(self) -> Coherence {
         match self {
@@ -62,6 +71,16 @@ pub fn answer(tracer: &Tracer, target: Target, form: QueryForm, any_hit: bool, r
         }
         (QueryForm::Packet16 | QueryForm::Coherent16, true) => {
             in_packets::<16>(rays, |p, a| count(&scene.occluded16(p, a, coherence)))
+        }
+        (QueryForm::Stream, false) => {
+            let mut hits = vec![None; rays.len()];
+            assert!(scene.intersect_stream(rays, &mut hits), "only Embree 3 has streams");
+            hits.iter().filter(|h| h.is_some()).count()
+        }
+        (QueryForm::Stream, true) => {
+            let mut occluded = vec![false; rays.len()];
+            assert!(scene.occluded_stream(rays, &mut occluded), "only Embree 3 has streams");
+            count(&occluded)
         }
     }
 }

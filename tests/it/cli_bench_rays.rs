@@ -43,6 +43,18 @@ fn generated_mesh_is_benchmarked_for_every_kind_and_form() {
             assert!(figures.iter().all(|&m| m > 0.0 && m.is_finite()), "{row}");
         }
     }
+    // Embree 3's stream API answers the same rays as single queries do; Embree 4 has none.
+    let hit_percent_of = |kind: &str, form: &str| {
+        let row = text.lines().find(|l| l.starts_with(kind) && l.split_whitespace().nth(1) == Some(form));
+        row.map(|row| row.split_whitespace().nth(3).unwrap().to_string())
+    };
+    for kind in ["primary", "secondary", "shadow"] {
+        let stream = hit_percent_of(kind, "stream");
+        match veach::embree::EMBREE_MAJOR {
+            "3" => assert_eq!(stream, hit_percent_of(kind, "single"), "{kind} stream row in {text}"),
+            _ => assert_eq!(stream, None, "no stream API in Embree 4: {text}"),
+        }
+    }
     // Primary rays of the framed camera mostly hit the terrain.
     let primary = text.lines().find(|l| l.starts_with("primary")).unwrap();
     let hit_percent: f64 = primary.split_whitespace().nth(3).unwrap().parse().unwrap();
@@ -103,7 +115,8 @@ fn scene_mode_replays_the_rays_of_one_16_spp_render_pass() {
     for (kind, key) in [("primary", "camera"), ("shadow", "shadow"), ("secondary", "bsdf")] {
         let count = stats["rays"][key].as_u64().unwrap().to_string();
         let rows: Vec<&str> = text.lines().filter(|l| l.starts_with(kind)).collect();
-        assert_eq!(rows.len(), 5, "{kind}: {text}");
+        let forms = if veach::embree::EMBREE_MAJOR == "3" { 6 } else { 5 };
+        assert_eq!(rows.len(), forms, "{kind}: {text}");
         assert!(
             rows.iter().all(|row| row.split_whitespace().nth(2) == Some(count.as_str())),
             "{kind} {count}: {text}"
