@@ -5,7 +5,6 @@ use glam::{Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 
 use crate::math::color::Rgb;
-use crate::math::trig::sin_cos;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ggx {
@@ -53,10 +52,9 @@ impl Ggx {
         let t2_axis = view.cross(t1_axis);
         let radius = u.x.sqrt();
         let phi = TAU * u.y;
-        let (sin_phi, cos_phi) = sin_cos(phi);
-        let t1 = radius * cos_phi;
+        let t1 = radius * phi.cos();
         let s = 0.5 * (1.0 + view.z);
-        let t2 = (1.0 - s) * (1.0 - t1 * t1).sqrt() + s * radius * sin_phi;
+        let t2 = (1.0 - s) * (1.0 - t1 * t1).sqrt() + s * radius * phi.sin();
         let normal = t1 * t1_axis + t2 * t2_axis + (1.0 - t1 * t1 - t2 * t2).max(0.0).sqrt() * view;
         Vec3::new(alpha * normal.x, alpha * normal.y, normal.z.max(0.0)).normalize()
     }

@@ -6,7 +6,6 @@ use std::f32::consts::{FRAC_1_PI, PI, TAU};
 
 use crate::math::color::{luminance, Rgb};
 use crate::math::float_error::ONE_BELOW;
-use crate::math::trig::sin_cos;
 use crate::sampling::{warp, BsdfValues, LobeValue};
 
 #[derive(Debug, Clone, PartialEq)]
@@ -75,8 +74,7 @@ impl Ward {
         let cos_theta = 1.0 / (1.0 + tan_theta * tan_theta).sqrt();
         let sin_theta = tan_theta * cos_theta;
         let phi = TAU * u.y;
-        let (sin_phi, cos_phi) = sin_cos(phi);
-        let half = Vec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta);
+        let half = Vec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta);
         2.0 * wo.dot(half) * half - wo
     }
 }

@@ -8,7 +8,6 @@ use std::f32::consts::{PI, TAU};
 
 use super::light_sample::LightSample;
 use crate::math::color::{luminance, Rgb};
-use crate::math::trig::sin_cos;
 use crate::sampling::Distribution2D;
 
 /// Radiance per texel, row-major, row 0 at the zenith; piecewise constant over each texel.
@@ -77,8 +76,8 @@ pub fn direction_to_uv(direction: Vec3) -> Vec2 {
 }
 
 pub fn uv_to_direction(uv: Vec2) -> Vec3 {
-    let (sin_phi, cos_phi) = sin_cos(TAU * uv.x);
-    let (sin_theta, cos_theta) = sin_cos(PI * uv.y);
+    let (sin_phi, cos_phi) = (TAU * uv.x).sin_cos();
+    let (sin_theta, cos_theta) = (PI * uv.y).sin_cos();
     Vec3::new(sin_theta * sin_phi, cos_theta, -sin_theta * cos_phi)
 }
 
@@ -146,8 +145,7 @@ impl EnvironmentLight {
                 let z = 1.0 - 2.0 * u.y;
                 let radius = (1.0 - z * z).max(0.0).sqrt();
                 let phi = TAU * u.x;
-                let (sin_phi, cos_phi) = sin_cos(phi);
-                Vec3::new(radius * cos_phi, z, radius * sin_phi)
+                Vec3::new(radius * phi.cos(), z, radius * phi.sin())
             }
             EnvironmentSampling::Map(distribution) => uv_to_direction(distribution.sample(u).point),
         };

@@ -7,7 +7,6 @@ use super::light_bounds::LightBounds;
 use super::light_sample::LightSample;
 use crate::math::color::{luminance, Rgb};
 use crate::math::frame::Frame;
-use crate::math::trig::sin_cos;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SphereLight {
@@ -49,8 +48,7 @@ impl SphereLight {
         let cos_theta = 1.0 - one_minus_cos;
         let sin_theta = (one_minus_cos * (2.0 - one_minus_cos)).max(0.0).sqrt();
         let phi = TAU * u.y;
-        let (sin_phi, cos_phi) = sin_cos(phi);
-        let local = Vec3::new(sin_theta * cos_phi, sin_theta * sin_phi, cos_theta);
+        let local = Vec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta);
         let direction = Frame::from_normal(cone.axis).to_world(local).normalize();
         // Nearest intersection of the ray with the sphere.
         let along = cone.distance * cos_theta;

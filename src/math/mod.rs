@@ -7,4 +7,3 @@ pub mod frame;
 pub mod limits;
 pub mod ray;
 pub mod sphere;
-pub mod trig;

@@ -1,6 +1,5 @@
 //! Warps from the unit square to directions, in a local frame whose z axis is the normal.
 
-use crate::math::trig::sin_cos;
 use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, PI};
 
@@ -29,8 +28,7 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
     } else {
         (offset.y, PI / 2.0 - PI / 4.0 * (offset.x / offset.y))
     };
-    let (sin, cos) = sin_cos(theta);
-    radius * Vec2::new(cos, sin)
+    radius * Vec2::new(theta.cos(), theta.sin())
 }
 
 /// Uniform barycentric coordinates (b1, b2) on a triangle: x = (1 − b1 − b2)·p0 + b1·p1 + b2·p2.
