@@ -21,9 +21,15 @@ fn split(data: &[u8]) -> (&[u8], &[u8]) {
     }
 }
 
-/// A folder of this process's own for the input's files.
+/// A folder of this thread's own for the input's files: the replay tests run side by side in
+/// one process, and two targets writing `mesh.obj` into one folder read each other's files.
 fn scratch() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("veach-fuzz-{}", std::process::id()));
+    static THREADS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    thread_local! {
+        static THREAD: usize = THREADS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+    let thread = THREAD.with(|thread| *thread);
+    let dir = std::env::temp_dir().join(format!("veach-fuzz-{}-{thread}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("the temporary folder is writable");
     dir
 }
