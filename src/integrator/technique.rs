@@ -5,7 +5,7 @@ use glam::Vec3;
 
 use super::ray_counts::RayCounts;
 use crate::bsdf::Material;
-use crate::light::{LightContext, LightSampler, Receiver};
+use crate::light::{LightSampler, Receiver};
 use crate::math::color::Rgb;
 use crate::math::frame::Frame;
 use crate::math::ray::{Hit, Ray};
@@ -38,8 +38,6 @@ pub struct ShadingPoint<'a> {
     pub origin: Vec3,
     pub material: &'a Material,
     pub wo: Vec3,
-    /// The receiver light selection sees, with what it derives from it once for all samples.
-    light_context: LightContext,
     /// Keep samples that carry no light but that the other technique could also draw: the
     /// optimal weights give them a value (α_i / n_i less the control variate's share).
     pub keeps_dark: bool,
@@ -47,7 +45,6 @@ pub struct ShadingPoint<'a> {
 
 impl<'a> ShadingPoint<'a> {
     /// `wo_world` points away from the surface, toward the viewer.
-    #[inline(always)]
     pub fn new(
         scene: &'a Scene,
         lights: &'a LightSampler,
@@ -56,18 +53,14 @@ impl<'a> ShadingPoint<'a> {
         wo_world: Vec3,
         keeps_dark: bool,
     ) -> Self {
-        let origin = scene.spawn_origin(&point, wo_world);
-        let wo = point.shading.to_local(wo_world);
-        let receiver = receiver(origin, point.shading.normal, wo);
         ShadingPoint {
             scene,
             lights,
             keeps_dark,
-            origin,
-            wo,
+            origin: scene.spawn_origin(&point, wo_world),
+            wo: point.shading.to_local(wo_world),
             frame: point.shading,
             material,
-            light_context: lights.context(receiver),
         }
     }
 
@@ -89,11 +82,18 @@ impl<'a> ShadingPoint<'a> {
         (!tracer.occluded(&target.visibility)).then(|| self.finish_bsdf(&pending, &target))
     }
 
+    /// The point and normal light selection sees; both techniques must use the same. The
+    /// normal faces ωo's side: these materials reflect only light arriving on that side.
+    fn receiver(&self) -> Receiver {
+        let normal = self.frame.normal;
+        Receiver { point: self.origin, normal: if self.wo.z < 0.0 { -normal } else { normal } }
+    }
+
     /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.
     #[inline(always)]
     pub fn draw_light(&self, sampler: &mut PixelSampler) -> Option<PendingLight> {
         let emitters = &self.scene.emitters;
-        let selected = self.lights.sample(emitters, &self.light_context, sampler.next_light_values())?;
+        let selected = self.lights.sample(emitters, self.receiver(), sampler.next_light_values())?;
         let light = selected.sample;
         let wi = self.frame.to_local(light.direction);
         let f = self.material.eval(self.wo, wi);
@@ -160,25 +160,14 @@ impl<'a> ShadingPoint<'a> {
     pub fn finish_bsdf(&self, pending: &PendingBsdf, target: &BsdfTarget) -> TechniqueSample {
         let emitters = &self.scene.emitters;
         let direction = pending.ray.direction;
-        let pdf_light = self.lights.pdf_solid_angle(
-            emitters,
-            target.emitter,
-            &self.light_context,
-            direction,
-            target.point,
-        );
+        let pdf_light =
+            self.lights.pdf_solid_angle(emitters, target.emitter, self.receiver(), direction, target.point);
         TechniqueSample {
             integrand: pending.f * target.radiance * pending.cos_theta,
             pdf_light,
             pdf_bsdf: pending.pdf_bsdf,
         }
     }
-}
-
-/// The point and normal light selection sees; both techniques must use the same. The normal
-/// faces ωo's side: these materials reflect only light arriving on that side.
-fn receiver(origin: Vec3, normal: Vec3, wo: Vec3) -> Receiver {
-    Receiver { point: origin, normal: if wo.z < 0.0 { -normal } else { normal } }
 }
 
 /// A light sample whose shadow ray is still to be traced.

@@ -81,23 +81,12 @@ impl LightTree {
         Some(LightTree { nodes: subtree.nodes, trails })
     }
 
-    /// The root's child probabilities from `receiver`, where every sample and probability
-    /// starts; `None` when no child has importance.
+    /// `None` when no emitter in the tree can light the receiver.
     #[inline(always)]
-    pub fn root_probabilities(&self, receiver: Receiver) -> Option<[f32; WIDTH]> {
-        self.child_probabilities(0, receiver)
-    }
-
-    /// `root` is `root_probabilities(receiver)`; `None` when no emitter in the tree can light
-    /// the receiver.
-    #[inline(always)]
-    pub fn sample(&self, receiver: Receiver, root: Option<[f32; WIDTH]>, u: f32) -> Option<TreeChoice> {
+    pub fn sample(&self, receiver: Receiver, u: f32) -> Option<TreeChoice> {
         let (mut index, mut probability, mut u) = (0, 1.0, u);
         loop {
-            let probabilities = match index {
-                0 => root?,
-                _ => self.child_probabilities(index, receiver)?,
-            };
+            let probabilities = self.child_probabilities(index, receiver)?;
             let (lane, remapped) = choose(probabilities, u);
             probability *= probabilities[lane];
             let link = self.nodes[index].links[lane];
@@ -108,18 +97,14 @@ impl LightTree {
         }
     }
 
-    /// The probability that `sample` from this receiver (and its `root`) chooses `emitter`.
-    pub fn probability(&self, receiver: Receiver, root: Option<[f32; WIDTH]>, emitter: usize) -> f32 {
+    /// The probability that `sample` from this receiver chooses `emitter`.
+    pub fn probability(&self, receiver: Receiver, emitter: usize) -> f32 {
         let Some(Some(trail)) = self.trails.get(emitter) else {
             return 0.0;
         };
         let (mut index, mut probability) = (0, 1.0);
         for depth in 0..trail.depth {
-            let probabilities = match index {
-                0 => root,
-                _ => self.child_probabilities(index, receiver),
-            };
-            let Some(probabilities) = probabilities else {
+            let Some(probabilities) = self.child_probabilities(index, receiver) else {
                 return 0.0;
             };
             let lane = trail.lane(depth);

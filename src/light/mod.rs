@@ -22,7 +22,7 @@ pub use light_bounds::{BoundedLight, LightBounds};
 pub use light_sample::{LightSample, SamplingMode, TriangleSampling};
 pub use light_tree::{LightTree, TreeChoice};
 pub use point::PointLight;
-pub use receiver::{LightContext, Receiver};
+pub use receiver::Receiver;
 pub use selection::{EmitterChoice, LightSampler, LightSelection, SelectedLight};
 pub use sphere::SphereLight;
 pub use triangle::TriangleLight;

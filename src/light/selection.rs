@@ -8,7 +8,7 @@ use super::emitter::Emitter;
 use super::light_bounds::BoundedLight;
 use super::light_sample::{LightSample, SamplingMode};
 use super::light_tree::LightTree;
-use super::receiver::{LightContext, Receiver};
+use super::receiver::Receiver;
 use crate::math::float_error::ONE_BELOW;
 use crate::sampling::{Discrete, LightValues, PointValues};
 
@@ -82,20 +82,9 @@ impl LightSampler {
         LightSampler { selector, mode, build_seconds: start.elapsed().as_secs_f64() }
     }
 
-    /// What selection needs from `receiver`, once for all the samples taken from it.
+    /// An emitter for a light sample from `receiver`, and the probability of choosing it.
     #[inline(always)]
-    pub fn context(&self, receiver: Receiver) -> LightContext {
-        let root = match &self.selector {
-            Some(Selector::Tree(TreeSelector { tree: Some(tree), .. })) => tree.root_probabilities(receiver),
-            _ => None,
-        };
-        LightContext { receiver, root }
-    }
-
-    /// An emitter for a light sample from the context's receiver, and the probability of
-    /// choosing it.
-    #[inline(always)]
-    pub fn select(&self, context: &LightContext, u_select: f32) -> Option<EmitterChoice> {
+    pub fn select(&self, receiver: Receiver, u_select: f32) -> Option<EmitterChoice> {
         match self.selector.as_ref()? {
             Selector::Table(table) => {
                 let chosen = table.sample(u_select);
@@ -105,16 +94,16 @@ impl LightSampler {
                     remapped: chosen.remapped,
                 })
             }
-            Selector::Tree(tree) => tree.choose(context, u_select),
+            Selector::Tree(tree) => tree.choose(receiver, u_select),
         }
     }
 
-    /// The probability that `select` from the context's receiver chooses `emitter`.
-    pub fn selection_probability(&self, context: &LightContext, emitter: usize) -> f32 {
+    /// The probability that `select` from `receiver` chooses `emitter`.
+    pub fn selection_probability(&self, receiver: Receiver, emitter: usize) -> f32 {
         match &self.selector {
             None => 0.0,
             Some(Selector::Table(table)) => table.probability(emitter),
-            Some(Selector::Tree(tree)) => tree.probability(context, emitter),
+            Some(Selector::Tree(tree)) => tree.probability(receiver, emitter),
         }
     }
 
@@ -123,35 +112,34 @@ impl LightSampler {
     pub fn sample(
         &self,
         emitters: &[Emitter],
-        context: &LightContext,
+        receiver: Receiver,
         values: LightValues,
     ) -> Option<SelectedLight> {
-        let choice = self.select(context, values.select)?;
+        let choice = self.select(receiver, values.select)?;
         let u = match values.point {
             PointValues::Drawn(u) => u,
             PointValues::SharedWithChoice { y } => Vec2::new(choice.remapped, y),
         };
-        let mut sample = emitters[choice.emitter].sample(context.receiver.point, u, self.mode)?;
+        let mut sample = emitters[choice.emitter].sample(receiver.point, u, self.mode)?;
         // For a delta light (pdf 1) this leaves the discrete probability of choosing it.
         sample.pdf_solid_angle *= choice.probability;
         Some(SelectedLight { emitter: choice.emitter, sample })
     }
 
-    /// p_light of a direction from the context's receiver that reached `emitters[emitter]` at
-    /// `point`.
+    /// p_light of a direction from the receiver that reached `emitters[emitter]` at `point`.
     pub fn pdf_solid_angle(
         &self,
         emitters: &[Emitter],
         emitter: usize,
-        context: &LightContext,
+        receiver: Receiver,
         direction: Vec3,
         point: Vec3,
     ) -> f32 {
-        let probability = self.selection_probability(context, emitter);
+        let probability = self.selection_probability(receiver, emitter);
         if probability == 0.0 {
             return 0.0;
         }
-        probability * emitters[emitter].pdf_solid_angle(context.receiver.point, direction, point, self.mode)
+        probability * emitters[emitter].pdf_solid_angle(receiver.point, direction, point, self.mode)
     }
 }
 
@@ -178,7 +166,7 @@ impl TreeSelector {
     }
 
     #[inline(always)]
-    fn choose(&self, context: &LightContext, u: f32) -> Option<EmitterChoice> {
+    fn choose(&self, receiver: Receiver, u: f32) -> Option<EmitterChoice> {
         let beside_total = self.beside.len() as f32 * self.beside_probability;
         if u < beside_total || self.tree.is_none() {
             let scaled = u / self.beside_probability;
@@ -192,7 +180,7 @@ impl TreeSelector {
         }
         let tree_probability = self.tree_probability();
         let remapped = ((u - beside_total) / tree_probability).min(ONE_BELOW);
-        let choice = self.tree.as_ref()?.sample(context.receiver, context.root, remapped)?;
+        let choice = self.tree.as_ref()?.sample(receiver, remapped)?;
         Some(EmitterChoice {
             emitter: choice.emitter,
             probability: choice.probability * tree_probability,
@@ -200,12 +188,10 @@ impl TreeSelector {
         })
     }
 
-    fn probability(&self, context: &LightContext, emitter: usize) -> f32 {
+    fn probability(&self, receiver: Receiver, emitter: usize) -> f32 {
         match (self.is_beside.get(emitter), &self.tree) {
             (Some(true), _) => self.beside_probability,
-            (Some(false), Some(tree)) => {
-                tree.probability(context.receiver, context.root, emitter) * self.tree_probability()
-            }
+            (Some(false), Some(tree)) => tree.probability(receiver, emitter) * self.tree_probability(),
             _ => 0.0,
         }
     }

@@ -147,7 +147,7 @@ fn selection_probability_is_part_of_the_pdf() {
             0 => PointValues::Drawn(rng.next_vec2()),
             _ => PointValues::SharedWithChoice { y: rng.next_f32() },
         };
-        let selected = set.sample(&emitters, &set.context(AT_ORIGIN), LightValues { select, point }).unwrap();
+        let selected = set.sample(&emitters, AT_ORIGIN, LightValues { select, point }).unwrap();
         let p_select = (powers[selected.emitter] / (powers[0] + powers[1])) as f32;
         if selected.emitter == 0 {
             point_count += 1;
@@ -155,13 +155,7 @@ fn selection_probability_is_part_of_the_pdf() {
             assert!((selected.sample.pdf_solid_angle - p_select).abs() < 1e-6);
         } else {
             let s = selected.sample;
-            let pdf = set.pdf_solid_angle(
-                &emitters,
-                1,
-                &set.context(AT_ORIGIN),
-                s.direction,
-                s.distance * s.direction,
-            );
+            let pdf = set.pdf_solid_angle(&emitters, 1, AT_ORIGIN, s.direction, s.distance * s.direction);
             assert!((s.pdf_solid_angle - pdf).abs() < 1e-3 * pdf);
         }
     }
@@ -170,7 +164,7 @@ fn selection_probability_is_part_of_the_pdf() {
     assert!((point_count as f64 / n as f64 - p).abs() < 4.0 * sigma);
     let uniform = LightSampler::new(&emitters, LightSelection::Uniform, SamplingMode::default());
     assert_eq!(
-        uniform.pdf_solid_angle(&emitters, 0, &uniform.context(AT_ORIGIN), Vec3::Y, Vec3::Y),
+        uniform.pdf_solid_angle(&emitters, 0, AT_ORIGIN, Vec3::Y, Vec3::Y),
         0.0,
         "a point light is never hit"
     );

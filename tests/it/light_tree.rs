@@ -55,13 +55,11 @@ fn probabilities_over_all_emitters_sum_to_one() {
         if index % 5 == 0 {
             receiver.normal = Vec3::ZERO;
         }
-        let total: f64 = (0..emitters.len())
-            .map(|e| sampler.selection_probability(&sampler.context(receiver), e) as f64)
-            .sum();
+        let total: f64 = (0..emitters.len()).map(|e| sampler.selection_probability(receiver, e) as f64).sum();
         let beside = 2.0 / 3.0;
         if (total - beside).abs() < 1e-6 {
             // Nothing in the tree reaches this point: its share gives no sample.
-            assert!(sampler.select(&sampler.context(receiver), 0.9).is_none(), "{receiver:?}");
+            assert!(sampler.select(receiver, 0.9).is_none(), "{receiver:?}");
             continue;
         }
         assert!((total - 1.0).abs() < 1e-5, "{receiver:?}: probabilities sum to {total}");
@@ -79,15 +77,14 @@ fn sampled_emitters_follow_their_probabilities() {
     let sampler = LightSampler::new(&emitters, LightSelection::Bvh, SamplingMode::default());
     for case in 0..4 {
         let receiver = random_receiver(&mut rng, 5.0);
-        let expected: Vec<f64> = (0..emitters.len())
-            .map(|e| sampler.selection_probability(&sampler.context(receiver), e) as f64)
-            .collect();
+        let expected: Vec<f64> =
+            (0..emitters.len()).map(|e| sampler.selection_probability(receiver, e) as f64).collect();
         let n = 400_000;
         let mut observed = vec![0.0; emitters.len()];
         // Where u fell within the chosen share: uniform, as the point on the light takes it.
         let mut remapped = vec![0.0; 16];
         for _ in 0..n {
-            let Some(choice) = sampler.select(&sampler.context(receiver), rng.next_f32()) else { continue };
+            let Some(choice) = sampler.select(receiver, rng.next_f32()) else { continue };
             let (emitter, probability) = (choice.emitter, choice.probability);
             assert!((0.0..1.0).contains(&choice.remapped), "remapped to {}", choice.remapped);
             remapped[(choice.remapped * 16.0) as usize] += 1.0;
@@ -114,19 +111,18 @@ fn one_light_is_chosen_without_importance_and_only_points_still_sample() {
     let above = Receiver { point: Vec3::new(0.2, 1.0, 0.2), normal: Vec3::NEG_Y };
     for receiver in [above, below] {
         assert_eq!(
-            sampler.select(&sampler.context(receiver), 0.5),
+            sampler.select(receiver, 0.5),
             Some(EmitterChoice { emitter: 0, probability: 1.0, remapped: 0.5 })
         );
-        assert_eq!(sampler.selection_probability(&sampler.context(receiver), 0), 1.0);
+        assert_eq!(sampler.selection_probability(receiver, 0), 1.0);
     }
     // The one-sided triangle itself refuses the side it does not light.
     let values = LightValues { select: 0.5, point: PointValues::Drawn(Vec2::splat(0.3)) };
-    let lit: Vec<bool> =
-        [above, below].iter().map(|&r| sampler.sample(&one, &sampler.context(r), values).is_some()).collect();
+    let lit: Vec<bool> = [above, below].iter().map(|&r| sampler.sample(&one, r, values).is_some()).collect();
     assert_eq!(lit.iter().filter(|&&lit| lit).count(), 1, "lit from one side only: {lit:?}");
     let points = vec![Emitter::Point(PointLight { position: Vec3::Y, intensity: Vec3::ONE }); 3];
     let sampler = LightSampler::new(&points, LightSelection::Bvh, SamplingMode::default());
-    let choice = sampler.select(&sampler.context(below), 0.7).unwrap();
+    let choice = sampler.select(below, 0.7).unwrap();
     assert_eq!((choice.emitter, choice.probability), (2, 1.0 / 3.0));
     assert!((choice.remapped - 0.1).abs() < 1e-6, "0.7 is 0.1 into the third share: {}", choice.remapped);
 }
@@ -170,7 +166,7 @@ fn an_emitter_never_chosen_sends_no_light() {
             receiver.point = Vec3::new(rng.next_f32() * 3.5, rng.next_f32() * 5.0, offset);
         }
         for (emitter, light) in emitters.iter().enumerate() {
-            if sampler.selection_probability(&sampler.context(receiver), emitter) > 0.0 {
+            if sampler.selection_probability(receiver, emitter) > 0.0 {
                 continue;
             }
             culled += 1;
