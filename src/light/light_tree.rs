@@ -25,6 +25,10 @@ const EMPTY: u32 = u32::MAX;
 #[derive(Debug, Clone, Copy)]
 struct LightNode {
     children: ChildBounds,
+    /// The children's bounds differ in power alone (the two triangles of a quad light share a
+    /// box and a normal), so their importances stand in the ratios of their powers from any
+    /// receiver, and choosing by power spares their evaluation.
+    by_power: bool,
     /// Per lane: a node's index, an emitter's index with `LEAF` set, or `EMPTY`.
     links: [u32; WIDTH],
 }
@@ -116,14 +120,20 @@ impl LightTree {
 
     /// The probabilities of a node's children: by importance, or by power where none has any
     /// (the parent's bounds are looser than its children's), so that the probabilities of all
-    /// emitters sum to one. `None` at the root when no child has importance.
+    /// emitters sum to one. `None` at the root when no child has importance. Children that
+    /// differ in power alone are chosen by power from every receiver: where none of them has
+    /// importance, the light they send is zero and so is what their samples add.
     #[inline(always)]
     fn child_probabilities(&self, index: usize, receiver: Receiver) -> Option<[f32; WIDTH]> {
-        let children = &self.nodes[index].children;
+        let node = &self.nodes[index];
+        let children = &node.children;
         let normalized = |weights: Vec4| {
             let total = weights.element_sum();
             (total > 0.0 && total.is_finite()).then(|| (weights / total).to_array())
         };
+        if node.by_power {
+            return normalized(children.power);
+        }
         match normalized(children.importances(receiver)) {
             None if index == 0 => None,
             None => normalized(children.power),
@@ -195,7 +205,12 @@ fn node_over(groups: &[Group]) -> LightNode {
             *link = group.lights[0].emitter as u32 | LEAF;
         }
     }
-    LightNode { children: ChildBounds::new(&bounds), links }
+    LightNode { children: ChildBounds::new(&bounds), by_power: differ_in_power_alone(&bounds), links }
+}
+
+fn differ_in_power_alone(bounds: &[LightBounds]) -> bool {
+    let geometry = |b: &LightBounds| (b.min, b.max, b.axis, b.cos_theta_o, b.cos_theta_e);
+    bounds.windows(2).all(|pair| geometry(&pair[0]) == geometry(&pair[1]))
 }
 
 fn build_subtree(lights: &mut [BoundedLight], trail: Trail) -> Subtree {

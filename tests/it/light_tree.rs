@@ -127,6 +127,36 @@ fn one_light_is_chosen_without_importance_and_only_points_still_sample() {
     assert!((choice.remapped - 0.1).abs() < 1e-6, "0.7 is 0.1 into the third share: {}", choice.remapped);
 }
 
+#[test]
+fn the_two_triangles_of_a_quad_are_chosen_by_power_from_everywhere() {
+    // One box and one normal: importance cannot tell them apart, so no importance is evaluated.
+    let corners = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, 1.0), Vec3::Z];
+    let dim = TriangleLight::new([corners[0], corners[2], corners[1]], Vec3::ONE).unwrap();
+    let bright = TriangleLight::new([corners[0], corners[3], corners[2]], Vec3::splat(3.0)).unwrap();
+    let quad = vec![Emitter::Triangle(dim), Emitter::Triangle(bright)];
+    let [dim_axis, bright_axis] = [0, 1].map(|e| quad[e].light_bounds().unwrap().axis);
+    assert_eq!(dim_axis, bright_axis, "one normal");
+    let sampler = LightSampler::new(&quad, LightSelection::Bvh, SamplingMode::default());
+    // The side the quad lights.
+    let facing = dim_axis;
+    let receivers = [
+        Receiver { point: Vec3::new(0.9, 0.5, 0.1) * facing.y.signum(), normal: -facing },
+        Receiver { point: Vec3::new(0.1, 2.0 * facing.y, 0.9), normal: Vec3::ZERO },
+        // Behind the one-sided quad: no child has importance, yet the choice is still by power.
+        Receiver { point: Vec3::new(0.5, -facing.y, 0.5), normal: facing },
+    ];
+    for receiver in receivers {
+        let probabilities = [0, 1].map(|e| sampler.selection_probability(receiver, e));
+        assert_eq!(probabilities, [0.25, 0.75], "from {receiver:?}");
+        let choice = sampler.select(receiver, 0.5).expect("a choice from every receiver");
+        assert_eq!((choice.emitter, choice.probability), (1, 0.75), "from {receiver:?}");
+    }
+    // From behind, the triangle itself refuses: the choice costs a sample, never light.
+    let values = LightValues { select: 0.5, point: PointValues::Drawn(Vec2::splat(0.3)) };
+    assert!(sampler.sample(&quad, receivers[2], values).is_none());
+    assert!(sampler.sample(&quad, receivers[0], values).is_some());
+}
+
 /// Facades: rows of small one-sided quads in a plane, their normals tilted by up to 1e-4 rad.
 fn facades(rng: &mut Rng) -> Vec<Emitter> {
     let mut emitters = Vec::new();
