@@ -11,7 +11,7 @@ use super::accumulation::Accumulation;
 use super::film::{Film, PixelSums};
 use super::pilot::{run_pilot, PilotReport};
 use super::sample_plan::SamplePlan;
-use super::tiles::{render_tile, render_tile_packets, tiles};
+use super::tiles::{tiles, TileKernel};
 use crate::integrator::{Integrator, RayCounts, Wave};
 use crate::process::cancel::Cancel;
 use crate::scene::Scene;
@@ -113,10 +113,8 @@ pub fn render_plan<E: std::error::Error + Send + Sync + 'static>(
                 .par_iter()
                 .map_init(Wave::new, |wave, tile| {
                     let samples = samples.clone();
-                    let result = control.isa.run(|| match integrator.settings.packets {
-                        true => render_tile_packets(scene, integrator, weights, tile, samples, wave, cancel),
-                        false => render_tile(scene, integrator, weights, tile, samples, cancel),
-                    });
+                    let kernel = TileKernel { scene, integrator, weights, tile, samples, wave, cancel };
+                    let result = control.isa.run(kernel);
                     bar.inc(1);
                     result
                 })

@@ -63,6 +63,31 @@ pub fn render_tile(
     Some((sums, rays))
 }
 
+/// One tile of one pass, as `Isa::run` compiles it once per instruction-set level.
+pub struct TileKernel<'t, 'w, 'a> {
+    pub scene: &'a Scene,
+    pub integrator: &'a Integrator,
+    pub weights: Option<&'t WeightImage>,
+    pub tile: &'t Tile,
+    pub samples: Range<u32>,
+    pub wave: &'w mut Wave<'a>,
+    pub cancel: &'t Cancel,
+}
+
+impl pulp::WithSimd for TileKernel<'_, '_, '_> {
+    type Output = Option<(Vec<PixelSums>, RayCounts)>;
+
+    /// Inlined into each level's target-feature function, as is all it calls.
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _level: S) -> Self::Output {
+        let TileKernel { scene, integrator, weights, tile, samples, wave, cancel } = self;
+        match integrator.settings.packets {
+            true => render_tile_packets(scene, integrator, weights, tile, samples, wave, cancel),
+            false => render_tile(scene, integrator, weights, tile, samples, cancel),
+        }
+    }
+}
+
 /// Every ray one pass of the packet path traces, tile by tile in render order, on this thread.
 pub fn record_rays(scene: &Scene, integrator: &Integrator) -> RayMix {
     let mut wave = Wave::recording();

@@ -82,20 +82,22 @@ impl Isa {
         *SELECTED.get_or_init(|| Isa::from_environment().unwrap_or_else(|_| Isa::detected()))
     }
 
-    /// Runs `kernel` compiled for this level: what it inlines is built with the level's
-    /// instructions. A level the CPU lacks runs the baseline copy.
+    /// Runs `kernel` compiled for this level. Its `with_simd` is generic over the level and
+    /// `#[inline(always)]`, so each level's target-feature function gets its own copy of it
+    /// and of all it inlines (a closure would be one function, compiled once, for the
+    /// baseline). A level the CPU lacks runs the baseline copy.
     #[inline(always)]
-    pub fn run<R>(self, kernel: impl FnOnce() -> R) -> R {
+    pub fn run<K: pulp::WithSimd>(self, kernel: K) -> K::Output {
         match self {
             Isa::V4 => match pulp::x86::V4::try_new() {
-                Some(v4) => v4.vectorize(kernel),
-                None => kernel(),
+                Some(v4) => pulp::Simd::vectorize(v4, kernel),
+                None => kernel.with_simd(pulp::Scalar::new()),
             },
             Isa::V3 => match pulp::x86::V3::try_new() {
-                Some(v3) => v3.vectorize(kernel),
-                None => kernel(),
+                Some(v3) => pulp::Simd::vectorize(v3, kernel),
+                None => kernel.with_simd(pulp::Scalar::new()),
             },
-            Isa::Baseline => kernel(),
+            Isa::Baseline => kernel.with_simd(pulp::Scalar::new()),
         }
     }
 }
