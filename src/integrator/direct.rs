@@ -64,8 +64,9 @@ impl Estimator {
             }
         }
 
-        // 3. BSDF sampling.
-        for _ in 0..self.counts.bsdf {
+        // 3. BSDF sampling (the last draws of the pixel sample, so skipping them moves no other).
+        let bsdf_count = if shading.scene.directions_can_reach_emitters() { self.counts.bsdf } else { 0 };
+        for _ in 0..bsdf_count {
             if let Some(s) = shading.sample_bsdf(sampler, rays) {
                 total += self.weighted_bsdf(&s, pixel);
             }

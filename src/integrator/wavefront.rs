@@ -245,8 +245,10 @@ impl Integrator {
                         |value, pixel, s| *value += estimator.weighted_light(s, pixel),
                     );
                 }
-                // 3. BSDF sampling.
-                for _ in 0..estimator.counts.bsdf {
+                // 3. BSDF sampling (the last draws of each lane, so skipping them moves no other).
+                let bsdf_count =
+                    if scene.directions_can_reach_emitters() { estimator.counts.bsdf } else { 0 };
+                for _ in 0..bsdf_count {
                     wave.sample_stage(
                         scene,
                         rays,

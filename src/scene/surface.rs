@@ -86,6 +86,12 @@ impl Scene {
         Ray::segment(origin, direction, 0.0, distance - short_of_target)
     }
 
+    /// Whether a sampled direction can reach an emitter: a shape that emits, or the
+    /// environment. With point lights alone it cannot, and BSDF samples add nothing.
+    pub fn directions_can_reach_emitters(&self) -> bool {
+        self.tracer.has_emitters() || self.environment.is_some()
+    }
+
     /// Radiance from the environment seen along `direction` (zero without one).
     pub fn environment_radiance(&self, direction: Vec3) -> crate::math::color::Rgb {
         self.environment.map_or(crate::math::color::Rgb::ZERO, |env| {

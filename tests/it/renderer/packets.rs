@@ -111,3 +111,27 @@ radiance = [40.0, 30.0, 20.0]
     assert_eq!(bits(&packets), bits(&scalar));
     assert_eq!(packets.rays, scalar.rays);
 }
+
+#[test]
+fn bsdf_sampling_is_skipped_only_where_no_direction_reaches_an_emitter() {
+    let dir = scratch("reachable");
+    let reaches = |name: &str| {
+        let loaded = Scene::load(&bundled_scene(name, &dir, 8, 8)).unwrap();
+        loaded.scene.directions_can_reach_emitters()
+    };
+    // Point lights alone: no direction reaches one. Area lights, spheres, an environment: yes.
+    assert!(!reaches("point-light"));
+    for name in ["cornell-box", "tiny-light", "env-spheres", "veach-mis"] {
+        assert!(reaches(name), "{name}");
+    }
+    // Skipping changes nothing: MIS under point lights is light sampling, bit for bit.
+    let loaded = Scene::load(&bundled_scene("point-light", &dir, 24, 16)).unwrap();
+    let render = |method| {
+        let overrides =
+            RenderSection { method: Some(method), spp: Some(4), seed: Some(3), ..Default::default() };
+        render_loaded(&loaded, &overrides, 2)
+    };
+    let (mis, light) = (render(Method::Mis), render(Method::Light));
+    assert_lit(&mis, 25, "point-light, mis");
+    assert_eq!(bits(&mis), bits(&light));
+}
