@@ -64,9 +64,8 @@ impl Estimator {
             }
         }
 
-        // 3. BSDF sampling (the last draws of the pixel sample, so skipping them moves no other).
-        let bsdf_count = if shading.scene.directions_can_reach_emitters() { self.counts.bsdf } else { 0 };
-        for _ in 0..bsdf_count {
+        // 3. BSDF sampling.
+        for _ in 0..self.bsdf_draws(shading.scene) {
             if let Some(s) = shading.sample_bsdf(sampler, rays) {
                 total += self.weighted_bsdf(&s, pixel);
             }
@@ -123,6 +122,17 @@ impl Estimator {
         };
         let residual = s.integrand - pixel.alpha_light * s.pdf_light - pixel.alpha_bsdf * s.pdf_bsdf;
         alpha / count + residual * (scale / mixture)
+    }
+
+    /// The BSDF samples multi-sample MIS draws: n_b, or none where no direction reaches an
+    /// emitter (point lights alone). They are a pixel sample's last draws, so skipping them
+    /// moves no other, and n_b still weighs the light samples.
+    pub fn bsdf_draws(&self, scene: &Scene) -> u32 {
+        if scene.directions_can_reach_emitters() {
+            self.counts.bsdf
+        } else {
+            0
+        }
     }
 
     /// Samples one-sample MIS draws per pixel sample: n_l + n_b.

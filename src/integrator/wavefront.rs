@@ -110,8 +110,8 @@ impl<'a> Wave<'a> {
         let lanes = &mut self.lanes;
         self.hits.clear();
         self.hits.resize(lanes.len(), None);
-        // Embree's coherent traversal measured 3–5 % faster here, but it can resolve an
-        // edge hit differently from a single ray, and the scalar path would no longer match.
+        // Not Embree's coherent traversal: it breaks shared-edge ties by traversal order, and a
+        // wave's packets change with the pass's sample range, so passes would change the bits.
         scene.tracer.intersect_batch(&lanes.camera_rays, &mut self.hits);
         if let Some(mix) = &mut self.recorded {
             mix.camera.extend_from_slice(&lanes.camera_rays);
@@ -245,10 +245,8 @@ impl Integrator {
                         |value, pixel, s| *value += estimator.weighted_light(s, pixel),
                     );
                 }
-                // 3. BSDF sampling (the last draws of each lane, so skipping them moves no other).
-                let bsdf_count =
-                    if scene.directions_can_reach_emitters() { estimator.counts.bsdf } else { 0 };
-                for _ in 0..bsdf_count {
+                // 3. BSDF sampling.
+                for _ in 0..estimator.bsdf_draws(scene) {
                     wave.sample_stage(
                         scene,
                         rays,
