@@ -193,35 +193,42 @@ def main():
               f"{z:>9.1f}{100 * mean_difference:>10.2f}%  {agrees(z, mean_difference)}",
               flush=True)
     chart(results)
-    terrain = next((row for row in rows if row[0] == "terrain-1m"), None)
-    if terrain:
-        stats_path = os.path.join(OUT, "terrain-1m-veach-stats.json")
-        share = embree_bound_share(args.veach, terrain[1], stats_path, args.threads)
-        print(f"terrain-1m: the render traces {share['render_mrays']:.2f} M rays/s, "
-              f"{share['share']:.2f} of the bench-rays --scene bound of {share['bound_mrays']:.2f} "
-              f"(packets of 8, {args.threads} threads)", flush=True)
-        with open(os.path.join(OUT, "results.json"), "w") as f:
-            json.dump({"machine": described, "rows": results, "terrain_1m_embree_bound": share}, f)
+    floors = {}
+    for (name, scene, _), row in zip(rows, results):
+        floor = embree_floor(args.veach, scene, os.path.join(OUT, f"{name}-veach-stats.json"), args.threads)
+        floors[name] = floor
+        llvm_render = row[9]
+        print(f"{name}: the render traces {floor['render_mrays']:.2f} M rays/s, {floor['share']:.2f} of the "
+              f"bench-rays --scene bound of {floor['bound_mrays']:.2f} (packets of 8, {args.threads} threads); "
+              f"Embree alone needs {floor['packet8_seconds']:.2f} s for its rays in packets of 8, "
+              f"{floor['fastest_seconds']:.2f} s in each kind's fastest form, against Mitsuba's render "
+              f"{llvm_render:.2f} s", flush=True)
+    with open(os.path.join(OUT, "results.json"), "w") as f:
+        json.dump({"machine": described, "rows": results, "embree_floor": floors}, f)
 
 
-def embree_bound_share(veach, scene, stats_path, threads):
-    """The render's rays/s over the rate Embree alone reaches on the render's own rays, each
-    kind in packets of 8 (the forms the render traces), weighted by the render's ray counts."""
+def embree_floor(veach, scene, stats_path, threads):
+    """What Embree alone costs the render's own rays: the seconds for each kind's count at the
+    rate `bench-rays --scene` reaches in packets of 8 (the form the render traces) and in the
+    fastest form it measures for that kind, and the render's rays/s as a share of the first."""
     result = subprocess.run([veach, "bench-rays", scene, "--scene", "--threads", str(threads)],
                             capture_output=True, text=True, check=True)
     rates = {}
     for line in result.stdout.splitlines():
         words = line.split()
-        if len(words) >= 6 and words[1] == "packet8":
-            rates[words[0]] = float(words[-1])
+        if len(words) >= 6 and words[0] in ("primary", "shadow", "secondary") and words[-1] != "-":
+            rates.setdefault(words[0], {})[words[1]] = float(words[-1])
     with open(stats_path) as f:
         stats = json.load(f)
     counts = {"primary": stats["rays"]["camera"], "shadow": stats["rays"]["shadow"],
               "secondary": stats["rays"]["bsdf"]}
-    bound_seconds = sum(counts[kind] / (rates[kind] * 1e6) for kind in counts)
-    bound = sum(counts.values()) / bound_seconds / 1e6
+    traced = {kind: count for kind, count in counts.items() if count > 0}
+    packet8 = sum(count / (rates[kind]["packet8"] * 1e6) for kind, count in traced.items())
+    fastest = sum(count / (max(rates[kind].values()) * 1e6) for kind, count in traced.items())
+    bound = sum(traced.values()) / packet8 / 1e6
     render = stats["rays_per_second"] / 1e6
-    return {"render_mrays": render, "bound_mrays": bound, "share": render / bound, "packet8_mrays": rates}
+    return {"render_mrays": render, "bound_mrays": bound, "share": render / bound,
+            "packet8_seconds": packet8, "fastest_seconds": fastest, "mrays": rates}
 
 
 def chart(results, path=os.path.join(OUT, "speed-against-mitsuba.png")):
