@@ -6,6 +6,7 @@
 use std::fs::{File, OpenOptions};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::process::temporaries;
 
@@ -40,10 +41,9 @@ impl Outputs {
             write(&mut out)?;
             return out.into_inner().map_err(|e| e.into_error())?.sync_all().or_else(ignore_unsupported);
         }
-        let temporary = temporary_path(path);
-        temporaries::register(&temporary);
-        self.staged.push(Staged { temporary: temporary.clone(), target: path.to_path_buf() });
-        let mut out = BufWriter::new(File::create(&temporary)?);
+        let (temporary, file) = create_temporary(path)?;
+        self.staged.push(Staged { temporary, target: path.to_path_buf() });
+        let mut out = BufWriter::new(file);
         write(&mut out)?;
         out.into_inner().map_err(|e| e.into_error())?.sync_all()
     }
@@ -94,10 +94,37 @@ pub fn write_atomically(
     outputs.commit()
 }
 
-/// `dir/.name.tmp` beside `path`, on the same file system so that the rename is atomic.
-fn temporary_path(path: &Path) -> PathBuf {
+/// A new file `dir/.name.PID.N.tmp` beside `path` (same file system, so the rename is
+/// atomic), created exclusively: processes sharing a folder never share a temporary.
+fn create_temporary(path: &Path) -> io::Result<(PathBuf, File)> {
+    static CREATED: AtomicU64 = AtomicU64::new(0);
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp"))
+    loop {
+        let number = CREATED.fetch_add(1, Ordering::Relaxed);
+        let temporary = path.with_file_name(format!(".{name}.{}.{number}.tmp", std::process::id()));
+        // Registered first: a signal between the creation and the registration leaves nothing.
+        temporaries::register(&temporary);
+        match OpenOptions::new().write(true).create_new(true).open(&temporary) {
+            Ok(file) => return Ok((temporary, file)),
+            Err(error) => {
+                temporaries::unregister(&temporary);
+                if error.kind() != io::ErrorKind::AlreadyExists {
+                    return Err(error);
+                }
+            }
+        }
+    }
+}
+
+/// Removes `path` if it is a regular file: a device, FIFO or folder named as an output is
+/// never unlinked, whoever runs veach.
+pub fn remove_regular_file(path: &Path) -> io::Result<()> {
+    match std::fs::metadata(path) {
+        Ok(metadata) if metadata.is_file() => std::fs::remove_file(path),
+        Ok(_) => Ok(()),
+        Err(error) if error.kind() == io::ErrorKind::NotFound => Ok(()),
+        Err(error) => Err(error),
+    }
 }
 
 /// Why an output cannot be written; callers name the file.

@@ -67,12 +67,8 @@ impl CheckpointWriter {
 
     /// Removes the checkpoint once the render's outputs are written.
     pub fn remove(&self) -> Result<(), CheckpointError> {
-        match std::fs::remove_file(&self.path) {
-            Err(cause) if cause.kind() != std::io::ErrorKind::NotFound => {
-                Err(CheckpointError::Remove { path: self.path.clone(), cause })
-            }
-            _ => Ok(()),
-        }
+        crate::files::outputs::remove_regular_file(&self.path)
+            .map_err(|cause| CheckpointError::Remove { path: self.path.clone(), cause })
     }
 }
 

@@ -202,8 +202,13 @@ fn ctrl_c_during_gen_mesh_removes_the_temporary_file() {
     let dir = scratch("ctrl-c-mesh");
     let out = dir.join("m.obj");
     let child = spawn_veach(&["gen-mesh", "terrain", "--triangles", "20000000", "-o", out.to_str().unwrap()]);
-    let temporary = dir.join(".m.obj.tmp");
-    let (output, _) = interrupt_when(child, || temporary.metadata().is_ok_and(|m| m.len() > 1 << 20));
+    let temporary_grew = || {
+        std::fs::read_dir(&dir).unwrap().flatten().any(|entry| {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            name.starts_with(".m.obj.") && entry.metadata().is_ok_and(|m| m.len() > 1 << 20)
+        })
+    };
+    let (output, _) = interrupt_when(child, temporary_grew);
     assert_eq!(output.status.code(), Some(130), "{}", stderr(&output));
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "no mesh, no temporary");
 }
@@ -323,4 +328,26 @@ fn checkpoints_and_parts_on_special_files() {
     let merge = veach(&["merge", fifo.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert!(stderr(&merge).ends_with("fifo: is not a regular file"), "{}", stderr(&merge));
     assert!(!out.exists());
+}
+
+#[test]
+fn a_device_named_as_the_checkpoint_is_written_and_never_removed() {
+    let dir = scratch("checkpoint-device");
+    let scene = lit_quad(&dir);
+    // A device of our own (the null device's numbers), so that a failure cannot touch /dev/null.
+    let device = dir.join("null");
+    let made = Command::new("mknod").arg(&device).args(["c", "1", "3"]).status().unwrap();
+    assert!(made.success(), "mknod needs root, as the test machines run");
+    let out = dir.join("out.exr");
+    let run = veach(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--checkpoint",
+        device.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(out.exists());
+    assert!(is_char_device(device.to_str().unwrap()), "the device is still there");
 }
