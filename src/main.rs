@@ -60,7 +60,8 @@ fn main() {
         Command::GenSky(args) => generate::gen_sky(args),
     };
     if let Err(error) = result {
-        eprintln!("veach: {error:#}");
+        // One line whatever the message quotes: a newline in a file name is shown as \n.
+        eprintln!("veach: {}", veach::files::input::one_line(&format!("{error:#}")));
         let interrupted = commands::interrupt::requested();
         std::process::exit(if interrupted { commands::interrupt::EXIT_CODE } else { 1 });
     }

@@ -30,6 +30,8 @@ pub enum JobError {
     Write { path: PathBuf, cause: std::io::Error },
     #[error(transparent)]
     Log(#[from] LogError),
+    #[error(transparent)]
+    OutputIsInput(#[from] crate::files::outputs::OutputIsInput),
     /// Stopped, and its checkpoint could not be saved.
     #[error("{0}")]
     Stopped(String),

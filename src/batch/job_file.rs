@@ -38,6 +38,12 @@ pub enum JobKind {
 /// Most parts a frame can be split into; more would be parts of a few samples each.
 pub const MAX_PARTS: u32 = 4096;
 
+/// Most jobs (frames, parts and merges) a job file may list, checked before a grid is expanded.
+pub const MAX_JOBS: usize = 100_000;
+
+/// Files of the output folder itself, which no job's folder may be named as.
+const RESERVED_NAMES: [&str; 1] = [super::results_log::RESULTS_FILE];
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct JobFileText {
@@ -101,9 +107,23 @@ pub fn read_job_file(path: &Path) -> Result<Vec<Job>, JobFileError> {
             line,
         };
         jobs.extend(split(frame, job.parts).map_err(|m| error(Some(line), m))?);
+        if jobs.len() > MAX_JOBS {
+            return Err(error(
+                Some(line),
+                format!("the file lists more than {MAX_JOBS} jobs (parts and merges included)"),
+            ));
+        }
     }
     for section in &file.grid {
         let line = line_of(&text, section.span().start);
+        let expands_to = grid_jobs(section.get_ref())
+            .filter(|count| jobs.len().checked_add(*count).is_some_and(|total| total <= MAX_JOBS));
+        if expands_to.is_none() {
+            return Err(error(
+                Some(line),
+                format!("the grid expands beyond {MAX_JOBS} jobs (parts and merges included)"),
+            ));
+        }
         for frame in
             expand_grid(section.get_ref(), &file.defaults, folder, line).map_err(|m| error(Some(line), m))?
         {
@@ -115,6 +135,19 @@ pub fn read_job_file(path: &Path) -> Result<Vec<Job>, JobFileError> {
         return Err(error(None, "lists no jobs: add [[job]] or [[grid]] tables".into()));
     }
     Ok(jobs)
+}
+
+/// How many jobs a grid expands to, counted without expanding it; `None` beyond `usize`.
+fn grid_jobs(grid: &GridSection) -> Option<usize> {
+    let per_frame = match grid.parts {
+        Some(of) if of > 1 => of as usize + 1,
+        _ => 1,
+    };
+    let values = |value: &toml::Value| match value {
+        toml::Value::Array(values) => values.len().max(1),
+        _ => 1,
+    };
+    grid.render.values().map(values).try_fold(grid.scenes.len().checked_mul(per_frame)?, usize::checked_mul)
 }
 
 /// A frame as it is, or as its parts and the merge that joins them.
@@ -202,6 +235,12 @@ fn check_names(jobs: &[Job]) -> Result<(), (usize, String)> {
         if job.name.is_empty() || job.name.starts_with('.') || !valid {
             let why = "a job name is a folder name: letters, digits, '.', '_' and '-', not starting with '.'";
             return Err((job.line, format!("job {:?}: {why}", job.name)));
+        }
+        if RESERVED_NAMES.contains(&job.name.as_str()) {
+            return Err((
+                job.line,
+                format!("job {:?}: the output folder's own file has this name", job.name),
+            ));
         }
         if let Some(first) = seen.insert(job.name.as_str(), job.line) {
             return Err((job.line, format!("job {:?}: named twice (first at line {first})", job.name)));

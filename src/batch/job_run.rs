@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::job_error::JobError;
-use super::record::{self, FileHashes};
+use super::record::{self, FileHashes, JobRecord};
 use super::results_log::{self, ResultLine, Status};
 use super::{folder, BatchOptions, Job, JobKind, Outcome};
 use crate::render::{RenderControl, SamplePlan};
@@ -51,6 +51,13 @@ pub fn render_job(
 ) -> Result<Outcome, JobError> {
     let dir = folder(options, job);
     std::fs::create_dir_all(&dir).map_err(|cause| JobError::CreateDir { path: dir.clone(), cause })?;
+    let read: Vec<PathBuf> = loaded.scene.inputs.iter().cloned().chain([job_file.to_path_buf()]).collect();
+    let outputs = [CHECKPOINT_FILE, PART_FILE, IMAGE_FILE, PREVIEW_FILE, STATS_FILE, record::RECORD_FILE];
+    crate::files::outputs::check_not_inputs(
+        outputs.map(|file| dir.join(file)).iter().map(PathBuf::as_path),
+        &read,
+        "the job",
+    )?;
     let origin = Origin::Job { file: job_file.to_path_buf(), line: job.line, name: job.name.clone() };
     let settings = loaded.settings.resolve(&job.overrides, &origin)?;
     let plan = match job.kind {
@@ -85,21 +92,29 @@ pub fn render_job(
     };
     rendered.write(&OutputFiles { stats: Some(dir.join(STATS_FILE)), ..files })?;
     hashes.forget(&dir.join(PART_FILE));
-    let record = record::record(job, &loaded.scene.inputs, hashes)?;
-    record::write(&record, &dir)
-        .map_err(|cause| JobError::Write { path: dir.join(record::RECORD_FILE), cause })?;
+    let written: &[&str] = match job.kind {
+        JobKind::Part { .. } => &[PART_FILE, STATS_FILE],
+        _ => &[IMAGE_FILE, PREVIEW_FILE, STATS_FILE],
+    };
+    let record = record::record(job, &loaded.scene.inputs, &dir, written, hashes)?;
     let stats = &rendered.stats;
     let line = ResultLine {
         name: job.name.clone(),
-        hash: record.hash,
+        hash: record.hash.clone(),
         status: Status::Rendered,
         settings: serde_json::to_value(settings).unwrap_or_default(),
         seconds: stats.seconds,
         samples_per_second: stats.samples_per_second,
         error: None,
     };
-    results_log::append(&options.out_dir, &line)?;
+    finish(&record, &dir, &line, options)?;
     Ok(Outcome::Done(Status::Rendered, stats.seconds))
+}
+
+/// Logs a finished job, then writes its record: a job the log cannot tell of is not done.
+fn finish(record: &JobRecord, dir: &Path, line: &ResultLine, options: &BatchOptions) -> Result<(), JobError> {
+    results_log::append(&options.out_dir, line)?;
+    record::write(record, dir).map_err(|cause| JobError::Write { path: dir.join(record::RECORD_FILE), cause })
 }
 
 /// A stop request during a job: its checkpoint was saved, and the batch ends.
@@ -167,19 +182,17 @@ fn merge_files(
         part: None,
     };
     merged.write(&outputs, Some(&stats))?;
-    let record = record::record(job, files, hashes)?;
-    record::write(&record, &dir)
-        .map_err(|cause| JobError::Write { path: dir.join(record::RECORD_FILE), cause })?;
+    let record = record::record(job, files, &dir, &[IMAGE_FILE, PREVIEW_FILE, STATS_FILE], hashes)?;
     let seconds = started.elapsed().as_secs_f64();
     let line = ResultLine {
         name: job.name.clone(),
-        hash: record.hash,
+        hash: record.hash.clone(),
         status: Status::Merged,
         settings: serde_json::Value::Object(merged.identity.settings),
         seconds,
         samples_per_second: 0.0,
         error: None,
     };
-    results_log::append(&options.out_dir, &line)?;
+    finish(&record, &dir, &line, options)?;
     Ok(Outcome::Done(Status::Merged, seconds))
 }

@@ -4,6 +4,7 @@
 
 mod job_error;
 mod job_file;
+mod job_lock;
 mod job_run;
 mod record;
 mod results_log;
@@ -64,6 +65,8 @@ pub enum Outcome {
     Waiting,
     Failed(String),
     Interrupted,
+    /// Being rendered by another process sharing the folder at the same time.
+    Busy,
 }
 
 /// What a batch did: each job's outcome, and how many scene files it loaded (each scene is
@@ -97,10 +100,9 @@ pub fn run(
         }
     }
     for job in merges.iter().take_while(|_| !options.cancel.is_cancelled()) {
-        let status = match record::done(job, &folder(options, job), &mut hashes) {
-            Some(_) => Outcome::Skipped,
-            None => job_run::merge_job(job, jobs, options, &mut hashes),
-        };
+        // A merge waits for another process merging the same frame, then finds it done.
+        let status =
+            locked(job, options, &mut hashes, true, |hashes| job_run::merge_job(job, jobs, options, hashes));
         progress.finish(job, status);
     }
     progress.finished()
@@ -147,11 +149,13 @@ fn render_group(
         if options.cancel.is_cancelled() {
             return false;
         }
-        let rendered = match &prepared {
-            Ok((loaded, hash)) => job_run::render_job(job, loaded, *hash, job_file, options, hashes),
-            Err(message) => Err(JobError::SceneUnavailable(message.clone())),
-        };
-        let status = rendered.unwrap_or_else(|error| job_run::failed(job, error, options));
+        let status = locked(job, options, hashes, false, |hashes| {
+            let rendered = match &prepared {
+                Ok((loaded, hash)) => job_run::render_job(job, loaded, *hash, job_file, options, hashes),
+                Err(message) => Err(JobError::SceneUnavailable(message.clone())),
+            };
+            rendered.unwrap_or_else(|error| job_run::failed(job, error, options))
+        });
         let stopped = status == Outcome::Interrupted;
         progress.finish(job, status);
         if stopped {
@@ -159,6 +163,28 @@ fn render_group(
         }
     }
     true
+}
+
+/// Does `job` holding its folder's lock, unless it is done by then; if another process holds
+/// the lock, waits for it or (`wait` false) leaves the job to that process.
+fn locked(
+    job: &Job,
+    options: &BatchOptions,
+    hashes: &mut FileHashes,
+    wait: bool,
+    work: impl FnOnce(&mut FileHashes) -> Outcome,
+) -> Outcome {
+    let dir = folder(options, job);
+    let lock = match wait {
+        true => job_lock::JobLock::acquire(&dir).map(Some),
+        false => job_lock::JobLock::try_acquire(&dir),
+    };
+    match lock {
+        Err(cause) => job_run::failed(job, JobError::CreateDir { path: dir, cause }, options),
+        Ok(None) => Outcome::Busy,
+        Ok(Some(_held)) if record::done(job, &dir, hashes).is_some() => Outcome::Skipped,
+        Ok(Some(_held)) => work(hashes),
+    }
 }
 
 /// `OUT_DIR/NAME`.

@@ -43,8 +43,25 @@ pub fn append(out_dir: &Path, line: &ResultLine) -> Result<(), LogError> {
     let cannot = |cause: std::io::Error| LogError { path: path.clone(), cause };
     let mut text = serde_json::to_string(line).map_err(|e| cannot(e.into()))?;
     text.push('\n');
-    let mut file = std::fs::OpenOptions::new().create(true).append(true).open(&path).map_err(cannot)?;
+    let mut file =
+        std::fs::OpenOptions::new().read(true).create(true).append(true).open(&path).map_err(cannot)?;
     file.lock().map_err(cannot)?;
+    if !ends_a_line(&mut file).map_err(cannot)? {
+        // A writer killed mid-line left a fragment: it ends there, and this record is whole.
+        text.insert(0, '\n');
+    }
     file.write_all(text.as_bytes()).map_err(cannot)?;
     file.sync_data().map_err(cannot)
+}
+
+/// Whether the file is empty or its last byte ends a line.
+fn ends_a_line(file: &mut std::fs::File) -> std::io::Result<bool> {
+    use std::io::{Read, Seek, SeekFrom};
+    if file.metadata()?.len() == 0 {
+        return Ok(true);
+    }
+    file.seek(SeekFrom::End(-1))?;
+    let mut last = [0u8];
+    file.read_exact(&mut last)?;
+    Ok(last[0] == b'\n')
 }

@@ -60,6 +60,9 @@ pub fn batch(args: BatchArgs) -> anyhow::Result<()> {
     if args.output.exists() && !args.output.is_dir() {
         bail!("{}: is not a folder", args.output.display());
     }
+    if args.slurm_script {
+        refuse_white_space(&std::path::absolute(&args.output).unwrap_or_else(|_| args.output.clone()))?;
+    }
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("{}: cannot create the folder", args.output.display()))?;
     if args.slurm_script {
@@ -93,12 +96,13 @@ pub fn batch(args: BatchArgs) -> anyhow::Result<()> {
     let count = |wanted: fn(&Outcome) -> bool| outcomes.iter().filter(|o| wanted(&o.status)).count();
     let failed = count(|s| matches!(s, Outcome::Failed(_)));
     println!(
-        "batch: {} jobs: {} rendered, {} merged, {} skipped (done), {} waiting for parts, {failed} failed; {} scene loads -> {}",
+        "batch: {} jobs: {} rendered, {} merged, {} skipped (done), {} waiting for parts, {} left to another process, {failed} failed; {} scene loads -> {}",
         outcomes.len(),
         count(|s| matches!(s, Outcome::Done(Status::Rendered, _))),
         count(|s| matches!(s, Outcome::Done(Status::Merged, _))),
         count(|s| *s == Outcome::Skipped),
         count(|s| *s == Outcome::Waiting),
+        count(|s| *s == Outcome::Busy),
         report.scene_loads,
         args.output.display()
     );
@@ -123,6 +127,7 @@ fn describe(outcome: &Outcome) -> String {
         Outcome::Waiting => "waits for parts that other shards render".into(),
         Outcome::Failed(message) => format!("failed: {message}"),
         Outcome::Interrupted => "stopped; checkpoint saved".into(),
+        Outcome::Busy => "another process is rendering it".into(),
     }
 }
 
@@ -152,9 +157,7 @@ fn print_slurm_script(args: &BatchArgs, jobs: usize) -> anyhow::Result<()> {
         std::fs::canonicalize(path).with_context(|| format!("{}: cannot resolve", path.display()))
     };
     let out_dir = absolute(&args.output)?;
-    if out_dir.to_string_lossy().chars().any(char::is_whitespace) {
-        bail!("{}: sbatch cannot take an output folder with white space in its path", out_dir.display());
-    }
+    refuse_white_space(&out_dir)?;
     let veach = std::env::current_exe().context("cannot find this veach's own path")?;
     let options = SlurmOptions {
         tasks,
@@ -163,5 +166,13 @@ fn print_slurm_script(args: &BatchArgs, jobs: usize) -> anyhow::Result<()> {
         signal_seconds: args.signal_seconds,
     };
     print!("{}", slurm_script(&veach, &absolute(&args.jobs)?, &out_dir, &options));
+    Ok(())
+}
+
+/// Checked before the folder is made too, so that a refused folder is not left behind.
+fn refuse_white_space(out_dir: &std::path::Path) -> anyhow::Result<()> {
+    if out_dir.to_string_lossy().chars().any(char::is_whitespace) {
+        bail!("{}: sbatch cannot take an output folder with white space in its path", out_dir.display());
+    }
     Ok(())
 }

@@ -79,6 +79,9 @@ fn run(
 ) -> anyhow::Result<()> {
     use veach::compare::{self, Configuration};
     let loaded = veach::scene::Scene::load(scene)?;
+    veach::files::outputs::check_folder_holds_no_inputs(output, &loaded.scene.inputs, "the scene").map_err(
+        |error| anyhow::anyhow!("{error}: the report folder {} is written over", output.display()),
+    )?;
     let comparison = compare::compare(&loaded, options, output)?;
     let slugs: Vec<String> = options.configurations.iter().map(Configuration::slug).collect();
     compare::report::write_report(&comparison, output, &slugs)?;

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
+use veach::files::outputs::check_not_inputs;
 use veach::mesh::ply_write::PlyFormat;
 use veach::mesh::{load_mesh_file, save_mesh, MeshFormat, TriangleMesh};
 
@@ -24,10 +25,10 @@ pub fn convert(args: ConvertArgs) -> anyhow::Result<()> {
     let format = MeshFormat::for_path(&output, ply_format);
     veach::files::outputs::check_writable(&output)
         .map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
-    if same_file(&mesh, &output) {
-        anyhow::bail!("{}: is the input too; write the converted mesh elsewhere", output.display());
-    }
+    let of = "the conversion";
+    check_not_inputs([output.as_path()], std::slice::from_ref(&mesh), of)?;
     let file = load_mesh_file(&mesh)?;
+    check_not_inputs([output.as_path()], &file.libraries, of)?;
     let objects = file.models.len();
     let merged = TriangleMesh::merged(file.models.iter().map(|m| &m.mesh));
     save_mesh(&merged, &output, format, &super::interrupt::token())
@@ -45,8 +46,4 @@ pub fn convert(args: ConvertArgs) -> anyhow::Result<()> {
         if merged.normals.is_some() { ", with normals" } else { "" }
     );
     Ok(())
-}
-
-fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
-    matches!((a.canonicalize(), b.canonicalize()), (Ok(a), Ok(b)) if a == b)
 }

@@ -19,7 +19,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let (exr, png) = super::render::image_paths(args.output.clone())?;
     let files = OutputFiles { exr, png, ..Default::default() };
     super::render::check_outputs(&files.all().collect::<Vec<_>>())?;
-    super::render::check_against_inputs(files.all(), &args.parts)?;
+    veach::files::outputs::check_not_inputs(files.all(), &args.parts, "the merge")?;
     let parts = read_parts(&args.parts)?;
     let count = parts.len();
     let merged = merge_parts(parts)?;

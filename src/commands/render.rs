@@ -7,7 +7,7 @@ use veach::simd::Isa;
 
 use anyhow::bail;
 
-use veach::files::outputs::is_special_file;
+use veach::files::outputs::{check_not_inputs, is_special_file};
 use veach::render::{RenderControl, SamplePlan};
 use veach::scene::{Origin, Scene};
 use veach::session::checkpoint::read_checkpoint;
@@ -120,23 +120,10 @@ pub fn check_outputs(all: &[&Path]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Outputs must not overwrite what the scene was made from.
-pub fn check_against_inputs<'a>(
-    outputs: impl Iterator<Item = &'a Path>,
-    inputs: &[PathBuf],
-) -> anyhow::Result<()> {
-    for output in outputs.filter(|o| !is_special_file(o)) {
-        if let Some(input) = inputs.iter().find(|input| veach::files::outputs::same_file(output, input)) {
-            bail!("{}: is an input of the scene, not an output", input.display());
-        }
-    }
-    Ok(())
-}
-
 pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     use std::io::IsTerminal;
     let paths = OutputPaths::new(&args)?;
-    check_against_inputs(paths.all(), std::slice::from_ref(&args.scene))?;
+    check_not_inputs(paths.all(), std::slice::from_ref(&args.scene), "the scene")?;
     let budget = time_budget(&args)?;
     let checkpoint_every = seconds_flag("--checkpoint-every", args.resumable.checkpoint_every)?;
     let threads = super::thread_count(args.threads)?;
@@ -144,7 +131,7 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let resumed = args.resumable.resume.as_deref().map(read_checkpoint).transpose()?;
     let loaded = Scene::load_with_bvh(&args.scene, args.settings.bvh)?;
     let scene = &loaded.scene;
-    check_against_inputs(paths.all(), &scene.inputs)?;
+    check_not_inputs(paths.all(), &scene.inputs, "the scene")?;
     let settings = loaded.settings.resolve(&args.settings, &Origin::CommandLine)?;
     let plan = match args.resumable.samples.clone() {
         Some(range) => SamplePlan::samples(&settings, range)?,

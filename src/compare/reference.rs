@@ -47,6 +47,9 @@ fn scene_hash(inputs: &[PathBuf]) -> Result<String, CompareError> {
     Ok(hex(crate::session::identity::scene_hash(inputs)?))
 }
 
+/// The rendered reference, cached in the report folder.
+const RENDERED_FILE: &str = "reference.exr";
+
 pub fn obtain(
     loaded: &LoadedScene,
     source: &ReferenceSource,
@@ -71,9 +74,13 @@ pub fn obtain(
     };
     if let Some(index) = reference.pixels.iter().position(|p| !p.is_finite()) {
         let width = reference.info.width.max(1) as usize;
+        let file = match source {
+            ReferenceSource::Given(path) => path.clone(),
+            ReferenceSource::Render { .. } => report_dir.join(RENDERED_FILE),
+        };
         return Err(CompareError::Message(format!(
             "{}: reference pixel ({}, {}) is {}, not a finite radiance",
-            reference.info.source,
+            file.display(),
             index % width,
             index / width,
             reference.pixels[index]
@@ -88,7 +95,7 @@ fn render_cached(
     report_dir: &Path,
     control: RenderControl,
 ) -> Result<Reference, CompareError> {
-    let (image_path, info_path) = (report_dir.join("reference.exr"), report_dir.join("reference.json"));
+    let (image_path, info_path) = (report_dir.join(RENDERED_FILE), report_dir.join("reference.json"));
     let configuration =
         Configuration::parse(REFERENCE_CONFIGURATION).map_err(|e| CompareError::Message(e.0))?;
     let mut overrides = configuration.overrides(REFERENCE_SEED);
@@ -107,8 +114,11 @@ fn render_cached(
     let cached: Option<ReferenceInfo> =
         std::fs::read_to_string(&info_path).ok().and_then(|text| serde_json::from_str(&text).ok());
     if cached.as_ref() == Some(&info) {
-        if let Ok((_, _, pixels)) = read_exr(&image_path) {
-            return Ok(Reference { info, pixels });
+        // A cached image of another size (replaced by hand) is stale: the render replaces it.
+        if let Ok((width, height, pixels)) = read_exr(&image_path) {
+            if (width, height) == (info.width, info.height) {
+                return Ok(Reference { info, pixels });
+            }
         }
     }
     let result = super::render(scene, settings, control)?;

@@ -161,3 +161,43 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
     };
     resolved(a).is_some() && resolved(a) == resolved(b)
 }
+
+/// An output named as one of the files a command reads.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{}: is an input of {of}, not an output", input.display())]
+pub struct OutputIsInput {
+    pub input: PathBuf,
+    /// What reads it: "the scene", "the merge", "the conversion".
+    pub of: &'static str,
+}
+
+/// Every output is a file other than each input (devices and FIFOs excepted: they are written
+/// in place and read by nobody). Shared by every command that writes files.
+pub fn check_not_inputs<'a>(
+    outputs: impl IntoIterator<Item = &'a Path>,
+    inputs: &[PathBuf],
+    of: &'static str,
+) -> Result<(), OutputIsInput> {
+    for output in outputs.into_iter().filter(|o| !is_special_file(o)) {
+        if let Some(input) = inputs.iter().find(|input| same_file(output, input)) {
+            return Err(OutputIsInput { input: input.clone(), of });
+        }
+    }
+    Ok(())
+}
+
+/// A folder that a command fills with files of its own must hold none of its inputs.
+pub fn check_folder_holds_no_inputs(
+    folder: &Path,
+    inputs: &[PathBuf],
+    of: &'static str,
+) -> Result<(), OutputIsInput> {
+    let holds = |input: &&PathBuf| {
+        let parent = input.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        same_file(parent, folder)
+    };
+    match inputs.iter().find(holds) {
+        Some(input) => Err(OutputIsInput { input: input.clone(), of }),
+        None => Ok(()),
+    }
+}

@@ -25,4 +25,6 @@ pub struct MeshObject {
 pub struct MeshFile {
     pub models: Vec<MeshObject>,
     pub materials: Vec<tobj::Material>,
+    /// The MTL files it read: inputs of whatever the mesh is loaded for.
+    pub libraries: Vec<PathBuf>,
 }

@@ -166,6 +166,7 @@ struct ObjectRange {
 fn split_objects(path: &Path, joined: JoinedFile) -> Result<MeshFile, MeshError> {
     let folder = path.parent().unwrap_or(Path::new("."));
     let mut materials = Vec::new();
+    let mut libraries = Vec::new();
     let mut material_names = HashMap::new();
     let mut ranges = Vec::new();
     let mut current = ObjectRange { name: "unnamed_object".into(), material: None, triangles: 0..0 };
@@ -192,16 +193,18 @@ fn split_objects(path: &Path, joined: JoinedFile) -> Result<MeshFile, MeshError>
                 current.material = material;
             }
             StatementKind::Library(name) => {
-                for material in load_mtl_file(&folder.join(name))? {
+                let library = folder.join(name);
+                for material in load_mtl_file(&library)? {
                     material_names.insert(material.name.clone(), materials.len());
                     materials.push(material);
                 }
+                libraries.push(library);
             }
         }
     }
     close(&mut current, joined.triangles.len());
     let models = build_models(joined, ranges);
-    Ok(MeshFile { models, materials })
+    Ok(MeshFile { models, materials, libraries })
 }
 
 /// One mesh per object; a file that is one object using every vertex keeps its arrays.

@@ -24,7 +24,11 @@ pub fn read_ply(path: &Path) -> Result<MeshFile, MeshError> {
     let mesh = parse_ply(&bytes).map_err(|(line, message)| error(line, message))?;
     progress.parsed(bytes.len());
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    Ok(MeshFile { models: vec![MeshObject { name, mesh, material: None }], materials: Vec::new() })
+    Ok(MeshFile {
+        models: vec![MeshObject { name, mesh, material: None }],
+        materials: Vec::new(),
+        libraries: Vec::new(),
+    })
 }
 
 /// The mesh a PLY file's bytes hold; an error gives the line of an ASCII body.

@@ -210,6 +210,7 @@ impl Loader<'_> {
         let obj_path = self.relative(mesh.file.get_ref());
         self.inputs.push(obj_path.clone());
         let obj = load_mesh_file(&obj_path)?;
+        self.inputs.extend(obj.libraries.iter().cloned());
         let mtl_base = self.materials.len();
         let mtl_materials: Vec<Material> = obj.materials.iter().map(material_from_mtl).collect();
         self.materials.extend(mtl_materials);

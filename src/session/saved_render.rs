@@ -19,8 +19,6 @@ use crate::session::identity::RenderIdentity;
 const MAGIC: &[u8; 8] = b"VEACHFLM";
 const VERSION: u32 = 1;
 const PIXEL_BYTES: usize = 6 * 8;
-/// Far more than any header needs; a larger length is damage, not a header.
-const MAX_HEADER_BYTES: usize = 1 << 20;
 
 /// A checkpoint or part that cannot be read: the file, and what is wrong with it.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -95,11 +93,13 @@ impl SavedRender {
             layer_samples: a.layers.iter().map(|l| l.samples).collect(),
         };
         let json = serde_json::to_vec(&header)?;
+        let header_length = u32::try_from(json.len())
+            .map_err(|_| std::io::Error::other("the header is longer than the format's 4 GiB"))?;
         let pixels = self.identity.width as usize * self.identity.height as usize;
         let mut bytes = Vec::with_capacity(16 + json.len() + a.layers.len() * pixels * PIXEL_BYTES + 8);
         bytes.extend_from_slice(MAGIC);
         bytes.extend_from_slice(&VERSION.to_le_bytes());
-        bytes.extend_from_slice(&(json.len() as u32).to_le_bytes());
+        bytes.extend_from_slice(&header_length.to_le_bytes());
         bytes.extend_from_slice(&json);
         for pixel in a.layers.iter().flat_map(|layer| layer.pixel_sums()) {
             for value in pixel.sum.to_array().into_iter().chain(pixel.sum_squares.to_array()) {
@@ -134,9 +134,8 @@ impl SavedRender {
             return Err("is damaged or cut short (its content hash does not match)".into());
         }
         let header_length = u32::from_le_bytes(bytes[12..16].try_into().expect("4 bytes")) as usize;
-        let header_end = 16usize
-            .checked_add(header_length)
-            .filter(|&end| end <= body_end && header_length <= MAX_HEADER_BYTES);
+        // As long as the file allows: a part of many passes lists many layers.
+        let header_end = 16usize.checked_add(header_length).filter(|&end| end <= body_end);
         let header_end = header_end.ok_or("has a header longer than the file")?;
         let header: Header = serde_json::from_slice(&bytes[16..header_end])
             .map_err(|e| format!("has a bad header: {}", one_line(&e.to_string())))?;

@@ -343,3 +343,32 @@ fn parts_with_pilot_weights_merge_to_the_bits_of_one_render() {
         assert!(same_bytes(&whole, &merged), "{heuristic}: the merged EXR differs from one render");
     }
 }
+
+#[test]
+fn a_part_of_more_passes_than_a_megabyte_of_header_lists_is_merged() {
+    use veach::render::film::{Film, PixelSums};
+    let dir = scratch("many-passes");
+    let scene = bundled_scene("veach-mis", &dir, 1, 1);
+    let first = dir.join("first.vpart");
+    assert!(render(
+        &scene,
+        &["--samples", "0..1", "--samples-per-pass", "1", "--partial", first.to_str().unwrap()]
+    )
+    .status
+    .success());
+    // What `--samples 1..600001 --samples-per-pass 1` writes: one layer per pass, each listed in the header.
+    let mut many = veach::session::saved_render::SavedRender::read(&first).unwrap();
+    let passes = 600_000;
+    let zero = PixelSums { sum: glam::DVec3::ZERO, sum_squares: glam::DVec3::ZERO };
+    let layer = Film::from_pixel_sums(1, 1, 1, vec![zero]).unwrap();
+    let accumulation = &mut many.accumulation;
+    (accumulation.start, accumulation.end, accumulation.passes) = (1, 1 + passes, passes);
+    accumulation.layers = vec![layer; passes as usize];
+    let rest = dir.join("rest.vpart");
+    many.write(&rest).unwrap();
+    let out = dir.join("merged.exr");
+    let merge =
+        veach(&["merge", first.to_str().unwrap(), rest.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(merge.status.success(), "{}", stderr(&merge));
+    assert!(out.exists());
+}

@@ -1,0 +1,35 @@
+//! A job's folder locked while one process renders or merges it, so that shards sharing an
+//! output folder (or the same shard started twice) never do one job twice at once. The lock
+//! is on the folder itself: nothing is left behind, and the kernel drops it if the process dies.
+
+use std::fs::{File, TryLockError};
+use std::path::Path;
+
+/// Held while the job is being done; dropping it unlocks the folder.
+pub struct JobLock {
+    _folder: File,
+}
+
+impl JobLock {
+    /// Creates the folder if need be and locks it, or `None` if another process holds it.
+    pub fn try_acquire(folder: &Path) -> std::io::Result<Option<JobLock>> {
+        let file = open(folder)?;
+        match file.try_lock() {
+            Ok(()) => Ok(Some(JobLock { _folder: file })),
+            Err(TryLockError::WouldBlock) => Ok(None),
+            Err(TryLockError::Error(error)) => Err(error),
+        }
+    }
+
+    /// Creates the folder if need be and waits until it is locked.
+    pub fn acquire(folder: &Path) -> std::io::Result<JobLock> {
+        let file = open(folder)?;
+        file.lock()?;
+        Ok(JobLock { _folder: file })
+    }
+}
+
+fn open(folder: &Path) -> std::io::Result<File> {
+    std::fs::create_dir_all(folder)?;
+    File::open(folder)
+}
