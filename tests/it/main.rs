@@ -2,6 +2,7 @@
 
 mod bad_inputs;
 mod batch;
+mod batch_hostile;
 mod bsdf_sampling;
 mod cli_bench_rays;
 mod embree_discovery;
