@@ -11,6 +11,18 @@ pub struct JobLock {
 }
 
 impl JobLock {
+    /// Removes the temporaries a killed process left in the folder: while the lock is held, no
+    /// other process writes there.
+    pub fn remove_stale_temporaries(&self, folder: &Path) {
+        let Ok(entries) = std::fs::read_dir(folder) else { return };
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') && name.ends_with(".tmp") {
+                let _ = crate::files::outputs::remove_regular_file(&entry.path());
+            }
+        }
+    }
+
     /// Creates the folder if need be and locks it, or `None` if another process holds it.
     pub fn try_acquire(folder: &Path) -> std::io::Result<Option<JobLock>> {
         let file = open(folder)?;

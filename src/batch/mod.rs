@@ -182,8 +182,13 @@ fn locked(
     match lock {
         Err(cause) => job_run::failed(job, JobError::CreateDir { path: dir, cause }, options),
         Ok(None) => Outcome::Busy,
-        Ok(Some(_held)) if record::done(job, &dir, hashes).is_some() => Outcome::Skipped,
-        Ok(Some(_held)) => work(hashes),
+        Ok(Some(held)) => {
+            held.remove_stale_temporaries(&dir);
+            match record::done(job, &dir, hashes) {
+                Some(_) => Outcome::Skipped,
+                None => work(hashes),
+            }
+        }
     }
 }
 

@@ -2,6 +2,7 @@
 
 mod bad_inputs;
 mod batch;
+mod batch_concurrency;
 mod batch_hostile;
 mod bsdf_sampling;
 mod cli_bench_rays;
