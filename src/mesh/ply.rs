@@ -37,13 +37,12 @@ pub fn parse_ply(bytes: &[u8]) -> Parsed<TriangleMesh> {
     let mut body = Body::new(&header, &bytes[header.body_offset..]);
     let mut mesh = None;
     let mut triangles = None;
+    // From the header, so that faces may come before the vertices they name.
+    let vertex_count = header.elements.iter().find(|e| e.name == "vertex").map_or(0, |e| e.count);
     for element in &header.elements {
         match element.name.as_str() {
             "vertex" if mesh.is_none() => mesh = Some(read_vertices(&mut body, element)?),
-            "face" if triangles.is_none() => {
-                let vertex_count = mesh.as_ref().map_or(0, |m: &Vertices| m.positions.len());
-                triangles = Some(read_faces(&mut body, element, vertex_count)?);
-            }
+            "face" if triangles.is_none() => triangles = Some(read_faces(&mut body, element, vertex_count)?),
             _ => skip_element(&mut body, element)?,
         }
     }

@@ -105,66 +105,80 @@ pub struct PlyHeader {
 const MAX_HEADER_BYTES: usize = 1 << 16;
 
 impl PlyHeader {
-    /// The header at the start of `bytes`; an error names its line (1-based).
+    /// The header at the start of `bytes`; an error names its line (1-based). It ends at the
+    /// first line that is `end_header` alone; `comment` and `obj_info` lines are opaque to
+    /// their end, whatever bytes they hold.
     pub fn parse(bytes: &[u8]) -> Result<PlyHeader, (Option<usize>, String)> {
         let search = &bytes[..bytes.len().min(MAX_HEADER_BYTES)];
-        let end = find(search, b"end_header")
-            .ok_or((None, "not a PLY file: no end_header in its first 64 KiB".to_string()))?;
-        let after = end + b"end_header".len();
-        let body_offset = match &bytes[after..] {
-            [b'\r', b'\n', ..] => after + 2,
-            [b'\n', ..] => after + 1,
-            _ => return Err((None, "end_header is not followed by a line end".into())),
-        };
-        let text = std::str::from_utf8(&bytes[..end])
-            .map_err(|_| (None, "the PLY header is not ASCII text".to_string()))?;
-        let mut lines = text.lines().map(|l| l.trim_end_matches('\r')).enumerate();
-        if lines.next().map(|(_, l)| l.trim()) != Some("ply") {
-            return Err((Some(1), "not a PLY file: the first line is not \"ply\"".into()));
-        }
         let mut format = None;
         let mut elements: Vec<Element> = Vec::new();
-        let mut count = 1;
-        for (index, line) in lines {
-            let number = index + 1;
-            count = number;
-            let bad = |message: String| (Some(number), message);
-            let words: Vec<&str> = line.split_ascii_whitespace().collect();
-            match words.as_slice() {
-                [] | ["comment", ..] | ["obj_info", ..] => {}
-                ["format", kind, "1.0"] => {
-                    format = Some(match *kind {
-                        "ascii" => PlyFormat::Ascii,
-                        "binary_little_endian" => PlyFormat::BinaryLittleEndian,
-                        "binary_big_endian" => PlyFormat::BinaryBigEndian,
-                        other => return Err(bad(format!("unknown PLY format {other:?}"))),
-                    })
+        let mut offset = 0;
+        let mut number = 0;
+        loop {
+            let rest = &search[offset..];
+            number += 1;
+            let Some(length) = memchr::memchr(b'\n', rest) else {
+                return Err(match words(rest).as_slice() {
+                    [b"end_header"] => (Some(number), "end_header is not followed by a line end".into()),
+                    _ => (None, "not a PLY file: no end_header line in its first 64 KiB".into()),
+                });
+            };
+            offset += length + 1;
+            let line_words = words(&rest[..length]);
+            match line_words.as_slice() {
+                _ if number == 1 && !matches!(line_words.as_slice(), [b"ply"]) => {
+                    return Err((Some(1), "not a PLY file: the first line is not \"ply\"".into()))
                 }
-                ["element", name, count] => {
-                    let count = count.parse().map_err(|_| bad(format!("bad element count {count:?}")))?;
-                    elements.push(Element {
-                        name: name.to_string(),
-                        count,
-                        properties: Vec::new(),
-                        line: number,
-                    });
-                }
-                ["property", "list", count, item, name] => {
-                    let kind = PropertyKind::List {
-                        count: integer_type(count, number)?,
-                        item: scalar(item, number)?,
-                    };
-                    add_property(&mut elements, name, kind, number)?;
-                }
-                ["property", kind, name] => {
-                    add_property(&mut elements, name, PropertyKind::Scalar(scalar(kind, number)?), number)?
-                }
-                _ => return Err(bad(format!("cannot read the header line {line:?}"))),
+                _ if number == 1 => {}
+                [b"comment", ..] | [b"obj_info", ..] => {}
+                [b"end_header"] => break,
+                _ => header_line(&rest[..length], number, &mut format, &mut elements)?,
             }
         }
         let format = format.ok_or((None, "the PLY header has no format line".to_string()))?;
-        Ok(PlyHeader { format, elements, body_offset, lines: count + 1 })
+        Ok(PlyHeader { format, elements, body_offset: offset, lines: number })
     }
+}
+
+/// A line's words, split at ASCII white space (a `\r` before the line end included).
+fn words(line: &[u8]) -> Vec<&[u8]> {
+    line.split(u8::is_ascii_whitespace).filter(|word| !word.is_empty()).collect()
+}
+
+/// A `format`, `element` or `property` line, added to what the header says so far.
+fn header_line(
+    line: &[u8],
+    number: usize,
+    format: &mut Option<PlyFormat>,
+    elements: &mut Vec<Element>,
+) -> Result<(), (Option<usize>, String)> {
+    let line = std::str::from_utf8(line).map_err(|_| (Some(number), "the PLY header is not ASCII text".to_string()))?;
+    let bad = |message: String| (Some(number), message);
+    let words: Vec<&str> = line.split_ascii_whitespace().collect();
+    match words.as_slice() {
+        [] => {}
+        ["format", kind, "1.0"] => {
+            *format = Some(match *kind {
+                "ascii" => PlyFormat::Ascii,
+                "binary_little_endian" => PlyFormat::BinaryLittleEndian,
+                "binary_big_endian" => PlyFormat::BinaryBigEndian,
+                other => return Err(bad(format!("unknown PLY format {other:?}"))),
+            })
+        }
+        ["element", name, count] => {
+            let count = count.parse().map_err(|_| bad(format!("bad element count {count:?}")))?;
+            elements.push(Element { name: name.to_string(), count, properties: Vec::new(), line: number });
+        }
+        ["property", "list", count, item, name] => {
+            let kind = PropertyKind::List { count: integer_type(count, number)?, item: scalar(item, number)? };
+            add_property(elements, name, kind, number)?;
+        }
+        ["property", kind, name] => {
+            add_property(elements, name, PropertyKind::Scalar(scalar(kind, number)?), number)?
+        }
+        _ => return Err(bad(format!("cannot read the header line {:?}", line.trim_end_matches('\r')))),
+    }
+    Ok(())
 }
 
 fn add_property(
@@ -187,8 +201,4 @@ fn integer_type(name: &str, line: usize) -> Result<Scalar, (Option<usize>, Strin
         scalar if scalar.is_integer() => Ok(scalar),
         _ => Err((Some(line), format!("a list count must be an integer type, not {name:?}"))),
     }
-}
-
-fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
-    haystack.windows(needle.len()).position(|w| w == needle)
 }

@@ -273,3 +273,39 @@ fn a_scene_renders_the_same_from_ply_as_from_obj() {
     }
     assert_eq!(images[0], images[1]);
 }
+
+#[test]
+fn comments_are_opaque_to_their_line_end_and_faces_may_come_first() {
+    let dir = scratch("ply-comments");
+    let mesh = terrain(200);
+    for format in FORMATS {
+        let path = dir.join(format!("plain-{format:?}.ply"));
+        save_mesh(&mesh, &path, MeshFormat::Ply(format), &Default::default()).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let header_end = bytes.windows(11).position(|w| w == b"end_header\n").unwrap();
+        let (header, body) = (&bytes[..header_end], &bytes[header_end..]);
+        // Comments naming end_header, and bytes that are not text, before the real end.
+        let tricky = [
+            &b"comment made by a tool whose last word is end_header\n"[..],
+            b"obj_info end_header \xff\xfe\n",
+            b"comment\tend_header\n",
+        ]
+        .concat();
+        let split = header.windows(7).position(|w| w == b"element").unwrap();
+        let commented = [&header[..split], &tricky, &header[split..], body].concat();
+        let path = dir.join(format!("commented-{format:?}.ply"));
+        std::fs::write(&path, commented).unwrap();
+        assert_same_mesh(&load_mesh(&path).unwrap(), &mesh, &format!("commented {format:?}"));
+    }
+    let faces_first = "ply\nformat ascii 1.0\nelement face 2\nproperty list uchar int vertex_indices\n\
+element vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n\
+3 0 1 2\n3 0 2 3\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+    let path = dir.join("faces-first.ply");
+    std::fs::write(&path, faces_first).unwrap();
+    let mesh = load_mesh(&path).unwrap();
+    assert_eq!(&mesh.triangles[..], &[[0, 1, 2], [0, 2, 3]]);
+    assert_eq!(mesh.positions[2], Vec3::new(1.0, 1.0, 0.0));
+    let beyond = faces_first.replace("3 0 2 3", "3 0 2 4");
+    let message = load_error(&dir, "beyond.ply", beyond.as_bytes());
+    assert!(message.ends_with(":11: face 1 of 2: vertex 4 does not exist (4 vertices)"), "{message}");
+}
