@@ -15,7 +15,8 @@ use std::path::{Path, PathBuf};
 pub use job_error::JobError;
 pub use job_file::{read_job_file, Job, JobFileError, JobKind, MAX_PARTS};
 pub use record::{FileHashes, JobRecord, RECORD_FILE};
-pub use results_log::{ResultLine, Status, RESULTS_FILE};
+pub use results_log::{parse as parse_results_log, read as read_results_log};
+pub use results_log::{ResultLine, ResultsLog, Status, RESULTS_FILE};
 pub use slurm::{slurm_script, valid_time, SlurmOptions};
 
 use crate::process::cancel::Cancel;

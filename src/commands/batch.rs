@@ -69,6 +69,7 @@ pub fn batch(args: BatchArgs) -> anyhow::Result<()> {
         let renders = jobs.iter().filter(|j| !matches!(j.kind, veach::batch::JobKind::Merge { .. })).count();
         return print_slurm_script(&args, renders);
     }
+    warn_of_torn_lines(&args.output);
     let every = args.checkpoint_every;
     if !(every.is_finite() && every > 0.0 && every < 1e9) {
         bail!("--checkpoint-every must be a positive number of seconds below 1e9, not {every}");
@@ -175,4 +176,21 @@ fn refuse_white_space(out_dir: &std::path::Path) -> anyhow::Result<()> {
         bail!("{}: sbatch cannot take an output folder with white space in its path", out_dir.display());
     }
     Ok(())
+}
+
+/// A log line cut short by a killed writer is kept (appends start on a line of their own); the
+/// user hears of it once per run, for whatever reads the log.
+fn warn_of_torn_lines(out_dir: &std::path::Path) {
+    match veach::batch::read_results_log(out_dir) {
+        Ok(log) if !log.torn_lines.is_empty() => {
+            let numbers: Vec<String> = log.torn_lines.iter().map(usize::to_string).collect();
+            let lines = if numbers.len() == 1 { "line" } else { "lines" };
+            eprintln!(
+                "batch: {}: {lines} {} cut short by a killed writer; the other lines are whole records",
+                out_dir.join(veach::batch::RESULTS_FILE).display(),
+                numbers.join(", ")
+            )
+        }
+        _ => {}
+    }
 }

@@ -152,7 +152,8 @@ fn header_line(
     format: &mut Option<PlyFormat>,
     elements: &mut Vec<Element>,
 ) -> Result<(), (Option<usize>, String)> {
-    let line = std::str::from_utf8(line).map_err(|_| (Some(number), "the PLY header is not ASCII text".to_string()))?;
+    let line = std::str::from_utf8(line)
+        .map_err(|_| (Some(number), "the PLY header is not ASCII text".to_string()))?;
     let bad = |message: String| (Some(number), message);
     let words: Vec<&str> = line.split_ascii_whitespace().collect();
     match words.as_slice() {
@@ -170,7 +171,8 @@ fn header_line(
             elements.push(Element { name: name.to_string(), count, properties: Vec::new(), line: number });
         }
         ["property", "list", count, item, name] => {
-            let kind = PropertyKind::List { count: integer_type(count, number)?, item: scalar(item, number)? };
+            let kind =
+                PropertyKind::List { count: integer_type(count, number)?, item: scalar(item, number)? };
             add_property(elements, name, kind, number)?;
         }
         ["property", kind, name] => {

@@ -29,7 +29,10 @@ fn scene_with_mtl(dir: &Path) -> PathBuf {
 }
 
 fn statuses(out: &Path) -> Vec<String> {
-    results(out).iter().map(|l| format!("{} {}", l["name"].as_str().unwrap(), l["status"].as_str().unwrap())).collect()
+    results(out)
+        .iter()
+        .map(|l| format!("{} {}", l["name"].as_str().unwrap(), l["status"].as_str().unwrap()))
+        .collect()
 }
 
 #[test]
@@ -51,7 +54,10 @@ fn an_mtl_edit_reruns_the_job_and_no_output_may_be_the_mtl() {
     let mtl_text = std::fs::read(&mtl).unwrap();
     for flag in ["--stats", "--checkpoint"] {
         let run = veach(&["render", path(&scene), "-o", path(&dir.join("o.exr")), flag, path(&mtl)]);
-        assert_eq!(stderr(&run), format!("veach: {}: is an input of the scene, not an output", mtl.display()));
+        assert_eq!(
+            stderr(&run),
+            format!("veach: {}: is an input of the scene, not an output", mtl.display())
+        );
     }
     assert_eq!(std::fs::read(&mtl).unwrap(), mtl_text, "the MTL is untouched");
 }
@@ -85,7 +91,16 @@ fn batch_and_compare_never_write_over_an_input_of_the_scene() {
     assert_eq!(std::fs::read(folder.join("image.exr")).unwrap(), sky_bytes, "the map is untouched");
 
     std::fs::write(folder.join("scene.toml"), scene_text("reference.exr")).unwrap();
-    let compare = veach(&["compare", path(&folder.join("scene.toml")), "-o", path(&folder), "--spp", "1", "--runs", "1"]);
+    let compare = veach(&[
+        "compare",
+        path(&folder.join("scene.toml")),
+        "-o",
+        path(&folder),
+        "--spp",
+        "1",
+        "--runs",
+        "1",
+    ]);
     assert_eq!(compare.status.code(), Some(1));
     let expected = format!(
         "veach: {}: is an input of the scene, not an output: the report folder {} is written over",
@@ -109,7 +124,10 @@ fn outputs_deleted_or_damaged_by_hand_are_made_again() {
     let out = dir.join("out");
     let batch = || veach(&["batch", path(&jobs), "-o", path(&out)]);
     assert!(batch().status.success());
-    let (image, merged) = (std::fs::read(out.join("a/image.exr")).unwrap(), std::fs::read(out.join("split/image.exr")).unwrap());
+    let (image, merged) = (
+        std::fs::read(out.join("a/image.exr")).unwrap(),
+        std::fs::read(out.join("split/image.exr")).unwrap(),
+    );
     std::fs::remove_file(out.join("a/image.exr")).unwrap();
     let part = out.join("split/part-1/part.vpart");
     let mut bytes = std::fs::read(&part).unwrap();
@@ -130,7 +148,8 @@ fn a_torn_log_line_is_ended_and_an_unwritable_log_leaves_the_job_undone() {
     let dir = scratch("log");
     scene_with_mtl(&dir);
     let jobs = dir.join("jobs.toml");
-    let job = |seed: u32| format!("[[job]]\nname = \"a\"\nscene = \"scene.toml\"\nrender = {{ seed = {seed} }}\n");
+    let job =
+        |seed: u32| format!("[[job]]\nname = \"a\"\nscene = \"scene.toml\"\nrender = {{ seed = {seed} }}\n");
     std::fs::write(&jobs, job(0)).unwrap();
     let out = dir.join("out");
     let batch = || veach(&["batch", path(&jobs), "-o", path(&out)]);
@@ -184,7 +203,20 @@ fn a_cached_reference_of_another_size_is_rendered_again_and_a_bad_one_is_named()
     let dir = scratch("reference-cache");
     let scene = scene_with_mtl(&dir);
     let report = dir.join("report");
-    let compare = || veach(&["compare", path(&scene), "-o", path(&report), "--spp", "1", "--runs", "1", "--reference-spp", "4"]);
+    let compare = || {
+        veach(&[
+            "compare",
+            path(&scene),
+            "-o",
+            path(&report),
+            "--spp",
+            "1",
+            "--runs",
+            "1",
+            "--reference-spp",
+            "4",
+        ])
+    };
     assert!(compare().status.success());
     let cached = report.join("reference.exr");
     veach::files::image_file::write_exr(&cached, 4, 4, &[Vec3::ONE; 16]).unwrap();
@@ -194,6 +226,7 @@ fn a_cached_reference_of_another_size_is_rendered_again_and_a_bad_one_is_named()
     pixels[9] = Vec3::new(f32::INFINITY, 1.0, 1.0);
     veach::files::image_file::write_exr(&cached, 8, 6, &pixels).unwrap();
     let run = compare();
-    let expected = format!("veach: {}: reference pixel (1, 1) is [inf, 1, 1], not a finite radiance", cached.display());
+    let expected =
+        format!("veach: {}: reference pixel (1, 1) is [inf, 1, 1], not a finite radiance", cached.display());
     assert_eq!(stderr(&run), expected);
 }

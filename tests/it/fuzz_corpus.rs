@@ -51,3 +51,8 @@ fn saved_render_inputs() {
 fn job_file_inputs() {
     replay("job_file", harness::job_file);
 }
+
+#[test]
+fn results_log_inputs() {
+    replay("results_log", harness::results_log);
+}

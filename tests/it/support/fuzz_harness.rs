@@ -186,3 +186,33 @@ pub fn job_file(data: &[u8]) {
         }
     }
 }
+
+/// `results.jsonl` as a killed writer may leave it: every line is a record or counted torn,
+/// records read back as they were, and a record appended on a line of its own stays whole.
+pub fn results_log(data: &[u8]) {
+    use veach::batch::{parse_results_log, ResultLine, Status};
+    let log = parse_results_log(data);
+    let lines = match data {
+        [] => 0,
+        [.., b'\n'] => data.iter().filter(|&&b| b == b'\n').count(),
+        _ => data.iter().filter(|&&b| b == b'\n').count() + 1,
+    };
+    assert_eq!(log.records.len() + log.torn_lines.len(), lines);
+    for record in &log.records {
+        let again = serde_json::to_string(record).expect("serialisable");
+        assert_eq!(&parse_results_log(again.as_bytes()).records, std::slice::from_ref(record));
+    }
+    let appended = ResultLine {
+        name: "after".into(),
+        hash: "0123456789abcdef".into(),
+        status: Status::Rendered,
+        settings: serde_json::json!({ "spp": 4 }),
+        seconds: 0.25,
+        samples_per_second: 1e6,
+        error: None,
+    };
+    let separator: &[u8] = if data.is_empty() || data.ends_with(b"\n") { b"" } else { b"\n" };
+    let text =
+        [data, separator, serde_json::to_string(&appended).expect("serialisable").as_bytes(), b"\n"].concat();
+    assert_eq!(parse_results_log(&text).records.last(), Some(&appended));
+}

@@ -1,0 +1,13 @@
+//! `results.jsonl` of `veach batch`, whole or cut short by a killed writer.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+// Each target calls one of the harness's entry points.
+#[allow(dead_code)]
+#[path = "../../tests/it/support/fuzz_harness.rs"]
+mod harness;
+
+fuzz_target!(|data: &[u8]| {
+    harness::results_log(data);
+});
