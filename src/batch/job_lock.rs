@@ -1,6 +1,8 @@
 //! A job's folder locked while one process renders or merges it, so that shards sharing an
 //! output folder (or the same shard started twice) never do one job twice at once. The lock
-//! is on the folder itself: nothing is left behind, and the kernel drops it if the process dies.
+//! is `flock` on `NAME/job.lock`, an empty file that stays (NFS emulates `flock` with write
+//! locks, which need a file open for writing, so not the folder itself); the kernel drops the
+//! lock when the process dies.
 
 use std::fs::{File, TryLockError};
 use std::path::Path;
@@ -41,7 +43,15 @@ impl JobLock {
     }
 }
 
+/// The lock file in a job's folder.
+pub const LOCK_FILE: &str = "job.lock";
+
 fn open(folder: &Path) -> std::io::Result<File> {
     std::fs::create_dir_all(folder)?;
-    File::open(folder)
+    std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(folder.join(LOCK_FILE))
 }

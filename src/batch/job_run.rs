@@ -52,7 +52,15 @@ pub fn render_job(
     let dir = folder(options, job);
     std::fs::create_dir_all(&dir).map_err(|cause| JobError::CreateDir { path: dir.clone(), cause })?;
     let read: Vec<PathBuf> = loaded.scene.inputs.iter().cloned().chain([job_file.to_path_buf()]).collect();
-    let outputs = [CHECKPOINT_FILE, PART_FILE, IMAGE_FILE, PREVIEW_FILE, STATS_FILE, record::RECORD_FILE];
+    let outputs = [
+        CHECKPOINT_FILE,
+        PART_FILE,
+        IMAGE_FILE,
+        PREVIEW_FILE,
+        STATS_FILE,
+        record::RECORD_FILE,
+        super::job_lock::LOCK_FILE,
+    ];
     crate::files::outputs::check_not_inputs(
         outputs.map(|file| dir.join(file)).iter().map(PathBuf::as_path),
         &read,
