@@ -83,14 +83,26 @@ pub struct MaterialSection {
     pub alpha: Option<Spanned<f32>>,
 }
 
-/// A mesh file; with a `name`, `[[instance]]` sections can place it.
+/// A mesh file, or a built-in `shape`, optionally moved by `transform`; with a `name`,
+/// `[[instance]]` sections can place it.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MeshSection {
     pub name: Option<Spanned<String>>,
-    pub file: Spanned<String>,
+    pub file: Option<Spanned<String>>,
+    pub shape: Option<Spanned<BuiltInShape>>,
+    pub transform: Option<Spanned<TransformSection>>,
     pub material: Option<Spanned<String>>,
     pub emission: Option<Spanned<Triple>>,
+}
+
+/// Meshes that need no file, as Mitsuba 3 defines them: `rectangle` is [-1, 1]² at z = 0
+/// facing +z (two triangles), `cube` is [-1, 1]³ facing out (twelve triangles).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BuiltInShape {
+    Rectangle,
+    Cube,
 }
 
 /// Copies of the named `[[mesh]]`, one per transform; the mesh itself is then not rendered

@@ -9,8 +9,8 @@ use instances::PrototypeMeshes;
 
 use super::error::{line_of, SceneError};
 use super::file::{
-    CameraSection, EnvironmentSection, LightKind, LightSection, MaterialKind, MaterialSection, MeshSection,
-    SceneFile, Triple,
+    BuiltInShape, CameraSection, EnvironmentSection, LightKind, LightSection, MaterialKind, MaterialSection,
+    MeshSection, SceneFile, Triple,
 };
 use super::{Camera, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
@@ -18,7 +18,7 @@ use crate::files::image_file::read_exr;
 use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
 use crate::math::limits::{self, OutOfRange, MIN_SCENE_EXTENT};
 use crate::math::sphere::Sphere;
-use crate::mesh::{load_mesh_file, MeshObject};
+use crate::mesh::{load_mesh_file, MeshFile, MeshObject};
 use crate::tracer::{Bvh, TracerBuilder, TracerError};
 
 mod instances;
@@ -207,10 +207,7 @@ impl Loader<'_> {
             Some(e) => Some(limits::color(e.get_ref().0, "emission").map_err(self.line_error(e.span()))?),
             None => None,
         };
-        let obj_path = self.relative(mesh.file.get_ref());
-        self.inputs.push(obj_path.clone());
-        let obj = load_mesh_file(&obj_path)?;
-        self.inputs.extend(obj.libraries.iter().cloned());
+        let (obj_path, obj) = self.mesh_file(section)?;
         let mtl_base = self.materials.len();
         let mtl_materials: Vec<Material> = obj.materials.iter().map(material_from_mtl).collect();
         self.materials.extend(mtl_materials);
@@ -234,6 +231,36 @@ impl Loader<'_> {
                 Ok(())
             }
         }
+    }
+
+    /// The section's mesh file, or its built-in shape (named as the scene file), moved by its
+    /// transform.
+    fn mesh_file(
+        &mut self,
+        section: &Spanned<MeshSection>,
+    ) -> Result<(std::path::PathBuf, MeshFile), SceneError> {
+        let mesh = section.get_ref();
+        let (path, mut file) = match (&mesh.file, &mesh.shape) {
+            (Some(file), None) => {
+                let path = self.relative(file.get_ref());
+                self.inputs.push(path.clone());
+                let loaded = load_mesh_file(&path)?;
+                self.inputs.extend(loaded.libraries.iter().cloned());
+                (path, loaded)
+            }
+            (None, Some(shape)) => (self.path.to_path_buf(), built_in_shape(*shape.get_ref())),
+            _ => {
+                return Err(
+                    self.error_at(section.span(), "a [[mesh]] needs exactly one of `file` and `shape`")
+                )
+            }
+        };
+        if let Some(transform) = &mesh.transform {
+            let object_to_world = super::transform::object_to_world(transform.get_ref())
+                .map_err(self.line_error(transform.span()))?;
+            file.models.iter_mut().for_each(|model| model.mesh = transformed(&model.mesh, &object_to_world));
+        }
+        Ok((path, file))
     }
 
     fn default_material(&mut self) -> usize {
@@ -494,4 +521,29 @@ fn material_from_mtl(mtl: &tobj::Material) -> Material {
         }
         _ => Material::Diffuse(Diffuse { albedo: diffuse }),
     }
+}
+
+/// A built-in shape as one object without materials.
+fn built_in_shape(shape: BuiltInShape) -> MeshFile {
+    let (name, mesh) = match shape {
+        BuiltInShape::Rectangle => ("rectangle", crate::mesh::generate::shapes::rectangle()),
+        BuiltInShape::Cube => ("cube", crate::mesh::generate::shapes::cube()),
+    };
+    MeshFile {
+        models: vec![MeshObject { name: name.into(), mesh, material: None }],
+        materials: Vec::new(),
+        libraries: Vec::new(),
+    }
+}
+
+/// `mesh` moved by `object_to_world`: positions transformed, normals by its inverse transpose
+/// and normalised, triangles shared.
+fn transformed(mesh: &crate::mesh::TriangleMesh, object_to_world: &Affine3A) -> crate::mesh::TriangleMesh {
+    let positions: Vec<Vec3> = mesh.positions.iter().map(|&p| object_to_world.transform_point3(p)).collect();
+    let normal_to_world = super::transform::normal_to_world(object_to_world);
+    let normals = mesh
+        .normals
+        .as_ref()
+        .map(|normals| normals.iter().map(|&n| (normal_to_world * n).normalize_or_zero()).collect());
+    crate::mesh::TriangleMesh { positions: positions.into(), triangles: mesh.triangles.clone(), normals }
 }

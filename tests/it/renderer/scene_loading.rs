@@ -104,3 +104,44 @@ fn command_line_values_override_the_file_and_defaults_fill_the_rest() {
     let error = loaded.settings.resolve(&nothing, &Origin::CommandLine).unwrap_err();
     assert_eq!(error.to_string(), "--bsdf-samples must be at least 1 for method bsdf");
 }
+
+#[test]
+fn built_in_shapes_and_mesh_transforms_are_the_meshes_they_stand_for() {
+    let dir = scratch("built-in-shapes");
+    // Scale by 2 then move by whole numbers: every moved corner is exact in f32.
+    let transform = "transform = { scale = [2.0, 2.0, 2.0], rotate = [1.0, 0.0, 0.0, -90.0], translate = [0.0, -1.0, 0.0] }";
+    let light = "[[mesh]]\nfile = \"light.obj\"\nemission = [4.0, 4.0, 4.0]\n";
+    write(&dir, "light.obj", "v -0.3 1 -0.3\nv 0.3 1 -0.3\nv 0.3 1 0.3\nf 1 2 3\n");
+    let built_in = write(
+        &dir,
+        "built-in.toml",
+        &format!("{HEADER}{light}[[mesh]]\nshape = \"rectangle\"\n{transform}\n"),
+    );
+    let loaded = Scene::load(&built_in).unwrap_or_else(|e| panic!("{e}"));
+    let positions: Vec<Vec3> = loaded
+        .scene
+        .shapes
+        .iter()
+        .filter_map(|shape| match shape {
+            veach::scene::Shape::Mesh(mesh) => Some(mesh.mesh.positions.iter().copied()),
+            _ => None,
+        })
+        .flatten()
+        .collect();
+    // The rectangle's corners (±1, ±1, 0), scaled by 2, turned -90° about x (y → -z), moved down 1.
+    let expected = [
+        Vec3::new(-2.0, -1.0, 2.0),
+        Vec3::new(2.0, -1.0, 2.0),
+        Vec3::new(2.0, -1.0, -2.0),
+        Vec3::new(-2.0, -1.0, -2.0),
+    ];
+    for (corner, want) in positions[3..].iter().zip(expected) {
+        assert!((*corner - want).length() < 1e-6, "{corner} against {want}");
+    }
+    let cube = write(&dir, "cube.toml", &format!("{HEADER}{light}[[mesh]]\nshape = \"cube\"\n"));
+    assert_eq!(Scene::load(&cube).unwrap().scene.triangle_count, 1 + 12);
+    let both =
+        write(&dir, "both.toml", &format!("{HEADER}[[mesh]]\nshape = \"cube\"\nfile = \"light.obj\"\n"));
+    let message = Scene::load(&both).err().expect("refused").to_string();
+    assert!(message.ends_with(":9: a [[mesh]] needs exactly one of `file` and `shape`"), "{message}");
+}
