@@ -5,7 +5,7 @@ mod commands;
 
 use clap::{Parser, Subcommand};
 
-use commands::{batch, bench, compare, convert, generate, merge, metrics, render};
+use commands::{batch, bench, compare, convert, generate, import, merge, metrics, render};
 
 #[derive(Parser)]
 #[command(
@@ -38,6 +38,8 @@ enum Command {
     Convert(convert::ConvertArgs),
     /// Write a procedural lat-long sky (gradient, ground, small bright sun) as EXR.
     GenSky(generate::GenSkyArgs),
+    /// Import a Mitsuba 3 scene file (.xml) as a veach scene file (.toml).
+    Import(import::ImportArgs),
 }
 
 fn main() {
@@ -58,6 +60,7 @@ fn main() {
         Command::GenMesh(args) => generate::gen_mesh(args),
         Command::Convert(args) => convert::convert(args),
         Command::GenSky(args) => generate::gen_sky(args),
+        Command::Import(args) => import::import(args),
     };
     if let Err(error) = result {
         // One line whatever the message quotes: a newline in a file name is shown as \n.

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod compare;
 pub mod convert;
 pub mod generate;
+pub mod import;
 pub mod interrupt;
 pub mod merge;
 pub mod metrics;

@@ -35,6 +35,8 @@ pub struct RenderArgs {
     pub stats: Option<PathBuf>,
     #[command(flatten)]
     pub resumable: ResumableArgs,
+    #[command(flatten)]
+    pub mitsuba: super::import::MitsubaArgs,
 }
 
 /// Checkpoints and parts of a frame.
@@ -129,7 +131,13 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let threads = super::thread_count(args.threads)?;
     // A bad checkpoint fails before the scene is loaded.
     let resumed = args.resumable.resume.as_deref().map(read_checkpoint).transpose()?;
-    let loaded = Scene::load_with_bvh(&args.scene, args.settings.bvh)?;
+    let (loaded, direct_only) = match super::import::is_mitsuba(&args.scene) {
+        true => {
+            let (loaded, imported) = super::import::load(&args.scene, &args.mitsuba, args.settings.bvh)?;
+            (loaded, imported.direct_only)
+        }
+        false => (Scene::load_with_bvh(&args.scene, args.settings.bvh)?, false),
+    };
     let scene = &loaded.scene;
     check_not_inputs(paths.all(), &scene.inputs, "the scene")?;
     let settings = loaded.settings.resolve(&args.settings, &Origin::CommandLine)?;
@@ -159,7 +167,9 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     rendered.write(&paths.files)?;
     let files = &paths.files;
     let shown = files.exr.as_deref().or(files.part.as_deref()).unwrap_or(Path::new("-"));
-    println!("{}", rendered.stats.summary(shown));
+    let marked =
+        if direct_only { "; the direct illumination of a path-traced scene (--direct-only)" } else { "" };
+    println!("{}{marked}", rendered.stats.summary(shown));
     Ok(())
 }
 

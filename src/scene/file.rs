@@ -92,6 +92,12 @@ pub struct MeshSection {
     pub file: Option<Spanned<String>>,
     pub shape: Option<Spanned<BuiltInShape>>,
     pub transform: Option<Spanned<TransformSection>>,
+    /// Shade with the triangles' own normals, not the file's vertex normals.
+    #[serde(default)]
+    pub face_normals: bool,
+    /// Turn the front side (and the vertex normals) around.
+    #[serde(default)]
+    pub flip_normals: bool,
     pub material: Option<Spanned<String>>,
     pub emission: Option<Spanned<Triple>>,
 }

@@ -57,11 +57,25 @@ impl Scene {
     /// As `load`, with the BVH built as `bvh` says, or else as the file's `[render]` table does.
     pub fn load_with_bvh(path: &Path, bvh: Option<Bvh>) -> Result<LoadedScene, SceneError> {
         let start = std::time::Instant::now();
-        let (text, file) = read_scene_file(path)?;
-        let settings = FileSettings::new(path, &text, file.render.as_ref())?;
+        let text = read_scene_text(path)?;
+        Self::load_text(path, &text, vec![path.to_path_buf()], bvh, start)
+    }
+
+    /// A scene file's text that has no file of its own (an imported Mitsuba scene): `path`
+    /// names it in messages and its folder holds the files it names; `inputs` are the files
+    /// it was made from.
+    pub fn load_text(
+        path: &Path,
+        text: &str,
+        inputs: Vec<std::path::PathBuf>,
+        bvh: Option<Bvh>,
+        start: std::time::Instant,
+    ) -> Result<LoadedScene, SceneError> {
+        let file = parse_scene_text(path, text)?;
+        let settings = FileSettings::new(path, text, file.render.as_ref())?;
         let mut loader = Loader {
             path,
-            text: &text,
+            text,
             materials: Vec::new(),
             material_names: Vec::new(),
             shapes: Vec::new(),
@@ -69,7 +83,7 @@ impl Scene {
             instances: Vec::new(),
             emitters: Vec::new(),
             environment: None,
-            inputs: vec![path.to_path_buf()],
+            inputs,
         };
         let camera = loader.camera(&file)?;
         file.material.iter().try_for_each(|m| loader.add_material(m))?;
@@ -86,18 +100,20 @@ impl Scene {
     }
 }
 
-fn read_scene_file(path: &Path) -> Result<(String, SceneFile), SceneError> {
+fn read_scene_text(path: &Path) -> Result<String, SceneError> {
     let bytes = crate::files::input::read_regular_file(path)
         .map_err(|m| SceneError::new(path, format!("the scene file {m}")))?;
-    let text = String::from_utf8(bytes).map_err(|_| SceneError::new(path, "the scene file is not UTF-8"))?;
-    let file: SceneFile = toml::from_str(&text).map_err(|e| {
+    String::from_utf8(bytes).map_err(|_| SceneError::new(path, "the scene file is not UTF-8"))
+}
+
+fn parse_scene_text(path: &Path, text: &str) -> Result<SceneFile, SceneError> {
+    toml::from_str(text).map_err(|e| {
         let message = e.message().trim().to_string();
         match e.span() {
-            Some(span) => SceneError::at_line(path, line_of(&text, span.start), message),
+            Some(span) => SceneError::at_line(path, line_of(text, span.start), message),
             None => SceneError::new(path, message),
         }
-    })?;
-    Ok((text, file))
+    })
 }
 
 impl Loader<'_> {
@@ -255,6 +271,14 @@ impl Loader<'_> {
                 )
             }
         };
+        for model in &mut file.models {
+            if mesh.face_normals {
+                model.mesh.normals = None;
+            }
+            if mesh.flip_normals {
+                model.mesh = flipped(&model.mesh);
+            }
+        }
         if let Some(transform) = &mesh.transform {
             let object_to_world = super::transform::object_to_world(transform.get_ref())
                 .map_err(self.line_error(transform.span()))?;
@@ -546,4 +570,11 @@ fn transformed(mesh: &crate::mesh::TriangleMesh, object_to_world: &Affine3A) -> 
         .as_ref()
         .map(|normals| normals.iter().map(|&n| (normal_to_world * n).normalize_or_zero()).collect());
     crate::mesh::TriangleMesh { positions: positions.into(), triangles: mesh.triangles.clone(), normals }
+}
+
+/// `mesh` facing the other way: each triangle's winding reversed, its normals negated.
+fn flipped(mesh: &crate::mesh::TriangleMesh) -> crate::mesh::TriangleMesh {
+    let triangles: Vec<[u32; 3]> = mesh.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect();
+    let normals = mesh.normals.as_ref().map(|normals| normals.iter().map(|&n| -n).collect());
+    crate::mesh::TriangleMesh { positions: mesh.positions.clone(), triangles: triangles.into(), normals }
 }

@@ -5,6 +5,7 @@ mod error;
 pub mod file;
 mod file_settings;
 mod load;
+pub mod mitsuba;
 mod surface;
 mod transform;
 

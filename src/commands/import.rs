@@ -1,0 +1,96 @@
+//! `veach import`: a Mitsuba 3 scene file as a veach scene file; and the Mitsuba scene that
+//! `veach render SCENE.xml` loads through the same import.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::bail;
+
+use veach::scene::mitsuba::{import as import_scene, ImportOptions, Imported};
+use veach::scene::{LoadedScene, Scene, SceneError};
+use veach::tracer::Bvh;
+
+#[derive(clap::Args)]
+pub struct ImportArgs {
+    /// A Mitsuba 3 scene file (.xml)
+    pub scene: PathBuf,
+    /// The veach scene file to write (.toml); mesh files stay where they are
+    #[arg(short, long)]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub mitsuba: MitsubaArgs,
+}
+
+/// What a Mitsuba scene file is imported with.
+#[derive(clap::Args, Default, Clone)]
+pub struct MitsubaArgs {
+    /// A Mitsuba scene's parameter, over its <default>: -D spp=64 (repeatable)
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = parse_define)]
+    pub define: Vec<(String, String)>,
+    /// Render a path-traced Mitsuba scene (path, max_depth > 2) as its direct illumination
+    #[arg(long)]
+    pub direct_only: bool,
+}
+
+fn parse_define(text: &str) -> Result<(String, String), String> {
+    match text.split_once('=') {
+        Some((name, value)) if !name.is_empty() => Ok((name.to_string(), value.to_string())),
+        _ => Err(format!("{text:?}: expected NAME=VALUE")),
+    }
+}
+
+impl MitsubaArgs {
+    fn options(&self) -> ImportOptions {
+        ImportOptions { defines: self.define.clone(), direct_only: self.direct_only }
+    }
+}
+
+/// Whether a scene path names a Mitsuba scene file.
+pub fn is_mitsuba(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("xml"))
+}
+
+pub fn import(args: ImportArgs) -> anyhow::Result<()> {
+    if args.output.extension().is_none_or(|e| e != "toml") {
+        bail!("{}: the output must be named .toml", args.output.display());
+    }
+    veach::files::outputs::check_writable(&args.output)
+        .map_err(|m| anyhow::anyhow!("{}: {m}", args.output.display()))?;
+    let folder = args.output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let imported = import_scene(&args.scene, &args.mitsuba.options(), folder)?;
+    veach::files::outputs::check_not_inputs([args.output.as_path()], &imported.inputs, "the scene")?;
+    print_notes(&imported);
+    veach::files::outputs::write_atomically(&args.output, |out| {
+        std::io::Write::write_all(out, imported.toml.as_bytes())
+    })
+    .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", args.output.display()))?;
+    println!("{} -> {}", args.scene.display(), args.output.display());
+    Ok(())
+}
+
+fn print_notes(imported: &Imported) {
+    for note in &imported.notes {
+        eprintln!("veach: note: {note}");
+    }
+}
+
+/// A Mitsuba scene file loaded as the veach scene file its import gives.
+pub fn load(path: &Path, mitsuba: &MitsubaArgs, bvh: Option<Bvh>) -> anyhow::Result<(LoadedScene, Imported)> {
+    let start = std::time::Instant::now();
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let imported = import_scene(path, &mitsuba.options(), folder)?;
+    print_notes(&imported);
+    let loaded = Scene::load_text(path, &imported.toml, imported.inputs.clone(), bvh, start)
+        .map_err(|error| in_the_xml(error, &imported.toml))?;
+    Ok((loaded, imported))
+}
+
+/// An error at a line of the imported text, told at the Mitsuba element that line came from.
+fn in_the_xml(error: SceneError, text: &str) -> anyhow::Error {
+    let origin = error.line.and_then(|line| {
+        text.lines().take(line).filter_map(|l| l.strip_prefix("# from ")).last().map(str::to_string)
+    });
+    match origin {
+        Some(origin) => anyhow::anyhow!("{origin}: {}", error.message),
+        None => error.into(),
+    }
+}

@@ -1,0 +1,181 @@
+//! A Mitsuba 3 scene file read into elements: `<include>` spliced in, `<default>` parameters and
+//! `-D` definitions substituted for `$name`, each element knowing its file and line.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use super::ImportError;
+
+/// How deep `<include>` may nest: deeper is a cycle.
+const MAX_INCLUDE_DEPTH: usize = 16;
+
+/// One XML element with its attributes already substituted.
+#[derive(Debug, Clone)]
+pub struct Element {
+    pub tag: String,
+    pub attributes: Vec<(String, String)>,
+    pub children: Vec<Element>,
+    pub file: PathBuf,
+    pub line: usize,
+}
+
+impl Element {
+    pub fn attribute(&self, name: &str) -> Option<&str> {
+        self.attributes.iter().find(|(key, _)| key == name).map(|(_, value)| value.as_str())
+    }
+
+    /// An error at this element.
+    pub fn error(&self, message: impl Into<String>) -> ImportError {
+        ImportError { file: self.file.clone(), line: self.line, message: message.into() }
+    }
+
+    /// `<tag type="...">` as the messages name it.
+    pub fn describe(&self) -> String {
+        match self.attribute("type") {
+            Some(kind) => format!("<{} type=\"{kind}\">", self.tag),
+            None => format!("<{}>", self.tag),
+        }
+    }
+}
+
+/// The scene's elements, in order, and every file read.
+pub struct Document {
+    pub elements: Vec<Element>,
+    pub files: Vec<PathBuf>,
+}
+
+/// Reads `path` and what it includes; `defines` (from `-D NAME=VALUE`) win over `<default>`.
+pub fn read(path: &Path, defines: &[(String, String)]) -> Result<Document, ImportError> {
+    let mut parameters: HashMap<String, String> = defines.iter().cloned().collect();
+    let mut document = Document { elements: Vec::new(), files: Vec::new() };
+    let elements = read_file(path, &mut parameters, &mut document.files, 0)?;
+    document.elements = elements;
+    Ok(document)
+}
+
+fn read_file(
+    path: &Path,
+    parameters: &mut HashMap<String, String>,
+    files: &mut Vec<PathBuf>,
+    depth: usize,
+) -> Result<Vec<Element>, ImportError> {
+    let whole_file = |message: String| ImportError { file: path.to_path_buf(), line: 1, message };
+    let bytes = crate::files::input::read_regular_file(path)
+        .map_err(|e| whole_file(format!("the scene file {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|_| whole_file("the scene file is not UTF-8".into()))?;
+    files.push(path.to_path_buf());
+    let xml = roxmltree::Document::parse(&text).map_err(|e| ImportError {
+        file: path.to_path_buf(),
+        line: e.pos().row as usize,
+        message: format!("not well-formed XML: {e}"),
+    })?;
+    let root = xml.root_element();
+    let line_of = |node: roxmltree::Node| xml.text_pos_at(node.range().start).row as usize;
+    if root.tag_name().name() != "scene" {
+        return Err(ImportError {
+            file: path.to_path_buf(),
+            line: line_of(root),
+            message: "the root element is not <scene>".into(),
+        });
+    }
+    let version = root.attribute("version").unwrap_or_default();
+    if !(version.starts_with("2.") || version.starts_with("3.")) {
+        let message =
+            format!("<scene version=\"{version}\">: veach reads Mitsuba 3 scenes, versions 2.x and 3.x");
+        return Err(ImportError { file: path.to_path_buf(), line: line_of(root), message });
+    }
+    // Defaults first, wherever they stand: a `-D` or an earlier definition wins.
+    for node in root.children().filter(|n| n.is_element() && n.tag_name().name() == "default") {
+        let (Some(name), Some(value)) = (node.attribute("name"), node.attribute("value")) else {
+            let message = "<default> needs name and value attributes".into();
+            return Err(ImportError { file: path.to_path_buf(), line: line_of(node), message });
+        };
+        parameters.entry(name.to_string()).or_insert_with(|| value.to_string());
+    }
+    let mut elements = Vec::new();
+    for node in root.children().filter(|n| n.is_element() && n.tag_name().name() != "default") {
+        let element = convert(node, path, parameters, &line_of)?;
+        if element.tag != "include" {
+            elements.push(element);
+            continue;
+        }
+        let Some(file) = element.attribute("filename") else {
+            return Err(element.error("<include> needs a filename"));
+        };
+        if depth >= MAX_INCLUDE_DEPTH {
+            return Err(
+                element.error(format!("<include> nests more than {MAX_INCLUDE_DEPTH} deep (a cycle?)"))
+            );
+        }
+        let included = path.parent().unwrap_or(Path::new(".")).join(file);
+        elements.extend(read_file(&included, parameters, files, depth + 1)?);
+    }
+    Ok(elements)
+}
+
+fn convert(
+    node: roxmltree::Node,
+    path: &Path,
+    parameters: &HashMap<String, String>,
+    line_of: &dyn Fn(roxmltree::Node) -> usize,
+) -> Result<Element, ImportError> {
+    let line = line_of(node);
+    let mut attributes = Vec::new();
+    for attribute in node.attributes() {
+        let value = substitute(attribute.value(), parameters).map_err(|message| ImportError {
+            file: path.to_path_buf(),
+            line,
+            message,
+        })?;
+        attributes.push((attribute.name().to_string(), value));
+    }
+    let children = node
+        .children()
+        .filter(|n| n.is_element())
+        .map(|child| convert(child, path, parameters, line_of))
+        .collect::<Result<_, _>>()?;
+    Ok(Element {
+        tag: node.tag_name().name().to_string(),
+        attributes,
+        children,
+        file: path.to_path_buf(),
+        line,
+    })
+}
+
+/// `text` with every `$name` replaced by its parameter's value.
+fn substitute(text: &str, parameters: &HashMap<String, String>) -> Result<String, String> {
+    let mut result = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find('$') {
+        result.push_str(&rest[..at]);
+        let after = &rest[at + 1..];
+        let length = after.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(after.len());
+        let name = &after[..length];
+        match parameters.get(name) {
+            Some(value) if !name.is_empty() => result.push_str(value),
+            _ => {
+                return Err(format!(
+                    "${name} is not defined: add <default name=\"{name}\" value=\"...\"/> or -D {name}=VALUE"
+                ))
+            }
+        }
+        rest = &after[length..];
+    }
+    result.push_str(rest);
+    Ok(result)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameters_are_substituted_and_unknown_ones_refused() {
+        let parameters: HashMap<String, String> = [("spp".to_string(), "64".to_string())].into();
+        assert_eq!(substitute("$spp", &parameters).unwrap(), "64");
+        assert_eq!(substitute("a$spp-b", &parameters).unwrap(), "a64-b");
+        assert!(substitute("$res", &parameters).unwrap_err().starts_with("$res is not defined"));
+        assert!(substitute("cost $", &parameters).is_err());
+    }
+}

@@ -1,0 +1,20 @@
+//! Mitsuba 3 scene files (`<scene version="2.x">` or `"3.x"`) as veach scene files: what maps
+//! exactly is imported, what does not is refused with its file, line and element.
+
+mod convert;
+mod document;
+mod to_world;
+mod values;
+
+use std::path::PathBuf;
+
+pub use convert::{import, ImportOptions, Imported};
+
+/// An element that cannot be imported, or a file that cannot be read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{}:{line}: {message}", file.display())]
+pub struct ImportError {
+    pub file: PathBuf,
+    pub line: usize,
+    pub message: String,
+}

@@ -1,0 +1,86 @@
+//! `<transform name="to_world">`: `translate`, `rotate`, `scale`, `matrix` and `lookat`, each
+//! applied after the ones before it (the new one multiplies from the left), as Mitsuba does.
+
+use glam::{Mat3, Mat4, Vec3, Vec4};
+
+use super::document::Element;
+use super::values::{number, numbers};
+use super::ImportError;
+
+pub fn to_world(element: &Element) -> Result<Mat4, ImportError> {
+    let mut transform = Mat4::IDENTITY;
+    for step in &element.children {
+        let matrix = match step.tag.as_str() {
+            "translate" => Mat4::from_translation(vector(step, 0.0)?),
+            "scale" => Mat4::from_scale(vector(step, 1.0)?),
+            "rotate" => rotation(step)?,
+            "matrix" => matrix(step)?,
+            "lookat" => look_at(step)?,
+            other => {
+                return Err(step.error(format!(
+                    "<{other}> is not a transform step (translate, rotate, scale, matrix, lookat)"
+                )))
+            }
+        };
+        transform = matrix * transform;
+    }
+    Ok(transform)
+}
+
+/// `value="x y z"` (one number for all three) or `x`, `y`, `z` attributes, missing ones `default`.
+fn vector(step: &Element, default: f64) -> Result<Vec3, ImportError> {
+    if let Some(text) = step.attribute("value") {
+        return match numbers(step, text)?.as_slice() {
+            [all] => Ok(Vec3::splat(*all as f32)),
+            [x, y, z] => Ok(Vec3::new(*x as f32, *y as f32, *z as f32)),
+            _ => Err(step.error(format!("{text:?} is not one or three numbers"))),
+        };
+    }
+    let axis = |name: &str| step.attribute(name).map_or(Ok(default), |t| number(step, t));
+    Ok(Vec3::new(axis("x")? as f32, axis("y")? as f32, axis("z")? as f32))
+}
+
+fn rotation(step: &Element) -> Result<Mat4, ImportError> {
+    let axis = vector(step, 0.0)?;
+    let angle = number(step, step.attribute("angle").ok_or_else(|| step.error("<rotate> needs an angle"))?)?;
+    if axis.length_squared() == 0.0 {
+        return Err(step.error("<rotate> needs a non-zero axis"));
+    }
+    Ok(Mat4::from_axis_angle(axis.normalize(), (angle as f32).to_radians()))
+}
+
+fn matrix(step: &Element) -> Result<Mat4, ImportError> {
+    let text = step.attribute("value").ok_or_else(|| step.error("<matrix> needs a value"))?;
+    let values: Vec<f32> = numbers(step, text)?.into_iter().map(|v| v as f32).collect();
+    match values.len() {
+        16 => Ok(Mat4::from_cols_array(values.as_slice().try_into().expect("16 values")).transpose()),
+        9 => Ok(Mat4::from_mat3(
+            Mat3::from_cols_array(values.as_slice().try_into().expect("9 values")).transpose(),
+        )),
+        count => Err(step.error(format!("<matrix> has {count} values, not 16 (row by row) or 9"))),
+    }
+}
+
+fn look_at(step: &Element) -> Result<Mat4, ImportError> {
+    let point = |name: &str| -> Result<Vec3, ImportError> {
+        let text = step.attribute(name).ok_or_else(|| step.error(format!("<lookat> needs {name}")))?;
+        match numbers(step, text)?.as_slice() {
+            [x, y, z] => Ok(Vec3::new(*x as f32, *y as f32, *z as f32)),
+            _ => Err(step.error(format!("{name} {text:?} is not three numbers"))),
+        }
+    };
+    let (origin, target) = (point("origin")?, point("target")?);
+    let up = if step.attribute("up").is_some() { point("up")? } else { Vec3::Y };
+    let direction = (target - origin).normalize_or_zero();
+    let left = up.cross(direction).normalize_or_zero();
+    if direction == Vec3::ZERO || left == Vec3::ZERO {
+        return Err(step.error("<lookat>: target equals origin, or up is along the view direction"));
+    }
+    let new_up = direction.cross(left);
+    Ok(Mat4::from_cols(
+        left.extend(0.0),
+        new_up.extend(0.0),
+        direction.extend(0.0),
+        Vec4::new(origin.x, origin.y, origin.z, 1.0),
+    ))
+}

@@ -1,0 +1,187 @@
+//! The named properties of a Mitsuba object (`<float name="alpha" value="0.1"/>` and the like),
+//! read once and taken by name, so that a property nobody took can be refused.
+
+use std::cell::Cell;
+
+use glam::{Mat4, Vec3};
+
+use super::document::Element;
+use super::to_world::to_world;
+use super::ImportError;
+
+#[derive(Debug, Clone)]
+pub enum Value {
+    Number(f64),
+    Boolean(bool),
+    Text(String),
+    /// `rgb`, or `spectrum` with one value.
+    Color(Vec3),
+    /// `point` or `vector`.
+    Triple(Vec3),
+    Transform(Mat4),
+}
+
+/// An object's properties and its nested objects, each taken at most once.
+pub struct Properties<'a> {
+    pub element: &'a Element,
+    values: Vec<(&'a Element, Value, Cell<bool>)>,
+    pub objects: Vec<&'a Element>,
+}
+
+const OBJECT_TAGS: [&str; 8] =
+    ["bsdf", "emitter", "shape", "sensor", "film", "sampler", "rfilter", "texture"];
+
+impl<'a> Properties<'a> {
+    pub fn of(element: &'a Element) -> Result<Self, ImportError> {
+        let mut values = Vec::new();
+        let mut objects = Vec::new();
+        for child in &element.children {
+            match child.tag.as_str() {
+                tag if OBJECT_TAGS.contains(&tag) || tag == "ref" => objects.push(child),
+                _ => values.push((child, value(child)?, Cell::new(false))),
+            }
+        }
+        Ok(Properties { element, values, objects })
+    }
+
+    fn take(&self, name: &str) -> Option<(&'a Element, &Value)> {
+        let (element, value, taken) =
+            self.values.iter().find(|(e, _, _)| e.attribute("name") == Some(name))?;
+        taken.set(true);
+        Some((element, value))
+    }
+
+    pub fn number(&self, name: &str, default: f64) -> Result<f64, ImportError> {
+        match self.take(name) {
+            None => Ok(default),
+            Some((_, Value::Number(number))) => Ok(*number),
+            Some((element, _)) => Err(element.error(format!("{name} must be a number"))),
+        }
+    }
+
+    pub fn boolean(&self, name: &str, default: bool) -> Result<bool, ImportError> {
+        match self.take(name) {
+            None => Ok(default),
+            Some((_, Value::Boolean(value))) => Ok(*value),
+            Some((element, _)) => Err(element.error(format!("{name} must be a boolean"))),
+        }
+    }
+
+    pub fn text(&self, name: &str) -> Result<Option<String>, ImportError> {
+        match self.take(name) {
+            None => Ok(None),
+            Some((_, Value::Text(text))) => Ok(Some(text.clone())),
+            Some((element, _)) => Err(element.error(format!("{name} must be a string"))),
+        }
+    }
+
+    /// An `rgb`, a one-value `spectrum` or a number (grey); a texture is refused.
+    pub fn color(&self, name: &str, default: Vec3) -> Result<Vec3, ImportError> {
+        if let Some(texture) =
+            self.objects.iter().find(|o| o.tag == "texture" && o.attribute("name") == Some(name))
+        {
+            return Err(
+                texture.error(format!("{}: textures are not imported (veach has none)", texture.describe()))
+            );
+        }
+        match self.take(name) {
+            None => Ok(default),
+            Some((_, Value::Color(color))) => Ok(*color),
+            Some((_, Value::Number(number))) => Ok(Vec3::splat(*number as f32)),
+            Some((element, _)) => Err(element.error(format!("{name} must be a color"))),
+        }
+    }
+
+    pub fn triple(&self, name: &str) -> Result<Option<Vec3>, ImportError> {
+        match self.take(name) {
+            None => Ok(None),
+            Some((_, Value::Triple(triple))) => Ok(Some(*triple)),
+            Some((element, _)) => Err(element.error(format!("{name} must be a point or vector"))),
+        }
+    }
+
+    pub fn transform(&self, name: &str) -> Result<Option<Mat4>, ImportError> {
+        match self.take(name) {
+            None => Ok(None),
+            Some((_, Value::Transform(matrix))) => Ok(Some(*matrix)),
+            Some((element, _)) => Err(element.error(format!("{name} must be a transform"))),
+        }
+    }
+
+    /// Refuses the first property nobody took: it would change the image, and veach cannot.
+    pub fn all_taken(&self) -> Result<(), ImportError> {
+        match self.values.iter().find(|(_, _, taken)| !taken.get()) {
+            Some((element, _, _)) => Err(element.error(format!(
+                "{} of {}: not imported (veach has no equivalent)",
+                element.attribute("name").unwrap_or("a property"),
+                self.element.describe()
+            ))),
+            None => Ok(()),
+        }
+    }
+}
+
+fn value(element: &Element) -> Result<Value, ImportError> {
+    let text = |name: &str| {
+        element
+            .attribute(name)
+            .ok_or_else(|| element.error(format!("<{}> needs a {name} attribute", element.tag)))
+    };
+    Ok(match element.tag.as_str() {
+        "float" | "integer" => Value::Number(number(element, text("value")?)?),
+        "boolean" => match text("value")? {
+            "true" => Value::Boolean(true),
+            "false" => Value::Boolean(false),
+            other => return Err(element.error(format!("boolean {other:?} is neither true nor false"))),
+        },
+        "string" => Value::Text(text("value")?.to_string()),
+        "rgb" => Value::Color(color(element, text("value")?)?),
+        "spectrum" => match numbers(element, text("value")?)?.as_slice() {
+            [grey] => Value::Color(Vec3::splat(*grey as f32)),
+            _ => {
+                return Err(
+                    element.error("a spectrum of several values is not imported: give one value or an rgb")
+                )
+            }
+        },
+        "point" | "vector" => Value::Triple(triple(element)?),
+        "transform" => Value::Transform(to_world(element)?),
+        other => return Err(element.error(format!("<{other}> is not a Mitsuba 3 property veach reads"))),
+    })
+}
+
+pub fn number(element: &Element, text: &str) -> Result<f64, ImportError> {
+    match text.trim().parse::<f64>() {
+        Ok(value) if value.is_finite() => Ok(value),
+        _ => Err(element.error(format!("{text:?} is not a finite number"))),
+    }
+}
+
+/// Numbers separated by commas and/or white space.
+pub fn numbers(element: &Element, text: &str) -> Result<Vec<f64>, ImportError> {
+    text.split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|w| !w.is_empty())
+        .map(|w| number(element, w))
+        .collect()
+}
+
+fn color(element: &Element, text: &str) -> Result<Vec3, ImportError> {
+    match numbers(element, text)?.as_slice() {
+        [grey] => Ok(Vec3::splat(*grey as f32)),
+        [r, g, b] => Ok(Vec3::new(*r as f32, *g as f32, *b as f32)),
+        _ => Err(element.error(format!("rgb {text:?} is not one or three numbers"))),
+    }
+}
+
+/// `value="x, y, z"` or `x=".." y=".." z=".."` (missing ones 0).
+pub fn triple(element: &Element) -> Result<Vec3, ImportError> {
+    if let Some(text) = element.attribute("value") {
+        return match numbers(element, text)?.as_slice() {
+            [x, y, z] => Ok(Vec3::new(*x as f32, *y as f32, *z as f32)),
+            [single] => Ok(Vec3::splat(*single as f32)),
+            _ => Err(element.error(format!("{text:?} is not one or three numbers"))),
+        };
+    }
+    let axis = |name: &str| element.attribute(name).map_or(Ok(0.0), |t| number(element, t));
+    Ok(Vec3::new(axis("x")? as f32, axis("y")? as f32, axis("z")? as f32))
+}
