@@ -128,7 +128,9 @@ def agreement(veach_image, veach_other_seed, mitsuba_image, blocks=8):
     pixels = (h // blocks) * (w // blocks)
     seeds = (veach_image - veach_other_seed)[:h, :w].reshape(shape)
     # Var(mitsuba − veach) over a block ≈ 2 Var(one block mean) = Var(pixel difference) / n.
-    standard_error = np.sqrt(seeds.var(axis=(1, 3)) / pixels) + 1e-9
+    # Noise-free blocks (a constant sky seen directly) differ by Mitsuba's float32 colour
+    # round-off, ~1e-6 relative: that much is allowed as an error floor.
+    standard_error = np.sqrt(seeds.var(axis=(1, 3)) / pixels) + 1e-5 * np.abs(block_means(veach_image)) + 1e-9
     z = np.abs(block_means(mitsuba_image) - block_means(veach_image)) / standard_error
     mean_difference = abs(mitsuba_image.mean() - veach_image.mean()) / max(veach_image.mean(), 1e-12)
     return float(z.max()), float(mean_difference)

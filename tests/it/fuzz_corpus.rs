@@ -56,3 +56,8 @@ fn job_file_inputs() {
 fn results_log_inputs() {
     replay("results_log", harness::results_log);
 }
+
+#[test]
+fn mitsuba_xml_inputs() {
+    replay("mitsuba_xml", harness::mitsuba_xml);
+}

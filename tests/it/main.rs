@@ -14,6 +14,7 @@ mod fuzz_corpus;
 mod hostile_use;
 mod light_sampling;
 mod light_tree;
+mod mitsuba_import;
 mod obj_reader;
 mod ply_reader;
 mod renderer;

@@ -216,3 +216,20 @@ pub fn results_log(data: &[u8]) {
         [data, separator, serde_json::to_string(&appended).expect("serialisable").as_bytes(), b"\n"].concat();
     assert_eq!(parse_results_log(&text).records.last(), Some(&appended));
 }
+
+/// A Mitsuba 3 scene file: refused in one line, or imported to a scene file that loads or is
+/// refused in one line.
+pub fn mitsuba_xml(data: &[u8]) {
+    use veach::scene::mitsuba::{import, ImportOptions};
+    let dir = scratch();
+    let path = dir.join("scene.xml");
+    std::fs::write(&path, data).expect("writable");
+    let imported = match import(&path, &ImportOptions::default(), &dir) {
+        Ok(imported) => imported,
+        Err(error) => return assert_one_line(&error),
+    };
+    let start = std::time::Instant::now();
+    if let Err(error) = Scene::load_text(&path, &imported.toml, imported.inputs, None, start) {
+        assert_one_line(&error);
+    }
+}

@@ -1,0 +1,201 @@
+//! Mitsuba 3 scene files: imported to veach scene files that render the same bits, each
+//! transform form and fov axis as Mitsuba defines it, parameters, includes and references.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+
+use crate::support::common::{scratch, stderr, veach, write};
+
+fn path(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn bundled(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba").join(name)
+}
+
+/// The imported scene file, parsed.
+fn imported(xml: &Path, extra: &[&str]) -> toml::Table {
+    let out = xml.with_extension("toml");
+    let run = veach(&[&["import", path(xml), "-o", path(&out)], extra].concat());
+    assert!(run.status.success(), "{}", stderr(&run));
+    std::fs::read_to_string(&out).unwrap().parse().unwrap()
+}
+
+fn triple(value: &toml::Value) -> Vec3 {
+    let numbers: Vec<f32> = value.as_array().unwrap().iter().map(|v| v.as_float().unwrap() as f32).collect();
+    Vec3::new(numbers[0], numbers[1], numbers[2])
+}
+
+fn close(a: Vec3, b: Vec3) -> bool {
+    (a - b).length() <= 1e-5 * b.length().max(1.0)
+}
+
+#[test]
+fn the_thesis_scene_and_its_import_render_the_same_bits() {
+    let dir = scratch("thesis-xml");
+    for scene in ["thesis-mis.xml", "shapes-and-lights.xml"] {
+        let xml = bundled(scene);
+        let (from_xml, from_toml) = (dir.join("xml.exr"), dir.join("toml.exr"));
+        let small = ["-D", "spp=4", "-D", "width=48"];
+        let run = veach(&[&["render", path(&xml), "-o", path(&from_xml)], &small[..]].concat());
+        assert!(run.status.success(), "{}", stderr(&run));
+        let toml = dir.join(scene.replace(".xml", ".toml"));
+        // Written beside the XML's meshes' folder names: the import names them from `dir`.
+        let import = veach(&[&["import", path(&xml), "-o", path(&toml)], &small[..]].concat());
+        assert!(import.status.success(), "{}", stderr(&import));
+        let run = veach(&["render", path(&toml), "-o", path(&from_toml)]);
+        assert!(run.status.success(), "{}", stderr(&run));
+        assert!(
+            std::fs::read(&from_xml).unwrap() == std::fs::read(&from_toml).unwrap(),
+            "{scene}: same bits"
+        );
+    }
+    let thesis = imported(
+        &{
+            let copy = dir.join("thesis.xml");
+            let text = std::fs::read_to_string(bundled("thesis-mis.xml")).unwrap();
+            std::fs::write(
+                &copy,
+                text.replace("../../scenes", &format!("{}/scenes", env!("CARGO_MANIFEST_DIR"))),
+            )
+            .unwrap();
+            copy
+        },
+        &[],
+    );
+    let lights = thesis["light"].as_array().unwrap();
+    let radii: Vec<f64> = lights.iter().map(|l| l["radius"].as_float().unwrap()).collect();
+    assert_eq!(radii, [0.03, 0.1, 0.3, 0.9]);
+    let alphas: Vec<f64> =
+        thesis["material"].as_array().unwrap().iter().filter_map(|m| m.get("alpha")?.as_float()).collect();
+    assert_eq!(alphas, [0.2, 0.07, 0.02, 0.005]);
+    assert_eq!(thesis["render"]["spp"].as_integer(), Some(16), "the <default> spp");
+}
+
+const SENSOR_HEAD: &str = "<scene version=\"3.0.0\">\n<sensor type=\"perspective\">\n";
+const SENSOR_TAIL: &str = "<film type=\"hdrfilm\"><integer name=\"width\" value=\"300\"/><integer name=\"height\" value=\"200\"/><rfilter type=\"box\"/></film>\n</sensor>\n</scene>\n";
+
+fn camera_of(dir: &Path, name: &str, sensor: &str) -> toml::Table {
+    let xml = write(dir, &format!("{name}.xml"), &format!("{SENSOR_HEAD}{sensor}{SENSOR_TAIL}"));
+    imported(&xml, &[])["camera"].as_table().unwrap().clone()
+}
+
+#[test]
+fn every_fov_axis_and_camera_transform_is_mitsubas() {
+    let dir = scratch("xml-camera");
+    let fov = |axis: &str| -> f64 {
+        let sensor =
+            format!("<float name=\"fov\" value=\"60\"/><string name=\"fov_axis\" value=\"{axis}\"/>\n");
+        camera_of(&dir, axis, &sensor)["fov"].as_float().unwrap()
+    };
+    let vertical =
+        |tangent_ratio: f64| 2.0 * ((30f64).to_radians().tan() * tangent_ratio).atan().to_degrees();
+    let close_fov = |a: f64, b: f64| (a - b).abs() < 1e-4;
+    assert!(close_fov(fov("y"), 60.0));
+    assert!(close_fov(fov("x"), vertical(200.0 / 300.0)));
+    assert!(close_fov(fov("smaller"), 60.0));
+    assert!(close_fov(fov("larger"), vertical(200.0 / 300.0)));
+    assert!(close_fov(fov("diagonal"), vertical(200.0 / (300f64.hypot(200.0)))));
+    // Mitsuba's default axis is x.
+    let default = camera_of(&dir, "default", "<float name=\"fov\" value=\"60\"/>\n");
+    assert!(close_fov(default["fov"].as_float().unwrap(), vertical(200.0 / 300.0)));
+
+    let lookat = "<float name=\"fov\" value=\"40\"/><transform name=\"to_world\"><lookat origin=\"1, 2, 3\" target=\"1, 2, 0\" up=\"0, 1, 0\"/></transform>\n";
+    let camera = camera_of(&dir, "lookat", lookat);
+    assert!(close(triple(&camera["eye"]), Vec3::new(1.0, 2.0, 3.0)));
+    assert!(close(triple(&camera["target"]), Vec3::new(1.0, 2.0, 2.0)));
+    assert!(close(triple(&camera["up"]), Vec3::Y));
+    // The same camera from steps: the default camera looks down +z; turned 180° about y, it
+    // looks down -z, then moved to (1, 2, 3).
+    let steps = "<float name=\"fov\" value=\"40\"/><transform name=\"to_world\"><rotate y=\"1\" angle=\"180\"/><translate x=\"1\" y=\"2\" z=\"3\"/></transform>\n";
+    let camera = camera_of(&dir, "steps", steps);
+    assert!(close(triple(&camera["eye"]), Vec3::new(1.0, 2.0, 3.0)));
+    assert!(close(triple(&camera["target"]), Vec3::new(1.0, 2.0, 2.0)));
+    let matrix = "<float name=\"fov\" value=\"40\"/><transform name=\"to_world\"><matrix value=\"-1 0 0 1  0 1 0 2  0 0 -1 3  0 0 0 1\"/></transform>\n";
+    let camera = camera_of(&dir, "matrix", matrix);
+    assert!(close(triple(&camera["target"]), Vec3::new(1.0, 2.0, 2.0)));
+    let mirrored = write(&dir, "mirror.xml", &format!("{SENSOR_HEAD}<float name=\"fov\" value=\"40\"/><transform name=\"to_world\"><scale x=\"-1\"/></transform>\n{SENSOR_TAIL}"));
+    let run = veach(&["import", path(&mirrored), "-o", path(&dir.join("mirror.toml"))]);
+    assert!(
+        stderr(&run)
+            .ends_with(":2: the sensor's to_world must be a rotation and translation (no mirror, no shear)"),
+        "{}",
+        stderr(&run)
+    );
+}
+
+#[test]
+fn shape_transforms_compose_in_mitsubas_order() {
+    let dir = scratch("xml-shapes");
+    let xml = write(
+        &dir,
+        "scene.xml",
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n\
+         <shape type=\"rectangle\"><transform name=\"to_world\"><scale value=\"2\"/><translate x=\"1\"/></transform></shape>\n\
+         <shape type=\"rectangle\"><transform name=\"to_world\"><translate x=\"1\"/><scale value=\"2\"/></transform></shape>\n\
+         <shape type=\"rectangle\"><transform name=\"to_world\"><rotate z=\"1\" angle=\"90\"/><translate x=\"1\"/></transform></shape>\n\
+         </scene>\n",
+    );
+    let scene = imported(&xml, &[]);
+    let meshes = scene["mesh"].as_array().unwrap();
+    let matrix = |index: usize| -> Vec<f64> {
+        meshes[index]["transform"]["matrix"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_float().unwrap())
+            .collect()
+    };
+    // Each step multiplies from the left: scale then translate moves by 1, translate then scale by 2.
+    assert_eq!(matrix(0)[3], 1.0);
+    assert_eq!(matrix(1)[3], 2.0);
+    let rotated = matrix(2);
+    assert!((rotated[4] - 1.0).abs() < 1e-6 && rotated[0].abs() < 1e-6, "x turns into y: {rotated:?}");
+    assert_eq!(meshes[0]["shape"].as_str(), Some("rectangle"));
+    assert_eq!(scene["material"][0]["albedo"].as_array().unwrap().len(), 3, "Mitsuba's default BSDF");
+}
+
+#[test]
+fn parameters_includes_and_references_resolve() {
+    let dir = scratch("xml-parameters");
+    write(&dir, "materials.xml", "<scene version=\"3.0.0\">\n<bsdf type=\"diffuse\" id=\"paint\"><rgb name=\"reflectance\" value=\"$grey\"/></bsdf>\n</scene>\n");
+    let xml = write(
+        &dir,
+        "scene.xml",
+        "<scene version=\"3.0.0\">\n<default name=\"grey\" value=\"0.25\"/>\n<default name=\"spp\" value=\"8\"/>\n<include filename=\"materials.xml\"/>\n\
+         <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/><sampler type=\"independent\"><integer name=\"sample_count\" value=\"$spp\"/></sampler></sensor>\n\
+         <shape type=\"cube\"><ref id=\"paint\"/></shape>\n</scene>\n",
+    );
+    let scene = imported(&xml, &["-D", "spp=32"]);
+    assert_eq!(scene["render"]["spp"].as_integer(), Some(32), "-D wins over <default>");
+    assert_eq!(triple(&scene["material"][0]["albedo"]), Vec3::splat(0.25), "the included, referenced BSDF");
+    let undefined = write(&dir, "undefined.xml", "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"$fov\"/></sensor>\n</scene>\n");
+    let run = veach(&["import", path(&undefined), "-o", path(&dir.join("u.toml"))]);
+    assert_eq!(
+        stderr(&run),
+        format!(
+            "veach: {}:2: $fov is not defined: add <default name=\"fov\" value=\"...\"/> or -D fov=VALUE",
+            undefined.display()
+        )
+    );
+}
+
+#[test]
+fn a_path_traced_scene_renders_its_direct_illumination_only_when_asked() {
+    let dir = scratch("xml-direct-only");
+    let text = std::fs::read_to_string(bundled("shapes-and-lights.xml")).unwrap().replace(
+        "<integrator type=\"direct\"/>",
+        "<integrator type=\"path\"><integer name=\"max_depth\" value=\"8\"/></integrator>",
+    );
+    std::fs::copy(bundled("floor.obj"), dir.join("floor.obj")).unwrap();
+    let xml = write(&dir, "path.xml", &text);
+    let out = dir.join("o.exr");
+    let refused = veach(&["render", path(&xml), "-o", path(&out), "-D", "spp=1"]);
+    assert!(stderr(&refused).ends_with(":9: <integrator type=\"path\"> with max_depth 8: veach renders direct illumination (max_depth 2); --direct-only renders this scene's direct illumination"), "{}", stderr(&refused));
+    let run = veach(&["render", path(&xml), "-o", path(&out), "-D", "spp=1", "--direct-only"]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(String::from_utf8_lossy(&run.stdout)
+        .contains("the direct illumination of a path-traced scene (--direct-only)"));
+}
