@@ -83,6 +83,8 @@ struct SceneText {
     folder: PathBuf,
     scene_folder: PathBuf,
     camera: String,
+    spp: u32,
+    /// `[render]` keys after `spp`.
     render: String,
     materials: String,
     material_ids: HashMap<String, String>,
@@ -113,9 +115,8 @@ fn at(element: &Element) -> String {
 impl SceneText {
     fn text(&self, path: &Path) -> String {
         let mut text = format!("# Imported from the Mitsuba 3 scene {}.\n", path.display());
-        for part in
-            [&self.camera, &self.render, &self.materials, &self.meshes, &self.lights, &self.environment]
-        {
+        let _ = write!(text, "{}\n[render]\nspp = {}\n{}", self.camera, self.spp, self.render);
+        for part in [&self.materials, &self.meshes, &self.lights, &self.environment] {
             text.push_str(part);
         }
         text
@@ -205,13 +206,14 @@ impl SceneText {
         })?;
         let _ = write!(
             self.camera,
-            "{}[camera]\neye = {}\ntarget = {}\nup = {}\nfov = {:?}\n\n[film]\nwidth = {width}\nheight = {height}\n\n[render]\nspp = {sample_count}\n",
+            "{}[camera]\neye = {}\ntarget = {}\nup = {}\nfov = {:?}\n\n[film]\nwidth = {width}\nheight = {height}\n",
             at(element),
             triple(eye),
             triple(target),
             triple(up),
             vertical as f32
         );
+        self.spp = sample_count;
         Ok(())
     }
 
@@ -409,13 +411,15 @@ impl SceneText {
             return Ok(name.clone());
         }
         let (inner, two_sided) = match bsdf.attribute("type") {
-            Some("twosided") => (
-                bsdf.children
-                    .iter()
-                    .find(|c| c.tag == "bsdf")
-                    .ok_or_else(|| bsdf.error("<bsdf type=\"twosided\"> holds no <bsdf>"))?,
-                true,
-            ),
+            Some("twosided") => {
+                match bsdf.children.iter().filter(|c| c.tag == "bsdf").collect::<Vec<_>>()[..] {
+                    [inner] => (inner, true),
+                    _ => {
+                        let message = "<bsdf type=\"twosided\"> must hold one <bsdf>: veach's materials are alike on both sides";
+                        return Err(bsdf.error(message));
+                    }
+                }
+            }
             _ => (bsdf, false),
         };
         if !two_sided {

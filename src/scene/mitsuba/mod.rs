@@ -3,6 +3,7 @@
 
 mod convert;
 mod document;
+mod numbers;
 mod to_world;
 mod values;
 

@@ -4,15 +4,15 @@
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use super::document::Element;
-use super::values::{number, numbers};
+use super::numbers::{number, numbers, xyz};
 use super::ImportError;
 
 pub fn to_world(element: &Element) -> Result<Mat4, ImportError> {
     let mut transform = Mat4::IDENTITY;
     for step in &element.children {
         let matrix = match step.tag.as_str() {
-            "translate" => Mat4::from_translation(vector(step, 0.0)?),
-            "scale" => Mat4::from_scale(vector(step, 1.0)?),
+            "translate" => Mat4::from_translation(xyz(step, 0.0)?),
+            "scale" => Mat4::from_scale(xyz(step, 1.0)?),
             "rotate" => rotation(step)?,
             "matrix" => matrix(step)?,
             "lookat" => look_at(step)?,
@@ -27,21 +27,8 @@ pub fn to_world(element: &Element) -> Result<Mat4, ImportError> {
     Ok(transform)
 }
 
-/// `value="x y z"` (one number for all three) or `x`, `y`, `z` attributes, missing ones `default`.
-fn vector(step: &Element, default: f64) -> Result<Vec3, ImportError> {
-    if let Some(text) = step.attribute("value") {
-        return match numbers(step, text)?.as_slice() {
-            [all] => Ok(Vec3::splat(*all as f32)),
-            [x, y, z] => Ok(Vec3::new(*x as f32, *y as f32, *z as f32)),
-            _ => Err(step.error(format!("{text:?} is not one or three numbers"))),
-        };
-    }
-    let axis = |name: &str| step.attribute(name).map_or(Ok(default), |t| number(step, t));
-    Ok(Vec3::new(axis("x")? as f32, axis("y")? as f32, axis("z")? as f32))
-}
-
 fn rotation(step: &Element) -> Result<Mat4, ImportError> {
-    let axis = vector(step, 0.0)?;
+    let axis = xyz(step, 0.0)?;
     let angle = number(step, step.attribute("angle").ok_or_else(|| step.error("<rotate> needs an angle"))?)?;
     if axis.length_squared() == 0.0 {
         return Err(step.error("<rotate> needs a non-zero axis"));

@@ -6,6 +6,7 @@ use std::cell::Cell;
 use glam::{Mat4, Vec3};
 
 use super::document::Element;
+use super::numbers::{number, numbers, xyz};
 use super::to_world::to_world;
 use super::ImportError;
 
@@ -77,12 +78,11 @@ impl<'a> Properties<'a> {
 
     /// An `rgb`, a one-value `spectrum` or a number (grey); a texture is refused.
     pub fn color(&self, name: &str, default: Vec3) -> Result<Vec3, ImportError> {
-        if let Some(texture) =
-            self.objects.iter().find(|o| o.tag == "texture" && o.attribute("name") == Some(name))
-        {
-            return Err(
-                texture.error(format!("{}: textures are not imported (veach has none)", texture.describe()))
-            );
+        // A texture given in place, or by reference.
+        if let Some(texture) = self.objects.iter().find(|o| o.attribute("name") == Some(name)) {
+            let message =
+                format!("{} as {name}: textures are not imported (veach has none)", texture.describe());
+            return Err(texture.error(message));
         }
         match self.take(name) {
             None => Ok(default),
@@ -144,25 +144,10 @@ fn value(element: &Element) -> Result<Value, ImportError> {
                 )
             }
         },
-        "point" | "vector" => Value::Triple(triple(element)?),
+        "point" | "vector" => Value::Triple(xyz(element, 0.0)?),
         "transform" => Value::Transform(to_world(element)?),
         other => return Err(element.error(format!("<{other}> is not a Mitsuba 3 property veach reads"))),
     })
-}
-
-pub fn number(element: &Element, text: &str) -> Result<f64, ImportError> {
-    match text.trim().parse::<f64>() {
-        Ok(value) if value.is_finite() => Ok(value),
-        _ => Err(element.error(format!("{text:?} is not a finite number"))),
-    }
-}
-
-/// Numbers separated by commas and/or white space.
-pub fn numbers(element: &Element, text: &str) -> Result<Vec<f64>, ImportError> {
-    text.split(|c: char| c == ',' || c.is_whitespace())
-        .filter(|w| !w.is_empty())
-        .map(|w| number(element, w))
-        .collect()
 }
 
 fn color(element: &Element, text: &str) -> Result<Vec3, ImportError> {
@@ -171,17 +156,4 @@ fn color(element: &Element, text: &str) -> Result<Vec3, ImportError> {
         [r, g, b] => Ok(Vec3::new(*r as f32, *g as f32, *b as f32)),
         _ => Err(element.error(format!("rgb {text:?} is not one or three numbers"))),
     }
-}
-
-/// `value="x, y, z"` or `x=".." y=".." z=".."` (missing ones 0).
-pub fn triple(element: &Element) -> Result<Vec3, ImportError> {
-    if let Some(text) = element.attribute("value") {
-        return match numbers(element, text)?.as_slice() {
-            [x, y, z] => Ok(Vec3::new(*x as f32, *y as f32, *z as f32)),
-            [single] => Ok(Vec3::splat(*single as f32)),
-            _ => Err(element.error(format!("{text:?} is not one or three numbers"))),
-        };
-    }
-    let axis = |name: &str| element.attribute(name).map_or(Ok(0.0), |t| number(element, t));
-    Ok(Vec3::new(axis("x")? as f32, axis("y")? as f32, axis("z")? as f32))
 }
