@@ -13,7 +13,8 @@ pub use convert::{import, ImportOptions, Imported};
 
 /// An element that cannot be imported, or a file that cannot be read.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{}:{line}: {message}", file.display())]
+// One line whatever the message quotes (an XML parser's message, an attribute with a newline).
+#[error("{}", crate::files::input::one_line(&format!("{}:{}: {}", .file.display(), .line, .message)))]
 pub struct ImportError {
     pub file: PathBuf,
     pub line: usize,
