@@ -163,13 +163,12 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         part: paths.files.part.is_some(),
         scene_hash: None,
     };
-    let rendered = Session::new(scene, settings, options)?.run()?;
+    let mut rendered = Session::new(scene, settings, options)?.run()?;
+    rendered.stats.direct_only = direct_only;
     rendered.write(&paths.files)?;
     let files = &paths.files;
     let shown = files.exr.as_deref().or(files.part.as_deref()).unwrap_or(Path::new("-"));
-    let marked =
-        if direct_only { "; the direct illumination of a path-traced scene (--direct-only)" } else { "" };
-    println!("{}{marked}", rendered.stats.summary(shown));
+    println!("{}", rendered.stats.summary(shown));
     Ok(())
 }
 

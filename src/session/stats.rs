@@ -46,6 +46,8 @@ pub struct RenderStats {
     pub mis_pilot: Option<PilotReport>,
     /// The process's peak resident memory, loading included (Linux only).
     pub peak_memory_bytes: Option<u64>,
+    /// A path-traced Mitsuba scene rendered as its direct illumination (`--direct-only`).
+    pub direct_only: bool,
 }
 
 impl RenderStats {
@@ -81,6 +83,7 @@ impl RenderStats {
             light_selection_seconds: integrator.lights.build_seconds,
             mis_pilot: result.pilot,
             peak_memory_bytes: crate::process::memory::peak_resident_bytes(),
+            direct_only: false,
         }
     }
 
@@ -106,6 +109,6 @@ impl RenderStats {
             self.load.build_seconds,
             self.peak_memory_bytes.map_or("unknown".to_string(), |b| format!("{:.0} MB", b as f64 / 1e6)),
             output.display()
-        )
+        ) + if self.direct_only { "; the direct illumination of a path-traced scene (--direct-only)" } else { "" }
     }
 }

@@ -194,8 +194,13 @@ fn a_path_traced_scene_renders_its_direct_illumination_only_when_asked() {
     let out = dir.join("o.exr");
     let refused = veach(&["render", path(&xml), "-o", path(&out), "-D", "spp=1"]);
     assert!(stderr(&refused).ends_with(":9: <integrator type=\"path\"> with max_depth 8: veach renders direct illumination (max_depth 2); --direct-only renders this scene's direct illumination"), "{}", stderr(&refused));
-    let run = veach(&["render", path(&xml), "-o", path(&out), "-D", "spp=1", "--direct-only"]);
+    let stats = dir.join("stats.json");
+    let flags = ["-D", "spp=1", "--direct-only", "--stats", path(&stats)];
+    let run = veach(&[&["render", path(&xml), "-o", path(&out)], &flags[..]].concat());
     assert!(run.status.success(), "{}", stderr(&run));
     assert!(String::from_utf8_lossy(&run.stdout)
         .contains("the direct illumination of a path-traced scene (--direct-only)"));
+    let recorded: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    assert_eq!(recorded["direct_only"], true, "--stats says so too");
 }
