@@ -20,7 +20,6 @@ pub use results_log::{ResultLine, ResultsLog, Status, RESULTS_FILE};
 pub use slurm::{slurm_script, valid_time, SlurmOptions};
 
 use crate::process::cancel::Cancel;
-use crate::scene::Scene;
 use crate::session::identity::scene_hash;
 use crate::tracer::Bvh;
 
@@ -142,8 +141,11 @@ fn render_group(
     }
     // One failure for every job of the group: the scene, or the hash of its files.
     progress.scene_loads += 1;
-    let prepared = match Scene::load_with_bvh(&group.scene, group.bvh) {
-        Ok(loaded) => scene_hash(&loaded.scene.inputs).map(|hash| (loaded, hash)).map_err(|e| e.to_string()),
+    let import = crate::scene::mitsuba::ImportOptions::default();
+    let prepared = match crate::scene::mitsuba::load_scene_file(&group.scene, group.bvh, &import) {
+        Ok((loaded, _)) => {
+            scene_hash(&loaded.scene.inputs).map(|hash| (loaded, hash)).map_err(|e| e.to_string())
+        }
         Err(error) => Err(error.to_string()),
     };
     for job in &group.jobs {

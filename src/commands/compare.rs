@@ -78,7 +78,8 @@ fn run(
     output: &std::path::Path,
 ) -> anyhow::Result<()> {
     use veach::compare::{self, Configuration};
-    let loaded = veach::scene::Scene::load(scene)?;
+    let import = veach::scene::mitsuba::ImportOptions::default();
+    let (loaded, _) = veach::scene::mitsuba::load_scene_file(scene, None, &import)?;
     veach::files::outputs::check_folder_holds_no_inputs(output, &loaded.scene.inputs, "the scene").map_err(
         |error| anyhow::anyhow!("{error}: the report folder {} is written over", output.display()),
     )?;

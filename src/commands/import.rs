@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::bail;
 
-use veach::scene::mitsuba::{import as import_scene, ImportOptions, Imported};
-use veach::scene::{LoadedScene, Scene, SceneError};
+use veach::scene::mitsuba::{import as import_scene, load_scene_file, ImportOptions, Imported};
+use veach::scene::LoadedScene;
 use veach::tracer::Bvh;
 
 #[derive(clap::Args)]
@@ -44,11 +44,6 @@ impl MitsubaArgs {
     }
 }
 
-/// Whether a scene path names a Mitsuba scene file.
-pub fn is_mitsuba(path: &Path) -> bool {
-    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("xml"))
-}
-
 pub fn import(args: ImportArgs) -> anyhow::Result<()> {
     if args.output.extension().is_none_or(|e| e != "toml") {
         bail!("{}: the output must be named .toml", args.output.display());
@@ -67,30 +62,16 @@ pub fn import(args: ImportArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn print_notes(imported: &Imported) {
+pub fn print_notes(imported: &Imported) {
     for note in &imported.notes {
         eprintln!("veach: note: {note}");
     }
 }
 
-/// A Mitsuba scene file loaded as the veach scene file its import gives.
-pub fn load(path: &Path, mitsuba: &MitsubaArgs, bvh: Option<Bvh>) -> anyhow::Result<(LoadedScene, Imported)> {
-    let start = std::time::Instant::now();
-    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let imported = import_scene(path, &mitsuba.options(), folder)?;
-    print_notes(&imported);
-    let loaded = Scene::load_text(path, &imported.toml, imported.inputs.clone(), bvh, start)
-        .map_err(|error| in_the_xml(error, &imported.toml))?;
-    Ok((loaded, imported))
-}
-
-/// An error at a line of the imported text, told at the Mitsuba element that line came from.
-fn in_the_xml(error: SceneError, text: &str) -> anyhow::Error {
-    let origin = error.line.and_then(|line| {
-        text.lines().take(line).filter_map(|l| l.strip_prefix("# from ")).last().map(str::to_string)
-    });
-    match origin {
-        Some(origin) => anyhow::anyhow!("{origin}: {}", error.message),
-        None => error.into(),
-    }
+/// A scene file of either kind, its import's notes printed; whether it renders a path-traced
+/// scene's direct illumination.
+pub fn load(path: &Path, mitsuba: &MitsubaArgs, bvh: Option<Bvh>) -> anyhow::Result<(LoadedScene, bool)> {
+    let (loaded, imported) = load_scene_file(path, bvh, &mitsuba.options())?;
+    imported.iter().for_each(print_notes);
+    Ok((loaded, imported.is_some_and(|i| i.direct_only)))
 }

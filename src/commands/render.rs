@@ -9,7 +9,7 @@ use anyhow::bail;
 
 use veach::files::outputs::{check_not_inputs, is_special_file};
 use veach::render::{RenderControl, SamplePlan};
-use veach::scene::{Origin, Scene};
+use veach::scene::Origin;
 use veach::session::checkpoint::read_checkpoint;
 use veach::session::{CheckpointOptions, OutputFiles, Session, SessionOptions, Start};
 use veach::settings::RenderSection;
@@ -131,13 +131,7 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let threads = super::thread_count(args.threads)?;
     // A bad checkpoint fails before the scene is loaded.
     let resumed = args.resumable.resume.as_deref().map(read_checkpoint).transpose()?;
-    let (loaded, direct_only) = match super::import::is_mitsuba(&args.scene) {
-        true => {
-            let (loaded, imported) = super::import::load(&args.scene, &args.mitsuba, args.settings.bvh)?;
-            (loaded, imported.direct_only)
-        }
-        false => (Scene::load_with_bvh(&args.scene, args.settings.bvh)?, false),
-    };
+    let (loaded, direct_only) = super::import::load(&args.scene, &args.mitsuba, args.settings.bvh)?;
     let scene = &loaded.scene;
     check_not_inputs(paths.all(), &scene.inputs, "the scene")?;
     let settings = loaded.settings.resolve(&args.settings, &Origin::CommandLine)?;

@@ -204,3 +204,20 @@ fn a_path_traced_scene_renders_its_direct_illumination_only_when_asked() {
         serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
     assert_eq!(recorded["direct_only"], true, "--stats says so too");
 }
+
+#[test]
+fn batch_renders_a_mitsuba_scene_as_render_does() {
+    let dir = scratch("xml-batch");
+    std::fs::copy(bundled("floor.obj"), dir.join("floor.obj")).unwrap();
+    std::fs::copy(bundled("shapes-and-lights.xml"), dir.join("scene.xml")).unwrap();
+    let jobs =
+        write(&dir, "jobs.toml", "[[job]]\nname = \"xml\"\nscene = \"scene.xml\"\nrender = { spp = 4 }\n");
+    let out = dir.join("out");
+    let run = veach(&["batch", path(&jobs), "-o", path(&out)]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let alone = dir.join("alone.exr");
+    assert!(veach(&["render", path(&dir.join("scene.xml")), "--spp", "4", "-o", path(&alone)])
+        .status
+        .success());
+    assert!(std::fs::read(&alone).unwrap() == std::fs::read(out.join("xml/image.exr")).unwrap());
+}

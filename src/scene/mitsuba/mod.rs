@@ -4,12 +4,14 @@
 mod convert;
 mod document;
 mod numbers;
+mod scene_file;
 mod to_world;
 mod values;
 
 use std::path::PathBuf;
 
 pub use convert::{import, ImportOptions, Imported};
+pub use scene_file::{is_mitsuba, load_scene_file};
 
 /// An element that cannot be imported, or a file that cannot be read.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
