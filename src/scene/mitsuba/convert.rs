@@ -99,6 +99,11 @@ struct SceneText {
 const EMITTERS_REFLECT_NOTHING: &str =
     "an emitter reflects nothing in veach; in Mitsuba it also reflects through its BSDF (by default diffuse 0.5)";
 
+/// A BSDF given in place or by reference.
+fn is_bsdf(object: &Element) -> bool {
+    object.tag == "bsdf" || object.tag == "ref"
+}
+
 /// A TOML basic string.
 fn toml_string(text: &str) -> String {
     toml::Value::String(text.to_string()).to_string()
@@ -218,7 +223,7 @@ impl SceneText {
     }
 
     fn film(&mut self, sensor: &Properties) -> Result<(u32, u32), ImportError> {
-        let Some(film) = sensor.objects.iter().find(|o| o.tag == "film") else { return Ok((768, 576)) };
+        let Some(film) = sensor.object(|o| o.tag == "film") else { return Ok((768, 576)) };
         let properties = Properties::of(film)?;
         let size = |name: &str, default: f64| match properties.number(name, default)? {
             n if (1.0..=32768.0).contains(&n) && n.fract() == 0.0 => Ok(n as u32),
@@ -230,7 +235,7 @@ impl SceneText {
             properties.text(name)?;
         }
         properties.boolean("banner", false)?;
-        match film.children.iter().find(|c| c.tag == "rfilter").and_then(|f| f.attribute("type")) {
+        match properties.object(|o| o.tag == "rfilter").and_then(|f| f.attribute("type")) {
             Some("box") => {}
             other => self.note(
                 film,
@@ -245,7 +250,7 @@ impl SceneText {
     }
 
     fn sampler(&mut self, sensor: &Properties) -> Result<u32, ImportError> {
-        let Some(sampler) = sensor.objects.iter().find(|o| o.tag == "sampler") else { return Ok(4) };
+        let Some(sampler) = sensor.object(|o| o.tag == "sampler") else { return Ok(4) };
         let properties = Properties::of(sampler)?;
         let count = properties.number("sample_count", 4.0)?;
         let seed = properties.number("seed", 0.0)?;
@@ -279,7 +284,7 @@ impl SceneText {
 
     fn shape(&mut self, element: &Element, objects: &HashMap<&str, &Element>) -> Result<(), ImportError> {
         let properties = Properties::of(element)?;
-        let emitter = properties.objects.iter().find(|o| o.tag == "emitter").copied();
+        let emitter = properties.object(|o| o.tag == "emitter");
         let radiance = match emitter {
             Some(emitter) if emitter.attribute("type") == Some("area") => {
                 let emitted = Properties::of(emitter)?;
@@ -318,6 +323,8 @@ impl SceneText {
         let flip = properties.boolean("flip_normals", false)?;
         let material = match radiance {
             Some(_) => {
+                // Dropped: veach's emitters reflect nothing.
+                properties.object(is_bsdf);
                 self.note(element, EMITTERS_REFLECT_NOTHING.into());
                 None
             }
@@ -375,6 +382,7 @@ impl SceneText {
             );
         }
         let center = matrix.transform_point3(center);
+        properties.object(is_bsdf);
         self.note(element, EMITTERS_REFLECT_NOTHING.into());
         properties.all_taken()?;
         let _ = write!(
@@ -395,7 +403,7 @@ impl SceneText {
         properties: &Properties,
         objects: &HashMap<&str, &Element>,
     ) -> Result<String, ImportError> {
-        let given = properties.objects.iter().find(|o| o.tag == "bsdf" || o.tag == "ref");
+        let given = properties.object(is_bsdf);
         let bsdf = match given {
             Some(reference) if reference.tag == "ref" => {
                 let id = reference.attribute("id").unwrap_or_default();

@@ -26,7 +26,7 @@ pub enum Value {
 pub struct Properties<'a> {
     pub element: &'a Element,
     values: Vec<(&'a Element, Value, Cell<bool>)>,
-    pub objects: Vec<&'a Element>,
+    objects: Vec<(&'a Element, Cell<bool>)>,
 }
 
 const OBJECT_TAGS: [&str; 8] =
@@ -38,11 +38,18 @@ impl<'a> Properties<'a> {
         let mut objects = Vec::new();
         for child in &element.children {
             match child.tag.as_str() {
-                tag if OBJECT_TAGS.contains(&tag) || tag == "ref" => objects.push(child),
+                tag if OBJECT_TAGS.contains(&tag) || tag == "ref" => objects.push((child, Cell::new(false))),
                 _ => values.push((child, value(child)?, Cell::new(false))),
             }
         }
         Ok(Properties { element, values, objects })
+    }
+
+    /// The first nested object that is `wanted`, taken.
+    pub fn object(&self, wanted: impl Fn(&Element) -> bool) -> Option<&'a Element> {
+        let (object, taken) = self.objects.iter().find(|(o, taken)| !taken.get() && wanted(o))?;
+        taken.set(true);
+        Some(object)
     }
 
     fn take(&self, name: &str) -> Option<(&'a Element, &Value)> {
@@ -79,7 +86,7 @@ impl<'a> Properties<'a> {
     /// An `rgb`, a one-value `spectrum` or a number (grey); a texture is refused.
     pub fn color(&self, name: &str, default: Vec3) -> Result<Vec3, ImportError> {
         // A texture given in place, or by reference.
-        if let Some(texture) = self.objects.iter().find(|o| o.attribute("name") == Some(name)) {
+        if let Some((texture, _)) = self.objects.iter().find(|(o, _)| o.attribute("name") == Some(name)) {
             let message =
                 format!("{} as {name}: textures are not imported (veach has none)", texture.describe());
             return Err(texture.error(message));
@@ -108,8 +115,17 @@ impl<'a> Properties<'a> {
         }
     }
 
-    /// Refuses the first property nobody took: it would change the image, and veach cannot.
+    /// Refuses the first property or nested object nobody took: it would change the image, and
+    /// veach cannot.
     pub fn all_taken(&self) -> Result<(), ImportError> {
+        if let Some((object, _)) = self.objects.iter().find(|(_, taken)| !taken.get()) {
+            let message = format!(
+                "{} inside {}: not imported (veach has no equivalent)",
+                object.describe(),
+                self.element.describe()
+            );
+            return Err(object.error(message));
+        }
         match self.values.iter().find(|(_, _, taken)| !taken.get()) {
             Some((element, _, _)) => Err(element.error(format!(
                 "{} of {}: not imported (veach has no equivalent)",
