@@ -1,73 +1,16 @@
 //! An environment emitter: a lat-long map (or a constant) of radiance arriving from infinitely
-//! far away, importance-sampled by a piecewise-constant distribution of luminance × sin θ.
+//! far away, possibly turned, importance-sampled by a piecewise-constant distribution of
+//! luminance × sin θ over the map's cells.
 //!
 //! Direction d ↔ (u, v): u = frac(atan2(d.x, −d.z) / 2π), v = acos(d.y) / π; row 0 is +y.
 
-use glam::{Vec2, Vec3};
+use glam::{Mat3, Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
 
+use super::environment_map::EnvironmentMap;
 use super::light_sample::LightSample;
-use crate::math::color::{luminance, Rgb};
+use crate::math::color::Rgb;
 use crate::sampling::Distribution2D;
-
-/// Radiance per texel, row-major, row 0 at the zenith; piecewise constant over each texel.
-/// A map that cannot light a scene, and why.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct MapError(pub String);
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct EnvironmentMap {
-    pub width: usize,
-    pub height: usize,
-    pub texels: Vec<Rgb>,
-}
-
-impl EnvironmentMap {
-    pub fn constant(radiance: Rgb) -> Self {
-        EnvironmentMap { width: 1, height: 1, texels: vec![radiance] }
-    }
-
-    /// Checks a map read from a file: it must have texels, all finite; negative components
-    /// (left by some filtering tools) are clamped to 0.
-    pub fn from_texels(width: usize, height: usize, texels: Vec<Rgb>) -> Result<Self, MapError> {
-        if width == 0 || height == 0 || texels.len() != width * height {
-            return Err(MapError(format!("the map has no texels ({width} x {height})")));
-        }
-        if let Some(index) = texels.iter().position(|t| !t.is_finite()) {
-            let (x, y) = (index % width, index / width);
-            return Err(MapError(format!("texel ({x}, {y}) is {}, not a finite radiance", texels[index])));
-        }
-        let texels = texels.into_iter().map(|t| t.max(Rgb::ZERO)).collect();
-        Ok(EnvironmentMap { width, height, texels })
-    }
-
-    fn texel(&self, uv: Vec2) -> Rgb {
-        let x = ((uv.x * self.width as f32) as usize).min(self.width - 1);
-        let y = ((uv.y * self.height as f32) as usize).min(self.height - 1);
-        self.texels[y * self.width + x]
-    }
-
-    fn is_constant(&self) -> bool {
-        self.texels.iter().all(|t| *t == self.texels[0])
-    }
-
-    /// Mean luminance over the sphere of directions (texels weighted by their solid angle).
-    fn mean_luminance(&self) -> f64 {
-        let (mut sum, mut weight) = (0.0, 0.0);
-        for (index, texel) in self.texels.iter().enumerate() {
-            let solid_angle = self.row_sin_theta(index / self.width);
-            sum += luminance(*texel) as f64 * solid_angle;
-            weight += solid_angle;
-        }
-        sum / weight
-    }
-
-    /// sin θ at the centre of a row: the texel's share of solid angle, up to a constant.
-    fn row_sin_theta(&self, row: usize) -> f64 {
-        ((row as f64 + 0.5) / self.height as f64 * std::f64::consts::PI).sin()
-    }
-}
 
 pub fn direction_to_uv(direction: Vec3) -> Vec2 {
     let u = (direction.x.atan2(-direction.z) / TAU).rem_euclid(1.0);
@@ -86,23 +29,21 @@ pub fn uv_to_direction(uv: Vec2) -> Vec3 {
 enum EnvironmentSampling {
     /// Uniform over the sphere: for constant maps, and when compensation leaves nothing.
     Uniform,
-    Map(Distribution2D),
+    /// Over the map's sampling cells, whose column 0 starts at u = `u_offset`.
+    Map { cells: Distribution2D, u_offset: f32 },
 }
 
 impl EnvironmentSampling {
-    /// Texels weighted by max(0, luminance − `floor`) × sin θ; uniform for constant maps.
+    /// Cells weighted by max(0, luminance − `floor`) × sin θ; uniform for constant maps.
     fn new(map: &EnvironmentMap, floor: f64) -> Self {
         if map.is_constant() {
             return EnvironmentSampling::Uniform;
         }
-        let weights: Vec<f64> = map
-            .texels
-            .iter()
-            .enumerate()
-            .map(|(i, t)| (luminance(*t) as f64 - floor).max(0.0) * map.row_sin_theta(i / map.width))
-            .collect();
-        Distribution2D::new(map.width, map.height, &weights)
-            .map_or(EnvironmentSampling::Uniform, EnvironmentSampling::Map)
+        let cells = map.sampling_cells(floor);
+        Distribution2D::new(cells.width, cells.height, &cells.weights).map_or(
+            EnvironmentSampling::Uniform,
+            |d| EnvironmentSampling::Map { cells: d, u_offset: cells.u_offset },
+        )
     }
 }
 
@@ -110,6 +51,8 @@ impl EnvironmentSampling {
 pub struct EnvironmentLight {
     map: EnvironmentMap,
     scale: f32,
+    /// Map directions to world directions; `None` when they are the same.
+    rotation: Option<Mat3>,
     /// ∝ luminance × sin θ.
     plain: EnvironmentSampling,
     /// ∝ max(0, luminance − mean) × sin θ (Karlík et al. 2019), unbiased only together with
@@ -123,7 +66,12 @@ impl EnvironmentLight {
     pub fn new(map: EnvironmentMap, scale: f32, scene_radius: f32) -> Self {
         let plain = EnvironmentSampling::new(&map, 0.0);
         let compensated = EnvironmentSampling::new(&map, map.mean_luminance());
-        EnvironmentLight { map, scale, plain, compensated, scene_radius }
+        EnvironmentLight { map, scale, rotation: None, plain, compensated, scene_radius }
+    }
+
+    /// The light with its map turned by `rotation` (map directions to world directions).
+    pub fn rotated(self, rotation: Mat3) -> Self {
+        EnvironmentLight { rotation: Some(rotation), ..self }
     }
 
     fn sampling(&self, compensated: bool) -> &EnvironmentSampling {
@@ -134,21 +82,29 @@ impl EnvironmentLight {
         }
     }
 
+    fn to_map(&self, direction: Vec3) -> Vec3 {
+        self.rotation.map_or(direction, |r| (r.transpose() * direction).normalize())
+    }
+
     /// Radiance arriving along −`direction`, i.e. seen looking along `direction`.
     pub fn radiance(&self, direction: Vec3) -> Rgb {
-        self.scale * self.map.texel(direction_to_uv(direction))
+        self.scale * self.map.radiance(direction_to_uv(self.to_map(direction)))
     }
 
     pub fn sample(&self, u: Vec2, compensated: bool) -> Option<LightSample> {
-        let direction = match self.sampling(compensated) {
+        let in_map = match self.sampling(compensated) {
             EnvironmentSampling::Uniform => {
                 let z = 1.0 - 2.0 * u.y;
                 let radius = (1.0 - z * z).max(0.0).sqrt();
                 let phi = TAU * u.x;
                 Vec3::new(radius * phi.cos(), z, radius * phi.sin())
             }
-            EnvironmentSampling::Map(distribution) => uv_to_direction(distribution.sample(u).point),
+            EnvironmentSampling::Map { cells, u_offset } => {
+                let point = cells.sample(u).point;
+                uv_to_direction(Vec2::new((point.x + u_offset).rem_euclid(1.0), point.y))
+            }
         };
+        let direction = self.rotation.map_or(in_map, |r| (r * in_map).normalize());
         let pdf_solid_angle = self.pdf_solid_angle(direction, compensated);
         (pdf_solid_angle > 0.0).then(|| LightSample {
             direction,
@@ -164,13 +120,15 @@ impl EnvironmentLight {
     pub fn pdf_solid_angle(&self, direction: Vec3, compensated: bool) -> f32 {
         match self.sampling(compensated) {
             EnvironmentSampling::Uniform => 1.0 / (4.0 * PI),
-            EnvironmentSampling::Map(distribution) => {
-                let uv = direction_to_uv(direction);
-                let sin_theta = (1.0 - direction.y * direction.y).max(0.0).sqrt();
+            EnvironmentSampling::Map { cells, u_offset } => {
+                let in_map = self.to_map(direction);
+                let uv = direction_to_uv(in_map);
+                let sin_theta = (1.0 - in_map.y * in_map.y).max(0.0).sqrt();
                 if sin_theta <= 0.0 {
                     return 0.0;
                 }
-                distribution.pdf(uv) / (2.0 * PI * PI * sin_theta)
+                let cell_u = (uv.x - u_offset).rem_euclid(1.0).min(1.0 - f32::EPSILON / 2.0);
+                cells.pdf(Vec2::new(cell_u, uv.y)) / (2.0 * PI * PI * sin_theta)
             }
         }
     }

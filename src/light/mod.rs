@@ -4,6 +4,7 @@
 
 mod emitter;
 mod environment;
+mod environment_map;
 mod importance;
 mod light_bounds;
 mod light_sample;
@@ -17,7 +18,8 @@ mod sphere;
 mod triangle;
 
 pub use emitter::Emitter;
-pub use environment::{direction_to_uv, uv_to_direction, EnvironmentLight, EnvironmentMap};
+pub use environment::{direction_to_uv, uv_to_direction, EnvironmentLight};
+pub use environment_map::{EnvironmentMap, Interpolation, MapError};
 pub use light_bounds::{BoundedLight, LightBounds};
 pub use light_sample::{LightSample, SamplingMode, TriangleSampling};
 pub use light_tree::{LightTree, TreeChoice};

@@ -3,7 +3,8 @@
 
 use glam::{Vec2, Vec3};
 
-use super::environment::{uv_to_direction, EnvironmentMap};
+use super::environment::uv_to_direction;
+use super::environment_map::{EnvironmentMap, Interpolation};
 use crate::math::color::Rgb;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -71,6 +72,6 @@ impl SkyOptions {
                 texels.push(sum / (SUPERSAMPLING * SUPERSAMPLING) as f32);
             }
         }
-        EnvironmentMap { width, height, texels }
+        EnvironmentMap { width, height, texels, interpolation: Interpolation::Nearest }
     }
 }

@@ -36,13 +36,24 @@ impl<'de> Deserialize<'de> for Triple {
     }
 }
 
-/// A lat-long EXR map (`file`) or a constant sky (`radiance`), times `scale`.
+/// A lat-long EXR map (`file`) or a constant sky (`radiance`), times `scale`; the map read
+/// with `interpolation` and turned by `transform` (a rotation: map directions to world).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentSection {
     pub file: Option<Spanned<String>>,
     pub radiance: Option<Spanned<Triple>>,
     pub scale: Option<Spanned<f32>>,
+    pub interpolation: Option<Spanned<InterpolationName>>,
+    pub transform: Option<Spanned<TransformSection>>,
+}
+
+/// `nearest`: constant per texel (the default); `bilinear`: as Mitsuba 3's `envmap`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InterpolationName {
+    Nearest,
+    Bilinear,
 }
 
 #[derive(Debug, Deserialize)]

@@ -9,13 +9,15 @@ use instances::PrototypeMeshes;
 
 use super::error::{line_of, SceneError};
 use super::file::{
-    BuiltInShape, CameraSection, EnvironmentSection, LightKind, LightSection, MaterialKind, MaterialSection,
-    MeshSection, SceneFile, Triple,
+    BuiltInShape, CameraSection, EnvironmentSection, InterpolationName, LightKind, LightSection,
+    MaterialKind, MaterialSection, MeshSection, SceneFile, Triple,
 };
 use super::{Camera, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::files::image_file::read_exr;
-use crate::light::{Emitter, EnvironmentLight, EnvironmentMap, PointLight, SphereLight, TriangleLight};
+use crate::light::{
+    Emitter, EnvironmentLight, EnvironmentMap, Interpolation, PointLight, SphereLight, TriangleLight,
+};
 use crate::math::limits::{self, OutOfRange, MIN_SCENE_EXTENT};
 use crate::math::sphere::Sphere;
 use crate::mesh::{load_mesh_file, MeshFile, MeshObject};
@@ -46,6 +48,7 @@ struct Loader<'a> {
 struct Environment {
     map: EnvironmentMap,
     scale: f32,
+    rotation: Option<glam::Mat3>,
 }
 
 impl Scene {
@@ -442,7 +445,19 @@ impl Loader<'_> {
             Some(scale) => *scale.get_ref(),
             None => 1.0,
         };
-        Ok(Environment { map, scale })
+        let map = match env.interpolation.as_ref().map(|i| (*i.get_ref(), i.span())) {
+            Some((InterpolationName::Bilinear, span)) => {
+                map.interpolated(Interpolation::Bilinear).map_err(self.line_error(span))?
+            }
+            _ => map,
+        };
+        let rotation = match &env.transform {
+            Some(transform) => Some(
+                super::transform::rotation(transform.get_ref()).map_err(self.line_error(transform.span()))?,
+            ),
+            None => None,
+        };
+        Ok(Environment { map, scale, rotation })
     }
 
     fn finish(mut self, camera: Camera, bvh: Bvh, start: std::time::Instant) -> Result<Scene, SceneError> {
@@ -497,7 +512,12 @@ impl Loader<'_> {
         };
         if let Some(env) = self.environment.take() {
             let scene_radius = 0.5 * (bounds.1 - bounds.0).length();
-            self.emitters.push(Emitter::Environment(EnvironmentLight::new(env.map, env.scale, scene_radius)));
+            let light = EnvironmentLight::new(env.map, env.scale, scene_radius);
+            let light = match env.rotation {
+                Some(rotation) => light.rotated(rotation),
+                None => light,
+            };
+            self.emitters.push(Emitter::Environment(light));
         }
         Ok(Scene {
             path: self.path.to_path_buf(),

@@ -1,6 +1,7 @@
-//! An `[[instance]]` transform from the scene file: scale, rotate, translate, or a 4 × 4 matrix.
+//! A transform from the scene file (`[[mesh]]`, `[[instance]]`, `[environment]`): scale,
+//! rotate, translate, or a 4 × 4 matrix.
 
-use glam::{Affine3A, Mat3A, Mat4, Quat, Vec3, Vec4};
+use glam::{Affine3A, Mat3, Mat3A, Mat4, Quat, Vec3, Vec3A, Vec4};
 
 use super::file::{Scale, TransformSection};
 use crate::math::limits::MAX_COORDINATE;
@@ -77,6 +78,31 @@ fn check(transform: &Affine3A) -> Result<(), TransformError> {
         return Err(TransformError(format!("the transform flattens the mesh (determinant {determinant:e})")));
     }
     Ok(())
+}
+
+/// Within this of orthonormal, a transform turns directions without stretching them.
+const ROTATION_TOLERANCE: f32 = 1e-4;
+
+/// The rotation (or mirror) a section describes: orthonormal within 1e-4 and without
+/// translation, since it turns an environment that no translation can move.
+pub fn rotation(section: &TransformSection) -> Result<Mat3, TransformError> {
+    let transform = object_to_world(section)?;
+    if transform.translation != Vec3A::ZERO {
+        return Err(TransformError(
+            "an environment's transform cannot translate: it lies at infinity".into(),
+        ));
+    }
+    let linear = Mat3::from(transform.matrix3);
+    let error = (linear.transpose() * linear - Mat3::IDENTITY)
+        .to_cols_array()
+        .iter()
+        .fold(0f32, |m, v| m.max(v.abs()));
+    if error > ROTATION_TOLERANCE {
+        return Err(TransformError(format!(
+            "an environment's transform must be a rotation (orthonormal within {ROTATION_TOLERANCE:e}), not a scale or shear"
+        )));
+    }
+    Ok(linear)
 }
 
 /// What takes object-space normals to world space: the inverse transpose of the linear part.

@@ -3,8 +3,13 @@
 
 mod convert;
 mod document;
+mod emitters;
+mod integrator;
+mod materials;
 mod numbers;
 mod scene_file;
+mod sensor;
+mod shapes;
 mod to_world;
 mod values;
 

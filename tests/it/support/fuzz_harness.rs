@@ -141,13 +141,16 @@ pub fn environment_map(data: &[u8]) {
         Ok(map) => map,
         Err(error) => return assert_one_line(&error),
     };
-    let light = EnvironmentLight::new(map, 1.0, 1.0);
-    assert!(light.power().is_finite());
-    for compensated in [false, true] {
-        for u in [glam::Vec2::new(0.1, 0.3), glam::Vec2::new(0.7, 0.9)] {
-            if let Some(sample) = light.sample(u, compensated) {
-                assert!(sample.pdf_solid_angle.is_finite() && sample.pdf_solid_angle > 0.0);
-                assert!(sample.radiance.is_finite());
+    let bilinear = map.clone().interpolated(veach::light::Interpolation::Bilinear).ok();
+    for map in std::iter::once(map).chain(bilinear) {
+        let light = EnvironmentLight::new(map, 1.0, 1.0);
+        assert!(light.power().is_finite());
+        for compensated in [false, true] {
+            for u in [glam::Vec2::new(0.1, 0.3), glam::Vec2::new(0.7, 0.9)] {
+                if let Some(sample) = light.sample(u, compensated) {
+                    assert!(sample.pdf_solid_angle.is_finite() && sample.pdf_solid_angle > 0.0);
+                    assert!(sample.radiance.is_finite());
+                }
             }
         }
     }

@@ -1,0 +1,64 @@
+//! `<integrator>`: direct illumination as `[render]` sample counts and method.
+
+use std::fmt::Write;
+
+use super::convert::{at, ImportOptions, SceneText};
+use super::document::Element;
+use super::values::Properties;
+use super::ImportError;
+
+impl SceneText {
+    pub(super) fn integrator(
+        &mut self,
+        element: &Element,
+        options: &ImportOptions,
+    ) -> Result<(), ImportError> {
+        let properties = Properties::of(element)?;
+        let (light, bsdf) = match element.attribute("type") {
+            Some("direct") => {
+                let shading = properties.number("shading_samples", 1.0)?;
+                (properties.number("emitter_samples", shading)?, properties.number("bsdf_samples", shading)?)
+            }
+            Some("path") => {
+                let depth = properties.number("max_depth", -1.0)?;
+                properties.number("rr_depth", 5.0)?;
+                match depth {
+                    2.0 => {}
+                    _ if options.direct_only && !(0.0..=2.0).contains(&depth) => {
+                        self.note(element, format!("path tracing with max_depth {depth} rendered as its direct illumination (--direct-only)"));
+                        self.direct_only = true;
+                    }
+                    _ if !(0.0..=2.0).contains(&depth) => {
+                        return Err(element.error(format!("<integrator type=\"path\"> with max_depth {depth}: veach renders direct illumination (max_depth 2); --direct-only renders this scene's direct illumination")))
+                    }
+                    _ => return Err(element.error(format!("<integrator type=\"path\"> with max_depth {depth} shows emitters alone; veach always adds their direct illumination"))),
+                }
+                (1.0, 1.0)
+            }
+            _ => {
+                return Err(element.error(format!(
+                    "{}: not imported (veach renders direct illumination: direct, or path with max_depth 2)",
+                    element.describe()
+                )))
+            }
+        };
+        if properties.boolean("hide_emitters", false)? {
+            return Err(element.error("hide_emitters: veach always shows emitters the camera sees"));
+        }
+        properties.all_taken()?;
+        let count = |n: f64, what: &str| match n {
+            n if (0.0..=1024.0).contains(&n) && n.fract() == 0.0 => Ok(n as u32),
+            _ => Err(element.error(format!("{what} must be a whole number from 0 to 1024, not {n}"))),
+        };
+        let (light, bsdf) = (count(light, "emitter_samples")?, count(bsdf, "bsdf_samples")?);
+        let method = match (light, bsdf) {
+            (0, 0) => return Err(element.error("emitter_samples and bsdf_samples are both 0")),
+            (_, 0) => "light",
+            (0, _) => "bsdf",
+            _ => "mis",
+        };
+        let (light, bsdf) = (light.max(1), bsdf.max(1));
+        let _ = write!(self.render, "{}method = \"{method}\"\nheuristic = \"power\"\nlight_samples = {light}\nbsdf_samples = {bsdf}\n", at(element));
+        Ok(())
+    }
+}

@@ -1,0 +1,136 @@
+//! `<bsdf>`: diffuse, GGX rough conductors, two-sided wrappers, as `[[material]]`.
+
+use std::collections::HashMap;
+use std::fmt::Write;
+
+use glam::Vec3;
+
+use super::convert::{at, triple, SceneText};
+use super::document::Element;
+use super::values::Properties;
+use super::ImportError;
+
+/// Said of every emissive shape: Mitsuba's reflect light through their BSDF.
+pub(super) const EMITTERS_REFLECT_NOTHING: &str =
+    "an emitter reflects nothing in veach; in Mitsuba it also reflects through its BSDF (by default diffuse 0.5)";
+
+/// A BSDF given in place or by reference.
+pub(super) fn is_bsdf(object: &Element) -> bool {
+    object.tag == "bsdf" || object.tag == "ref"
+}
+
+impl SceneText {
+    /// The shape's BSDF (its own, a reference, or Mitsuba's default diffuse 0.5) as a material.
+    pub(super) fn material(
+        &mut self,
+        shape: &Element,
+        properties: &Properties,
+        objects: &HashMap<&str, &Element>,
+    ) -> Result<String, ImportError> {
+        let given = properties.object(is_bsdf);
+        let bsdf = match given {
+            Some(reference) if reference.tag == "ref" => {
+                let id = reference.attribute("id").unwrap_or_default();
+                *objects.get(id).filter(|o| o.tag == "bsdf").ok_or_else(|| {
+                    reference.error(format!("<ref id=\"{id}\"> names no <bsdf> of the scene"))
+                })?
+            }
+            Some(bsdf) => bsdf,
+            None => return Ok(self.diffuse_default(shape)),
+        };
+        let key = format!("{}:{}", bsdf.file.display(), bsdf.line);
+        if let Some(name) = self.material_ids.get(&key) {
+            return Ok(name.clone());
+        }
+        let (inner, two_sided) = match bsdf.attribute("type") {
+            Some("twosided") => {
+                match bsdf.children.iter().filter(|c| c.tag == "bsdf").collect::<Vec<_>>()[..] {
+                    [inner] => (inner, true),
+                    _ => {
+                        let message = "<bsdf type=\"twosided\"> must hold one <bsdf>: veach's materials are alike on both sides";
+                        return Err(bsdf.error(message));
+                    }
+                }
+            }
+            _ => (bsdf, false),
+        };
+        if !two_sided {
+            self.note(
+                bsdf,
+                format!(
+                    "{} is one-sided in Mitsuba (black from behind); veach's materials are two-sided",
+                    bsdf.describe()
+                ),
+            );
+        }
+        let name = format!("m{}", self.material_ids.len());
+        let section = material_section(inner, &name)?;
+        let _ = write!(self.materials, "\n{}{section}", at(bsdf));
+        self.material_ids.insert(key, name.clone());
+        Ok(name)
+    }
+
+    fn diffuse_default(&mut self, shape: &Element) -> String {
+        let key = "default".to_string();
+        if let Some(name) = self.material_ids.get(&key) {
+            return name.clone();
+        }
+        let name = format!("m{}", self.material_ids.len());
+        let _ = write!(
+            self.materials,
+            "\n{}[[material]]\nname = \"{name}\"\ntype = \"diffuse\"\nalbedo = [0.5, 0.5, 0.5]\n",
+            at(shape)
+        );
+        self.material_ids.insert(key, name.clone());
+        self.note(
+            shape,
+            "a shape without a BSDF: Mitsuba's default, one-sided diffuse 0.5, imported two-sided".into(),
+        );
+        name
+    }
+}
+
+fn material_section(bsdf: &Element, name: &str) -> Result<String, ImportError> {
+    let properties = Properties::of(bsdf)?;
+    let section = match bsdf.attribute("type") {
+        Some("diffuse") => {
+            let albedo = properties.color("reflectance", Vec3::splat(0.5))?;
+            format!("[[material]]\nname = \"{name}\"\ntype = \"diffuse\"\nalbedo = {}\n", triple(albedo))
+        }
+        Some("roughconductor") => {
+            let distribution = properties.text("distribution")?.unwrap_or_else(|| "beckmann".into());
+            if distribution != "ggx" {
+                return Err(bsdf.error(format!(
+                    "roughconductor with the {distribution} distribution: veach's rough conductor is GGX"
+                )));
+            }
+            if properties.text("material")?.is_some_and(|m| m != "none") {
+                return Err(bsdf.error(
+                    "roughconductor with a Fresnel material: veach's is material=\"none\" (no Fresnel)",
+                ));
+            }
+            let alpha = properties.number("alpha", f64::NAN)?;
+            let (u, v) = (properties.number("alpha_u", alpha)?, properties.number("alpha_v", alpha)?);
+            let alpha = if alpha.is_nan() { u } else { alpha };
+            if u != v || alpha.is_nan() && u.is_nan() {
+                return Err(bsdf.error("roughconductor with alpha_u ≠ alpha_v: veach's GGX is isotropic"));
+            }
+            let alpha = if alpha.is_nan() { 0.1 } else { alpha };
+            properties.boolean("sample_visible", true)?;
+            let reflectance = properties.color("specular_reflectance", Vec3::ONE)?;
+            format!(
+                "[[material]]\nname = \"{name}\"\ntype = \"ggx\"\nreflectance = {}\nalpha = {:?}\n",
+                triple(reflectance),
+                alpha as f32
+            )
+        }
+        _ => {
+            return Err(bsdf.error(format!(
+                "{}: not imported (veach's materials: diffuse, roughconductor with GGX)",
+                bsdf.describe()
+            )))
+        }
+    };
+    properties.all_taken()?;
+    Ok(section)
+}

@@ -1,0 +1,157 @@
+//! `<sensor>`, its `<film>` and `<sampler>`: the camera, the film and the pixel samples.
+
+use std::fmt::Write;
+
+use glam::{Mat4, Vec3};
+
+use super::convert::{at, triple, SceneText};
+use super::document::Element;
+use super::values::Properties;
+use super::ImportError;
+
+impl SceneText {
+    pub(super) fn sensor(&mut self, element: &Element) -> Result<(), ImportError> {
+        if element.attribute("type") != Some("perspective") {
+            return Err(element.error(format!(
+                "{}: not imported (veach's camera is a pinhole: perspective)",
+                element.describe()
+            )));
+        }
+        let properties = Properties::of(element)?;
+        let fov = properties.number("fov", f64::NAN)?;
+        if !(fov > 0.0 && fov < 180.0) {
+            return Err(element.error("<sensor type=\"perspective\"> needs a fov between 0 and 180 degrees (focal_length is not imported)"));
+        }
+        let axis = properties.text("fov_axis")?.unwrap_or_else(|| "x".into());
+        for clip in ["near_clip", "far_clip"] {
+            if properties.number(clip, f64::NAN)?.is_finite() {
+                self.note(element, format!("{clip} is not modelled: veach's camera sees every distance"));
+            }
+        }
+        let to_world = properties.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+        let (width, height) = self.film(&properties)?;
+        let sample_count = self.sampler(&properties)?;
+        properties.all_taken()?;
+        let vertical = vertical_fov(fov, &axis, width, height).ok_or_else(|| {
+            element.error(format!("fov_axis {axis:?} is not x, y, diagonal, smaller or larger"))
+        })?;
+        let (eye, target, up) = camera_frame(&to_world).ok_or_else(|| {
+            element.error("the sensor's to_world must be a rotation and translation (no mirror, no shear)")
+        })?;
+        let _ = write!(
+            self.camera,
+            "{}[camera]\neye = {}\ntarget = {}\nup = {}\nfov = {:?}\n\n[film]\nwidth = {width}\nheight = {height}\n",
+            at(element),
+            triple(eye),
+            triple(target),
+            triple(up),
+            vertical as f32
+        );
+        self.spp = sample_count;
+        Ok(())
+    }
+
+    fn film(&mut self, sensor: &Properties) -> Result<(u32, u32), ImportError> {
+        let Some(film) = sensor.object(|o| o.tag == "film") else { return Ok((768, 576)) };
+        let properties = Properties::of(film)?;
+        let size = |name: &str, default: f64| match properties.number(name, default)? {
+            n if (1.0..=32768.0).contains(&n) && n.fract() == 0.0 => Ok(n as u32),
+            n => Err(film.error(format!("{name} must be a whole number from 1 to 32768, not {n}"))),
+        };
+        let (width, height) = (size("width", 768.0)?, size("height", 576.0)?);
+        // Output formats only: veach writes linear RGB EXR.
+        for name in ["pixel_format", "component_format", "file_format"] {
+            properties.text(name)?;
+        }
+        properties.boolean("banner", false)?;
+        match properties.object(|o| o.tag == "rfilter").and_then(|f| f.attribute("type")) {
+            Some("box") => {}
+            other => self.note(
+                film,
+                format!(
+                    "reconstruction filter {} rendered as veach's box filter",
+                    other.unwrap_or("gaussian (Mitsuba's default)")
+                ),
+            ),
+        }
+        properties.all_taken()?;
+        Ok((width, height))
+    }
+
+    fn sampler(&mut self, sensor: &Properties) -> Result<u32, ImportError> {
+        let Some(sampler) = sensor.object(|o| o.tag == "sampler") else { return Ok(4) };
+        let properties = Properties::of(sampler)?;
+        let count = properties.number("sample_count", 4.0)?;
+        let seed = properties.number("seed", 0.0)?;
+        let kind = sampler.attribute("type").unwrap_or("independent");
+        properties.boolean("jitter", true)?;
+        properties.number("scramble_seed", 0.0)?;
+        properties.all_taken()?;
+        match kind {
+            "independent" => {
+                let _ = writeln!(self.render, "sampler = \"independent\"");
+            }
+            other => self.note(
+                sampler,
+                format!("sampler {other} has no veach equivalent: veach's default sampler is used"),
+            ),
+        }
+        if !(count >= 1.0 && count <= crate::settings::MAX_SPP as f64 && count.fract() == 0.0) {
+            return Err(sampler.error(format!(
+                "sample_count must be a whole number from 1 to {}, not {count}",
+                crate::settings::MAX_SPP
+            )));
+        }
+        if !(seed >= 0.0 && seed <= u32::MAX as f64 && seed.fract() == 0.0) {
+            return Err(
+                sampler.error(format!("seed must be a whole number from 0 to {}, not {seed}", u32::MAX))
+            );
+        }
+        let _ = writeln!(self.render, "seed = {}", seed as u32);
+        Ok(count as u32)
+    }
+}
+
+/// The vertical field of view of a `fov` along `axis`, in degrees.
+fn vertical_fov(fov: f64, axis: &str, width: u32, height: u32) -> Option<f64> {
+    let (w, h) = (width as f64, height as f64);
+    let tangent = (fov.to_radians() / 2.0).tan();
+    let along = match axis {
+        "x" => w,
+        "y" => h,
+        "diagonal" => (w * w + h * h).sqrt(),
+        "smaller" => w.min(h),
+        "larger" => w.max(h),
+        _ => return None,
+    };
+    Some(2.0 * (tangent * h / along).atan().to_degrees())
+}
+
+/// Eye, target and up of a rigid camera transform (camera looks down +z, +y up, +x left).
+fn camera_frame(to_world: &Mat4) -> Option<(Vec3, Vec3, Vec3)> {
+    let (scale, _, eye) = to_world.to_scale_rotation_translation();
+    let rigid = (scale - Vec3::ONE).abs().max_element() < 1e-4 && to_world.determinant() > 0.0;
+    let forward = to_world.transform_vector3(Vec3::Z);
+    let up = to_world.transform_vector3(Vec3::Y);
+    let orthogonal = forward.dot(up).abs() < 1e-4;
+    (rigid && orthogonal).then(|| (eye, eye + forward.normalize(), up.normalize()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_fov_axis_becomes_the_vertical_fov() {
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+        assert!(close(vertical_fov(40.0, "y", 300, 200).unwrap(), 40.0));
+        // tan(v/2) = tan(x/2) · h / w.
+        let from_x = vertical_fov(60.0, "x", 300, 200).unwrap();
+        assert!(close((from_x.to_radians() / 2.0).tan(), (30f64).to_radians().tan() * 200.0 / 300.0));
+        assert!(close(vertical_fov(60.0, "smaller", 300, 200).unwrap(), 60.0));
+        assert!(close(vertical_fov(60.0, "larger", 300, 200).unwrap(), from_x));
+        let diagonal = vertical_fov(60.0, "diagonal", 300, 400).unwrap();
+        assert!(close((diagonal.to_radians() / 2.0).tan(), (30f64).to_radians().tan() * 400.0 / 500.0));
+        assert!(vertical_fov(60.0, "z", 1, 1).is_none());
+    }
+}

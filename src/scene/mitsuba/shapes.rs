@@ -1,0 +1,132 @@
+//! `<shape>`: meshes (files and built-in shapes) and sphere lights.
+
+use std::collections::HashMap;
+use std::fmt::Write;
+
+use glam::{Mat4, Vec3};
+
+use super::convert::{at, toml_string, triple, SceneText};
+use super::document::Element;
+use super::materials::{is_bsdf, EMITTERS_REFLECT_NOTHING};
+use super::values::Properties;
+use super::ImportError;
+
+impl SceneText {
+    pub(super) fn shape(
+        &mut self,
+        element: &Element,
+        objects: &HashMap<&str, &Element>,
+    ) -> Result<(), ImportError> {
+        let properties = Properties::of(element)?;
+        let emitter = properties.object(|o| o.tag == "emitter");
+        let radiance = match emitter {
+            Some(emitter) if emitter.attribute("type") == Some("area") => {
+                let emitted = Properties::of(emitter)?;
+                let radiance = emitted.color("radiance", Vec3::ONE)?;
+                emitted.all_taken()?;
+                Some(radiance)
+            }
+            Some(emitter) => {
+                return Err(emitter.error(format!(
+                    "{} on a shape: not imported (only area emitters are)",
+                    emitter.describe()
+                )))
+            }
+            None => None,
+        };
+        let to_world = properties.transform("to_world")?;
+        let kind = element.attribute("type").unwrap_or_default();
+        if kind == "sphere" {
+            return self.sphere(element, &properties, radiance, to_world);
+        }
+        let source = match kind {
+            "obj" | "ply" => {
+                let file = properties
+                    .text("filename")?
+                    .ok_or_else(|| element.error(format!("{} needs a filename", element.describe())))?;
+                format!("file = {}", toml_string(&self.relative(&file)))
+            }
+            "rectangle" | "cube" => format!("shape = \"{kind}\""),
+            _ => {
+                return Err(
+                    element.error(format!("{}: not imported (veach has no such shape)", element.describe()))
+                )
+            }
+        };
+        let face_normals = properties.boolean("face_normals", false)?;
+        let flip = properties.boolean("flip_normals", false)?;
+        let material = match radiance {
+            Some(_) => {
+                // Dropped: veach's emitters reflect nothing.
+                properties.object(is_bsdf);
+                self.note(element, EMITTERS_REFLECT_NOTHING.into());
+                None
+            }
+            None => Some(self.material(element, &properties, objects)?),
+        };
+        properties.all_taken()?;
+        let _ = write!(self.meshes, "\n{}[[mesh]]\n{source}\n", at(element));
+        if let Some(matrix) = to_world {
+            let rows = matrix.transpose().to_cols_array().map(|v| format!("{v:?}")).join(", ");
+            let _ = writeln!(self.meshes, "transform = {{ matrix = [{rows}] }}");
+        }
+        if face_normals {
+            let _ = writeln!(self.meshes, "face_normals = true");
+        }
+        if flip {
+            let _ = writeln!(self.meshes, "flip_normals = true");
+        }
+        match (material, radiance) {
+            (_, Some(radiance)) => {
+                let _ = writeln!(self.meshes, "emission = {}", triple(radiance));
+            }
+            (Some(name), None) => {
+                let _ = writeln!(self.meshes, "material = \"{name}\"");
+            }
+            (None, None) => {}
+        }
+        Ok(())
+    }
+
+    fn sphere(
+        &mut self,
+        element: &Element,
+        properties: &Properties,
+        radiance: Option<Vec3>,
+        to_world: Option<Mat4>,
+    ) -> Result<(), ImportError> {
+        let Some(radiance) = radiance else {
+            return Err(
+                element.error("<shape type=\"sphere\"> without an area emitter: veach's spheres are lights")
+            );
+        };
+        let center = properties.triple("center")?.unwrap_or(Vec3::ZERO);
+        let radius = properties.number("radius", 1.0)? as f32;
+        if properties.boolean("flip_normals", false)? {
+            return Err(element.error("flip_normals on a sphere light: veach's spheres emit outward"));
+        }
+        let matrix = to_world.unwrap_or(Mat4::IDENTITY);
+        let scale = matrix.transform_vector3(Vec3::X).length();
+        let round = [Vec3::Y, Vec3::Z]
+            .iter()
+            .all(|&axis| (matrix.transform_vector3(axis).length() - scale).abs() <= 1e-5 * scale);
+        if !round || matrix.determinant().abs() <= 0.0 {
+            return Err(
+                element.error("a sphere's to_world must scale every axis alike: veach's spheres are round")
+            );
+        }
+        let center = matrix.transform_point3(center);
+        properties.object(is_bsdf);
+        self.note(element, EMITTERS_REFLECT_NOTHING.into());
+        properties.all_taken()?;
+        let _ = write!(
+            self.lights,
+            "\n{}[[light]]\ntype = \"sphere\"\ncenter = {}\nradius = {:?}\nradiance = {}\n",
+            at(element),
+            triple(center),
+            radius * scale,
+            triple(radiance)
+        );
+        Ok(())
+    }
+}
