@@ -1,7 +1,8 @@
 """The Mitsuba 3 scenes of tests/mitsuba/, rendered by Mitsuba 3.9.1 (llvm_ad_rgb) from the XML
 and by veach from the same XML (`veach render SCENE.xml`), at equal spp: the image means must
-agree within 1 % and every 8 x 8 block's mean within 5 standard errors (estimated from two veach
-seeds). Not part of `cargo test`; see the README's "Mitsuba 3 scenes".
+agree within 1 % and every 8 x 8 block's mean within 5 standard errors (estimated from two seeds
+of each renderer, whose noise differs: Mitsuba picks emitters uniformly, veach by power). Not
+part of `cargo test`; see the README's "Mitsuba 3 scenes".
 
     python bench/mitsuba_import.py [--veach target/release/veach] [--spp N]
 """
@@ -20,7 +21,8 @@ MITSUBA = """
 import sys, numpy as np, mitsuba as mi
 mi.set_variant("llvm_ad_rgb")
 scene = mi.load_file(sys.argv[1], spp=int(sys.argv[2]))
-mi.Bitmap(np.array(mi.render(scene, spp=int(sys.argv[2])))[..., :3]).write(sys.argv[3])
+for seed, out in enumerate(sys.argv[3:]):
+    mi.Bitmap(np.array(mi.render(scene, spp=int(sys.argv[2]), seed=seed))[..., :3]).write(out)
 """
 
 
@@ -39,10 +41,11 @@ def main():
         for seed, tag in ((0, "veach"), (1, "veach-seed1")):
             subprocess.run([args.veach, "render", scene, "-D", f"spp={args.spp}", "--seed", str(seed),
                             "--sampler", "independent", "-o", out(tag)], check=True, capture_output=True)
-        subprocess.run([sys.executable, "-c", MITSUBA, scene, str(args.spp), out("mitsuba")], check=True, env=env,
-                       capture_output=True)
-        veach, other, mitsuba = (read_exr(out(tag)) for tag in ("veach", "veach-seed1", "mitsuba"))
-        z, mean_difference = agreement(veach, other, mitsuba)
+        subprocess.run([sys.executable, "-c", MITSUBA, scene, str(args.spp), out("mitsuba"), out("mitsuba-seed1")],
+                       check=True, env=env, capture_output=True)
+        images = [read_exr(out(tag)) for tag in ("veach", "veach-seed1", "mitsuba", "mitsuba-seed1")]
+        veach, mitsuba = images[0], images[2]
+        z, mean_difference = agreement(*images)
         print(f"{name:<22}{args.spp:>6}{veach.mean():>12.5f}{mitsuba.mean():>14.5f}{100 * mean_difference:>10.2f}%"
               f"{z:>9.1f}  {agrees(z, mean_difference)}", flush=True)
 

@@ -118,19 +118,26 @@ def block_means(image, blocks=8):
     return trimmed.reshape(blocks, h // blocks, blocks, w // blocks, 3).mean(axis=(1, 3))
 
 
-def agreement(veach_image, veach_other_seed, mitsuba_image, blocks=8):
+def agreement(veach_image, veach_other_seed, mitsuba_image, mitsuba_other_seed=None, blocks=8):
     """Largest |block mean difference| between Mitsuba and veach in units of its standard
-    error, estimated per block from the pixels of veach's difference with a second seed (two
-    independent images of the same noise), and the relative difference of the image means."""
+    error, estimated per block from the pixels of each renderer's difference with a second seed
+    (two independent images of the same noise; without Mitsuba's second seed its noise is taken
+    to be veach's), and the relative difference of the image means."""
     h = veach_image.shape[0] // blocks * blocks
     w = veach_image.shape[1] // blocks * blocks
     shape = (blocks, h // blocks, blocks, w // blocks, 3)
     pixels = (h // blocks) * (w // blocks)
-    seeds = (veach_image - veach_other_seed)[:h, :w].reshape(shape)
-    # Var(mitsuba − veach) over a block ≈ 2 Var(one block mean) = Var(pixel difference) / n.
+
+    def pixel_variance(image, other_seed):
+        # Var(image − other seed) = 2 Var(one image's pixel), averaged over each block.
+        return (image - other_seed)[:h, :w].reshape(shape).var(axis=(1, 3)) / 2
+
+    veach_variance = pixel_variance(veach_image, veach_other_seed)
+    mitsuba_variance = veach_variance if mitsuba_other_seed is None else pixel_variance(mitsuba_image, mitsuba_other_seed)
     # Noise-free blocks (a constant sky seen directly) differ by Mitsuba's float32 colour
     # round-off, ~1e-6 relative: that much is allowed as an error floor.
-    standard_error = np.sqrt(seeds.var(axis=(1, 3)) / pixels) + 1e-5 * np.abs(block_means(veach_image)) + 1e-9
+    standard_error = (np.sqrt((veach_variance + mitsuba_variance) / pixels)
+                      + 1e-5 * np.abs(block_means(veach_image)) + 1e-9)
     z = np.abs(block_means(mitsuba_image) - block_means(veach_image)) / standard_error
     mean_difference = abs(mitsuba_image.mean() - veach_image.mean()) / max(veach_image.mean(), 1e-12)
     return float(z.max()), float(mean_difference)

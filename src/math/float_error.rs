@@ -12,11 +12,30 @@ pub fn gamma(n: u32) -> f32 {
     n_epsilon / (1.0 - n_epsilon)
 }
 
-/// The error bound of a point interpolated from triangle vertices by barycentrics.
+/// The error bound of a point interpolated from triangle vertices by barycentrics, the same on
+/// every axis and widened by how far Embree's own test of that triangle can misplace its plane:
+/// - it rounds relative to the largest coordinates, so a plane turned nearly but not exactly
+///   onto an axis (a mesh rotated by 90° in f32, its other coordinate ~1e-8) needs more than
+///   that coordinate's own rounding;
+/// - its normal, a cross product of two edges, tilts by up to ~ε / sin of the triangle's
+///   smallest angle, and the plane moves by that tilt times the distance to a vertex: slivers
+///   (a disk's fan, a scan's) would shadow themselves. Capped at 10⁻³ of that distance.
 pub fn triangle_point_error(vertices: [Vec3; 3], barycentrics: [f32; 3]) -> Vec3 {
     let sum: Vec3 = vertices.iter().zip(barycentrics).map(|(p, b)| (b * *p).abs()).sum();
-    gamma(7) * sum
+    let [p0, p1, p2] = vertices;
+    let point = barycentrics[0] * p0 + barycentrics[1] * p1 + barycentrics[2] * p2;
+    let lever = vertices.iter().map(|&p| (p - point).length_squared()).fold(0.0, f32::max).sqrt();
+    let mut edges = [(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()];
+    edges.sort_by(f32::total_cmp);
+    // 1 / sin of the smallest angle, which lies between the two longest edges.
+    let twice_area = (p1 - p0).cross(p2 - p0).length();
+    let tilt = (TILT_ROUNDING * edges[1] * edges[2] / twice_area).min(1e-3);
+    Vec3::splat(gamma(7) * sum.max_element() + tilt * lever)
 }
+
+/// One rounding (the unit roundoff) of Embree's normal, in units of its length / sin of the
+/// smallest angle; an eighth of it already keeps the test fans unshadowed.
+const TILT_ROUNDING: f32 = f32::EPSILON / 2.0;
 
 /// The error bound of a point projected onto a sphere.
 pub fn sphere_point_error(point: Vec3) -> Vec3 {

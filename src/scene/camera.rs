@@ -16,6 +16,18 @@ pub enum CameraError {
     FieldOfView(f32),
     #[error("film size must be positive, not {0} x {1}")]
     FilmSize(u32, u32),
+    #[error("crop {0:?} must be at least 1 x 1 and lie inside the {1} x {2} film")]
+    Crop([u32; 4], u32, u32),
+}
+
+/// A window of the film rendered alone, `width` x `height` pixels from (`x`, `y`): its pixels
+/// are the film's own, sampled as the whole film samples them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Crop {
+    pub x: u32,
+    pub y: u32,
+    pub width: u32,
+    pub height: u32,
 }
 
 /// `v` / |v|, scaled first so that neither tiny nor huge vectors under- or overflow.
@@ -34,8 +46,10 @@ pub struct Camera {
     right: Vec3,
     up: Vec3,
     tan_half_fov: f32,
-    width: u32,
-    height: u32,
+    film_width: u32,
+    film_height: u32,
+    /// The rendered window; the whole film unless cropped.
+    crop: Crop,
 }
 
 impl Camera {
@@ -63,24 +77,47 @@ impl Camera {
             right,
             up: right.cross(forward),
             tan_half_fov: (fov_degrees.to_radians() / 2.0).tan(),
-            width,
-            height,
+            film_width: width,
+            film_height: height,
+            crop: Crop { x: 0, y: 0, width, height },
         })
     }
 
+    /// The camera rendering only the window `crop` of its film.
+    pub fn cropped(self, crop: Crop) -> Result<Self, CameraError> {
+        let inside =
+            |offset: u32, size: u32, film: u32| size >= 1 && offset as u64 + size as u64 <= film as u64;
+        if !inside(crop.x, crop.width, self.film_width) || !inside(crop.y, crop.height, self.film_height) {
+            let window = [crop.x, crop.y, crop.width, crop.height];
+            return Err(CameraError::Crop(window, self.film_width, self.film_height));
+        }
+        Ok(Camera { crop, ..self })
+    }
+
+    /// Width of the rendered image: the crop window's.
     pub fn width(&self) -> u32 {
-        self.width
+        self.crop.width
     }
 
     pub fn height(&self) -> u32 {
-        self.height
+        self.crop.height
     }
 
-    /// The primary ray through film position `film` (pixels; (0, 0) is the top-left corner).
+    pub fn film_width(&self) -> u32 {
+        self.film_width
+    }
+
+    /// The film pixel that pixel (x, y) of the rendered image is.
+    pub fn film_pixel(&self, x: u32, y: u32) -> (u32, u32) {
+        (x + self.crop.x, y + self.crop.y)
+    }
+
+    /// The primary ray through film position `film` (pixels of the whole film, cropped or not;
+    /// (0, 0) is its top-left corner).
     pub fn ray(&self, film: Vec2) -> Ray {
-        let aspect = self.width as f32 / self.height as f32;
-        let ndc_x = 2.0 * film.x / self.width as f32 - 1.0;
-        let ndc_y = 1.0 - 2.0 * film.y / self.height as f32;
+        let aspect = self.film_width as f32 / self.film_height as f32;
+        let ndc_x = 2.0 * film.x / self.film_width as f32 - 1.0;
+        let ndc_y = 1.0 - 2.0 * film.y / self.film_height as f32;
         let direction = self.forward
             + ndc_x * aspect * self.tan_half_fov * self.right
             + ndc_y * self.tan_half_fov * self.up;
@@ -101,6 +138,20 @@ mod tests {
         let corner = camera.ray(Vec2::ZERO).direction;
         let expected = Vec3::new(-2.0, 1.0, -1.0).normalize();
         assert!((corner - expected).length() < 1e-6, "{corner}");
+    }
+
+    #[test]
+    fn a_cropped_camera_sees_its_window_of_the_film() {
+        let camera = Camera::new(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, 200, 100).unwrap();
+        let crop = Crop { x: 30, y: 20, width: 50, height: 10 };
+        let cropped = camera.cropped(crop).unwrap();
+        assert_eq!((cropped.width(), cropped.height(), cropped.film_width()), (50, 10, 200));
+        assert_eq!(cropped.film_pixel(4, 5), (34, 25));
+        let position = Vec2::new(34.25, 25.5);
+        assert_eq!(cropped.ray(position).direction, camera.ray(position).direction);
+        for bad in [Crop { width: 0, ..crop }, Crop { x: 151, ..crop }, Crop { y: u32::MAX, ..crop }] {
+            assert!(matches!(camera.cropped(bad), Err(CameraError::Crop(..))), "{bad:?}");
+        }
     }
 
     #[test]

@@ -70,6 +70,8 @@ pub struct CameraSection {
 pub struct FilmSection {
     pub width: Spanned<u32>,
     pub height: Spanned<u32>,
+    /// `[x, y, width, height]`: render only this window of the film.
+    pub crop: Option<Spanned<[u32; 4]>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -114,12 +116,14 @@ pub struct MeshSection {
 }
 
 /// Meshes that need no file, as Mitsuba 3 defines them: `rectangle` is [-1, 1]² at z = 0
-/// facing +z (two triangles), `cube` is [-1, 1]³ facing out (twelve triangles).
+/// facing +z (two triangles), `cube` is [-1, 1]³ facing out (twelve triangles), `disk` the unit
+/// disk at z = 0 facing +z (4096 triangles).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BuiltInShape {
     Rectangle,
     Cube,
+    Disk,
 }
 
 /// Copies of the named `[[mesh]]`, one per transform; the mesh itself is then not rendered

@@ -12,7 +12,7 @@ use super::file::{
     BuiltInShape, CameraSection, EnvironmentSection, InterpolationName, LightKind, LightSection,
     MaterialKind, MaterialSection, MeshSection, SceneFile, Triple,
 };
-use super::{Camera, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape};
+use super::{Camera, Crop, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::files::image_file::read_exr;
 use crate::light::{
@@ -153,7 +153,7 @@ impl Loader<'_> {
             }
             None => Vec3::Y,
         };
-        Camera::new(eye, target, up, *c.fov.get_ref(), width, height).map_err(|e| {
+        let camera = Camera::new(eye, target, up, *c.fov.get_ref(), width, height).map_err(|e| {
             let span = match e {
                 super::CameraError::EyeAtTarget => c.target.span(),
                 super::CameraError::UpParallelToView | super::CameraError::UpIsZero => {
@@ -167,9 +167,17 @@ impl Loader<'_> {
                         film.height.span()
                     }
                 }
+                super::CameraError::Crop(..) => file.film.span(),
             };
             self.error_at(span, e.to_string())
-        })
+        })?;
+        match &film.crop {
+            Some(crop) => {
+                let [x, y, width, height] = *crop.get_ref();
+                camera.cropped(Crop { x, y, width, height }).map_err(self.line_error(crop.span()))
+            }
+            None => Ok(camera),
+        }
     }
 
     fn add_material(&mut self, section: &Spanned<MaterialSection>) -> Result<(), SceneError> {
@@ -572,6 +580,7 @@ fn built_in_shape(shape: BuiltInShape) -> MeshFile {
     let (name, mesh) = match shape {
         BuiltInShape::Rectangle => ("rectangle", crate::mesh::generate::shapes::rectangle()),
         BuiltInShape::Cube => ("cube", crate::mesh::generate::shapes::cube()),
+        BuiltInShape::Disk => ("disk", crate::mesh::generate::shapes::disk()),
     };
     MeshFile {
         models: vec![MeshObject { name: name.into(), mesh, material: None }],

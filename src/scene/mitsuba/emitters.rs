@@ -1,10 +1,10 @@
-//! `<emitter>` outside shapes: point lights and the environment.
+//! `<emitter>` outside shapes: point lights and the environment (constant or a map).
 
 use std::fmt::Write;
 
-use glam::{Mat4, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 
-use super::convert::{at, triple, SceneText};
+use super::convert::{at, toml_string, triple, SceneText};
 use super::document::Element;
 use super::values::Properties;
 use super::ImportError;
@@ -30,9 +30,7 @@ impl SceneText {
             Some("constant") => {
                 let radiance = properties.color("radiance", Vec3::ONE)?;
                 properties.all_taken()?;
-                if !self.environment.is_empty() {
-                    return Err(element.error("a second environment emitter: veach has one environment"));
-                }
+                self.one_environment(element)?;
                 let _ = write!(
                     self.environment,
                     "\n{}[environment]\nradiance = {}\n",
@@ -40,13 +38,62 @@ impl SceneText {
                     triple(radiance)
                 );
             }
+            Some("envmap") => self.envmap(element, &properties)?,
             _ => {
                 return Err(element.error(format!(
-                    "{}: not imported (veach's emitters: area on shapes, point, constant)",
+                    "{}: not imported (veach's emitters: area on shapes, point, constant, envmap)",
                     element.describe()
                 )))
             }
         }
+        Ok(())
+    }
+
+    fn one_environment(&self, element: &Element) -> Result<(), ImportError> {
+        match self.environment.is_empty() {
+            true => Ok(()),
+            false => Err(element.error("a second environment emitter: veach has one environment")),
+        }
+    }
+
+    /// A lat-long OpenEXR map, read bilinearly as Mitsuba does, turned by the rotation part of
+    /// `to_world` (Mitsuba turns directions only, so a translation changes nothing).
+    fn envmap(&mut self, element: &Element, properties: &Properties) -> Result<(), ImportError> {
+        let file = properties
+            .text("filename")?
+            .ok_or_else(|| element.error("<emitter type=\"envmap\"> needs a filename"))?;
+        if !file.to_ascii_lowercase().ends_with(".exr") {
+            return Err(element
+                .error(format!("envmap {file:?}: veach reads environment maps from OpenEXR files only")));
+        }
+        let scale = properties.number("scale", 1.0)?;
+        if !(0.0..=crate::math::limits::MAX_RADIANCE as f64).contains(&scale) {
+            let limit = crate::math::limits::MAX_RADIANCE;
+            return Err(element.error(format!("the envmap's scale must be in [0, {limit:e}], not {scale}")));
+        }
+        let to_world = properties.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+        let compensation = properties.boolean("mis_compensation", false)?;
+        properties.all_taken()?;
+        self.one_environment(element)?;
+        let rotation = Mat3::from_mat4(to_world);
+        let stretch = (rotation.transpose() * rotation - Mat3::IDENTITY)
+            .to_cols_array()
+            .iter()
+            .fold(0f32, |m, v| m.max(v.abs()));
+        if stretch > 1e-4 {
+            return Err(element.error(
+                "an envmap's to_world must be a rotation: veach cannot scale or shear its environment",
+            ));
+        }
+        let _ = writeln!(self.render, "compensation = {compensation}");
+        let rows = Mat4::from_mat3(rotation).transpose().to_cols_array().map(|v| format!("{v:?}")).join(", ");
+        let _ = write!(
+            self.environment,
+            "\n{}[environment]\nfile = {}\nscale = {:?}\ninterpolation = \"bilinear\"\ntransform = {{ matrix = [{rows}] }}\n",
+            at(element),
+            toml_string(&self.relative(&file)),
+            scale as f32
+        );
         Ok(())
     }
 }

@@ -9,6 +9,13 @@ use super::document::Element;
 use super::values::Properties;
 use super::ImportError;
 
+/// An `hdrfilm`'s size and, when it renders less than all of it, its crop window.
+struct Film {
+    width: u32,
+    height: u32,
+    crop: Option<[u32; 4]>,
+}
+
 impl SceneText {
     pub(super) fn sensor(&mut self, element: &Element) -> Result<(), ImportError> {
         if element.attribute("type") != Some("perspective") {
@@ -29,7 +36,7 @@ impl SceneText {
             }
         }
         let to_world = properties.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
-        let (width, height) = self.film(&properties)?;
+        let Film { width, height, crop } = self.film(&properties)?;
         let sample_count = self.sampler(&properties)?;
         properties.all_taken()?;
         let vertical = vertical_fov(fov, &axis, width, height).ok_or_else(|| {
@@ -47,18 +54,35 @@ impl SceneText {
             triple(up),
             vertical as f32
         );
+        if let Some([x, y, w, h]) = crop {
+            let _ = writeln!(self.camera, "crop = [{x}, {y}, {w}, {h}]");
+        }
         self.spp = sample_count;
         Ok(())
     }
 
-    fn film(&mut self, sensor: &Properties) -> Result<(u32, u32), ImportError> {
-        let Some(film) = sensor.object(|o| o.tag == "film") else { return Ok((768, 576)) };
-        let properties = Properties::of(film)?;
-        let size = |name: &str, default: f64| match properties.number(name, default)? {
-            n if (1.0..=32768.0).contains(&n) && n.fract() == 0.0 => Ok(n as u32),
-            n => Err(film.error(format!("{name} must be a whole number from 1 to 32768, not {n}"))),
+    fn film(&mut self, sensor: &Properties) -> Result<Film, ImportError> {
+        let Some(film) = sensor.object(|o| o.tag == "film") else {
+            return Ok(Film { width: 768, height: 576, crop: None });
         };
-        let (width, height) = (size("width", 768.0)?, size("height", 576.0)?);
+        let properties = Properties::of(film)?;
+        let whole = |name: &str, default: f64, least: f64| match properties.number(name, default)? {
+            n if (least..=32768.0).contains(&n) && n.fract() == 0.0 => Ok(n as u32),
+            n => Err(film.error(format!("{name} must be a whole number from {least} to 32768, not {n}"))),
+        };
+        let (width, height) = (whole("width", 768.0, 1.0)?, whole("height", 576.0, 1.0)?);
+        let crop = [
+            whole("crop_offset_x", 0.0, 0.0)?,
+            whole("crop_offset_y", 0.0, 0.0)?,
+            whole("crop_width", width as f64, 1.0)?,
+            whole("crop_height", height as f64, 1.0)?,
+        ];
+        let [x, y, w, h] = crop;
+        if x + w > width || y + h > height {
+            return Err(
+                film.error(format!("the crop window {crop:?} reaches outside the {width} x {height} film"))
+            );
+        }
         // Output formats only: veach writes linear RGB EXR.
         for name in ["pixel_format", "component_format", "file_format"] {
             properties.text(name)?;
@@ -75,7 +99,8 @@ impl SceneText {
             ),
         }
         properties.all_taken()?;
-        Ok((width, height))
+        let crop = (crop != [0, 0, width, height]).then_some(crop);
+        Ok(Film { width, height, crop })
     }
 
     fn sampler(&mut self, sensor: &Properties) -> Result<u32, ImportError> {

@@ -46,7 +46,7 @@ impl SceneText {
                     .ok_or_else(|| element.error(format!("{} needs a filename", element.describe())))?;
                 format!("file = {}", toml_string(&self.relative(&file)))
             }
-            "rectangle" | "cube" => format!("shape = \"{kind}\""),
+            "rectangle" | "cube" | "disk" => format!("shape = \"{kind}\""),
             _ => {
                 return Err(
                     element.error(format!("{}: not imported (veach has no such shape)", element.describe()))

@@ -107,3 +107,37 @@ fn metrics_command_compares_an_image_with_its_reference() {
     assert!(!mismatch.status.success());
     assert!(String::from_utf8_lossy(&mismatch.stderr).contains("does not match"));
 }
+
+#[test]
+fn a_cropped_film_renders_exactly_its_window_of_the_whole_film() {
+    let dir = scratch("crop");
+    let scene = bundled_scene("veach-mis", &dir, 64, 40);
+    let text = std::fs::read_to_string(&scene).unwrap();
+    let (x0, y0, width, height) = (13usize, 7usize, 30usize, 21usize);
+    let cropped =
+        text.replace("height = 40", &format!("height = 40\ncrop = [{x0}, {y0}, {width}, {height}]"));
+    assert_ne!(cropped, text);
+    let cropped = crate::support::common::write(&dir, "cropped.toml", &cropped);
+    for sampler in ["independent", "sobol", "zsobol"] {
+        let render = |scene: &std::path::Path, name: &str| {
+            let out = dir.join(format!("{name}-{sampler}.exr"));
+            let args = ["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--spp", "8"];
+            let run = veach(&[&args[..], &["--sampler", sampler]].concat());
+            assert!(run.status.success(), "{run:?}");
+            read_exr(&out).unwrap()
+        };
+        let (full_width, _, full) = render(&scene, "full");
+        let (w, h, window) = render(&cropped, "window");
+        assert_eq!((w as usize, h as usize), (width, height));
+        for y in 0..height {
+            for x in 0..width {
+                let (a, b) = (window[y * width + x], full[(y + y0) * full_width as usize + x + x0]);
+                assert_eq!(
+                    a.to_array().map(f32::to_bits),
+                    b.to_array().map(f32::to_bits),
+                    "{sampler}: ({x}, {y})"
+                );
+            }
+        }
+    }
+}

@@ -66,7 +66,9 @@ fn closed_form_scene(
     with_sphere: bool,
     place: Placement,
 ) -> std::path::PathBuf {
-    let plane = [[-5.0, 0.0, -5.0], [-5.0, 0.0, 5.0], [5.0, 0.0, 5.0], [5.0, 0.0, -5.0]];
+    // Small, so that its ray offsets (which grow with its vertices' coordinates, as Embree's
+    // rounding does) lift POINT by ~5e-7 only: the low-discrepancy runs resolve 1e-6.
+    let plane = [[-1.0, 0.0, -1.0], [-1.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 0.0, -1.0]];
     write(dir, "plane.obj", &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&plane)));
     // Counter-clockwise from below: the quad emits downward.
     write(dir, "quad.obj", &format!("{}f 1 2 3\nf 1 3 4\n", place.vertices(&QUAD)));
@@ -351,6 +353,52 @@ fn every_sampler_is_unbiased_at_the_limits_of_spp_and_sample_counts() {
                 sigmas.abs() < 4.0,
                 "{sampler:?}, {name}: {mean} ± {error}, expected {expected} ({sigmas:.1} σ)"
             );
+        }
+    }
+}
+
+/// A white furnace on a `shape` turned by `rotate` (axis, degrees): looking straight down at
+/// its front, every pixel sees a diffuse surface under a sky of radiance 1, so its value is
+/// the albedo exactly, unless rays leaving the surface hit it again.
+fn furnace_on_a_turned_shape(dir: &std::path::Path, shape: &str, rotate: [f32; 4]) -> std::path::PathBuf {
+    let turn =
+        glam::Quat::from_axis_angle(Vec3::from_slice(&rotate[..3]).normalize(), rotate[3].to_radians());
+    let (eye, up) = (turn * Vec3::new(0.0, 0.0, 0.5), turn * Vec3::Y);
+    let text = format!(
+        "[camera]\neye = {:?}\ntarget = [0.0, 0.0, 0.0]\nup = {:?}\nfov = 30.0\n\n[film]\nwidth = 16\nheight = 16\n\n\
+         [render]\nspp = 32\n\n[[material]]\nname = \"white\"\ntype = \"diffuse\"\nalbedo = [{ALBEDO}, {ALBEDO}, {ALBEDO}]\n\n\
+         [[mesh]]\nshape = \"{shape}\"\ntransform = {{ rotate = {rotate:?} }}\nmaterial = \"white\"\n\n\
+         [environment]\nradiance = [1.0, 1.0, 1.0]\n",
+        eye.to_array(),
+        up.to_array()
+    );
+    write(dir, &format!("{shape}-{}.toml", rotate[3]), &text)
+}
+
+#[test]
+fn slivers_and_planes_turned_onto_an_axis_do_not_shadow_themselves() {
+    let dir = scratch("slivers");
+    // A disk is a fan of 4096 slivers; a quarter turn in f32 leaves coordinates of ~1e-8.
+    let turns =
+        [[1.0, 0.0, 0.0, -90.0], [0.0, 0.0, 1.0, 90.0], [1.0, 0.3, 0.0, -60.0], [0.2, 0.3, 1.0, -33.0]];
+    for (shape, rotate) in ["disk", "rectangle"].iter().flat_map(|s| turns.map(|t| (*s, t))) {
+        let scene = furnace_on_a_turned_shape(&dir, shape, rotate);
+        for method in [Method::Light, Method::Mis] {
+            let result =
+                render_with(&scene, &RenderSection { method: Some(method), ..Default::default() }, 2);
+            let estimates: Vec<_> = (0..16)
+                .flat_map(|y| (0..16).map(move |x| (x, y)))
+                .map(|(x, y)| pixel(&result, x, y))
+                .collect();
+            let what = format!("{shape} turned by {rotate:?}, {method:?}");
+            for estimate in &estimates {
+                let low = ALBEDO - 6.0 * estimate.standard_error.x as f64;
+                assert!(estimate.mean.x as f64 >= low, "{what}: a pixel at {} < {low}", estimate.mean.x);
+            }
+            let mean = estimates.iter().map(|e| e.mean.x as f64).sum::<f64>() / 256.0;
+            let error =
+                estimates.iter().map(|e| (e.standard_error.x as f64).powi(2)).sum::<f64>().sqrt() / 256.0;
+            assert!((mean - ALBEDO).abs() <= 5.0 * error, "{what}: mean {mean} vs {ALBEDO} ± {error}");
         }
     }
 }
