@@ -35,7 +35,7 @@ fn close(a: Vec3, b: Vec3) -> bool {
 #[test]
 fn the_thesis_scene_and_its_import_render_the_same_bits() {
     let dir = scratch("thesis-xml");
-    for scene in ["thesis-mis.xml", "shapes-and-lights.xml"] {
+    for scene in ["thesis-mis.xml", "shapes-and-lights.xml", "envmap.xml", "disk-crop.xml", "instances.xml"] {
         let xml = bundled(scene);
         let (from_xml, from_toml) = (dir.join("xml.exr"), dir.join("toml.exr"));
         let small = ["-D", "spp=4", "-D", "width=48"];
@@ -220,4 +220,73 @@ fn batch_renders_a_mitsuba_scene_as_render_does() {
         .status
         .success());
     assert!(std::fs::read(&alone).unwrap() == std::fs::read(out.join("xml/image.exr")).unwrap());
+}
+
+fn numbers(value: &toml::Value) -> Vec<f64> {
+    value
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_float().or(v.as_integer().map(|i| i as f64)).unwrap())
+        .collect()
+}
+
+#[test]
+fn envmaps_crops_disks_and_instances_import_as_mitsuba_defines_them() {
+    let envmap = imported(&bundled("envmap.xml"), &[]);
+    let environment = &envmap["environment"];
+    assert_eq!(environment["interpolation"].as_str(), Some("bilinear"), "Mitsuba reads maps bilinearly");
+    assert!(environment["file"].as_str().unwrap().ends_with("sky.exr"));
+    assert_eq!(environment["scale"].as_float(), Some(1.5));
+    assert_eq!(envmap["render"]["compensation"].as_bool(), Some(false), "Mitsuba's default");
+    // scale x = -1, then rotate 70° clockwise about y; the translation is dropped.
+    let (c, s) = ((-70f64).to_radians().cos(), (-70f64).to_radians().sin());
+    let expected = [-c, 0.0, s, 0.0, 0.0, 1.0, 0.0, 0.0, s, 0.0, c, 0.0, 0.0, 0.0, 0.0, 1.0];
+    let matrix = numbers(&environment["transform"]["matrix"]);
+    assert!(matrix.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-6), "{matrix:?}");
+
+    let disk = imported(&bundled("disk-crop.xml"), &[]);
+    assert_eq!(numbers(&disk["film"]["crop"]), [24.0, 16.0, 64.0, 48.0]);
+    assert_eq!(
+        (disk["film"]["width"].as_integer(), disk["film"]["height"].as_integer()),
+        (Some(96), Some(72))
+    );
+    let shapes: Vec<&str> =
+        disk["mesh"].as_array().unwrap().iter().filter_map(|m| m["shape"].as_str()).collect();
+    assert_eq!(shapes, ["disk", "disk", "cube"]);
+
+    let instances = imported(&bundled("instances.xml"), &[]);
+    let placed = instances["instance"].as_array().unwrap();
+    let names: Vec<&str> = placed.iter().map(|i| i["mesh"].as_str().unwrap()).collect();
+    assert_eq!(names, ["statue/0", "statue/1"]);
+    for instance in placed {
+        let transforms = instance["transforms"].as_array().unwrap();
+        assert_eq!(transforms.len(), 3, "one per <shape type=\"instance\">");
+        assert_eq!(numbers(&transforms[0]["matrix"])[3], -0.9, "the first instance moves by x = -0.9");
+    }
+    let named = instances["mesh"].as_array().unwrap().iter().filter(|m| m.get("name").is_some()).count();
+    assert_eq!(named, 2, "the group's two shapes, each with its own to_world");
+}
+
+#[test]
+fn a_shapegroup_no_instance_places_is_not_drawn_and_is_named() {
+    let dir = scratch("xml-unplaced");
+    let xml = write(
+        &dir,
+        "scene.xml",
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n\
+         <shape type=\"shapegroup\" id=\"g\"><shape type=\"cube\"/></shape>\n<shape type=\"rectangle\"/>\n</scene>\n",
+    );
+    let out = dir.join("scene.toml");
+    let run = veach(&["import", path(&xml), "-o", path(&out)]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains(&format!("{}:3: shapegroup \"g\" has no instance", xml.display())),
+        "{}",
+        stderr(&run)
+    );
+    let scene: toml::Table = std::fs::read_to_string(&out).unwrap().parse().unwrap();
+    let shapes: Vec<&str> =
+        scene["mesh"].as_array().unwrap().iter().filter_map(|m| m["shape"].as_str()).collect();
+    assert_eq!(shapes, ["rectangle"]);
 }

@@ -62,6 +62,7 @@ pub fn import(path: &Path, options: &ImportOptions, scene_folder: &Path) -> Resu
             }
         }
     }
+    scene.note_unplaced_groups(&objects);
     if sensors == 0 {
         return Err(ImportError {
             file: path.to_path_buf(),
@@ -88,6 +89,7 @@ pub(super) struct SceneText {
     pub(super) materials: String,
     pub(super) material_ids: HashMap<String, String>,
     pub(super) meshes: String,
+    pub(super) groups: Vec<super::instances::ShapeGroup>,
     pub(super) lights: String,
     pub(super) environment: String,
     pub(super) notes: Vec<String>,
@@ -111,9 +113,11 @@ impl SceneText {
     fn text(&self, path: &Path) -> String {
         let mut text = format!("# Imported from the Mitsuba 3 scene {}.\n", path.display());
         let _ = write!(text, "{}\n[render]\nspp = {}\n{}", self.camera, self.spp, self.render);
-        for part in [&self.materials, &self.meshes, &self.lights, &self.environment] {
-            text.push_str(part);
-        }
+        text.push_str(&self.materials);
+        text.push_str(&self.meshes);
+        self.groups.iter().for_each(|group| text.push_str(&group.text()));
+        text.push_str(&self.lights);
+        text.push_str(&self.environment);
         text
     }
 

@@ -4,6 +4,7 @@
 mod convert;
 mod document;
 mod emitters;
+mod instances;
 mod integrator;
 mod materials;
 mod numbers;

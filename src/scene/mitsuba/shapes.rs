@@ -1,4 +1,5 @@
-//! `<shape>`: meshes (files and built-in shapes) and sphere lights.
+//! `<shape>`: meshes (files and built-in shapes) and sphere lights; groups and instances are
+//! in `instances.rs`.
 
 use std::collections::HashMap;
 use std::fmt::Write;
@@ -16,6 +17,20 @@ impl SceneText {
         &mut self,
         element: &Element,
         objects: &HashMap<&str, &Element>,
+    ) -> Result<(), ImportError> {
+        match element.attribute("type") {
+            Some("shapegroup") => self.shape_group(element, objects),
+            Some("instance") => self.instance(element, objects),
+            _ => self.surface(element, objects, None),
+        }
+    }
+
+    /// A mesh or a sphere light; inside a shapegroup a mesh named `group_name`, which emits nothing.
+    pub(super) fn surface(
+        &mut self,
+        element: &Element,
+        objects: &HashMap<&str, &Element>,
+        group_name: Option<&str>,
     ) -> Result<(), ImportError> {
         let properties = Properties::of(element)?;
         let emitter = properties.object(|o| o.tag == "emitter");
@@ -36,6 +51,11 @@ impl SceneText {
         };
         let to_world = properties.transform("to_world")?;
         let kind = element.attribute("type").unwrap_or_default();
+        if group_name.is_some() && (radiance.is_some() || kind == "sphere") {
+            return Err(element.error(
+                "an emitter inside a shapegroup: veach's instanced meshes cannot emit (light sampling would need every copy)",
+            ));
+        }
         if kind == "sphere" {
             return self.sphere(element, &properties, radiance, to_world);
         }
@@ -66,6 +86,9 @@ impl SceneText {
         };
         properties.all_taken()?;
         let _ = write!(self.meshes, "\n{}[[mesh]]\n{source}\n", at(element));
+        if let Some(name) = group_name {
+            let _ = writeln!(self.meshes, "name = {}", toml_string(name));
+        }
         if let Some(matrix) = to_world {
             let rows = matrix.transpose().to_cols_array().map(|v| format!("{v:?}")).join(", ");
             let _ = writeln!(self.meshes, "transform = {{ matrix = [{rows}] }}");
