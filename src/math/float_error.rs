@@ -17,20 +17,21 @@ pub fn gamma(n: u32) -> f32 {
 /// - it rounds relative to the largest coordinates, so a plane turned nearly but not exactly
 ///   onto an axis (a mesh rotated by 90° in f32, its other coordinate ~1e-8) needs more than
 ///   that coordinate's own rounding;
-/// - its normal, a cross product of two edges, tilts by up to ~ε / sin of the triangle's
-///   smallest angle, and the plane moves by that tilt times the distance to a vertex: slivers
-///   (a disk's fan, a scan's) would shadow themselves. Capped at 10⁻³ of that distance.
+/// - its normal, a cross product of two edges, tilts by up to ~u / sin of the triangle's
+///   smallest angle ≤ u L² / 2A (L the longest edge, A the area), and the plane moves by that
+///   tilt over a lever of up to L: slivers (a disk's fan, a scan's) would shadow themselves.
+///   Capped at 10⁻³ L, where a sliver is all but a line. One square root, no branch: per hit.
+#[inline(always)]
 pub fn triangle_point_error(vertices: [Vec3; 3], barycentrics: [f32; 3]) -> Vec3 {
     let sum: Vec3 = vertices.iter().zip(barycentrics).map(|(p, b)| (b * *p).abs()).sum();
     let [p0, p1, p2] = vertices;
-    let point = barycentrics[0] * p0 + barycentrics[1] * p1 + barycentrics[2] * p2;
-    let lever = vertices.iter().map(|&p| (p - point).length_squared()).fold(0.0, f32::max).sqrt();
-    let mut edges = [(p1 - p0).length(), (p2 - p1).length(), (p0 - p2).length()];
-    edges.sort_by(f32::total_cmp);
-    // 1 / sin of the smallest angle, which lies between the two longest edges.
-    let twice_area = (p1 - p0).cross(p2 - p0).length();
-    let tilt = (TILT_ROUNDING * edges[1] * edges[2] / twice_area).min(1e-3);
-    Vec3::splat(gamma(7) * sum.max_element() + tilt * lever)
+    let (edge_a, edge_b) = (p1 - p0, p2 - p0);
+    let longest_squared = edge_a.length_squared().max(edge_b.length_squared()).max((p2 - p1).length_squared());
+    let twice_area_squared = edge_a.cross(edge_b).length_squared();
+    // (u L³ / 2A)², capped at (10⁻³ L)²; a zero area takes the cap.
+    let tilt_squared = (TILT_ROUNDING * TILT_ROUNDING * longest_squared.powi(3) / twice_area_squared)
+        .min(1e-6 * longest_squared);
+    Vec3::splat(gamma(7) * sum.max_element() + tilt_squared.sqrt())
 }
 
 /// One rounding (the unit roundoff) of Embree's normal, in units of its length / sin of the
