@@ -26,7 +26,8 @@ pub fn triangle_point_error(vertices: [Vec3; 3], barycentrics: [f32; 3]) -> Vec3
     let sum: Vec3 = vertices.iter().zip(barycentrics).map(|(p, b)| (b * *p).abs()).sum();
     let [p0, p1, p2] = vertices;
     let (edge_a, edge_b) = (p1 - p0, p2 - p0);
-    let longest_squared = edge_a.length_squared().max(edge_b.length_squared()).max((p2 - p1).length_squared());
+    let longest_squared =
+        edge_a.length_squared().max(edge_b.length_squared()).max((p2 - p1).length_squared());
     let twice_area_squared = edge_a.cross(edge_b).length_squared();
     // (u L³ / 2A)², capped at (10⁻³ L)²; a zero area takes the cap.
     let tilt_squared = (TILT_ROUNDING * TILT_ROUNDING * longest_squared.powi(3) / twice_area_squared)

@@ -166,11 +166,22 @@ fn parameters_includes_and_references_resolve() {
         "scene.xml",
         "<scene version=\"3.0.0\">\n<default name=\"grey\" value=\"0.25\"/>\n<default name=\"spp\" value=\"8\"/>\n<include filename=\"materials.xml\"/>\n\
          <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/><sampler type=\"independent\"><integer name=\"sample_count\" value=\"$spp\"/></sampler></sensor>\n\
-         <shape type=\"cube\"><ref id=\"paint\"/></shape>\n</scene>\n",
+         <shape type=\"cube\"><ref id=\"paint\"/></shape>\n\
+         <shape type=\"rectangle\"><bsdf type=\"twosided\"><ref id=\"paint\"/></bsdf></shape>\n</scene>\n",
     );
     let scene = imported(&xml, &["-D", "spp=32"]);
     assert_eq!(scene["render"]["spp"].as_integer(), Some(32), "-D wins over <default>");
     assert_eq!(triple(&scene["material"][0]["albedo"]), Vec3::splat(0.25), "the included, referenced BSDF");
+    let albedo_of = |name: &str| {
+        let materials = scene["material"].as_array().unwrap();
+        triple(&materials.iter().find(|m| m["name"].as_str() == Some(name)).unwrap()["albedo"])
+    };
+    let wrapped = scene["mesh"][1]["material"].as_str().unwrap();
+    assert_eq!(
+        albedo_of(wrapped),
+        Vec3::splat(0.25),
+        "a twosided BSDF holding a reference is the referenced BSDF"
+    );
     let undefined = write(&dir, "undefined.xml", "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"$fov\"/></sensor>\n</scene>\n");
     let run = veach(&["import", path(&undefined), "-o", path(&dir.join("u.toml"))]);
     assert_eq!(

@@ -19,6 +19,19 @@ pub(super) fn is_bsdf(object: &Element) -> bool {
     object.tag == "bsdf" || object.tag == "ref"
 }
 
+/// The BSDF itself: `given`, or the top-level `<bsdf id>` it refers to.
+fn resolve<'a>(given: &'a Element, objects: &HashMap<&str, &'a Element>) -> Result<&'a Element, ImportError> {
+    if given.tag != "ref" {
+        return Ok(given);
+    }
+    let id = given.attribute("id").unwrap_or_default();
+    objects
+        .get(id)
+        .copied()
+        .filter(|o| o.tag == "bsdf")
+        .ok_or_else(|| given.error(format!("<ref id=\"{id}\"> names no <bsdf> of the scene")))
+}
+
 impl SceneText {
     /// The shape's BSDF (its own, a reference, or Mitsuba's default diffuse 0.5) as a material.
     pub(super) fn material(
@@ -29,13 +42,7 @@ impl SceneText {
     ) -> Result<String, ImportError> {
         let given = properties.object(is_bsdf);
         let bsdf = match given {
-            Some(reference) if reference.tag == "ref" => {
-                let id = reference.attribute("id").unwrap_or_default();
-                *objects.get(id).filter(|o| o.tag == "bsdf").ok_or_else(|| {
-                    reference.error(format!("<ref id=\"{id}\"> names no <bsdf> of the scene"))
-                })?
-            }
-            Some(bsdf) => bsdf,
+            Some(given) => resolve(given, objects)?,
             None => return Ok(self.diffuse_default(shape)),
         };
         let key = format!("{}:{}", bsdf.file.display(), bsdf.line);
@@ -44,13 +51,14 @@ impl SceneText {
         }
         let (inner, two_sided) = match bsdf.attribute("type") {
             Some("twosided") => {
-                match bsdf.children.iter().filter(|c| c.tag == "bsdf").collect::<Vec<_>>()[..] {
-                    [inner] => (inner, true),
-                    _ => {
-                        let message = "<bsdf type=\"twosided\"> must hold one <bsdf>: veach's materials are alike on both sides";
-                        return Err(bsdf.error(message));
-                    }
+                if bsdf.children.iter().filter(|c| is_bsdf(c)).count() != 1 {
+                    let message = "<bsdf type=\"twosided\"> must hold one <bsdf>: veach's materials are alike on both sides";
+                    return Err(bsdf.error(message));
                 }
+                let wrapper = Properties::of(bsdf)?;
+                let inner = wrapper.object(is_bsdf).expect("counted above");
+                wrapper.all_taken()?;
+                (resolve(inner, objects)?, true)
             }
             _ => (bsdf, false),
         };
