@@ -3,12 +3,10 @@
 //! little differently (a reconstruction filter, a one-sided BSDF) is said in a note.
 
 use std::collections::HashMap;
-use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-use glam::Vec3;
-
 use super::document::{self, Element};
+use super::scene_text::SceneText;
 use super::ImportError;
 
 /// How to import: `-D NAME=VALUE` parameters, and whether a path-traced scene may be rendered
@@ -76,61 +74,4 @@ pub fn import(path: &Path, options: &ImportOptions, scene_folder: &Path) -> Resu
         notes: scene.notes,
         direct_only: scene.direct_only,
     })
-}
-
-#[derive(Default)]
-pub(super) struct SceneText {
-    pub(super) folder: PathBuf,
-    pub(super) scene_folder: PathBuf,
-    pub(super) camera: String,
-    pub(super) spp: u32,
-    /// `[render]` keys after `spp`.
-    pub(super) render: String,
-    pub(super) materials: String,
-    pub(super) material_ids: HashMap<String, String>,
-    pub(super) meshes: String,
-    pub(super) groups: Vec<super::instances::ShapeGroup>,
-    pub(super) lights: String,
-    pub(super) environment: String,
-    pub(super) notes: Vec<String>,
-    pub(super) direct_only: bool,
-}
-
-/// A TOML basic string.
-pub(super) fn toml_string(text: &str) -> String {
-    toml::Value::String(text.to_string()).to_string()
-}
-
-pub(super) fn triple(v: Vec3) -> String {
-    format!("[{:?}, {:?}, {:?}]", v.x, v.y, v.z)
-}
-
-pub(super) fn at(element: &Element) -> String {
-    format!("# from {}:{}\n", element.file.display(), element.line)
-}
-
-impl SceneText {
-    fn text(&self, path: &Path) -> String {
-        let mut text = format!("# Imported from the Mitsuba 3 scene {}.\n", path.display());
-        let _ = write!(text, "{}\n[render]\nspp = {}\n{}", self.camera, self.spp, self.render);
-        text.push_str(&self.materials);
-        text.push_str(&self.meshes);
-        self.groups.iter().for_each(|group| text.push_str(&group.text()));
-        text.push_str(&self.lights);
-        text.push_str(&self.environment);
-        text
-    }
-
-    pub(super) fn note(&mut self, element: &Element, message: String) {
-        self.notes.push(format!("{}:{}: {message}", element.file.display(), element.line));
-    }
-
-    /// A file named in the Mitsuba scene, as the veach scene file names it.
-    pub(super) fn relative(&self, file: &str) -> String {
-        let full = self.folder.join(file);
-        if crate::files::outputs::same_file(&self.folder, &self.scene_folder) {
-            return file.to_string();
-        }
-        std::path::absolute(&full).unwrap_or(full).display().to_string()
-    }
 }

@@ -4,8 +4,8 @@ use std::fmt::Write;
 
 use glam::{Mat3, Mat4, Vec3};
 
-use super::convert::{at, toml_string, triple, SceneText};
 use super::document::Element;
+use super::scene_text::{at, toml_string, triple, SceneText};
 use super::values::Properties;
 use super::ImportError;
 

@@ -7,20 +7,10 @@ use std::fmt::Write;
 
 use glam::Mat4;
 
-use super::convert::{at, toml_string, SceneText};
 use super::document::Element;
+use super::scene_text::{at, toml_string, SceneText, ShapeGroup};
 use super::values::Properties;
 use super::ImportError;
-
-/// A shapegroup's meshes (their sections, written but held back) and where its instances go.
-#[derive(Default)]
-pub(super) struct ShapeGroup {
-    id: String,
-    meshes: String,
-    mesh_names: Vec<String>,
-    /// Each instance's transform, with the line it came from.
-    placements: Vec<(String, Mat4)>,
-}
 
 impl ShapeGroup {
     /// The group's meshes and one `[[instance]]` per mesh with every placement; nothing when

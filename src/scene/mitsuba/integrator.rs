@@ -2,8 +2,9 @@
 
 use std::fmt::Write;
 
-use super::convert::{at, ImportOptions, SceneText};
+use super::convert::ImportOptions;
 use super::document::Element;
+use super::scene_text::{at, SceneText};
 use super::values::Properties;
 use super::ImportError;
 

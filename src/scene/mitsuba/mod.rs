@@ -9,6 +9,7 @@ mod integrator;
 mod materials;
 mod numbers;
 mod scene_file;
+mod scene_text;
 mod sensor;
 mod shapes;
 mod to_world;

@@ -4,8 +4,8 @@ use std::fmt::Write;
 
 use glam::{Mat4, Vec3};
 
-use super::convert::{at, triple, SceneText};
 use super::document::Element;
+use super::scene_text::{at, triple, SceneText};
 use super::values::Properties;
 use super::ImportError;
 

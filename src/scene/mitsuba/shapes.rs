@@ -6,9 +6,9 @@ use std::fmt::Write;
 
 use glam::{Mat4, Vec3};
 
-use super::convert::{at, toml_string, triple, SceneText};
 use super::document::Element;
 use super::materials::{is_bsdf, EMITTERS_REFLECT_NOTHING};
+use super::scene_text::{at, toml_string, triple, SceneText};
 use super::values::Properties;
 use super::ImportError;
 
