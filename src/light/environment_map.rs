@@ -77,6 +77,12 @@ impl EnvironmentMap {
         self.texels[y * self.width + x]
     }
 
+    /// The four texel values around the square from value (x, y), wrapping around in u.
+    fn corners(&self, x: usize, y: usize) -> [Rgb; 4] {
+        let next = (x + 1) % self.width;
+        [self.texel(x, y), self.texel(next, y), self.texel(x, y + 1), self.texel(next, y + 1)]
+    }
+
     /// Radiance at texture coordinates `uv` of [0, 1]².
     pub fn radiance(&self, uv: Vec2) -> Rgb {
         match self.interpolation {
@@ -123,11 +129,8 @@ impl EnvironmentMap {
                 for y in 0..rows {
                     let solid_angle = ((y as f64 + 0.5) / rows as f64 * std::f64::consts::PI).sin();
                     for x in 0..self.width {
-                        let next = (x + 1) % self.width;
-                        let corners = [(x, y), (next, y), (x, y + 1), (next, y + 1)];
                         let average =
-                            corners.iter().map(|&(cx, cy)| luminance(self.texel(cx, cy)) as f64).sum::<f64>()
-                                / 4.0;
+                            self.corners(x, y).map(|c| luminance(c) as f64).iter().sum::<f64>() / 4.0;
                         sum += average * solid_angle;
                         weight += solid_angle;
                     }
@@ -162,10 +165,7 @@ impl EnvironmentMap {
                 for y in 0..height {
                     let sin_theta = max_sin_theta(y as f64 / height as f64, (y + 1) as f64 / height as f64);
                     for x in 0..width {
-                        let next = (x + 1) % width;
-                        let corners = [(x, y), (next, y), (x, y + 1), (next, y + 1)];
-                        let largest =
-                            corners.iter().map(|&(cx, cy)| weight(self.texel(cx, cy))).fold(0.0, f64::max);
+                        let largest = self.corners(x, y).map(weight).into_iter().fold(0.0, f64::max);
                         weights.push(largest * sin_theta);
                     }
                 }

@@ -7,7 +7,7 @@ mod file_settings;
 mod load;
 pub mod mitsuba;
 mod surface;
-mod transform;
+pub(crate) mod transform;
 
 use std::path::PathBuf;
 

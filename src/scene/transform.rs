@@ -93,16 +93,21 @@ pub fn rotation(section: &TransformSection) -> Result<Mat3, TransformError> {
         ));
     }
     let linear = Mat3::from(transform.matrix3);
-    let error = (linear.transpose() * linear - Mat3::IDENTITY)
-        .to_cols_array()
-        .iter()
-        .fold(0f32, |m, v| m.max(v.abs()));
-    if error > ROTATION_TOLERANCE {
+    if !is_rotation(linear) {
         return Err(TransformError(format!(
             "an environment's transform must be a rotation (orthonormal within {ROTATION_TOLERANCE:e}), not a scale or shear"
         )));
     }
     Ok(linear)
+}
+
+/// Whether `linear` is orthonormal within 1e-4: a rotation, or a rotation and a mirror.
+pub fn is_rotation(linear: Mat3) -> bool {
+    let error = (linear.transpose() * linear - Mat3::IDENTITY)
+        .to_cols_array()
+        .iter()
+        .fold(0f32, |m, v| m.max(v.abs()));
+    error <= ROTATION_TOLERANCE
 }
 
 /// What takes object-space normals to world space: the inverse transpose of the linear part.

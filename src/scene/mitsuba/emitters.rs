@@ -76,11 +76,7 @@ impl SceneText {
         properties.all_taken()?;
         self.one_environment(element)?;
         let rotation = Mat3::from_mat4(to_world);
-        let stretch = (rotation.transpose() * rotation - Mat3::IDENTITY)
-            .to_cols_array()
-            .iter()
-            .fold(0f32, |m, v| m.max(v.abs()));
-        if stretch > 1e-4 {
+        if !crate::scene::transform::is_rotation(rotation) {
             return Err(element.error(
                 "an envmap's to_world must be a rotation: veach cannot scale or shear its environment",
             ));

@@ -53,29 +53,38 @@ impl SceneText {
         if self.groups.iter().any(|g| g.id == id) {
             return Ok(());
         }
+        // The group's meshes are written apart, to be drawn only if an instance places them.
         let outside = std::mem::take(&mut self.meshes);
-        let mut group = ShapeGroup { id: id.to_string(), ..Default::default() };
-        for child in &element.children {
-            if child.tag != "shape" {
-                self.meshes = outside;
-                return Err(child.error(format!(
-                    "{} inside a shapegroup: not imported (a group holds shapes)",
-                    child.describe()
-                )));
-            }
-            let name = format!("{id}/{}", group.mesh_names.len());
-            if let Err(error) = self.surface(child, objects, Some(&name)) {
-                self.meshes = outside;
-                return Err(error);
-            }
-            group.mesh_names.push(name);
-        }
-        group.meshes = std::mem::replace(&mut self.meshes, outside);
+        let mesh_names = self.group_meshes(element, id, objects);
+        let meshes = std::mem::replace(&mut self.meshes, outside);
+        let group =
+            ShapeGroup { id: id.to_string(), meshes, mesh_names: mesh_names?, placements: Vec::new() };
         if group.mesh_names.is_empty() {
             return Err(element.error("an empty shapegroup"));
         }
         self.groups.push(group);
         Ok(())
+    }
+
+    /// The group's shapes as meshes named `ID/0`, `ID/1`, ..., written to `self.meshes`.
+    fn group_meshes(
+        &mut self,
+        element: &Element,
+        id: &str,
+        objects: &HashMap<&str, &Element>,
+    ) -> Result<Vec<String>, ImportError> {
+        let mut names = Vec::new();
+        for child in &element.children {
+            if child.tag != "shape" {
+                let message =
+                    format!("{} inside a shapegroup: not imported (a group holds shapes)", child.describe());
+                return Err(child.error(message));
+            }
+            let name = format!("{id}/{}", names.len());
+            self.surface(child, objects, Some(&name))?;
+            names.push(name);
+        }
+        Ok(names)
     }
 
     pub(super) fn instance(
