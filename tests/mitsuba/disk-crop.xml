@@ -1,6 +1,8 @@
 <?xml version="1.0"?>
 <!-- A disk light turned to face down over a diffuse disk, seen through a crop window of the
-     film: the disk's +z front, its to_world and the crop's offset all show in the image. -->
+     film: the disk's +z front, its to_world and the crop's offset all show in the image. The
+     light's BSDF is two-sided and the camera sees its back, which stays black: an area emitter
+     emits from its front alone, whatever its BSDF. -->
 <scene version="3.0.0">
     <default name="spp" value="16"/>
     <integrator type="direct">
@@ -45,8 +47,10 @@
         <emitter type="area">
             <rgb name="radiance" value="12, 11, 9"/>
         </emitter>
-        <bsdf type="diffuse">
-            <rgb name="reflectance" value="0"/>
+        <bsdf type="twosided">
+            <bsdf type="diffuse">
+                <rgb name="reflectance" value="0"/>
+            </bsdf>
         </bsdf>
     </shape>
     <shape type="cube">
