@@ -15,9 +15,9 @@ fn bundled(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mitsuba").join(name)
 }
 
-/// The imported scene file, parsed.
+/// The imported scene file (written to a scratch folder, never beside a bundled XML), parsed.
 fn imported(xml: &Path, extra: &[&str]) -> toml::Table {
-    let out = xml.with_extension("toml");
+    let out = scratch("imported").join(xml.file_name().unwrap()).with_extension("toml");
     let run = veach(&[&["import", path(xml), "-o", path(&out)], extra].concat());
     assert!(run.status.success(), "{}", stderr(&run));
     std::fs::read_to_string(&out).unwrap().parse().unwrap()
