@@ -65,7 +65,7 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
 fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::Result<()> {
     use veach::measure::ray_throughput::RayKind;
     let loaded = Scene::load(path)?;
-    let one_pass = RenderSection { spp: Some(veach::render::WAVE_RUN), ..Default::default() };
+    let one_pass = RenderSection { spp: Some(veach::integrator::WAVE_RUN), ..Default::default() };
     let settings = loaded.settings.resolve(&one_pass, &Origin::CommandLine).map_err(anyhow::Error::msg)?;
     let camera = &loaded.scene.camera;
     let rays_per_pixel =

@@ -122,9 +122,17 @@ macro_rules! packet_layout {
 packet_layout!(Packet8, sys::RTCRayHit8, sys::RTCRay8, veach_intersect8, veach_occluded8);
 packet_layout!(Packet16, sys::RTCRayHit16, sys::RTCRay16, veach_intersect16, veach_occluded16);
 
-/// The packet widths the batch queries trace, by coherence (measured in `bench-rays`).
-type CoherentPacket = Packet16;
-type IncoherentPacket = Packet8;
+/// Whether Embree traces 16-wide packets natively here: its AVX-512 kernels need these
+/// extensions; elsewhere it splits a 16-wide packet and 8 lanes are faster (`bench-rays`).
+fn traces_16_wide() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::is_x86_feature_detected as has;
+        has!("avx512f") && has!("avx512cd") && has!("avx512dq") && has!("avx512bw") && has!("avx512vl")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
 
 impl Scene {
     /// The closest hit along `ray` within `[tnear, tfar]`.
@@ -207,21 +215,22 @@ impl Scene {
         true
     }
 
-    /// Closest hits for any number of rays, traced in packets of the width that suits `coherence`.
+    /// Closest hits for any number of rays: coherent ones in packets of 16, others in the
+    /// widest packets Embree traces natively on this CPU.
     pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>], coherence: Coherence) {
         assert_eq!(rays.len(), hits.len(), "one hit slot per ray");
-        match coherence {
-            Coherence::Coherent => intersect_all::<CoherentPacket>(self, rays, hits, coherence),
-            Coherence::Incoherent => intersect_all::<IncoherentPacket>(self, rays, hits, coherence),
+        match coherence == Coherence::Coherent || traces_16_wide() {
+            true => intersect_all::<Packet16>(self, rays, hits, coherence),
+            false => intersect_all::<Packet8>(self, rays, hits, coherence),
         }
     }
 
-    /// Occlusion for any number of rays, traced in packets of the width that suits `coherence`.
+    /// Occlusion for any number of rays, in packets as `intersect_batch` traces them.
     pub fn occluded_batch(&self, rays: &[Ray], occluded: &mut [bool], coherence: Coherence) {
         assert_eq!(rays.len(), occluded.len(), "one result slot per ray");
-        match coherence {
-            Coherence::Coherent => occluded_all::<CoherentPacket>(self, rays, occluded, coherence),
-            Coherence::Incoherent => occluded_all::<IncoherentPacket>(self, rays, occluded, coherence),
+        match coherence == Coherence::Coherent || traces_16_wide() {
+            true => occluded_all::<Packet16>(self, rays, occluded, coherence),
+            false => occluded_all::<Packet8>(self, rays, occluded, coherence),
         }
     }
 }

@@ -98,6 +98,18 @@ impl SceneBuilder {
         self.attach(geometry)
     }
 
+    /// Checks a set of spheres and gives it an id without an Embree geometry: for spheres the
+    /// caller intersects itself, so that later geometries keep their ids.
+    pub fn reserve_spheres(&mut self, spheres: &[Sphere]) -> Result<GeometryId, EmbreeError> {
+        geometry::validate_spheres(spheres)?;
+        let id = self.geometry_count;
+        if id == sys::INVALID_GEOMETRY_ID {
+            return Err(EmbreeError::TooManyGeometries(id as usize));
+        }
+        self.geometry_count += 1;
+        Ok(GeometryId(id))
+    }
+
     fn attach(&mut self, geometry: GeometryHandle) -> Result<GeometryId, EmbreeError> {
         let id = self.geometry_count;
         if id == sys::INVALID_GEOMETRY_ID {

@@ -15,7 +15,7 @@ pub use heuristic::Heuristic;
 pub use crate::settings::{HeuristicName, Method, SampleCounts};
 pub use ray_counts::RayCounts;
 pub use technique::{PendingBsdf, PendingLight, ShadingPoint, Technique, TechniqueSample};
-pub use wavefront::{RayMix, Wave};
+pub use wavefront::{RayMix, Wave, WAVE_RUN};
 
 use crate::light::{LightSampler, SamplingMode};
 use crate::math::color::Rgb;

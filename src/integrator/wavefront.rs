@@ -3,15 +3,19 @@
 //! rays, shading points, light samples and their shadow rays, BSDF samples and their rays),
 //! each stage's rays traced together in packets, inactive lanes left out.
 //!
+//! Camera rays are traced one pixel's aligned run of samples at a time, as one coherent packet
+//! (`render::tiles::aligned_run`), so that a pass split never changes which rays share one.
 //! Every lane draws from its own pixel sample's stream in the scalar estimator's order and
-//! adds its contributions in the same order, through the same functions, so the image is
-//! bit-identical to the scalar path's.
+//! adds its contributions in the same order, through the same functions; only a camera ray
+//! that ties on a shared edge may find another triangle than the scalar path's single ray.
 
 use super::adaptive_weights::PixelWeights;
 use super::direct::{first_hit, FirstHit};
 use super::ray_counts::RayCounts;
 use super::technique::{BsdfTarget, PendingBsdf, ShadingPoint, TechniqueSample};
 use super::{Integrator, Method};
+use std::ops::Range;
+
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
 use crate::sampling::PixelSampler;
@@ -44,6 +48,11 @@ impl Lanes<'_> {
     }
 }
 
+/// Consecutive samples of one pixel traced as one coherent camera packet, Embree's widest: the
+/// rays start from one pixel and share the BVH nodes they visit (renders of 1 M and 10 M
+/// triangles take 0.94 and 0.82 of the time of one sample per pixel per wave).
+pub const WAVE_RUN: u32 = 16;
+
 /// The rays of each kind a render traced, kept when asked for (`bench-rays --scene`).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RayMix {
@@ -57,6 +66,11 @@ pub struct RayMix {
 #[derive(Default)]
 pub struct Wave<'a> {
     lanes: Lanes<'a>,
+    /// Every pixel's run of camera rays, one coherent packet each (`runs` index `run_rays`),
+    /// and which of them are the pass's samples, each a lane in order.
+    run_rays: Vec<Ray>,
+    run_kept: Vec<bool>,
+    runs: Vec<Range<usize>>,
     rays: Vec<Ray>,
     hits: Vec<Option<Hit>>,
     occluded: Vec<bool>,
@@ -90,14 +104,37 @@ impl<'a> Wave<'a> {
 
     pub fn clear(&mut self) {
         self.lanes.clear();
+        self.run_rays.clear();
+        self.run_kept.clear();
+        self.runs.clear();
     }
 
-    /// Adds a pixel sample: its camera ray, its stream (already past the film position) and
-    /// its pixel's MIS parameters.
+    /// Starts a pixel's run of camera rays: the rays pushed until the next run share a packet.
+    pub fn begin_run(&mut self) {
+        let next = self.run_rays.len();
+        self.runs.push(next..next);
+    }
+
+    /// Adds a pixel sample to the run: its camera ray, its stream (already past the film
+    /// position) and its pixel's MIS parameters.
     pub fn push(&mut self, camera_ray: Ray, sampler: PixelSampler, weights: PixelWeights) {
+        self.push_run_ray(camera_ray, true);
         self.lanes.camera_rays.push(camera_ray);
         self.lanes.samplers.push(sampler);
         self.lanes.weights.push(weights);
+    }
+
+    /// Adds the camera ray of a sample outside the pass: it fills the packet and is not shaded.
+    pub fn push_filler(&mut self, camera_ray: Ray) {
+        self.push_run_ray(camera_ray, false);
+    }
+
+    fn push_run_ray(&mut self, camera_ray: Ray, kept: bool) {
+        self.run_rays.push(camera_ray);
+        self.run_kept.push(kept);
+        if let Some(run) = self.runs.last_mut() {
+            run.end = self.run_rays.len();
+        }
     }
 
     /// Each lane's radiance, in the order the lanes were pushed.
@@ -109,10 +146,13 @@ impl<'a> Wave<'a> {
     fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator) {
         let lanes = &mut self.lanes;
         self.hits.clear();
-        self.hits.resize(lanes.len(), None);
-        // Not Embree's coherent traversal: it breaks shared-edge ties by traversal order, and a
-        // wave's packets change with the pass's sample range, so passes would change the bits.
-        scene.tracer.intersect_batch(&lanes.camera_rays, &mut self.hits);
+        for run in &self.runs {
+            let mut run_hits = [None; WAVE_RUN as usize];
+            let run_hits = &mut run_hits[..run.len()];
+            scene.tracer.intersect_run(&self.run_rays[run.clone()], run_hits);
+            let kept = self.run_kept[run.clone()].iter();
+            self.hits.extend(run_hits.iter().zip(kept).filter(|(_, &kept)| kept).map(|(hit, _)| *hit));
+        }
         if let Some(mix) = &mut self.recorded {
             mix.camera.extend_from_slice(&lanes.camera_rays);
         }

@@ -11,4 +11,4 @@ pub mod tiles;
 
 pub use passes::{render_plan, RenderControl, RenderError, RenderResult};
 pub use sample_plan::SamplePlan;
-pub use tiles::{record_rays, WAVE_RUN};
+pub use tiles::{aligned_run, record_rays};

@@ -6,7 +6,7 @@ use std::ops::Range;
 use super::camera_sample::{camera_sample, CameraSample};
 use super::film::PixelSums;
 use super::pilot::WeightImage;
-use crate::integrator::{Integrator, PixelWeights, RayCounts, RayMix, Wave};
+use crate::integrator::{Integrator, PixelWeights, RayCounts, RayMix, Wave, WAVE_RUN};
 use crate::process::cancel::Cancel;
 use crate::scene::Scene;
 
@@ -100,12 +100,18 @@ pub fn record_rays(scene: &Scene, integrator: &Integrator) -> RayMix {
 
 /// Lanes per wave: enough for full packets, few enough that a wave's buffers stay in cache.
 const WAVE_LANES: u32 = 256;
-/// Consecutive samples of one pixel side by side in a wave, so that each packet's rays start
-/// from one pixel and share the BVH nodes they visit (renders of 1 M and 10 M triangles take
-/// 0.94 and 0.82 of the time of one sample per pixel per wave).
-pub const WAVE_RUN: u32 = 16;
 
-/// The tile in waves of a square block of pixels times a run of consecutive samples of each;
+/// The samples traced with `sample` in one coherent camera packet: runs end at every multiple
+/// of `WAVE_RUN` and of `spp` (the passes of a budgeted render), so that neither a pass split
+/// nor a sample range changes which rays share a packet.
+pub fn aligned_run(sample: u32, spp: u32) -> Range<u32> {
+    let (sample, run, frame) = (sample as u64, WAVE_RUN as u64, spp.max(1) as u64);
+    let start = (sample / run * run).max(sample / frame * frame);
+    let end = (sample / run * run + run).min(sample / frame * frame + frame);
+    start as u32..end.min(u32::MAX as u64) as u32
+}
+
+/// The tile in waves of a square block of pixels times one aligned run of samples of each;
 /// every pixel still adds its samples in order.
 #[inline(always)]
 pub fn render_tile_packets<'a>(
@@ -117,9 +123,8 @@ pub fn render_tile_packets<'a>(
     wave: &mut Wave<'a>,
     cancel: &Cancel,
 ) -> Option<(Vec<PixelSums>, RayCounts)> {
-    let (first_sample, end_sample) = (samples.start, samples.end);
-    let run = WAVE_RUN.min(samples.len() as u32);
-    let block = block_side(run);
+    let spp = integrator.settings.spp;
+    let block = block_side(WAVE_RUN.min(spp));
     let tile_width = tile.x1 - tile.x0;
     let mut rays = RayCounts::default();
     let mut sums = vec![PixelSums::default(); (tile_width * (tile.y1 - tile.y0)) as usize];
@@ -131,14 +136,17 @@ pub fn render_tile_packets<'a>(
                 x1: (block_x + block).min(tile.x1),
                 y1: (block_y + block).min(tile.y1),
             };
-            for run_start in (first_sample..end_sample).step_by(run as usize) {
+            let mut run_start = aligned_run(samples.start, spp).start;
+            while run_start < samples.end {
                 if cancel.is_cancelled() {
                     return None;
                 }
-                let samples = run_start..(run_start + run).min(end_sample);
-                fill_wave(scene, integrator, weights, &pixels, samples.clone(), wave);
+                let run = aligned_run(run_start, spp);
+                let kept = run.start.max(samples.start)..run.end.min(samples.end);
+                fill_wave(scene, integrator, weights, &pixels, run.clone(), kept.clone(), wave);
                 integrator.radiance_wave(scene, wave, &mut rays);
-                add_wave(wave, &pixels, samples.len(), tile, &mut sums);
+                add_wave(wave, &pixels, kept.len(), tile, &mut sums);
+                run_start = run.end;
             }
         }
     }
@@ -168,24 +176,30 @@ fn block_side(run: u32) -> u32 {
     side
 }
 
-/// One lane per (pixel, sample) of the block, pixel by pixel, each pixel's samples in order.
+/// One camera run per pixel of the block, and one lane per (pixel, kept sample), pixel by
+/// pixel, each pixel's samples in order.
 #[inline(always)]
 fn fill_wave<'a>(
     scene: &'a Scene,
     integrator: &'a Integrator,
     weights: Option<&WeightImage>,
     pixels: &Tile,
-    samples: std::ops::Range<u32>,
+    run: Range<u32>,
+    kept: Range<u32>,
     wave: &mut Wave<'a>,
 ) {
     wave.clear();
     for y in pixels.y0..pixels.y1 {
         for x in pixels.x0..pixels.x1 {
             let pixel_weights = weights.map_or(PixelWeights::BALANCE, |image| image.at(x, y));
-            for sample in samples.clone() {
+            wave.begin_run();
+            for sample in run.clone() {
                 let CameraSample { ray, sampler } =
                     camera_sample(scene, &integrator.samples, x, y, sample as u64);
-                wave.push(ray, sampler, pixel_weights);
+                match kept.contains(&sample) {
+                    true => wave.push(ray, sampler, pixel_weights),
+                    false => wave.push_filler(ray),
+                }
             }
         }
     }

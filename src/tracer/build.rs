@@ -7,6 +7,7 @@ use glam::Affine3A;
 
 use super::bvh::Bvh;
 use super::scene_tracer::{BvhMemory, EmitterScene, Tracer, TracerError};
+use super::spheres::{SphereSet, MAX_ANALYTIC_SPHERES};
 use crate::embree::{self, BuildOptions, Device, SceneBuilder};
 use crate::math::ray::GeometryId;
 use crate::math::sphere::Sphere;
@@ -19,6 +20,7 @@ pub struct TracerBuilder {
     scene: SceneBuilder,
     emitters: SceneBuilder,
     emitter_geometries: Vec<GeometryId>,
+    spheres: Vec<SphereSet>,
     prototypes: Vec<Arc<embree::Scene>>,
 }
 
@@ -34,6 +36,7 @@ impl TracerBuilder {
             scene,
             emitters,
             emitter_geometries: Vec::new(),
+            spheres: Vec::new(),
             prototypes: Vec::new(),
         })
     }
@@ -62,8 +65,14 @@ impl TracerBuilder {
         Ok(id)
     }
 
-    /// Sphere lights, one geometry; a hit's primitive is the sphere's index.
+    /// Sphere lights, one geometry; a hit's primitive is the sphere's index. A few are
+    /// intersected by the tracer itself, many by Embree's sphere primitive.
     pub fn add_spheres(&mut self, spheres: &[Sphere]) -> Result<GeometryId, TracerError> {
+        if spheres.len() <= MAX_ANALYTIC_SPHERES {
+            let geometry = self.scene.reserve_spheres(spheres)?;
+            self.spheres.push(SphereSet { geometry, spheres: spheres.to_vec() });
+            return Ok(geometry);
+        }
         let id = self.scene.add_spheres(spheres)?;
         self.emitters.add_spheres(spheres)?;
         self.emitter_geometries.push(id);
@@ -90,6 +99,6 @@ impl TracerBuilder {
         };
         let memory = self.device.memory();
         let memory = BvhMemory { bytes: memory.current_bytes, peak_bytes: memory.peak_bytes };
-        Ok(Tracer { scene, emitters, memory })
+        Ok(Tracer { scene, emitters, spheres: self.spheres, memory })
     }
 }

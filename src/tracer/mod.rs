@@ -5,8 +5,10 @@
 mod build;
 mod bvh;
 mod scene_tracer;
+mod spheres;
 pub mod throughput;
 
 pub use build::TracerBuilder;
 pub use bvh::Bvh;
 pub use scene_tracer::{thread_pool, BvhMemory, Tracer, TracerError, BACKEND_MAJOR_VERSION};
+pub use spheres::MAX_ANALYTIC_SPHERES;

@@ -1,5 +1,6 @@
 //! A committed scene and its emitters' own scene, traced from any number of threads.
 
+use super::spheres::{block_all, closest_of_all, SphereSet};
 use crate::embree::{self, Coherence, EmbreeError};
 use crate::math::ray::{GeometryId, Hit, Ray};
 
@@ -36,51 +37,69 @@ pub(super) struct EmitterScene {
 /// Hits name the geometry in the order the builder added it (a shape's index).
 pub struct Tracer {
     pub(super) scene: embree::Scene,
+    /// The emissive meshes' own scene, if any emit.
     pub(super) emitters: Option<EmitterScene>,
+    /// Sphere lights traced outside Embree; they are all emitters.
+    pub(super) spheres: Vec<SphereSet>,
     pub(super) memory: BvhMemory,
 }
 
 impl Tracer {
     /// The closest hit along the ray, if any.
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        self.scene.intersect(ray)
+        let mut hits = [self.scene.intersect(ray)];
+        closest_of_all(&self.spheres, std::slice::from_ref(ray), &mut hits);
+        hits[0]
     }
 
     /// Whether anything lies along the ray segment.
     pub fn occluded(&self, ray: &Ray) -> bool {
-        self.scene.occluded(ray)
+        self.spheres.iter().any(|set| set.blocks(ray)) || self.scene.occluded(ray)
     }
 
     /// `intersect` for each ray, traced in packets.
     pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
         self.scene.intersect_batch(rays, hits, Coherence::Incoherent);
+        closest_of_all(&self.spheres, rays, hits);
+    }
+
+    /// `intersect` for at most 16 rays from one pixel, traced together as one coherent packet.
+    pub fn intersect_run(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
+        assert!(rays.len() <= 16, "a run is one packet");
+        self.scene.intersect_batch(rays, hits, Coherence::Coherent);
+        closest_of_all(&self.spheres, rays, hits);
     }
 
     /// `occluded` for each ray, traced in packets.
     pub fn occluded_batch(&self, rays: &[Ray], occluded: &mut [bool]) {
         self.scene.occluded_batch(rays, occluded, Coherence::Incoherent);
+        block_all(&self.spheres, rays, occluded);
     }
 
     /// Whether the scene has emissive shapes for `intersect_emitters` to find.
     pub fn has_emitters(&self) -> bool {
-        self.emitters.is_some()
+        self.emitters.is_some() || !self.spheres.is_empty()
     }
 
     /// The closest emissive shape along the ray, ignoring everything else; its hit names the
     /// shape's geometry in the whole scene.
     pub fn intersect_emitters(&self, ray: &Ray) -> Option<Hit> {
-        let emitters = self.emitters.as_ref()?;
-        emitters.scene.intersect(ray).map(|hit| emitters.in_scene(hit))
+        let emitters = self.emitters.as_ref();
+        let mut hits = [emitters.and_then(|e| e.scene.intersect(ray).map(|hit| e.in_scene(hit)))];
+        closest_of_all(&self.spheres, std::slice::from_ref(ray), &mut hits);
+        hits[0]
     }
 
     /// `intersect_emitters` for each ray, traced in packets.
     pub fn intersect_emitters_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
-        let Some(emitters) = &self.emitters else {
-            hits.iter_mut().for_each(|hit| *hit = None);
-            return;
-        };
-        emitters.scene.intersect_batch(rays, hits, Coherence::Incoherent);
-        hits.iter_mut().for_each(|hit| *hit = hit.map(|hit| emitters.in_scene(hit)));
+        match &self.emitters {
+            Some(emitters) => {
+                emitters.scene.intersect_batch(rays, hits, Coherence::Incoherent);
+                hits.iter_mut().for_each(|hit| *hit = hit.map(|hit| emitters.in_scene(hit)));
+            }
+            None => hits.iter_mut().for_each(|hit| *hit = None),
+        }
+        closest_of_all(&self.spheres, rays, hits);
     }
 
     pub fn memory(&self) -> BvhMemory {
