@@ -1,13 +1,16 @@
 """veach against Mitsuba 3 at equal samples, side by side in one run, and a cross-check that
 the two images agree. Not part of `cargo test`; see the README's "Against Mitsuba 3".
 
-    python bench/run.py [--veach target/release/veach] [--threads N] [--scale F] [--skip-scalar]
+    python bench/run.py [--veach target/release/veach] [--threads N] [--scale F] [--skip-scalar] [--skip-split]
 
 Each row renders one scene with veach's packet path, veach's scalar path (`--packets false`),
 Mitsuba's llvm_ad_rgb and Mitsuba's scalar_rgb (`direct` integrator, 1 emitter + 1 BSDF sample,
 against veach's `mis` 1 + 1 with the power heuristic, both with independent samples), timing each whole process, and for
 veach's packet path and Mitsuba llvm also the render alone (veach's `--stats` seconds; Mitsuba's
-`mi.render`, with its JIT compilation), which leaves scene loading out.
+`mi.render`, with its JIT compilation), which leaves scene loading out. After the table it
+prints `embree_split.py`'s split of each row for both renderers: rays of each kind per pixel
+sample, lanes per Embree call, Embree's time per ray of each kind, and CPU inside and outside
+Embree per pixel sample (skipped with --skip-split, or where ../shared/tools/embree-shim is absent).
 """
 
 import argparse
@@ -18,6 +21,8 @@ import sys
 import time
 
 import numpy as np
+
+import embree_split
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -155,6 +160,7 @@ def main():
     parser.add_argument("--scale", type=float, default=1.0, help="multiplies every row's spp")
     parser.add_argument("--skip-scalar", action="store_true", help="leave out Mitsuba's scalar_rgb")
     parser.add_argument("--skip-10m", action="store_true", help="leave out the 10 M-triangle terrain")
+    parser.add_argument("--skip-split", action="store_true", help="leave out the Embree shim's split")
     args = parser.parse_args()
     os.makedirs(OUT, exist_ok=True)
     env = dict(os.environ)
@@ -212,8 +218,26 @@ def main():
               f"Embree alone needs {floor['packet8_seconds']:.2f} s for its rays in packets of 8, "
               f"{floor['fastest_seconds']:.2f} s in each kind's fastest form, against Mitsuba's render "
               f"{llvm_render:.2f} s", flush=True)
+    splits = [] if args.skip_split else split_rows(args, rows, results)
     with open(os.path.join(OUT, "results.json"), "w") as f:
-        json.dump({"machine": described, "rows": results, "embree_floor": floors}, f)
+        json.dump({"machine": described, "rows": results, "embree_floor": floors, "split": splits}, f)
+
+
+def split_rows(args, rows, results):
+    """Each row's Embree shim split for both renderers, printed as one table."""
+    shim = embree_split.build_shim(OUT)
+    if shim is None:
+        print("no Embree shim beside the project (../shared/tools/embree-shim): split left out")
+        return []
+    splits = []
+    for (name, scene, _), row in zip(rows, results):
+        spp = row[1]
+        pixel_samples = embree_split.film_pixels(args.veach, scene, OUT) * spp
+        for renderer, split in (("veach", embree_split.veach_split), ("Mitsuba", embree_split.mitsuba_split)):
+            arguments = (args.veach, scene) if renderer == "veach" else (scene,)
+            splits.append((name, spp, renderer, split(*arguments, spp, args.threads, shim, pixel_samples)))
+    embree_split.print_table(splits)
+    return splits
 
 
 def embree_floor(veach, scene, stats_path, threads):

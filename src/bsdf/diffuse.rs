@@ -12,14 +12,17 @@ pub struct Diffuse {
 }
 
 impl Diffuse {
+    #[inline(always)]
     pub fn eval(&self, _wo: Vec3, _wi: Vec3) -> Rgb {
         self.albedo * FRAC_1_PI
     }
 
+    #[inline(always)]
     pub fn pdf(&self, _wo: Vec3, wi: Vec3) -> f32 {
         wi.z * FRAC_1_PI
     }
 
+    #[inline(always)]
     pub fn sample(&self, u: Vec2) -> Vec3 {
         warp::cosine_hemisphere(u).direction
     }

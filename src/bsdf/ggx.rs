@@ -13,6 +13,7 @@ pub struct Ggx {
 }
 
 impl Ggx {
+    #[inline(always)]
     fn distribution(&self, half: Vec3) -> f32 {
         let alpha2 = self.alpha * self.alpha;
         let denominator = half.z * half.z * (alpha2 - 1.0) + 1.0;
@@ -20,12 +21,14 @@ impl Ggx {
     }
 
     /// Smith's masking for one direction: 1 / (1 + Λ(ω)).
+    #[inline(always)]
     fn masking(&self, w: Vec3) -> f32 {
         let cos2 = w.z * w.z;
         let tan2 = (1.0 - cos2).max(0.0) / cos2;
         2.0 / (1.0 + (1.0 + self.alpha * self.alpha * tan2).sqrt())
     }
 
+    #[inline(always)]
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
         let half = (wo + wi).normalize();
         self.reflectance * (self.distribution(half) * self.masking(wi) * self.masking(wo))
@@ -33,16 +36,19 @@ impl Ggx {
     }
 
     /// The visible-normal density carried to ωi: G1(ωo) D(h) / (4 cosθo).
+    #[inline(always)]
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         let half = (wo + wi).normalize();
         self.masking(wo) * self.distribution(half) / (4.0 * wo.z)
     }
 
+    #[inline(always)]
     pub fn sample(&self, wo: Vec3, u: Vec2) -> Vec3 {
         let half = self.sample_visible_normal(wo, u);
         2.0 * wo.dot(half) * half - wo
     }
 
+    #[inline(always)]
     fn sample_visible_normal(&self, wo: Vec3, u: Vec2) -> Vec3 {
         let alpha = self.alpha;
         // Stretch ωo to the hemisphere configuration of a unit-roughness surface.

@@ -17,6 +17,7 @@ pub struct Ward {
 
 impl Ward {
     /// Probability of sampling the specular lobe: its share of the luminance.
+    #[inline(always)]
     fn specular_probability(&self) -> f32 {
         let (d, s) = (luminance(self.diffuse), luminance(self.specular));
         if d + s > 0.0 {
@@ -27,6 +28,7 @@ impl Ward {
     }
 
     /// Whether the specular lobe is sampled, and the 2D value its direction takes.
+    #[inline(always)]
     fn choose_lobe(&self, values: BsdfValues) -> (bool, Vec2) {
         let p = self.specular_probability();
         let u = values.direction;
@@ -39,6 +41,7 @@ impl Ward {
         }
     }
 
+    #[inline(always)]
     pub fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
         let half = (wo + wi).normalize();
         let specular =
@@ -47,6 +50,7 @@ impl Ward {
     }
 
     /// p(h) = exp(−tan²θh/α²) / (π α² cos³θh), normalised over the hemisphere.
+    #[inline(always)]
     fn half_vector_pdf(&self, half: Vec3) -> f32 {
         let cos2 = half.z * half.z;
         if cos2 <= 0.0 {
@@ -57,6 +61,7 @@ impl Ward {
         (-tan2 / alpha2).exp() / (PI * alpha2 * cos2 * half.z)
     }
 
+    #[inline(always)]
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         let half = (wo + wi).normalize();
         let specular = self.half_vector_pdf(half) / (4.0 * wo.dot(half));
@@ -64,6 +69,7 @@ impl Ward {
         (1.0 - p_specular) * wi.z * FRAC_1_PI + p_specular * specular
     }
 
+    #[inline(always)]
     pub fn sample(&self, wo: Vec3, values: BsdfValues) -> Vec3 {
         let (specular, u) = self.choose_lobe(values);
         if !specular {

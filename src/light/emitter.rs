@@ -31,6 +31,7 @@ impl Emitter {
 
     /// Density with which `sample` would produce `direction`, which reaches the emitter at
     /// `point` (ignored by the environment, which is reached at infinity).
+    #[inline(always)]
     pub fn pdf_solid_angle(&self, reference: Vec3, direction: Vec3, point: Vec3, mode: SamplingMode) -> f32 {
         match self {
             Emitter::Triangle(light) => light.pdf_solid_angle(reference, direction, point, mode.triangles),
@@ -61,6 +62,7 @@ impl Emitter {
 
     /// Radiance leaving the emitter toward −`direction` when a ray along `direction` hits it
     /// at `point` (ignored by the environment).
+    #[inline(always)]
     pub fn radiance(&self, point: Vec3, direction: Vec3) -> Rgb {
         match self {
             Emitter::Triangle(light) => light.radiance(direction),

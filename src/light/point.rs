@@ -13,6 +13,7 @@ pub struct PointLight {
 }
 
 impl PointLight {
+    #[inline(always)]
     pub fn sample(&self, reference: Vec3) -> Option<LightSample> {
         let offset = self.position - reference;
         let distance2 = offset.length_squared();

@@ -24,6 +24,7 @@ struct Cone {
 
 impl SphereLight {
     /// `None` from inside the sphere: it emits outward, so nothing inside is lit by it.
+    #[inline(always)]
     fn cone(&self, reference: Vec3) -> Option<Cone> {
         let offset = self.center - reference;
         let distance2 = offset.length_squared();
@@ -42,6 +43,7 @@ impl SphereLight {
         })
     }
 
+    #[inline(always)]
     pub fn sample(&self, reference: Vec3, u: Vec2) -> Option<LightSample> {
         let cone = self.cone(reference)?;
         let one_minus_cos = u.x * cone.one_minus_cos_max;
@@ -66,6 +68,7 @@ impl SphereLight {
 
     /// Emission is outward only: a ray from inside the sphere sees none, as light sampling,
     /// which never samples it from inside, agrees.
+    #[inline(always)]
     pub fn radiance(&self, point: Vec3, direction: Vec3) -> Rgb {
         if direction.dot(point - self.center) < 0.0 {
             self.radiance
@@ -79,6 +82,7 @@ impl SphereLight {
         crate::math::float_error::gamma(5) * (self.center.abs().max_element() + self.radius)
     }
 
+    #[inline(always)]
     pub fn pdf_solid_angle(&self, reference: Vec3) -> f32 {
         self.cone(reference).map_or(0.0, |cone| 1.0 / (TAU * cone.one_minus_cos_max))
     }

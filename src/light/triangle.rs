@@ -41,6 +41,7 @@ impl TriangleLight {
     }
 
     /// Le toward −`direction`: only a ray arriving at the front side sees the emission.
+    #[inline(always)]
     pub fn radiance(&self, direction: Vec3) -> Rgb {
         if direction.dot(self.normal) < 0.0 {
             self.radiance
@@ -70,11 +71,13 @@ impl TriangleLight {
         }
     }
 
+    #[inline(always)]
     fn faces(&self, reference: Vec3) -> bool {
         (reference - self.vertices[0]).dot(self.normal) > 0.0
     }
 
     /// The spherical triangle seen from `reference`, when solid-angle sampling applies to it.
+    #[inline(always)]
     fn spherical(&self, reference: Vec3, mode: TriangleSampling) -> Option<SphericalTriangle> {
         if mode == TriangleSampling::Area {
             return None;
@@ -95,6 +98,7 @@ impl TriangleLight {
         }
     }
 
+    #[inline(always)]
     fn sample_area(&self, reference: Vec3, u: Vec2) -> Option<LightSample> {
         let b = warp::uniform_triangle(u);
         let [p0, p1, p2] = self.vertices;
@@ -140,6 +144,7 @@ impl TriangleLight {
     }
 
     /// Density of `direction` from `reference`, which reaches the triangle at `point`.
+    #[inline(always)]
     pub fn pdf_solid_angle(
         &self,
         reference: Vec3,

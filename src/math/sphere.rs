@@ -28,7 +28,8 @@ impl Sphere {
         let across = offset - (half_b / a) * ray.direction;
         let across = across.length();
         let discriminant = (self.radius - across) * (self.radius + across);
-        if !(discriminant >= 0.0) {
+        // A NaN discriminant gives NaN roots, which no range holds.
+        if discriminant < 0.0 {
             return None;
         }
         let distance = offset.length();

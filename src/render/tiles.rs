@@ -204,3 +204,27 @@ fn fill_wave<'a>(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn aligned_runs_cover_every_sample_once_and_never_cross_a_run_or_frame_boundary() {
+        for spp in [1, 3, 5, 16, 20, 40, 100] {
+            let mut sample = 0;
+            while sample < 3 * spp + 7 {
+                let run = aligned_run(sample, spp);
+                assert_eq!(run.start, sample, "spp {spp}: runs follow one another");
+                assert!(!run.is_empty() && run.len() as u32 <= WAVE_RUN, "spp {spp}: {run:?}");
+                let (first, last) = (run.start, run.end - 1);
+                assert_eq!(first / WAVE_RUN, last / WAVE_RUN, "spp {spp}: {run:?} crosses a multiple of 16");
+                assert_eq!(first / spp, last / spp, "spp {spp}: {run:?} crosses a frame");
+                // Every sample of a run names the same run: a pass that starts inside it traces it whole.
+                assert!(run.clone().all(|s| aligned_run(s, spp) == run), "spp {spp}: {run:?}");
+                sample = run.end;
+            }
+        }
+        assert_eq!(aligned_run(u32::MAX - 1, 7).end, u32::MAX, "the last run ends at the last index");
+    }
+}

@@ -11,6 +11,7 @@ pub struct DirectionSample {
 }
 
 /// Cosine-weighted hemisphere around +z (Malley's method over a concentric disk).
+#[inline(always)]
 pub fn cosine_hemisphere(u: Vec2) -> DirectionSample {
     let disk = concentric_disk(u);
     let z = (1.0 - disk.length_squared()).max(0.0).sqrt();
@@ -18,6 +19,7 @@ pub fn cosine_hemisphere(u: Vec2) -> DirectionSample {
 }
 
 /// Shirley–Chiu concentric map of [0,1)² onto the unit disk.
+#[inline(always)]
 pub fn concentric_disk(u: Vec2) -> Vec2 {
     let offset = 2.0 * u - Vec2::ONE;
     if offset == Vec2::ZERO {
@@ -32,6 +34,7 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
 }
 
 /// Uniform barycentric coordinates (b1, b2) on a triangle: x = (1 − b1 − b2)·p0 + b1·p1 + b2·p2.
+#[inline(always)]
 pub fn uniform_triangle(u: Vec2) -> Vec2 {
     let root = u.x.sqrt();
     Vec2::new(1.0 - root, u.y * root)

@@ -21,3 +21,4 @@ mod renderer;
 mod session;
 mod slurm;
 mod support;
+mod tracer_spheres;

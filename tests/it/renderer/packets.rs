@@ -1,5 +1,6 @@
 //! The packet path against the scalar path it was derived from: every method, heuristic and
-//! sample count gives bit-identical pixels and the same ray counts.
+//! sample count gives bit-identical pixels and the same ray counts. (A coherent camera packet
+//! may break a tie on a shared edge another way than a single ray; these scenes have none.)
 
 use clap::ValueEnum;
 use veach::integrator::Method;
@@ -62,15 +63,12 @@ fn packet_and_scalar_paths_agree_under_every_sampler() {
     }
 }
 
-/// Grazing camera and BSDF rays across a GGX terrain, with passes of 20 samples so that waves
-/// hold runs of 16 samples of a pixel and then runs of 4: still the scalar path's bits.
-#[test]
-fn packet_path_matches_on_a_terrain_in_long_runs() {
-    let dir = scratch("packets-terrain");
+/// A GGX terrain seen at grazing angles under a sphere light: camera rays that share BVH nodes.
+fn terrain_scene(dir: &std::path::Path) -> veach::scene::LoadedScene {
     let mesh = veach::mesh::generate::terrain::terrain(20_000);
     veach::mesh::save_obj(&mesh, &dir.join("terrain.obj"), &Default::default()).unwrap();
-    let scene = write(
-        &dir,
+    Scene::load(&write(
+        dir,
         "terrain.toml",
         r#"
 [camera]
@@ -98,8 +96,15 @@ center = [0.6, 0.8, -0.4]
 radius = 0.1
 radiance = [40.0, 30.0, 20.0]
 "#,
-    );
-    let loaded = Scene::load(&scene).unwrap();
+    ))
+    .unwrap()
+}
+
+/// Grazing camera and BSDF rays across a GGX terrain, with passes of 20 samples so that waves
+/// hold a run of 16 samples of a pixel and then a run of 4: still the scalar path's bits.
+#[test]
+fn packet_path_matches_on_a_terrain_in_long_runs() {
+    let loaded = terrain_scene(&scratch("packets-terrain"));
     let render = |packets| {
         let overrides =
             RenderSection { packets: Some(packets), spp: Some(20), seed: Some(9), ..Default::default() };
@@ -110,6 +115,32 @@ radiance = [40.0, 30.0, 20.0]
     assert_lit(&scalar, 25, "the terrain");
     assert_eq!(bits(&packets), bits(&scalar));
     assert_eq!(packets.rays, scalar.rays);
+}
+
+/// A camera packet is one pixel's aligned run of 16 samples (cut at the spp), whatever the
+/// passes: passes of 5, 16 and 20 samples and one pass of all 40 give one image.
+#[test]
+fn pass_splits_never_change_which_camera_rays_share_a_packet() {
+    let loaded = terrain_scene(&scratch("packets-passes"));
+    for &sampler in Sampler::value_variants() {
+        let render = |per_pass| {
+            let overrides = RenderSection {
+                spp: Some(40),
+                samples_per_pass: Some(per_pass),
+                sampler: Some(sampler),
+                seed: Some(4),
+                ..Default::default()
+            };
+            render_loaded(&loaded, &overrides, 2)
+        };
+        let whole = render(40);
+        assert_lit(&whole, 25, "the terrain");
+        for per_pass in [5, 16, 20] {
+            let split = render(per_pass);
+            assert_eq!(bits(&split), bits(&whole), "{sampler:?}, passes of {per_pass}");
+            assert_eq!(split.rays, whole.rays, "{sampler:?}, passes of {per_pass}: ray counts");
+        }
+    }
 }
 
 #[test]
