@@ -237,15 +237,20 @@ impl Scene {
 
 fn intersect_all<P: Packet>(scene: &Scene, rays: &[Ray], hits: &mut [Option<Hit>], coherence: Coherence) {
     let active = [true; 16];
+    // One packet for every chunk: each call sets its active lanes' rays and every lane's hit.
+    let mut packet = P::RayHit::default();
     for (ray_chunk, hit_chunk) in rays.chunks(P::WIDTH).zip(hits.chunks_mut(P::WIDTH)) {
-        intersect_packet::<P>(scene, ray_chunk, &active[..ray_chunk.len()], hit_chunk, coherence);
+        let active = &active[..ray_chunk.len()];
+        trace_packet::<P>(scene, &mut packet, ray_chunk, active, hit_chunk, coherence);
     }
 }
 
 fn occluded_all<P: Packet>(scene: &Scene, rays: &[Ray], occluded: &mut [bool], coherence: Coherence) {
     let active = [true; 16];
+    let mut packet = P::Ray::default();
     for (ray_chunk, out_chunk) in rays.chunks(P::WIDTH).zip(occluded.chunks_mut(P::WIDTH)) {
-        occluded_packet::<P>(scene, ray_chunk, &active[..ray_chunk.len()], out_chunk, coherence);
+        let active = &active[..ray_chunk.len()];
+        occlude_packet::<P>(scene, &mut packet, ray_chunk, active, out_chunk, coherence);
     }
 }
 
@@ -257,14 +262,26 @@ fn intersect_packet<P: Packet>(
     hits: &mut [Option<Hit>],
     coherence: Coherence,
 ) {
-    let mut packet = P::RayHit::default();
-    let ray_lanes = P::ray_of(&mut packet);
+    trace_packet::<P>(scene, &mut P::RayHit::default(), rays, active, hits, coherence);
+}
+
+/// `intersect_packet` in a packet the caller keeps: lanes past `rays` hold stale rays, which
+/// the valid mask leaves out.
+fn trace_packet<P: Packet>(
+    scene: &Scene,
+    packet: &mut P::RayHit,
+    rays: &[Ray],
+    active: &[bool],
+    hits: &mut [Option<Hit>],
+    coherence: Coherence,
+) {
+    let ray_lanes = P::ray_of(packet);
     for (lane, ray) in rays.iter().enumerate() {
         P::set_ray(ray_lanes, lane, ray);
     }
-    P::intersect(scene, &ValidMask::new(active), &mut packet, coherence);
+    P::intersect(scene, &ValidMask::new(active), packet, coherence);
     for (lane, hit) in hits.iter_mut().enumerate() {
-        *hit = if active[lane] { P::hit(&packet, lane) } else { None };
+        *hit = if active[lane] { P::hit(packet, lane) } else { None };
     }
 }
 
@@ -275,12 +292,23 @@ fn occluded_packet<P: Packet>(
     occluded: &mut [bool],
     coherence: Coherence,
 ) {
-    let mut packet = P::Ray::default();
+    occlude_packet::<P>(scene, &mut P::Ray::default(), rays, active, occluded, coherence);
+}
+
+/// `occluded_packet` in a packet the caller keeps.
+fn occlude_packet<P: Packet>(
+    scene: &Scene,
+    packet: &mut P::Ray,
+    rays: &[Ray],
+    active: &[bool],
+    occluded: &mut [bool],
+    coherence: Coherence,
+) {
     for (lane, ray) in rays.iter().enumerate() {
-        P::set_ray(&mut packet, lane, ray);
+        P::set_ray(packet, lane, ray);
     }
-    P::occlude(scene, &ValidMask::new(active), &mut packet, coherence);
+    P::occlude(scene, &ValidMask::new(active), packet, coherence);
     for (lane, out) in occluded.iter_mut().enumerate() {
-        *out = active[lane] && P::occluded(&packet, lane);
+        *out = active[lane] && P::occluded(packet, lane);
     }
 }

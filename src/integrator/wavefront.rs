@@ -3,8 +3,9 @@
 //! rays, shading points, light samples and their shadow rays, BSDF samples and their rays),
 //! each stage's rays traced together in packets, inactive lanes left out.
 //!
-//! Camera rays are traced one pixel's aligned run of samples at a time, as one coherent packet
-//! (`render::tiles::aligned_run`), so that a pass split never changes which rays share one.
+//! Camera rays are traced 16 lanes at a time, as coherent packets: one pixel's aligned run of
+//! samples, or a row of pixels' shorter runs (`render::tiles::aligned_run`), so that a pass
+//! split never changes which rays share one.
 //! Every lane draws from its own pixel sample's stream in the scalar estimator's order and
 //! adds its contributions in the same order, through the same functions; only a camera ray
 //! that ties on a shared edge may find another triangle than the scalar path's single ray.
@@ -14,8 +15,6 @@ use super::direct::{first_hit, FirstHit};
 use super::ray_counts::RayCounts;
 use super::technique::{BsdfTarget, PendingBsdf, ShadingPoint, TechniqueSample};
 use super::{Integrator, Method};
-use std::ops::Range;
-
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
 use crate::sampling::PixelSampler;
@@ -48,9 +47,9 @@ impl Lanes<'_> {
     }
 }
 
-/// Consecutive samples of one pixel traced as one coherent camera packet, Embree's widest: the
-/// rays start from one pixel and share the BVH nodes they visit (renders of 1 M and 10 M
-/// triangles take 0.94 and 0.82 of the time of one sample per pixel per wave).
+/// The most consecutive samples of one pixel a wave holds: one coherent camera packet, Embree's
+/// widest, whose rays start from one pixel and share the BVH nodes they visit (renders of 1 M
+/// and 10 M triangles take 0.94 and 0.82 of the time of one sample per pixel per wave).
 pub const WAVE_RUN: u32 = 16;
 
 /// The rays of each kind a render traced, kept when asked for (`bench-rays --scene`).
@@ -66,11 +65,10 @@ pub struct RayMix {
 #[derive(Default)]
 pub struct Wave<'a> {
     lanes: Lanes<'a>,
-    /// Every pixel's run of camera rays, one coherent packet each (`runs` index `run_rays`),
+    /// The wave's camera rays, every pixel's run whole, traced 16 at a time as coherent packets,
     /// and which of them are the pass's samples, each a lane in order.
     run_rays: Vec<Ray>,
     run_kept: Vec<bool>,
-    runs: Vec<Range<usize>>,
     rays: Vec<Ray>,
     hits: Vec<Option<Hit>>,
     occluded: Vec<bool>,
@@ -106,13 +104,6 @@ impl<'a> Wave<'a> {
         self.lanes.clear();
         self.run_rays.clear();
         self.run_kept.clear();
-        self.runs.clear();
-    }
-
-    /// Starts a pixel's run of camera rays: the rays pushed until the next run share a packet.
-    pub fn begin_run(&mut self) {
-        let next = self.run_rays.len();
-        self.runs.push(next..next);
     }
 
     /// Adds a pixel sample to the run: its camera ray, its stream (already past the film
@@ -132,9 +123,6 @@ impl<'a> Wave<'a> {
     fn push_run_ray(&mut self, camera_ray: Ray, kept: bool) {
         self.run_rays.push(camera_ray);
         self.run_kept.push(kept);
-        if let Some(run) = self.runs.last_mut() {
-            run.end = self.run_rays.len();
-        }
     }
 
     /// Each lane's radiance, in the order the lanes were pushed.
@@ -146,12 +134,12 @@ impl<'a> Wave<'a> {
     fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator) {
         let lanes = &mut self.lanes;
         self.hits.clear();
-        for run in &self.runs {
-            let mut run_hits = [None; WAVE_RUN as usize];
-            let run_hits = &mut run_hits[..run.len()];
-            scene.tracer.intersect_run(&self.run_rays[run.clone()], run_hits);
-            let kept = self.run_kept[run.clone()].iter();
-            self.hits.extend(run_hits.iter().zip(kept).filter(|(_, &kept)| kept).map(|(hit, _)| *hit));
+        let packets = self.run_rays.chunks(WAVE_RUN as usize).zip(self.run_kept.chunks(WAVE_RUN as usize));
+        for (packet, kept) in packets {
+            let mut packet_hits = [None; WAVE_RUN as usize];
+            let packet_hits = &mut packet_hits[..packet.len()];
+            scene.tracer.intersect_run(packet, packet_hits);
+            self.hits.extend(packet_hits.iter().zip(kept).filter(|(_, &kept)| kept).map(|(hit, _)| *hit));
         }
         if let Some(mix) = &mut self.recorded {
             mix.camera.extend_from_slice(&lanes.camera_rays);

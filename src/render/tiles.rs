@@ -101,18 +101,25 @@ pub fn record_rays(scene: &Scene, integrator: &Integrator) -> RayMix {
 /// Lanes per wave: enough for full packets, few enough that a wave's buffers stay in cache.
 const WAVE_LANES: u32 = 256;
 
-/// The samples traced with `sample` in one coherent camera packet: runs end at every multiple
-/// of `WAVE_RUN` and of `spp` (the passes of a budgeted render), so that neither a pass split
-/// nor a sample range changes which rays share a packet.
-pub fn aligned_run(sample: u32, spp: u32) -> Range<u32> {
-    let (sample, run, frame) = (sample as u64, WAVE_RUN as u64, spp.max(1) as u64);
+/// How many consecutive samples of a pixel a wave holds: the largest power of two up to
+/// `WAVE_RUN` that divides the passes, so that no pass starts inside a run.
+pub fn run_length(samples_per_pass: u32) -> u32 {
+    WAVE_RUN.min(1 << samples_per_pass.max(1).trailing_zeros())
+}
+
+/// The run of samples that `sample` is traced with: runs end at every multiple of `run_length`
+/// and of `spp` (the passes of a budgeted render), so that neither a pass split nor a sample
+/// range changes which camera rays share a packet.
+pub fn aligned_run(sample: u32, spp: u32, run_length: u32) -> Range<u32> {
+    let (sample, run, frame) = (sample as u64, run_length.max(1) as u64, spp.max(1) as u64);
     let start = (sample / run * run).max(sample / frame * frame);
     let end = (sample / run * run + run).min(sample / frame * frame + frame);
     start as u32..end.min(u32::MAX as u64) as u32
 }
 
 /// The tile in waves of a square block of pixels times one aligned run of samples of each;
-/// every pixel still adds its samples in order.
+/// every pixel still adds its samples in order. A pass that ends inside a run (a sample range's
+/// end) traces the whole run's camera rays and shades its own samples only.
 #[inline(always)]
 pub fn render_tile_packets<'a>(
     scene: &'a Scene,
@@ -124,7 +131,8 @@ pub fn render_tile_packets<'a>(
     cancel: &Cancel,
 ) -> Option<(Vec<PixelSums>, RayCounts)> {
     let spp = integrator.settings.spp;
-    let block = block_side(WAVE_RUN.min(spp));
+    let run_length = run_length(integrator.settings.samples_per_pass);
+    let block = block_side(run_length.min(spp));
     let tile_width = tile.x1 - tile.x0;
     let mut rays = RayCounts::default();
     let mut sums = vec![PixelSums::default(); (tile_width * (tile.y1 - tile.y0)) as usize];
@@ -136,12 +144,12 @@ pub fn render_tile_packets<'a>(
                 x1: (block_x + block).min(tile.x1),
                 y1: (block_y + block).min(tile.y1),
             };
-            let mut run_start = aligned_run(samples.start, spp).start;
+            let mut run_start = aligned_run(samples.start, spp, run_length).start;
             while run_start < samples.end {
                 if cancel.is_cancelled() {
                     return None;
                 }
-                let run = aligned_run(run_start, spp);
+                let run = aligned_run(run_start, spp, run_length);
                 let kept = run.start.max(samples.start)..run.end.min(samples.end);
                 fill_wave(scene, integrator, weights, &pixels, run.clone(), kept.clone(), wave);
                 integrator.radiance_wave(scene, wave, &mut rays);
@@ -176,7 +184,7 @@ fn block_side(run: u32) -> u32 {
     side
 }
 
-/// One camera run per pixel of the block, and one lane per (pixel, kept sample), pixel by
+/// Every pixel's whole run of camera rays, and one lane per (pixel, kept sample), pixel by
 /// pixel, each pixel's samples in order.
 #[inline(always)]
 fn fill_wave<'a>(
@@ -192,7 +200,6 @@ fn fill_wave<'a>(
     for y in pixels.y0..pixels.y1 {
         for x in pixels.x0..pixels.x1 {
             let pixel_weights = weights.map_or(PixelWeights::BALANCE, |image| image.at(x, y));
-            wave.begin_run();
             for sample in run.clone() {
                 let CameraSample { ray, sampler } =
                     camera_sample(scene, &integrator.samples, x, y, sample as u64);
@@ -210,21 +217,27 @@ mod tests {
     use super::*;
 
     #[test]
-    fn aligned_runs_cover_every_sample_once_and_never_cross_a_run_or_frame_boundary() {
-        for spp in [1, 3, 5, 16, 20, 40, 100] {
-            let mut sample = 0;
-            while sample < 3 * spp + 7 {
-                let run = aligned_run(sample, spp);
-                assert_eq!(run.start, sample, "spp {spp}: runs follow one another");
-                assert!(!run.is_empty() && run.len() as u32 <= WAVE_RUN, "spp {spp}: {run:?}");
-                let (first, last) = (run.start, run.end - 1);
-                assert_eq!(first / WAVE_RUN, last / WAVE_RUN, "spp {spp}: {run:?} crosses a multiple of 16");
-                assert_eq!(first / spp, last / spp, "spp {spp}: {run:?} crosses a frame");
-                // Every sample of a run names the same run: a pass that starts inside it traces it whole.
-                assert!(run.clone().all(|s| aligned_run(s, spp) == run), "spp {spp}: {run:?}");
-                sample = run.end;
+    fn runs_divide_the_passes_and_never_cross_a_run_or_frame_boundary() {
+        assert_eq!([1, 2, 5, 8, 12, 16, 20, 48, 64].map(run_length), [1, 2, 1, 8, 4, 16, 4, 16, 16]);
+        for per_pass in [1, 5, 12, 16, 20, 48] {
+            let length = run_length(per_pass);
+            assert_eq!(per_pass % length, 0, "a pass of {per_pass} starts on a run");
+            for spp in [1, 3, 5, 16, 20, 40, 100] {
+                let mut sample = 0;
+                while sample < 3 * spp + 7 {
+                    let run = aligned_run(sample, spp, length);
+                    let what = format!("spp {spp}, runs of {length}: {run:?}");
+                    assert_eq!(run.start, sample, "{what}: runs follow one another");
+                    assert!(!run.is_empty() && run.len() as u32 <= length, "{what}");
+                    let (first, last) = (run.start, run.end - 1);
+                    assert_eq!(first / length, last / length, "{what} crosses a run boundary");
+                    assert_eq!(first / spp, last / spp, "{what} crosses a frame");
+                    // Every sample of a run names it: a pass that ends inside it traces it whole.
+                    assert!(run.clone().all(|s| aligned_run(s, spp, length) == run), "{what}");
+                    sample = run.end;
+                }
             }
         }
-        assert_eq!(aligned_run(u32::MAX - 1, 7).end, u32::MAX, "the last run ends at the last index");
+        assert_eq!(aligned_run(u32::MAX - 1, 7, 16).end, u32::MAX, "the last run ends at the last index");
     }
 }

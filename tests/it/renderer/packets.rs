@@ -4,9 +4,11 @@
 
 use clap::ValueEnum;
 use veach::integrator::Method;
+use veach::render::{RenderControl, RenderResult, SamplePlan};
 use veach::sampling::Sampler;
-use veach::scene::Scene;
-use veach::settings::RenderSection;
+use veach::scene::{Origin, Scene};
+use veach::session::{Session, SessionOptions};
+use veach::settings::{RenderSection, RenderSettings};
 
 use crate::support::common::{assert_lit, bits, bundled_scene, every_method, render_loaded, scratch, write};
 
@@ -117,28 +119,66 @@ fn packet_path_matches_on_a_terrain_in_long_runs() {
     assert_eq!(packets.rays, scalar.rays);
 }
 
-/// A camera packet is one pixel's aligned run of 16 samples (cut at the spp), whatever the
-/// passes: passes of 5, 16 and 20 samples and one pass of all 40 give one image.
+/// A render of `plan`'s samples through the library's render session, on 2 threads.
+fn render_plan_of(scene: &Scene, settings: RenderSettings, plan: SamplePlan) -> RenderResult {
+    let options = SessionOptions {
+        plan: Some(plan),
+        control: RenderControl { threads: 2, ..Default::default() },
+        ..Default::default()
+    };
+    Session::new(scene, settings, options).unwrap().run().unwrap_or_else(|e| panic!("{e}")).result
+}
+
+/// Camera packets are runs of samples aligned to the passes: passes of 16 and 32 samples and
+/// one pass of all 48 trace the same packets and give one image, and so do parts that end
+/// inside a run (the whole run is traced, its own samples shaded).
 #[test]
-fn pass_splits_never_change_which_camera_rays_share_a_packet() {
+fn pass_splits_and_sample_ranges_never_change_which_camera_rays_share_a_packet() {
     let loaded = terrain_scene(&scratch("packets-passes"));
     for &sampler in Sampler::value_variants() {
-        let render = |per_pass| {
+        let render = |per_pass, samples: Option<(u32, u32)>| {
             let overrides = RenderSection {
-                spp: Some(40),
+                spp: Some(48),
                 samples_per_pass: Some(per_pass),
                 sampler: Some(sampler),
                 seed: Some(4),
                 ..Default::default()
             };
-            render_loaded(&loaded, &overrides, 2)
+            let settings = loaded.settings.resolve(&overrides, &Origin::CommandLine).unwrap();
+            let plan = match samples {
+                Some((start, end)) => SamplePlan::samples(&settings, start..end).unwrap(),
+                None => SamplePlan::whole(&settings, false),
+            };
+            render_plan_of(&loaded.scene, settings, plan)
         };
-        let whole = render(40);
+        let whole = render(48, None);
         assert_lit(&whole, 25, "the terrain");
-        for per_pass in [5, 16, 20] {
-            let split = render(per_pass);
+        for per_pass in [16, 32] {
+            let split = render(per_pass, None);
             assert_eq!(bits(&split), bits(&whole), "{sampler:?}, passes of {per_pass}");
             assert_eq!(split.rays, whole.rays, "{sampler:?}, passes of {per_pass}: ray counts");
+        }
+        // Samples 16..40 end inside the run 32..48: their sums are the whole render's less
+        // the samples before and after, so compare a part against its own two halves.
+        let part = render(16, Some((16, 40)));
+        assert_eq!(part.rays.camera, 24 * 40 * 24, "{sampler:?}: the part's own camera rays");
+        let parts = [render(16, Some((16, 32))), render(16, Some((32, 40)))];
+        let summed: Vec<glam::Vec3> = (0..24u32)
+            .flat_map(|y| (0..40u32).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let sum = |r: &RenderResult, n: f32| r.film.mean(x, y) * n;
+                (sum(&parts[0], 16.0) + sum(&parts[1], 8.0)) / 24.0
+            })
+            .collect();
+        let part_means: Vec<glam::Vec3> = (0..24u32)
+            .flat_map(|y| (0..40u32).map(move |x| (x, y)))
+            .map(|(x, y)| part.film.mean(x, y))
+            .collect();
+        for (a, b) in part_means.iter().zip(&summed) {
+            assert!(
+                (*a - *b).abs().max_element() <= 1e-5 * a.abs().max_element().max(1e-3),
+                "{sampler:?}: {a} {b}"
+            );
         }
     }
 }
