@@ -29,6 +29,8 @@ struct LightNode {
     /// box and a normal), so their importances stand in the ratios of their powers from any
     /// receiver, and choosing by power spares their evaluation.
     by_power: bool,
+    /// The children's probabilities by power, found once: what `by_power` nodes choose by.
+    power_probabilities: Option<[f32; WIDTH]>,
     /// Per lane: a node's index, an emitter's index with `LEAF` set, or `EMPTY`.
     links: [u32; WIDTH],
 }
@@ -127,12 +129,8 @@ impl LightTree {
     fn child_probabilities(&self, index: usize, receiver: Receiver) -> Option<[f32; WIDTH]> {
         let node = &self.nodes[index];
         let children = &node.children;
-        let normalized = |weights: Vec4| {
-            let total = weights.element_sum();
-            (total > 0.0 && total.is_finite()).then(|| (weights / total).to_array())
-        };
         if node.by_power {
-            return normalized(children.power);
+            return node.power_probabilities;
         }
         match normalized(children.importances(receiver)) {
             None if index == 0 => None,
@@ -140,6 +138,13 @@ impl LightTree {
             some => some,
         }
     }
+}
+
+/// Weights scaled to sum to one; `None` where they sum to zero or overflow.
+#[inline(always)]
+fn normalized(weights: Vec4) -> Option<[f32; WIDTH]> {
+    let total = weights.element_sum();
+    (total > 0.0 && total.is_finite()).then(|| (weights / total).to_array())
 }
 
 /// The lane that `u` falls in by the probabilities, and `u` rescaled within it.
@@ -205,7 +210,9 @@ fn node_over(groups: &[Group]) -> LightNode {
             *link = group.lights[0].emitter as u32 | LEAF;
         }
     }
-    LightNode { children: ChildBounds::new(&bounds), by_power: differ_in_power_alone(&bounds), links }
+    let children = ChildBounds::new(&bounds);
+    let power_probabilities = normalized(children.power);
+    LightNode { children, by_power: differ_in_power_alone(&bounds), power_probabilities, links }
 }
 
 fn differ_in_power_alone(bounds: &[LightBounds]) -> bool {
