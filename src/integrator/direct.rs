@@ -1,17 +1,16 @@
 //! Direct illumination at the first hit of a camera ray, in three sections: emitters seen
-//! directly, light sampling, BSDF sampling (Mitsuba's `direct`; Veach & Guibas 1995).
+//! directly, light sampling, BSDF sampling (Mitsuba's `direct`; Veach & Guibas 1995). The
+//! samples' weights are here; the loop that draws them is the wave's (`wavefront.rs`).
 //!
 //! Multi-sample: F = Σ_i (1/n_i) Σ_j w_i(X_ij) f(X_ij) / p_i(X_ij).
 //! One-sample:   each sample picks technique i with c_i = n_i / Σ n and adds f / Σ_k c_k p_k.
 
 use super::adaptive_weights::PixelWeights;
-use super::ray_counts::RayCounts;
 use super::technique::{ShadingPoint, Technique, TechniqueSample};
 use super::{Heuristic, Method, SampleCounts};
 use crate::light::LightSampler;
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
-use crate::sampling::PixelSampler;
 use crate::scene::Scene;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,68 +23,6 @@ pub struct Estimator {
 impl Estimator {
     pub fn new(method: Method, heuristic: Heuristic, light_samples: u32, bsdf_samples: u32) -> Self {
         Estimator { method, heuristic, counts: method.sample_counts(light_samples, bsdf_samples) }
-    }
-
-    /// Radiance arriving along a camera ray.
-    pub fn radiance(
-        &self,
-        scene: &Scene,
-        lights: &LightSampler,
-        ray: &Ray,
-        pixel: &PixelWeights,
-        sampler: &mut PixelSampler,
-        rays: &mut RayCounts,
-    ) -> Rgb {
-        rays.camera += 1;
-        match first_hit(scene, lights, ray, scene.tracer.intersect(ray), self.heuristic.is_adaptive()) {
-            FirstHit::Done(radiance) => radiance,
-            FirstHit::Shade(shading) => match self.method {
-                Method::OneSample => self.one_sample(&shading, sampler, rays),
-                Method::Bsdf | Method::Light | Method::Mis => {
-                    self.multi_sample(&shading, pixel, sampler, rays)
-                }
-            },
-        }
-    }
-
-    fn multi_sample(
-        &self,
-        shading: &ShadingPoint,
-        pixel: &PixelWeights,
-        sampler: &mut PixelSampler,
-        rays: &mut RayCounts,
-    ) -> Rgb {
-        let mut total = Rgb::ZERO;
-
-        // 2. Light sampling.
-        for _ in 0..self.counts.light {
-            if let Some(s) = shading.sample_light(sampler, rays) {
-                total += self.weighted_light(&s, pixel);
-            }
-        }
-
-        // 3. BSDF sampling.
-        for _ in 0..self.bsdf_draws(shading.scene) {
-            if let Some(s) = shading.sample_bsdf(sampler, rays) {
-                total += self.weighted_bsdf(&s, pixel);
-            }
-        }
-        total
-    }
-
-    fn one_sample(&self, shading: &ShadingPoint, sampler: &mut PixelSampler, rays: &mut RayCounts) -> Rgb {
-        let mut total = Rgb::ZERO;
-        for _ in 0..self.one_sample_count() {
-            let sample: Option<TechniqueSample> = if sampler.next_f32() < self.light_fraction() {
-                shading.sample_light(sampler, rays)
-            } else {
-                shading.sample_bsdf(sampler, rays)
-            };
-            if let Some(s) = sample {
-                total += self.one_sample_weighted(&s);
-            }
-        }
-        total / self.one_sample_count().max(1) as f32
     }
 
     /// A light sample's share of the multi-sample estimate: w_l f / (n_l p_l).

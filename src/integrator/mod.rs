@@ -18,7 +18,6 @@ pub use technique::{PendingBsdf, PendingLight, ShadingPoint, Technique, Techniqu
 pub use wavefront::{RayMix, Wave, WAVE_RUN};
 
 use crate::light::{LightSampler, SamplingMode};
-use crate::math::color::Rgb;
 use crate::math::ray::Ray;
 use crate::sampling::{PixelSampler, SampleSource};
 use crate::scene::Scene;
@@ -45,18 +44,6 @@ impl Integrator {
         let lights = LightSampler::new(&scene.emitters, settings.light_selection, mode);
         let samples = SampleSource::new(settings.sampler, settings.seed, settings.spp);
         Integrator { settings, estimator, lights, samples }
-    }
-
-    /// Radiance arriving along a camera ray through a pixel with these MIS parameters.
-    pub fn radiance(
-        &self,
-        scene: &Scene,
-        ray: &Ray,
-        pixel: &PixelWeights,
-        sampler: &mut PixelSampler,
-        rays: &mut RayCounts,
-    ) -> Rgb {
-        self.estimator.radiance(scene, &self.lights, ray, pixel, sampler, rays)
     }
 
     /// Whether the weights need a pilot: an adaptive heuristic with both techniques sampled.

@@ -1,5 +1,5 @@
-//! One tile of the image, rendered pixel by pixel (the scalar path) or in waves of pixel
-//! samples traced together (the packet path).
+//! One tile of the image, in waves of pixel samples traced together (the packet path) or one
+//! pixel sample at a time (the scalar path: the same wave, one lane wide, each ray alone).
 
 use std::ops::Range;
 
@@ -31,13 +31,15 @@ pub fn tiles(width: u32, height: u32) -> Vec<Tile> {
     tiles
 }
 
+/// The scalar path: pixel by pixel, each sample a wave of one lane, so each ray is traced alone.
 #[inline(always)]
-pub fn render_tile(
-    scene: &Scene,
-    integrator: &Integrator,
+pub fn render_tile<'a>(
+    scene: &'a Scene,
+    integrator: &'a Integrator,
     weights: Option<&WeightImage>,
     tile: &Tile,
     samples: Range<u32>,
+    wave: &mut Wave<'a>,
     cancel: &Cancel,
 ) -> Option<(Vec<PixelSums>, RayCounts)> {
     let mut rays = RayCounts::default();
@@ -50,10 +52,12 @@ pub fn render_tile(
             let pixel_weights = weights.map_or(PixelWeights::BALANCE, |image| image.at(x, y));
             let mut pixel_sums = PixelSums::default();
             for sample in samples.clone() {
-                let CameraSample { ray, mut sampler } =
+                let CameraSample { ray, sampler } =
                     camera_sample(scene, &integrator.samples, x, y, sample as u64);
-                let value =
-                    integrator.radiance(scene, &ray, &pixel_weights, &mut sampler, &mut rays).as_dvec3();
+                wave.clear();
+                wave.push(ray, sampler, pixel_weights);
+                integrator.radiance_wave(scene, wave, &mut rays);
+                let value = wave.values()[0].as_dvec3();
                 pixel_sums.sum += value;
                 pixel_sums.sum_squares += value * value;
             }
@@ -83,7 +87,7 @@ impl pulp::WithSimd for TileKernel<'_, '_, '_> {
         let TileKernel { scene, integrator, weights, tile, samples, wave, cancel } = self;
         match integrator.settings.packets {
             true => render_tile_packets(scene, integrator, weights, tile, samples, wave, cancel),
-            false => render_tile(scene, integrator, weights, tile, samples, cancel),
+            false => render_tile(scene, integrator, weights, tile, samples, wave, cancel),
         }
     }
 }

@@ -57,22 +57,26 @@ impl Tracer {
         self.spheres.iter().any(|set| set.blocks(ray)) || self.scene.occluded(ray)
     }
 
-    /// `intersect` for each ray, traced in packets.
+    /// `intersect` for each ray, traced in packets (a batch of one ray alone).
     pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
-        self.scene.intersect_batch(rays, hits, Coherence::Incoherent);
+        intersect_in(&self.scene, rays, hits, Coherence::Incoherent);
         closest_of_all(&self.spheres, rays, hits);
     }
 
-    /// `intersect` for at most 16 rays from one pixel, traced together as one coherent packet.
+    /// `intersect` for at most 16 neighbouring rays, traced together as one coherent packet
+    /// (one ray alone).
     pub fn intersect_run(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
         assert!(rays.len() <= 16, "a run is one packet");
-        self.scene.intersect_batch(rays, hits, Coherence::Coherent);
+        intersect_in(&self.scene, rays, hits, Coherence::Coherent);
         closest_of_all(&self.spheres, rays, hits);
     }
 
-    /// `occluded` for each ray, traced in packets.
+    /// `occluded` for each ray, traced in packets (a batch of one ray alone).
     pub fn occluded_batch(&self, rays: &[Ray], occluded: &mut [bool]) {
-        self.scene.occluded_batch(rays, occluded, Coherence::Incoherent);
+        match rays {
+            [ray] => occluded[0] = self.scene.occluded(ray),
+            _ => self.scene.occluded_batch(rays, occluded, Coherence::Incoherent),
+        }
         block_all(&self.spheres, rays, occluded);
     }
 
@@ -94,7 +98,7 @@ impl Tracer {
     pub fn intersect_emitters_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
         match &self.emitters {
             Some(emitters) => {
-                emitters.scene.intersect_batch(rays, hits, Coherence::Incoherent);
+                intersect_in(&emitters.scene, rays, hits, Coherence::Incoherent);
                 hits.iter_mut().for_each(|hit| *hit = hit.map(|hit| emitters.in_scene(hit)));
             }
             None => hits.iter_mut().for_each(|hit| *hit = None),
@@ -104,6 +108,15 @@ impl Tracer {
 
     pub fn memory(&self) -> BvhMemory {
         self.memory
+    }
+}
+
+/// Embree's closest hits in `scene`: the scalar path's batches of one ray by the single-ray
+/// kernel, so that it stays the reference the packet kernels are checked against.
+fn intersect_in(scene: &embree::Scene, rays: &[Ray], hits: &mut [Option<Hit>], coherence: Coherence) {
+    match rays {
+        [ray] => hits[0] = scene.intersect(ray),
+        _ => scene.intersect_batch(rays, hits, coherence),
     }
 }
 

@@ -1,5 +1,7 @@
-//! The tracer measured as it is: single rays, packets of 8 and 16 with and without the
-//! coherent flag, and (on Embree 3) streams, for the ray-query yardstick (`veach bench-rays`).
+//! The tracer's Embree scenes measured as they are: single rays, packets of 8 and 16 with and
+//! without the coherent flag, and (on Embree 3) streams, for the ray-query yardstick (`veach
+//! bench-rays`). It measures Embree alone: the sphere lights the tracer intersects itself are
+//! not in these scenes.
 
 use super::scene_tracer::Tracer;
 use crate::embree::Coherence;
@@ -9,7 +11,7 @@ use crate::math::ray::Ray;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Target {
     Scene,
-    /// The emissive shapes alone (the whole scene when there are none), as BSDF rays see them.
+    /// The emissive meshes alone (the whole scene when none emit), as BSDF rays see them.
     Emitters,
 }
 
