@@ -24,7 +24,6 @@ use crate::scene::Scene;
 /// fields they need, and no record of a whole lane is ever moved.
 #[derive(Default)]
 struct Lanes<'a> {
-    camera_rays: Vec<Ray>,
     samplers: Vec<PixelSampler>,
     /// The MIS parameters of each lane's pixel.
     weights: Vec<PixelWeights>,
@@ -35,11 +34,10 @@ struct Lanes<'a> {
 
 impl Lanes<'_> {
     fn len(&self) -> usize {
-        self.camera_rays.len()
+        self.samplers.len()
     }
 
     fn clear(&mut self) {
-        self.camera_rays.clear();
         self.samplers.clear();
         self.weights.clear();
         self.values.clear();
@@ -110,7 +108,6 @@ impl<'a> Wave<'a> {
     /// position) and its pixel's MIS parameters.
     pub fn push(&mut self, camera_ray: Ray, sampler: PixelSampler, weights: PixelWeights) {
         self.push_run_ray(camera_ray, true);
-        self.lanes.camera_rays.push(camera_ray);
         self.lanes.samplers.push(sampler);
         self.lanes.weights.push(weights);
     }
@@ -141,11 +138,13 @@ impl<'a> Wave<'a> {
             scene.tracer.intersect_run(packet, packet_hits);
             self.hits.extend(packet_hits.iter().zip(kept).filter(|(_, &kept)| kept).map(|(hit, _)| *hit));
         }
+        let kept_rays =
+            || self.run_rays.iter().zip(&self.run_kept).filter(|(_, &kept)| kept).map(|(ray, _)| ray);
         if let Some(mix) = &mut self.recorded {
-            mix.camera.extend_from_slice(&lanes.camera_rays);
+            mix.camera.extend(kept_rays());
         }
         let keeps_dark = integrator.estimator.heuristic.is_adaptive();
-        for (ray, hit) in lanes.camera_rays.iter().zip(&self.hits) {
+        for (ray, hit) in kept_rays().zip(&self.hits) {
             let (value, shading) = match first_hit(scene, &integrator.lights, ray, *hit, keeps_dark) {
                 FirstHit::Done(radiance) => (radiance, None),
                 FirstHit::Shade(shading) => (Rgb::ZERO, Some(shading)),
