@@ -2,12 +2,14 @@
 the two images agree. Not part of `cargo test`; see the README's "Against Mitsuba 3".
 
     python bench/run.py [--veach target/release/veach] [--threads N] [--scale F] [--skip-scalar] [--skip-split]
+                        [--repeats N]
 
 Each row renders one scene with veach's packet path, veach's scalar path (`--packets false`),
 Mitsuba's llvm_ad_rgb and Mitsuba's scalar_rgb (`direct` integrator, 1 emitter + 1 BSDF sample,
 against veach's `mis` 1 + 1 with the power heuristic, both with independent samples), timing each whole process, and for
 veach's packet path and Mitsuba llvm also the render alone (veach's `--stats` seconds; Mitsuba's
-`mi.render`, with its JIT compilation), which leaves scene loading out. After the table it
+`mi.render`, with its JIT compilation), which leaves scene loading out. With --repeats N those two
+run N times in turn and their medians are printed, so that a noisy machine's drift falls on both. After the table it
 prints `embree_split.py`'s split of each row for both renderers: rays of each kind per pixel
 sample, lanes per Embree call, Embree's time per ray of each kind, and CPU inside and outside
 Embree per pixel sample (skipped with --skip-split, or where ../shared/tools/embree-shim is absent).
@@ -98,6 +100,15 @@ def timed_with_render(command, env=None):
         return seconds, json.load(f)["seconds"]
 
 
+def paired_medians(first, second, repeats):
+    """The two renders alternated `repeats` times (first, second, first, ...), so that a noisy
+    machine's drift falls on both: the medians of each one's (whole-process, render) seconds."""
+    runs = [(first(), second()) for _ in range(max(1, repeats))]
+    median = lambda values: float(np.median(values))  # noqa: E731
+    return (median([a[0] for a, _ in runs]), median([a[1] for a, _ in runs]),
+            median([b[0] for _, b in runs]), median([b[1] for _, b in runs]))
+
+
 def machine(stats_path):
     """The CPU model, its vector extensions and the kernel level veach ran, for every table."""
     with open("/proc/cpuinfo") as f:
@@ -161,6 +172,8 @@ def main():
     parser.add_argument("--skip-scalar", action="store_true", help="leave out Mitsuba's scalar_rgb")
     parser.add_argument("--skip-10m", action="store_true", help="leave out the 10 M-triangle terrain")
     parser.add_argument("--skip-split", action="store_true", help="leave out the Embree shim's split")
+    parser.add_argument("--repeats", type=int, default=1,
+                        help="alternate veach's packet path and Mitsuba llvm this many times, medians")
     args = parser.parse_args()
     os.makedirs(OUT, exist_ok=True)
     env = dict(os.environ)
@@ -186,11 +199,13 @@ def main():
                  "--light-samples", "1", "--bsdf-samples", "1", "--threads", str(args.threads),
                  "--sampler", "independent"]
         stats = os.path.join(OUT, f"{name}-veach-stats.json")
-        packet, packet_render = timed_with_render(veach + ["-o", out("veach"), "--stats", stats])
+        mitsuba = [sys.executable, os.path.join(HERE, "mitsuba_render.py"), scene, str(spp)]
+        packet, packet_render, llvm, llvm_render = paired_medians(
+            lambda: timed_with_render(veach + ["-o", out("veach"), "--stats", stats]),
+            lambda: timed_with_render(mitsuba + [out("mitsuba-llvm"), "llvm_ad_rgb"], env),
+            args.repeats)
         scalar = timed(veach + ["-o", out("veach-scalar"), "--packets", "false"])
         timed(veach + ["-o", out("veach-seed1"), "--seed", "1"])
-        mitsuba = [sys.executable, os.path.join(HERE, "mitsuba_render.py"), scene, str(spp)]
-        llvm, llvm_render = timed_with_render(mitsuba + [out("mitsuba-llvm"), "llvm_ad_rgb"], env)
         mscalar = None if args.skip_scalar else timed(mitsuba + [out("mitsuba-scalar"), "scalar_rgb"], env)
         z, mean_difference = agreement(read_exr(out("veach")), read_exr(out("veach-seed1")),
                                        read_exr(out("mitsuba-llvm")))
