@@ -29,7 +29,8 @@ struct LightNode {
     /// box and a normal), so their importances stand in the ratios of their powers from any
     /// receiver, and choosing by power spares their evaluation.
     by_power: bool,
-    /// The children's probabilities by power, found once: what `by_power` nodes choose by.
+    /// The children's probabilities by power, found once: what `by_power` nodes choose by, and
+    /// what any node falls back on where no child has importance.
     power_probabilities: Option<[f32; WIDTH]>,
     /// Per lane: a node's index, an emitter's index with `LEAF` set, or `EMPTY`.
     links: [u32; WIDTH],
@@ -134,7 +135,7 @@ impl LightTree {
         }
         match normalized(children.importances(receiver)) {
             None if index == 0 => None,
-            None => normalized(children.power),
+            None => node.power_probabilities,
             some => some,
         }
     }
