@@ -9,7 +9,7 @@ use crate::light::{LightSampler, Receiver};
 use crate::math::color::Rgb;
 use crate::math::frame::Frame;
 use crate::math::ray::{Hit, Ray};
-use crate::sampling::PixelSampler;
+use crate::sampling::{BsdfValues, LightValues, PixelSampler};
 use crate::scene::{Scene, SurfacePoint};
 
 /// The two techniques of the multi-sample estimator.
@@ -66,14 +66,14 @@ impl<'a> ShadingPoint<'a> {
 
     /// Picks an emitter and a point on it, then traces a shadow ray to it.
     pub fn sample_light(&self, sampler: &mut PixelSampler, rays: &mut RayCounts) -> Option<TechniqueSample> {
-        let pending = self.draw_light(sampler)?;
+        let pending = self.draw_light(sampler.next_light_values())?;
         rays.shadow += 1;
         (!self.scene.tracer.occluded(&pending.shadow_ray)).then_some(pending.sample)
     }
 
     /// Samples the BSDF and follows the ray; it counts when it reaches an emitter.
     pub fn sample_bsdf(&self, sampler: &mut PixelSampler, rays: &mut RayCounts) -> Option<TechniqueSample> {
-        let pending = self.draw_bsdf(sampler)?;
+        let pending = self.draw_bsdf(sampler.next_bsdf_values())?;
         let tracer = &self.scene.tracer;
         rays.bsdf += tracer.has_emitters() as u64;
         let emitter_hit = tracer.intersect_emitters(&pending.ray);
@@ -89,11 +89,12 @@ impl<'a> ShadingPoint<'a> {
         Receiver { point: self.origin, normal: if self.wo.z < 0.0 { -normal } else { normal } }
     }
 
-    /// A light sample before its shadow ray is traced: what it adds if nothing blocks the ray.
+    /// A light sample from `values` before its shadow ray is traced: what it adds if nothing
+    /// blocks the ray.
     #[inline(always)]
-    pub fn draw_light(&self, sampler: &mut PixelSampler) -> Option<PendingLight> {
+    pub fn draw_light(&self, values: LightValues) -> Option<PendingLight> {
         let emitters = &self.scene.emitters;
-        let selected = self.lights.sample(emitters, self.receiver(), sampler.next_light_values())?;
+        let selected = self.lights.sample(emitters, self.receiver(), values)?;
         let light = selected.sample;
         let wi = self.frame.to_local(light.direction);
         let f = self.material.eval(self.wo, wi);
@@ -114,10 +115,10 @@ impl<'a> ShadingPoint<'a> {
         Some(PendingLight { shadow_ray, sample })
     }
 
-    /// A BSDF sample before its ray is traced.
+    /// A BSDF sample from `values` before its ray is traced.
     #[inline(always)]
-    pub fn draw_bsdf(&self, sampler: &mut PixelSampler) -> Option<PendingBsdf> {
-        let sample = self.material.sample(self.wo, sampler.next_bsdf_values())?;
+    pub fn draw_bsdf(&self, values: BsdfValues) -> Option<PendingBsdf> {
+        let sample = self.material.sample(self.wo, values)?;
         let direction = self.frame.to_world(sample.wi);
         Some(PendingBsdf {
             ray: Ray::new(self.origin, direction),

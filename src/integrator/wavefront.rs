@@ -10,6 +10,8 @@
 //! adds its contributions in the same order, through the same functions; only a camera ray
 //! that ties on a shared edge may find another triangle than the scalar path's single ray.
 
+use glam::Vec2;
+
 use super::adaptive_weights::PixelWeights;
 use super::direct::{first_hit, FirstHit};
 use super::ray_counts::RayCounts;
@@ -17,14 +19,18 @@ use super::technique::{BsdfTarget, PendingBsdf, ShadingPoint, TechniqueSample};
 use super::{Integrator, Method};
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
-use crate::sampling::PixelSampler;
+use crate::sampling::{LaneSamplers, PixelSampler, TechniqueValues};
 use crate::scene::Scene;
 
 /// The pixel samples in flight, one lane each, field by field: stages read and write the
 /// fields they need, and no record of a whole lane is ever moved.
 #[derive(Default)]
 struct Lanes<'a> {
-    samplers: Vec<PixelSampler>,
+    samplers: LaneSamplers,
+    /// The film pixel's corner, which the first 2D value jitters.
+    film_pixels: Vec<Vec2>,
+    /// Whether the lane is one of the pass's samples; the others fill a camera packet only.
+    kept: Vec<bool>,
     /// The MIS parameters of each lane's pixel.
     weights: Vec<PixelWeights>,
     values: Vec<Rgb>,
@@ -33,12 +39,10 @@ struct Lanes<'a> {
 }
 
 impl Lanes<'_> {
-    fn len(&self) -> usize {
-        self.samplers.len()
-    }
-
     fn clear(&mut self) {
         self.samplers.clear();
+        self.film_pixels.clear();
+        self.kept.clear();
         self.weights.clear();
         self.values.clear();
         self.shading.clear();
@@ -63,10 +67,12 @@ pub struct RayMix {
 #[derive(Default)]
 pub struct Wave<'a> {
     lanes: Lanes<'a>,
-    /// The wave's camera rays, every pixel's run whole, traced 16 at a time as coherent packets,
-    /// and which of them are the pass's samples, each a lane in order.
-    run_rays: Vec<Ray>,
-    run_kept: Vec<bool>,
+    /// Every lane's camera ray, traced 16 at a time as coherent packets.
+    camera_rays: Vec<Ray>,
+    /// The values each lane drew in this stage, lane by lane.
+    pairs: Vec<Vec2>,
+    choices: Vec<f32>,
+    technique_values: Vec<TechniqueValues>,
     rays: Vec<Ray>,
     hits: Vec<Option<Hit>>,
     occluded: Vec<bool>,
@@ -81,6 +87,17 @@ pub struct Wave<'a> {
     target_samples: Vec<usize>,
     targets: Vec<BsdfTarget>,
     recorded: Option<RayMix>,
+}
+
+/// Which technique each shading lane of a stage samples.
+#[derive(Clone, Copy)]
+enum Choice {
+    Light,
+    Bsdf,
+    /// One-sample MIS: a light with this probability c_l, drawn per lane.
+    Either {
+        light_fraction: f32,
+    },
 }
 
 impl<'a> Wave<'a> {
@@ -100,52 +117,51 @@ impl<'a> Wave<'a> {
 
     pub fn clear(&mut self) {
         self.lanes.clear();
-        self.run_rays.clear();
-        self.run_kept.clear();
     }
 
-    /// Adds a pixel sample to the run: its camera ray, its stream (already past the film
-    /// position) and its pixel's MIS parameters.
-    pub fn push(&mut self, camera_ray: Ray, sampler: PixelSampler, weights: PixelWeights) {
-        self.push_run_ray(camera_ray, true);
-        self.lanes.samplers.push(sampler);
-        self.lanes.weights.push(weights);
+    /// Adds a pixel sample to the wave: its film pixel's corner, its stream (nothing drawn
+    /// yet), its pixel's MIS parameters, and whether it is the pass's or fills a packet only.
+    #[inline(always)]
+    pub fn push(&mut self, film_pixel: Vec2, sampler: PixelSampler, weights: PixelWeights, kept: bool) {
+        let lanes = &mut self.lanes;
+        lanes.samplers.push(sampler);
+        lanes.film_pixels.push(film_pixel);
+        lanes.weights.push(weights);
+        lanes.kept.push(kept);
     }
 
-    /// Adds the camera ray of a sample outside the pass: it fills the packet and is not shaded.
-    pub fn push_filler(&mut self, camera_ray: Ray) {
-        self.push_run_ray(camera_ray, false);
-    }
-
-    fn push_run_ray(&mut self, camera_ray: Ray, kept: bool) {
-        self.run_rays.push(camera_ray);
-        self.run_kept.push(kept);
-    }
-
-    /// Each lane's radiance, in the order the lanes were pushed.
+    /// Each lane's radiance, in the order the lanes were pushed (zero where it fills a packet).
     pub fn values(&self) -> &[Rgb] {
         &self.lanes.values
+    }
+
+    /// Whether each lane is one of the pass's samples.
+    pub fn kept(&self) -> &[bool] {
+        &self.lanes.kept
     }
 
     #[inline(always)]
     fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator) {
         let lanes = &mut self.lanes;
+        lanes.samplers.next_vec2s(&mut self.pairs);
+        scene.camera.rays(&lanes.film_pixels, &self.pairs, &mut self.camera_rays);
         self.hits.clear();
-        let packets = self.run_rays.chunks(WAVE_RUN as usize).zip(self.run_kept.chunks(WAVE_RUN as usize));
-        for (packet, kept) in packets {
-            let mut packet_hits = [None; WAVE_RUN as usize];
-            let packet_hits = &mut packet_hits[..packet.len()];
+        self.hits.resize(self.camera_rays.len(), None);
+        let packets = self.camera_rays.chunks(WAVE_RUN as usize).zip(self.hits.chunks_mut(WAVE_RUN as usize));
+        for (packet, packet_hits) in packets {
             scene.tracer.intersect_run(packet, packet_hits);
-            self.hits.extend(packet_hits.iter().zip(kept).filter(|(_, &kept)| kept).map(|(hit, _)| *hit));
         }
-        let kept_rays =
-            || self.run_rays.iter().zip(&self.run_kept).filter(|(_, &kept)| kept).map(|(ray, _)| ray);
+        let kept_rays = self.camera_rays.iter().zip(&lanes.kept).filter(|(_, &kept)| kept);
         if let Some(mix) = &mut self.recorded {
-            mix.camera.extend(kept_rays());
+            mix.camera.extend(kept_rays.clone().map(|(ray, _)| ray));
         }
         let keeps_dark = integrator.estimator.heuristic.is_adaptive();
-        for (ray, hit) in kept_rays().zip(&self.hits) {
-            let (value, shading) = match first_hit(scene, &integrator.lights, ray, *hit, keeps_dark) {
+        for ((ray, hit), &kept) in self.camera_rays.iter().zip(&self.hits).zip(&lanes.kept) {
+            let first = match kept {
+                true => first_hit(scene, &integrator.lights, ray, *hit, keeps_dark),
+                false => FirstHit::Done(Rgb::ZERO),
+            };
+            let (value, shading) = match first {
                 FirstHit::Done(radiance) => (radiance, None),
                 FirstHit::Shade(shading) => (Rgb::ZERO, Some(shading)),
             };
@@ -154,14 +170,14 @@ impl<'a> Wave<'a> {
         }
     }
 
-    /// Draws one light sample (or, with `choose`, one technique's sample) in every shading
+    /// Draws one light sample (or one BSDF sample, or either, as `choice` says) in every shading
     /// lane, traces the rays together and hands each lane's traced sample to `add`.
     #[inline(always)]
     fn sample_stage(
         &mut self,
         scene: &Scene,
         rays: &mut RayCounts,
-        choose_light: impl Fn(&mut PixelSampler) -> bool,
+        choice: Choice,
         add: impl Fn(&mut Rgb, &PixelWeights, &TechniqueSample),
     ) {
         self.light_lanes.clear();
@@ -171,15 +187,24 @@ impl<'a> Wave<'a> {
         self.bsdf_samples.clear();
         self.bsdf_rays.clear();
         let lanes = &mut self.lanes;
-        for (index, (shading, sampler)) in lanes.shading.iter().zip(&mut lanes.samplers).enumerate() {
+        if let Choice::Either { .. } = choice {
+            lanes.samplers.next_f32s(&mut self.choices);
+        }
+        lanes.samplers.next_technique_values(&mut self.technique_values);
+        for (index, (shading, &values)) in lanes.shading.iter().zip(&self.technique_values).enumerate() {
             let Some(shading) = shading else { continue };
-            if choose_light(sampler) {
-                if let Some(pending) = shading.draw_light(sampler) {
+            let light = match choice {
+                Choice::Light => true,
+                Choice::Bsdf => false,
+                Choice::Either { light_fraction } => self.choices[index] < light_fraction,
+            };
+            if light {
+                if let Some(pending) = shading.draw_light(values.light()) {
                     self.light_lanes.push(index);
                     self.light_samples.push(pending.sample);
                     self.rays.push(pending.shadow_ray);
                 }
-            } else if let Some(pending) = shading.draw_bsdf(sampler) {
+            } else if let Some(pending) = shading.draw_bsdf(values.bsdf()) {
                 self.bsdf_lanes.push(index);
                 self.bsdf_rays.push(pending.ray);
                 self.bsdf_samples.push(pending);
@@ -243,7 +268,7 @@ impl Integrator {
     /// The radiance of every lane of `wave`, as `radiance` gives it for each camera ray alone.
     #[inline(always)]
     pub fn radiance_wave<'a>(&'a self, scene: &'a Scene, wave: &mut Wave<'a>, rays: &mut RayCounts) {
-        rays.camera += wave.lanes.len() as u64;
+        rays.camera += wave.lanes.kept.iter().filter(|&&kept| kept).count() as u64;
         wave.trace_camera_rays(scene, self);
         let estimator = &self.estimator;
         match estimator.method {
@@ -251,8 +276,8 @@ impl Integrator {
                 // 2 and 3 at once: each draw picks its technique with c_l = n_l / (n_l + n_b).
                 let light_fraction = estimator.light_fraction();
                 for _ in 0..estimator.one_sample_count() {
-                    let choose = |sampler: &mut PixelSampler| sampler.next_f32() < light_fraction;
-                    wave.sample_stage(scene, rays, choose, |value, _, s| {
+                    let choice = Choice::Either { light_fraction };
+                    wave.sample_stage(scene, rays, choice, |value, _, s| {
                         *value += estimator.one_sample_weighted(s)
                     });
                 }
@@ -265,21 +290,15 @@ impl Integrator {
             Method::Bsdf | Method::Light | Method::Mis => {
                 // 2. Light sampling.
                 for _ in 0..estimator.counts.light {
-                    wave.sample_stage(
-                        scene,
-                        rays,
-                        |_| true,
-                        |value, pixel, s| *value += estimator.weighted_light(s, pixel),
-                    );
+                    wave.sample_stage(scene, rays, Choice::Light, |value, pixel, s| {
+                        *value += estimator.weighted_light(s, pixel)
+                    });
                 }
                 // 3. BSDF sampling.
                 for _ in 0..estimator.bsdf_draws(scene) {
-                    wave.sample_stage(
-                        scene,
-                        rays,
-                        |_| false,
-                        |value, pixel, s| *value += estimator.weighted_bsdf(s, pixel),
-                    );
+                    wave.sample_stage(scene, rays, Choice::Bsdf, |value, pixel, s| {
+                        *value += estimator.weighted_bsdf(s, pixel)
+                    });
                 }
             }
         }

@@ -3,7 +3,6 @@
 
 use std::ops::Range;
 
-use super::camera_sample::{camera_sample, CameraSample};
 use super::film::PixelSums;
 use super::pilot::WeightImage;
 use crate::integrator::{Integrator, PixelWeights, RayCounts, RayMix, Wave, WAVE_RUN};
@@ -52,10 +51,8 @@ pub fn render_tile<'a>(
             let pixel_weights = weights.map_or(PixelWeights::BALANCE, |image| image.at(x, y));
             let mut pixel_sums = PixelSums::default();
             for sample in samples.clone() {
-                let CameraSample { ray, sampler } =
-                    camera_sample(scene, &integrator.samples, x, y, sample as u64);
                 wave.clear();
-                wave.push(ray, sampler, pixel_weights);
+                push_sample(scene, integrator, (x, y), sample, pixel_weights, true, wave);
                 integrator.radiance_wave(scene, wave, &mut rays);
                 let value = wave.values()[0].as_dvec3();
                 pixel_sums.sum += value;
@@ -155,9 +152,9 @@ pub fn render_tile_packets<'a>(
                 }
                 let run = aligned_run(run_start, spp, run_length);
                 let kept = run.start.max(samples.start)..run.end.min(samples.end);
-                fill_wave(scene, integrator, weights, &pixels, run.clone(), kept.clone(), wave);
+                fill_wave(scene, integrator, weights, &pixels, run.clone(), kept, wave);
                 integrator.radiance_wave(scene, wave, &mut rays);
-                add_wave(wave, &pixels, kept.len(), tile, &mut sums);
+                add_wave(wave, &pixels, run.len(), tile, &mut sums);
                 run_start = run.end;
             }
         }
@@ -165,11 +162,13 @@ pub fn render_tile_packets<'a>(
     Some((sums, rays))
 }
 
-/// Adds each lane's value to its pixel's sums: lanes run pixel by pixel, `run_length` apiece.
+/// Adds each kept lane's value to its pixel's sums: lanes run pixel by pixel, `run_length`
+/// apiece.
 #[inline(always)]
 fn add_wave(wave: &Wave, pixels: &Tile, run_length: usize, tile: &Tile, sums: &mut [PixelSums]) {
     let block_width = pixels.x1 - pixels.x0;
-    for (lane, value) in wave.values().iter().enumerate() {
+    let kept_values = wave.values().iter().zip(wave.kept()).enumerate().filter(|(_, (_, &kept))| kept);
+    for (lane, (value, _)) in kept_values {
         let in_block = (lane / run_length) as u32;
         let (x, y) = (pixels.x0 + in_block % block_width, pixels.y0 + in_block / block_width);
         let pixel_sums = &mut sums[((y - tile.y0) * (tile.x1 - tile.x0) + (x - tile.x0)) as usize];
@@ -188,8 +187,8 @@ fn block_side(run: u32) -> u32 {
     side
 }
 
-/// Every pixel's whole run of camera rays, and one lane per (pixel, kept sample), pixel by
-/// pixel, each pixel's samples in order.
+/// One lane per (pixel, sample of the run), pixel by pixel, each pixel's samples in order;
+/// the samples outside `kept` only fill their camera packet.
 #[inline(always)]
 fn fill_wave<'a>(
     scene: &'a Scene,
@@ -205,15 +204,26 @@ fn fill_wave<'a>(
         for x in pixels.x0..pixels.x1 {
             let pixel_weights = weights.map_or(PixelWeights::BALANCE, |image| image.at(x, y));
             for sample in run.clone() {
-                let CameraSample { ray, sampler } =
-                    camera_sample(scene, &integrator.samples, x, y, sample as u64);
-                match kept.contains(&sample) {
-                    true => wave.push(ray, sampler, pixel_weights),
-                    false => wave.push_filler(ray),
-                }
+                push_sample(scene, integrator, (x, y), sample, pixel_weights, kept.contains(&sample), wave);
             }
         }
     }
+}
+
+/// Adds sample `sample` of pixel (x, y) to the wave, as `camera_sample` starts it.
+#[inline(always)]
+fn push_sample(
+    scene: &Scene,
+    integrator: &Integrator,
+    (x, y): (u32, u32),
+    sample: u32,
+    weights: PixelWeights,
+    kept: bool,
+    wave: &mut Wave,
+) {
+    let (film_x, film_y) = scene.camera.film_pixel(x, y);
+    let sampler = integrator.samples.pixel(film_x, film_y, scene.camera.film_width(), sample as u64);
+    wave.push(glam::Vec2::new(film_x as f32, film_y as f32), sampler, weights, kept);
 }
 
 #[cfg(test)]

@@ -44,9 +44,9 @@ pub enum PixelSampler {
 /// Point `index` of a Sobol sequence whose scrambles `key` picks; `draw` counts the draws so far.
 #[derive(Debug, Clone)]
 pub struct SobolStream {
-    key: u64,
-    mirrored_index: u32,
-    draw: u32,
+    pub(super) key: u64,
+    pub(super) mirrored_index: u32,
+    pub(super) draw: u32,
 }
 
 impl SampleSource {
@@ -104,37 +104,32 @@ impl PixelSampler {
         match self {
             PixelSampler::Independent(rng) => rng.next_f32(),
             PixelSampler::Sobol(stream) => {
-                let draw = stream.next_draw();
-                unit_float(scrambled_first(draw.index, draw.scramble as u32))
+                let draw = stream.draw;
+                stream.draw += 1;
+                sobol_pair(stream.key, stream.mirrored_index, draw).x
             }
         }
     }
 
-    /// Independent numbers draw the choice and the point apart (as they always have); Sobol
-    /// points take both from one pair.
+    /// The values of one technique's draw, before they are read as a light's or a BSDF's.
+    #[inline(always)]
+    pub fn next_technique_values(&mut self) -> TechniqueValues {
+        match self {
+            PixelSampler::Independent(rng) => {
+                TechniqueValues::Three([rng.next_f32(), rng.next_f32(), rng.next_f32()])
+            }
+            PixelSampler::Sobol(_) => TechniqueValues::Pair(self.next_vec2()),
+        }
+    }
+
     #[inline(always)]
     pub fn next_light_values(&mut self) -> LightValues {
-        match self {
-            PixelSampler::Independent(_) => {
-                let select = self.next_f32();
-                LightValues { select, point: PointValues::Drawn(self.next_vec2()) }
-            }
-            PixelSampler::Sobol(_) => {
-                let pair = self.next_vec2();
-                LightValues { select: pair.x, point: PointValues::SharedWithChoice { y: pair.y } }
-            }
-        }
+        self.next_technique_values().light()
     }
 
-    /// As for lights: independent numbers draw the lobe apart, Sobol points share the pair.
     #[inline(always)]
     pub fn next_bsdf_values(&mut self) -> BsdfValues {
-        let direction = self.next_vec2();
-        let lobe = match self {
-            PixelSampler::Independent(rng) => LobeValue::Drawn(rng.next_f32()),
-            PixelSampler::Sobol(_) => LobeValue::SharedWithDirection,
-        };
-        BsdfValues { direction, lobe }
+        self.next_technique_values().bsdf()
     }
 
     #[inline(always)]
@@ -142,10 +137,45 @@ impl PixelSampler {
         match self {
             PixelSampler::Independent(rng) => rng.next_vec2(),
             PixelSampler::Sobol(stream) => {
-                let draw = stream.next_draw();
-                let x = scrambled_first(draw.index, draw.scramble as u32);
-                let y = scrambled_second(draw.index, (draw.scramble >> 32) as u32);
-                Vec2::new(unit_float(x), unit_float(y))
+                let draw = stream.draw;
+                stream.draw += 1;
+                sobol_pair(stream.key, stream.mirrored_index, draw)
+            }
+        }
+    }
+}
+
+/// One technique draw's values as the sampler gives them: three independent numbers, or one
+/// Sobol pair that the choice and the point (or direction and lobe) share.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TechniqueValues {
+    Three([f32; 3]),
+    Pair(Vec2),
+}
+
+impl TechniqueValues {
+    /// Independent numbers draw the choice and then the point; Sobol points take both from one pair.
+    #[inline(always)]
+    pub fn light(self) -> LightValues {
+        match self {
+            TechniqueValues::Three([select, x, y]) => {
+                LightValues { select, point: PointValues::Drawn(Vec2::new(x, y)) }
+            }
+            TechniqueValues::Pair(pair) => {
+                LightValues { select: pair.x, point: PointValues::SharedWithChoice { y: pair.y } }
+            }
+        }
+    }
+
+    /// As for lights: independent numbers draw the direction and then the lobe.
+    #[inline(always)]
+    pub fn bsdf(self) -> BsdfValues {
+        match self {
+            TechniqueValues::Three([x, y, lobe]) => {
+                BsdfValues { direction: Vec2::new(x, y), lobe: LobeValue::Drawn(lobe) }
+            }
+            TechniqueValues::Pair(direction) => {
+                BsdfValues { direction, lobe: LobeValue::SharedWithDirection }
             }
         }
     }
@@ -184,29 +214,27 @@ pub enum LobeValue {
     SharedWithDirection,
 }
 
-/// One draw's point of the sequence and the scrambles of its two dimensions.
-struct Draw {
-    index: u32,
-    scramble: u64,
-}
-
 impl SobolStream {
     fn new(key: u64, index: u32) -> Self {
         SobolStream { key, mirrored_index: index.reverse_bits(), draw: 0 }
     }
+}
 
-    /// The next draw, hashed from the key and the draw's number. Its sample index is shuffled
-    /// by a nested scramble of the index's bits: unshuffled, every draw of a sample would take
-    /// the same point, and two draws' scrambled points would be correlated bit for bit. The
-    /// shuffle maps each aligned block of 2^k indices onto another, so the first 2^k samples of
-    /// each draw are still a (0, k, 2)-net. The two hashes are apart so that they run at once.
-    fn next_draw(&mut self) -> Draw {
-        let salted = self.key ^ (self.draw as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-        self.draw += 1;
-        let index_seed = (mix64(salted ^ 0xd1b5_4a32_d192_ed03) >> 32) as u32;
-        let index = shuffle_mirrored_index(self.mirrored_index, index_seed);
-        Draw { index, scramble: mix64(salted) }
-    }
+/// Draw `draw` of the Sobol point that (`key`, `mirrored_index`) name, hashed from the key
+/// and the draw's number. Its sample index is shuffled by a nested scramble of the index's
+/// bits: unshuffled, every draw of a sample would take the same point, and two draws'
+/// scrambled points would be correlated bit for bit. The shuffle maps each aligned block of
+/// 2^k indices onto another, so the first 2^k samples of each draw are still a (0, k, 2)-net.
+/// The two hashes are apart so that they run at once. Branch-free, so lanes draw it as vectors.
+#[inline(always)]
+pub(super) fn sobol_pair(key: u64, mirrored_index: u32, draw: u32) -> Vec2 {
+    let salted = key ^ (draw as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    let index_seed = (mix64(salted ^ 0xd1b5_4a32_d192_ed03) >> 32) as u32;
+    let index = shuffle_mirrored_index(mirrored_index, index_seed);
+    let scramble = mix64(salted);
+    let x = scrambled_first(index, scramble as u32);
+    let y = scrambled_second(index, (scramble >> 32) as u32);
+    Vec2::new(unit_float(x), unit_float(y))
 }
 
 #[cfg(test)]

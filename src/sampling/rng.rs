@@ -1,19 +1,35 @@
 //! PCG32 (O'Neill 2014): small, fast, and with independent streams for reproducible renders.
 
+use super::sobol::unit_float;
+
 /// A PCG-XSH-RR 64/32 generator.
 #[derive(Debug, Clone)]
 pub struct Rng {
-    state: u64,
-    increment: u64,
+    pub(super) state: u64,
+    pub(super) increment: u64,
 }
 
 const MULTIPLIER: u64 = 6364136223846793005;
 
 /// SplitMix64's finaliser: a bijective hash whose outputs look independent for nearby inputs.
+#[inline(always)]
 pub(super) fn mix64(mut x: u64) -> u64 {
     x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
     x ^ (x >> 31)
+}
+
+/// The state after `state`.
+#[inline(always)]
+pub(super) fn step(state: u64, increment: u64) -> u64 {
+    state.wrapping_mul(MULTIPLIER).wrapping_add(increment)
+}
+
+/// The number a generator in `state` gives.
+#[inline(always)]
+pub(super) fn output(state: u64) -> u32 {
+    let xorshifted = (((state >> 18) ^ state) >> 27) as u32;
+    xorshifted.rotate_right((state >> 59) as u32)
 }
 
 impl Rng {
@@ -28,19 +44,20 @@ impl Rng {
         rng
     }
 
+    #[inline(always)]
     pub fn next_u32(&mut self) -> u32 {
         let old = self.state;
-        self.state = old.wrapping_mul(MULTIPLIER).wrapping_add(self.increment);
-        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
-        let rotation = (old >> 59) as u32;
-        xorshifted.rotate_right(rotation)
+        self.state = step(old, self.increment);
+        output(old)
     }
 
     /// Uniform in [0, 1): the top 24 bits, so 1.0 is never returned.
+    #[inline(always)]
     pub fn next_f32(&mut self) -> f32 {
-        (self.next_u32() >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
+        unit_float(self.next_u32())
     }
 
+    #[inline(always)]
     pub fn next_vec2(&mut self) -> glam::Vec2 {
         glam::Vec2::new(self.next_f32(), self.next_f32())
     }

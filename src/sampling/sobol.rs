@@ -2,52 +2,23 @@
 //! 2011; Burley 2020, "Practical Hash-based Owen Scrambling"). Any prefix of 2^k points of one
 //! scrambled dimension pair is stratified like a (0, 2)-sequence in base 2.
 
-/// Dimension 1's generator columns, from the primitive polynomial x + 1: v_k = v_{k-1} ⊕ (v_{k-1} >> 1).
-const fn second_columns() -> [u32; 32] {
-    let (mut columns, mut column, mut k) = ([0u32; 32], 1u32 << 31, 0);
-    while k < 32 {
-        columns[k] = column;
-        column ^= column >> 1;
-        k += 1;
-    }
-    columns
-}
-
-/// For each byte of the index, the XOR of the columns of its set bits, bit-mirrored: four
-/// lookups a point instead of a loop over 32 bits (a shuffled index has random high bits).
-const fn second_by_byte() -> [[u32; 256]; 4] {
-    let columns = second_columns();
-    let mut table = [[0u32; 256]; 4];
-    let mut byte = 0;
-    while byte < 4 {
-        let mut value = 0;
-        while value < 256 {
-            let (mut bits, mut bit) = (0u32, 0);
-            while bit < 8 {
-                if value >> bit & 1 == 1 {
-                    bits ^= columns[8 * byte + bit];
-                }
-                bit += 1;
-            }
-            table[byte][value] = bits.reverse_bits();
-            value += 1;
-        }
-        byte += 1;
-    }
-    table
-}
-
-static SECOND_BY_BYTE: [[u32; 256]; 4] = second_by_byte();
-
-/// Dimension 1 of the Sobol sequence, bit-mirrored.
+/// Dimension 1 of the Sobol sequence, bit-mirrored. Its generator matrix is Pascal's triangle
+/// mod 2 (column j has row i set when i's bits are a subset of j's, by Lucas's theorem), so bit
+/// i of the mirrored point is the XOR of the index bits j ⊇ i: a superset transform over the
+/// five bits of a position, five shift-and-XOR steps with no table, which vectorize.
+#[inline(always)]
 fn mirrored_second(index: u32) -> u32 {
-    let [a, b, c, d] = index.to_le_bytes();
-    let table = &SECOND_BY_BYTE;
-    table[0][a as usize] ^ table[1][b as usize] ^ table[2][c as usize] ^ table[3][d as usize]
+    let mut bits = index;
+    bits ^= (bits >> 1) & 0x5555_5555;
+    bits ^= (bits >> 2) & 0x3333_3333;
+    bits ^= (bits >> 4) & 0x0f0f_0f0f;
+    bits ^= (bits >> 8) & 0x00ff_00ff;
+    bits ^ ((bits >> 16) & 0x0000_ffff)
 }
 
 /// A random permutation of 32-bit values in which every bit depends only on the bits below it:
 /// applied to a bit-mirrored value, it is a nested uniform (Owen) scramble of the bits above.
+#[inline(always)]
 fn laine_karras_permutation(mut x: u32, seed: u32) -> u32 {
     x = x.wrapping_add(seed);
     x ^= x.wrapping_mul(0x6c50_b47c);
@@ -64,21 +35,25 @@ pub fn owen_scramble(value: u32, seed: u32) -> u32 {
 
 /// Owen-scrambles an index given bit-mirrored: aligned blocks of 2^k indices go to aligned
 /// blocks, shuffled within.
+#[inline(always)]
 pub fn shuffle_mirrored_index(mirrored_index: u32, seed: u32) -> u32 {
     laine_karras_permutation(mirrored_index, seed).reverse_bits()
 }
 
 /// Point `index` of Sobol dimension 0 (van der Corput: the index mirrored), Owen-scrambled.
+#[inline(always)]
 pub fn scrambled_first(index: u32, seed: u32) -> u32 {
     laine_karras_permutation(index, seed).reverse_bits()
 }
 
 /// Point `index` of Sobol dimension 1, Owen-scrambled.
+#[inline(always)]
 pub fn scrambled_second(index: u32, seed: u32) -> u32 {
     laine_karras_permutation(mirrored_second(index), seed).reverse_bits()
 }
 
 /// 32 fractional bits as a float in [0, 1): the top 24, so 1.0 is never returned.
+#[inline(always)]
 pub fn unit_float(bits: u32) -> f32 {
     (bits >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
 }
@@ -101,11 +76,32 @@ pub(super) fn is_zero_two_net(points: &[(u32, u32)]) -> bool {
 mod tests {
     use super::*;
 
+    /// Dimension 1's generator columns, from the primitive polynomial x + 1: v_k = v_{k-1} ⊕ (v_{k-1} >> 1).
+    fn second_columns() -> [u32; 32] {
+        let (mut columns, mut column, mut k) = ([0u32; 32], 1u32 << 31, 0);
+        while k < 32 {
+            columns[k] = column;
+            column ^= column >> 1;
+            k += 1;
+        }
+        columns
+    }
+
     /// Point `index` of Sobol dimension 0 or 1, unscrambled, from the generator columns.
     fn sobol_bits(index: u32, dimension: u32) -> u32 {
         match dimension {
             0 => index.reverse_bits(),
             _ => (0..32).filter(|k| index >> k & 1 == 1).fold(0, |bits, k| bits ^ second_columns()[k]),
+        }
+    }
+
+    /// The shift-and-XOR form against the generator columns, on every single bit and on hashed indices.
+    #[test]
+    fn dimension_one_without_a_table_is_the_generator_matrix() {
+        let singles = (0..32).map(|bit| 1u32 << bit);
+        let hashed = (0..20_000u32).map(|i| i.wrapping_mul(0x9e37_79b9).rotate_left(i % 32) ^ i);
+        for index in singles.chain(hashed) {
+            assert_eq!(mirrored_second(index).reverse_bits(), sobol_bits(index, 1), "index {index:#x}");
         }
     }
 

@@ -114,14 +114,46 @@ impl Camera {
 
     /// The primary ray through film position `film` (pixels of the whole film, cropped or not;
     /// (0, 0) is its top-left corner).
+    #[inline(always)]
     pub fn ray(&self, film: Vec2) -> Ray {
+        Ray::new(self.eye, self.direction(film))
+    }
+
+    /// The unit direction of the ray through `film`.
+    #[inline(always)]
+    fn direction(&self, film: Vec2) -> Vec3 {
         let aspect = self.film_width as f32 / self.film_height as f32;
         let ndc_x = 2.0 * film.x / self.film_width as f32 - 1.0;
         let ndc_y = 1.0 - 2.0 * film.y / self.film_height as f32;
         let direction = self.forward
             + ndc_x * aspect * self.tan_half_fov * self.right
             + ndc_y * self.tan_half_fov * self.up;
-        Ray::new(self.eye, direction.normalize())
+        direction.normalize()
+    }
+
+    /// `ray` through each pixel corner moved by its jitter, into `rays`, 16 lanes at a time as
+    /// arrays of each coordinate: loops of a fixed count, inlined, which the compiler vectorizes.
+    #[inline(always)]
+    pub fn rays(&self, pixels: &[Vec2], jitters: &[Vec2], rays: &mut Vec<Ray>) {
+        const LANES: usize = 16;
+        rays.clear();
+        for (pixels, jitters) in pixels.chunks(LANES).zip(jitters.chunks(LANES)) {
+            let mut film = [[0.0; LANES]; 2];
+            for (lane, (&pixel, &jitter)) in pixels.iter().zip(jitters).enumerate() {
+                let position = pixel + jitter;
+                (film[0][lane], film[1][lane]) = (position.x, position.y);
+            }
+            let mut directions = [[0.0; LANES]; 3];
+            for lane in 0..LANES {
+                let direction = self.direction(Vec2::new(film[0][lane], film[1][lane]));
+                (directions[0][lane], directions[1][lane], directions[2][lane]) =
+                    (direction.x, direction.y, direction.z);
+            }
+            for lane in 0..pixels.len() {
+                let direction = Vec3::new(directions[0][lane], directions[1][lane], directions[2][lane]);
+                rays.push(Ray::new(self.eye, direction));
+            }
+        }
     }
 }
 
