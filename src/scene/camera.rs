@@ -143,15 +143,14 @@ impl Camera {
                 let position = pixel + jitter;
                 (film[0][lane], film[1][lane]) = (position.x, position.y);
             }
-            let mut directions = [[0.0; LANES]; 3];
+            let (mut xs, mut ys, mut zs) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
             for lane in 0..LANES {
                 let direction = self.direction(Vec2::new(film[0][lane], film[1][lane]));
-                (directions[0][lane], directions[1][lane], directions[2][lane]) =
-                    (direction.x, direction.y, direction.z);
+                (xs[lane], ys[lane], zs[lane]) = (direction.x, direction.y, direction.z);
             }
-            for lane in 0..pixels.len() {
-                let direction = Vec3::new(directions[0][lane], directions[1][lane], directions[2][lane]);
-                rays.push(Ray::new(self.eye, direction));
+            let directions = xs.into_iter().zip(ys).zip(zs).take(pixels.len());
+            for ((x, y), z) in directions {
+                rays.push(Ray::new(self.eye, Vec3::new(x, y, z)));
             }
         }
     }
