@@ -148,21 +148,19 @@ fn normalized(weights: Vec4) -> Option<[f32; WIDTH]> {
     (total > 0.0 && total.is_finite()).then(|| (weights / total).to_array())
 }
 
-/// The lane that `u` falls in by the probabilities, and `u` rescaled within it.
+/// The lane that `u` falls in by the probabilities (the first whose share ends above it, of
+/// those with a share; else the last of them), and `u` rescaled within it. Branch-free: `u`
+/// is random, so a loop that stops at the lane mispredicts every other time.
+#[inline(always)]
 fn choose(probabilities: [f32; WIDTH], u: f32) -> (usize, f32) {
-    let mut below = 0.0;
-    let mut chosen = (0, 0.0);
-    for (lane, &probability) in probabilities.iter().enumerate() {
-        if probability <= 0.0 {
-            continue;
-        }
-        chosen = (lane, below);
-        if u < below + probability {
-            break;
-        }
-        below += probability;
+    let (mut below, mut lane, mut start, mut found) = (0.0, 0, 0.0, false);
+    for (index, &probability) in probabilities.iter().enumerate() {
+        let has_share = !(probability <= 0.0);
+        let take = has_share && !found;
+        (lane, start) = if take { (index, below) } else { (lane, start) };
+        found |= take && u < below + probability;
+        below += if has_share { probability } else { 0.0 };
     }
-    let (lane, start) = chosen;
     (lane, ((u - start) / probabilities[lane]).clamp(0.0, ONE_BELOW))
 }
 
@@ -280,6 +278,47 @@ fn build_into(lights: &mut [BoundedLight], trail: Trail, out: &mut Subtree) {
         } else {
             out.nodes[at].links[lane] = out.nodes.len() as u32;
             build_into(group.lights, trail.child(lane), out);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The plain loop that stops at the chosen lane.
+    fn choose_by_loop(probabilities: [f32; WIDTH], u: f32) -> (usize, f32) {
+        let (mut below, mut chosen) = (0.0, (0, 0.0));
+        for (lane, &probability) in probabilities.iter().enumerate() {
+            if probability <= 0.0 {
+                continue;
+            }
+            chosen = (lane, below);
+            if u < below + probability {
+                break;
+            }
+            below += probability;
+        }
+        let (lane, start) = chosen;
+        (lane, ((u - start) / probabilities[lane]).clamp(0.0, ONE_BELOW))
+    }
+
+    #[test]
+    fn the_branch_free_choice_is_the_loops_bit_for_bit() {
+        let mut rng = crate::sampling::Rng::new(11, 0);
+        for case in 0..20_000 {
+            // Zeros, shares that sum to a little under or over one, and u at the edges.
+            let mut weights = [0.0; WIDTH].map(|_| if rng.next_f32() < 0.3 { 0.0 } else { rng.next_f32() });
+            weights[case % WIDTH] += 0.01;
+            let total: f32 = weights.iter().sum();
+            let probabilities = weights.map(|w| w / total);
+            let u = match case % 5 {
+                0 => 0.0,
+                1 => ONE_BELOW,
+                _ => rng.next_f32(),
+            };
+            let (fast, slow) = (choose(probabilities, u), choose_by_loop(probabilities, u));
+            assert_eq!((fast.0, fast.1.to_bits()), (slow.0, slow.1.to_bits()), "{probabilities:?}, u = {u}");
         }
     }
 }
