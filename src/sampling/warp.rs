@@ -1,7 +1,9 @@
 //! Warps from the unit square to directions, in a local frame whose z axis is the normal.
 
 use glam::{Vec2, Vec3};
-use std::f32::consts::{FRAC_1_PI, PI};
+use std::f32::consts::{FRAC_1_PI, FRAC_PI_4};
+
+use crate::math::trig::sin_cos_eighth_turn;
 
 /// A direction with the density it was drawn from (per steradian).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,19 +20,21 @@ pub fn cosine_hemisphere(u: Vec2) -> DirectionSample {
     DirectionSample { direction: Vec3::new(disk.x, disk.y, z), pdf_solid_angle: z * FRAC_1_PI }
 }
 
-/// Shirley–Chiu concentric map of [0,1)² onto the unit disk.
+/// Shirley–Chiu concentric map of [0,1)² onto the unit disk. In the wedge around the y axis
+/// the angle is π/2 − t, whose cosine and sine are t's sine and cosine: |t| ≤ π/4 either way.
 #[inline(always)]
 pub fn concentric_disk(u: Vec2) -> Vec2 {
     let offset = 2.0 * u - Vec2::ONE;
     if offset == Vec2::ZERO {
         return Vec2::ZERO;
     }
-    let (radius, theta) = if offset.x.abs() > offset.y.abs() {
-        (offset.x, PI / 4.0 * (offset.y / offset.x))
+    if offset.x.abs() > offset.y.abs() {
+        let (sin, cos) = sin_cos_eighth_turn(FRAC_PI_4 * (offset.y / offset.x));
+        offset.x * Vec2::new(cos, sin)
     } else {
-        (offset.y, PI / 2.0 - PI / 4.0 * (offset.x / offset.y))
-    };
-    radius * Vec2::new(theta.cos(), theta.sin())
+        let (sin, cos) = sin_cos_eighth_turn(FRAC_PI_4 * (offset.x / offset.y));
+        offset.y * Vec2::new(sin, cos)
+    }
 }
 
 /// Uniform barycentric coordinates (b1, b2) on a triangle: x = (1 − b1 − b2)·p0 + b1·p1 + b2·p2.
