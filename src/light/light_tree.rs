@@ -155,7 +155,7 @@ fn normalized(weights: Vec4) -> Option<[f32; WIDTH]> {
 fn choose(probabilities: [f32; WIDTH], u: f32) -> (usize, f32) {
     let (mut below, mut lane, mut start, mut found) = (0.0, 0, 0.0, false);
     for (index, &probability) in probabilities.iter().enumerate() {
-        let has_share = !(probability <= 0.0);
+        let has_share = probability > 0.0 || probability.is_nan();
         let take = has_share && !found;
         (lane, start) = if take { (index, below) } else { (lane, start) };
         found |= take && u < below + probability;
