@@ -171,6 +171,21 @@ mod tests {
         assert!((corner - expected).length() < 1e-6, "{corner}");
     }
 
+    /// The 16-lane batch gives each lane `ray`'s bits, over whole and partial batches.
+    #[test]
+    fn rays_in_batches_are_each_rays_own() {
+        let camera = Camera::new(Vec3::new(0.3, 1.0, 3.4), Vec3::Y, Vec3::Y, 40.0, 64, 48).unwrap();
+        let mut rng = crate::sampling::Rng::new(5, 1);
+        for count in [1, 16, 37] {
+            let pixels: Vec<Vec2> = (0..count).map(|i| Vec2::new((i % 64) as f32, (i / 3) as f32)).collect();
+            let jitters: Vec<Vec2> = (0..count).map(|_| rng.next_vec2()).collect();
+            let mut rays = Vec::new();
+            camera.rays(&pixels, &jitters, &mut rays);
+            let expected: Vec<Ray> = pixels.iter().zip(&jitters).map(|(&p, &j)| camera.ray(p + j)).collect();
+            assert_eq!(rays, expected, "{count} lanes");
+        }
+    }
+
     #[test]
     fn a_cropped_camera_sees_its_window_of_the_film() {
         let camera = Camera::new(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, 200, 100).unwrap();
