@@ -1,8 +1,16 @@
-//! The camera ray of one pixel sample, and the values it goes on drawing.
+//! The start of one pixel sample: its film pixel and its sampler, and from them its camera ray.
+
+use glam::Vec2;
 
 use crate::math::ray::Ray;
 use crate::sampling::{PixelSampler, SampleSource};
 use crate::scene::Scene;
+
+/// A pixel sample before its first draw: the corner of its film pixel and its sampler.
+pub struct SampleStart {
+    pub film_pixel: Vec2,
+    pub sampler: PixelSampler,
+}
 
 /// A pixel sample's camera ray and the sampler it goes on drawing from.
 pub struct CameraSample {
@@ -12,11 +20,18 @@ pub struct CameraSample {
 
 /// Sample `sample` of pixel (x, y) (a pixel sample's index, or a pilot's with its flag): its
 /// values come from the source, the film pixel and the index alone, so that a crop renders its
-/// window of the film exactly. The first 2D value jitters the film position.
+/// window of the film exactly.
+#[inline(always)]
+pub fn sample_start(scene: &Scene, source: &SampleSource, x: u32, y: u32, sample: u64) -> SampleStart {
+    let (film_x, film_y) = scene.camera.film_pixel(x, y);
+    let sampler = source.pixel(film_x, film_y, scene.camera.film_width(), sample);
+    SampleStart { film_pixel: Vec2::new(film_x as f32, film_y as f32), sampler }
+}
+
+/// The sample's camera ray: the first 2D value jitters the film position (as a wave draws it
+/// for all its lanes at once).
 #[inline(always)]
 pub fn camera_sample(scene: &Scene, source: &SampleSource, x: u32, y: u32, sample: u64) -> CameraSample {
-    let (film_x, film_y) = scene.camera.film_pixel(x, y);
-    let mut sampler = source.pixel(film_x, film_y, scene.camera.film_width(), sample);
-    let film_position = glam::Vec2::new(film_x as f32, film_y as f32) + sampler.next_vec2();
-    CameraSample { ray: scene.camera.ray(film_position), sampler }
+    let SampleStart { film_pixel, mut sampler } = sample_start(scene, source, x, y, sample);
+    CameraSample { ray: scene.camera.ray(film_pixel + sampler.next_vec2()), sampler }
 }

@@ -3,6 +3,7 @@
 
 use std::ops::Range;
 
+use super::camera_sample::{sample_start, SampleStart};
 use super::film::PixelSums;
 use super::pilot::WeightImage;
 use crate::integrator::{Integrator, PixelWeights, RayCounts, RayMix, Wave, WAVE_RUN};
@@ -210,7 +211,7 @@ fn fill_wave<'a>(
     }
 }
 
-/// Adds sample `sample` of pixel (x, y) to the wave, as `camera_sample` starts it.
+/// Adds sample `sample` of pixel (x, y) to the wave, its camera ray still to be drawn.
 #[inline(always)]
 fn push_sample(
     scene: &Scene,
@@ -221,9 +222,8 @@ fn push_sample(
     kept: bool,
     wave: &mut Wave,
 ) {
-    let (film_x, film_y) = scene.camera.film_pixel(x, y);
-    let sampler = integrator.samples.pixel(film_x, film_y, scene.camera.film_width(), sample as u64);
-    wave.push(glam::Vec2::new(film_x as f32, film_y as f32), sampler, weights, kept);
+    let SampleStart { film_pixel, sampler } = sample_start(scene, &integrator.samples, x, y, sample as u64);
+    wave.push(film_pixel, sampler, weights, kept);
 }
 
 #[cfg(test)]
