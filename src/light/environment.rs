@@ -87,10 +87,12 @@ impl EnvironmentLight {
     }
 
     /// Radiance arriving along −`direction`, i.e. seen looking along `direction`.
+    #[inline(always)]
     pub fn radiance(&self, direction: Vec3) -> Rgb {
         self.scale * self.map.radiance(direction_to_uv(self.to_map(direction)))
     }
 
+    #[inline(always)]
     pub fn sample(&self, u: Vec2, compensated: bool) -> Option<LightSample> {
         let in_map = match self.sampling(compensated) {
             EnvironmentSampling::Uniform => {
@@ -117,6 +119,7 @@ impl EnvironmentLight {
     }
 
     /// Density per steradian: the planar density over (u, v) divided by 2π² sin θ.
+    #[inline(always)]
     pub fn pdf_solid_angle(&self, direction: Vec3, compensated: bool) -> f32 {
         match self.sampling(compensated) {
             EnvironmentSampling::Uniform => 1.0 / (4.0 * PI),

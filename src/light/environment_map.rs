@@ -84,6 +84,7 @@ impl EnvironmentMap {
     }
 
     /// Radiance at texture coordinates `uv` of [0, 1]².
+    #[inline(always)]
     pub fn radiance(&self, uv: Vec2) -> Rgb {
         match self.interpolation {
             Interpolation::Nearest => {

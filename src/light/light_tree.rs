@@ -48,6 +48,7 @@ impl Trail {
         Trail { bits: self.bits | ((lane as u64) << (2 * self.depth)), depth: self.depth + 1 }
     }
 
+    #[inline(always)]
     fn lane(&self, depth: u32) -> usize {
         (self.bits >> (2 * depth) & 3) as usize
     }
@@ -105,6 +106,7 @@ impl LightTree {
     }
 
     /// The probability that `sample` from this receiver chooses `emitter`.
+    #[inline(always)]
     pub fn probability(&self, receiver: Receiver, emitter: usize) -> f32 {
         let Some(Some(trail)) = self.trails.get(emitter) else {
             return 0.0;

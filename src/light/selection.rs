@@ -99,6 +99,7 @@ impl LightSampler {
     }
 
     /// The probability that `select` from `receiver` chooses `emitter`.
+    #[inline(always)]
     pub fn selection_probability(&self, receiver: Receiver, emitter: usize) -> f32 {
         match &self.selector {
             None => 0.0,
@@ -127,6 +128,7 @@ impl LightSampler {
     }
 
     /// p_light of a direction from the receiver that reached `emitters[emitter]` at `point`.
+    #[inline(always)]
     pub fn pdf_solid_angle(
         &self,
         emitters: &[Emitter],
@@ -161,6 +163,7 @@ impl TreeSelector {
         Some(TreeSelector { tree, beside, is_beside, beside_probability })
     }
 
+    #[inline(always)]
     fn tree_probability(&self) -> f32 {
         1.0 - self.beside.len() as f32 * self.beside_probability
     }
@@ -188,6 +191,7 @@ impl TreeSelector {
         })
     }
 
+    #[inline(always)]
     fn probability(&self, receiver: Receiver, emitter: usize) -> f32 {
         match (self.is_beside.get(emitter), &self.tree) {
             (Some(true), _) => self.beside_probability,

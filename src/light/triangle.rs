@@ -121,6 +121,7 @@ impl TriangleLight {
         })
     }
 
+    #[inline(always)]
     fn sample_solid_angle(
         &self,
         reference: Vec3,
@@ -175,6 +176,7 @@ struct SphericalTriangle {
 }
 
 impl SphericalTriangle {
+    #[inline(always)]
     fn new(corners: [DVec3; 3]) -> Self {
         let [a, b, c] = corners;
         let angle = |at: DVec3, p: DVec3, q: DVec3| {
@@ -191,6 +193,7 @@ impl SphericalTriangle {
     }
 
     /// Arvo's construction: choose the sub-triangle of area u.x·Ω, then a point on its far edge.
+    #[inline(always)]
     fn sample(&self, u: Vec2) -> DVec3 {
         let [a, b, c] = self.corners;
         let alpha = self.angles[0];

@@ -35,6 +35,7 @@ impl Distribution2D {
         })
     }
 
+    #[inline(always)]
     pub fn sample(&self, u: Vec2) -> PlanarSample {
         let row = self.rows.sample(u.y);
         let columns = self.columns[row.index].as_ref().expect("a chosen row has weight");
@@ -49,6 +50,7 @@ impl Distribution2D {
     }
 
     /// Density at a point of [0, 1)².
+    #[inline(always)]
     pub fn pdf(&self, point: Vec2) -> f32 {
         let column = ((point.x * self.width as f32) as usize).min(self.width - 1);
         let row = ((point.y * self.height as f32) as usize).min(self.height - 1);

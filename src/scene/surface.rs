@@ -33,6 +33,7 @@ impl Scene {
     /// The emitter of a hit from `Tracer::intersect_emitters` (which ignores all else): the
     /// light-sampling pdf needs no shading frame. Whether the rest of the scene hides it is the
     /// caller's to test.
+    #[inline(always)]
     pub fn first_emitter(&self, ray: &Ray, hit: Option<Hit>) -> Option<EmitterHit> {
         let hit = hit?;
         let primitive = hit.primitive as usize;
@@ -71,6 +72,7 @@ impl Scene {
     }
 
     /// A ray origin just off `point` on the side `direction` points to.
+    #[inline(always)]
     pub fn spawn_origin(&self, point: &SurfacePoint, direction: Vec3) -> Vec3 {
         offset_origin(point.position, point.error, point.geometric_normal, direction)
     }
@@ -78,6 +80,7 @@ impl Scene {
     /// A shadow ray from `origin` along `direction`, ending short of the light at `distance`
     /// by its point's error bound (`target_error`) and a 10⁻⁴ share of the distance (an
     /// infinite distance reaches the environment).
+    #[inline(always)]
     pub fn shadow_ray(&self, origin: Vec3, direction: Vec3, distance: f32, target_error: f32) -> Ray {
         if distance.is_infinite() {
             return Ray::new(origin, direction);
@@ -93,6 +96,7 @@ impl Scene {
     }
 
     /// Radiance from the environment seen along `direction` (zero without one).
+    #[inline(always)]
     pub fn environment_radiance(&self, direction: Vec3) -> crate::math::color::Rgb {
         self.environment.map_or(crate::math::color::Rgb::ZERO, |env| {
             self.emitters[env].radiance(Vec3::INFINITY, direction)
@@ -118,6 +122,15 @@ fn triangle_position(shape: &MeshShape, hit: &Hit) -> (Vec3, Vec3) {
     (position, triangle_point_error(vertices, barycentrics))
 }
 
+/// The mesh's vertex normals interpolated at (u, v) of a triangle, where it has them. A
+/// function, not a closure, so that it inlines into each kernel level.
+#[inline(always)]
+fn vertex_normal(shape: &MeshShape, triangle: usize, u: f32, v: f32) -> Option<Vec3> {
+    let normals = shape.mesh.normals.as_ref()?;
+    let [a, b, c] = shape.mesh.triangles[triangle].map(|i| normals[i as usize]);
+    ((1.0 - u - v) * a + u * b + v * c).try_normalize()
+}
+
 /// The point on a triangle of `shape`, in the mesh's own space.
 #[inline(always)]
 fn mesh_surface(shape: &MeshShape, hit: &Hit) -> SurfacePoint {
@@ -125,14 +138,7 @@ fn mesh_surface(shape: &MeshShape, hit: &Hit) -> SurfacePoint {
     let triangle = hit.primitive as usize;
     let (u, v) = (hit.u, hit.v);
     let geometric_normal = hit.geometric_normal;
-    let shading_normal = shape
-        .mesh
-        .normals
-        .as_ref()
-        .and_then(|normals| {
-            let [a, b, c] = shape.mesh.triangles[triangle].map(|i| normals[i as usize]);
-            ((1.0 - u - v) * a + u * b + v * c).try_normalize()
-        })
+    let shading_normal = vertex_normal(shape, triangle, u, v)
         .map_or(geometric_normal, |n| n * n.dot(geometric_normal).signum());
     SurfacePoint {
         position,
@@ -147,6 +153,7 @@ fn mesh_surface(shape: &MeshShape, hit: &Hit) -> SurfacePoint {
 impl InstanceShape {
     /// A point of the prototype, in world space: its normals by the inverse transpose, its
     /// error bound carried through the transform with the transform's own rounding.
+    #[inline(always)]
     fn to_world(&self, point: &SurfacePoint) -> SurfacePoint {
         let normal = |n: Vec3| self.normal_to_world.mul_vec3(n).normalize();
         let linear = glam::Mat3::from(self.object_to_world.matrix3);
