@@ -137,7 +137,9 @@ impl Camera {
     pub fn rays(&self, pixels: &[Vec2], jitters: &[Vec2], rays: &mut Vec<Ray>) {
         const LANES: usize = 16;
         rays.clear();
-        for (pixels, jitters) in pixels.chunks(LANES).zip(jitters.chunks(LANES)) {
+        rays.resize(pixels.len(), Ray::new(self.eye, self.forward));
+        let batches = rays.chunks_mut(LANES).zip(pixels.chunks(LANES).zip(jitters.chunks(LANES)));
+        for (rays, (pixels, jitters)) in batches {
             let mut film = [[0.0; LANES]; 2];
             for (lane, (&pixel, &jitter)) in pixels.iter().zip(jitters).enumerate() {
                 let position = pixel + jitter;
@@ -148,9 +150,8 @@ impl Camera {
                 let direction = self.direction(Vec2::new(film[0][lane], film[1][lane]));
                 (xs[lane], ys[lane], zs[lane]) = (direction.x, direction.y, direction.z);
             }
-            let directions = xs.into_iter().zip(ys).zip(zs).take(pixels.len());
-            for ((x, y), z) in directions {
-                rays.push(Ray::new(self.eye, Vec3::new(x, y, z)));
+            for (ray, ((x, y), z)) in rays.iter_mut().zip(xs.into_iter().zip(ys).zip(zs)) {
+                ray.direction = Vec3::new(x, y, z);
             }
         }
     }
