@@ -164,18 +164,20 @@ pub fn render_tile_packets<'a>(
 }
 
 /// Adds each kept lane's value to its pixel's sums: lanes run pixel by pixel, `run_length`
-/// apiece.
+/// apiece, so each pixel takes the next run of lanes in order.
 #[inline(always)]
 fn add_wave(wave: &Wave, pixels: &Tile, run_length: usize, tile: &Tile, sums: &mut [PixelSums]) {
-    let block_width = pixels.x1 - pixels.x0;
-    let kept_values = wave.values().iter().zip(wave.kept()).enumerate().filter(|(_, (_, &kept))| kept);
-    for (lane, (value, _)) in kept_values {
-        let in_block = (lane / run_length) as u32;
-        let (x, y) = (pixels.x0 + in_block % block_width, pixels.y0 + in_block / block_width);
-        let pixel_sums = &mut sums[((y - tile.y0) * (tile.x1 - tile.x0) + (x - tile.x0)) as usize];
-        let value = value.as_dvec3();
-        pixel_sums.sum += value;
-        pixel_sums.sum_squares += value * value;
+    let mut runs = wave.values().chunks(run_length).zip(wave.kept().chunks(run_length));
+    for y in pixels.y0..pixels.y1 {
+        let row = ((y - tile.y0) * (tile.x1 - tile.x0)) as usize;
+        let row_sums = &mut sums[row + (pixels.x0 - tile.x0) as usize..row + (pixels.x1 - tile.x0) as usize];
+        for (pixel_sums, (values, kept)) in row_sums.iter_mut().zip(runs.by_ref()) {
+            for (value, _) in values.iter().zip(kept).filter(|(_, &kept)| kept) {
+                let value = value.as_dvec3();
+                pixel_sums.sum += value;
+                pixel_sums.sum_squares += value * value;
+            }
+        }
     }
 }
 
