@@ -18,6 +18,16 @@ pub enum CameraError {
     FilmSize(u32, u32),
     #[error("crop {0:?} must be at least 1 x 1 and lie inside the {1} x {2} film")]
     Crop([u32; 4], u32, u32),
+    #[error("near_clip {0} and far_clip {1} must satisfy 0 <= near_clip < far_clip, near_clip finite")]
+    Clip(f32, f32),
+}
+
+/// Distances along the view direction between which the camera sees (Mitsuba's `near_clip`
+/// and `far_clip`): a camera ray is the segment between the two planes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clip {
+    pub near: f32,
+    pub far: f32,
 }
 
 /// A window of the film rendered alone, `width` x `height` pixels from (`x`, `y`): its pixels
@@ -50,6 +60,8 @@ pub struct Camera {
     film_height: u32,
     /// The rendered window; the whole film unless cropped.
     crop: Crop,
+    /// `None`: every distance from the eye on.
+    clip: Option<Clip>,
 }
 
 impl Camera {
@@ -80,7 +92,17 @@ impl Camera {
             film_width: width,
             film_height: height,
             crop: Crop { x: 0, y: 0, width, height },
+            clip: None,
         })
+    }
+
+    /// The camera seeing only what lies between the planes `clip.near` and `clip.far` in front
+    /// of it.
+    pub fn clipped(self, clip: Clip) -> Result<Self, CameraError> {
+        if !(clip.near >= 0.0 && clip.near.is_finite() && clip.far > clip.near) {
+            return Err(CameraError::Clip(clip.near, clip.far));
+        }
+        Ok(Camera { clip: Some(clip), ..self })
     }
 
     /// The camera rendering only the window `crop` of its film.
@@ -116,7 +138,11 @@ impl Camera {
     /// (0, 0) is its top-left corner).
     #[inline(always)]
     pub fn ray(&self, film: Vec2) -> Ray {
-        Ray::new(self.eye, self.direction(film))
+        let mut ray = Ray::new(self.eye, self.direction(film));
+        if let Some(clip) = self.clip {
+            (ray.tnear, ray.tfar) = clip_distances(clip, ray.direction.dot(self.forward));
+        }
+        ray
     }
 
     /// The unit direction of the ray through `film`.
@@ -154,7 +180,19 @@ impl Camera {
                 ray.direction = Vec3::new(x, y, z);
             }
         }
+        if let Some(clip) = self.clip {
+            for ray in rays.iter_mut() {
+                (ray.tnear, ray.tfar) = clip_distances(clip, ray.direction.dot(self.forward));
+            }
+        }
     }
+}
+
+/// The distances along a unit direction at `cos_view` to the view direction at which it
+/// crosses the clip planes.
+#[inline(always)]
+fn clip_distances(clip: Clip, cos_view: f32) -> (f32, f32) {
+    (clip.near / cos_view, clip.far / cos_view)
 }
 
 #[cfg(test)]
@@ -177,7 +215,8 @@ mod tests {
     fn rays_in_batches_are_each_rays_own() {
         let camera = Camera::new(Vec3::new(0.3, 1.0, 3.4), Vec3::Y, Vec3::Y, 40.0, 64, 48).unwrap();
         let mut rng = crate::sampling::Rng::new(5, 1);
-        for count in [1, 16, 37] {
+        let clipped = camera.clipped(Clip { near: 0.5, far: 7.0 }).unwrap();
+        for (camera, count) in [(camera, 1), (camera, 16), (camera, 37), (clipped, 37)] {
             let pixels: Vec<Vec2> = (0..count).map(|i| Vec2::new((i % 64) as f32, (i / 3) as f32)).collect();
             let jitters: Vec<Vec2> = (0..count).map(|_| rng.next_vec2()).collect();
             let mut rays = Vec::new();
@@ -185,6 +224,28 @@ mod tests {
             let expected: Vec<Ray> = pixels.iter().zip(&jitters).map(|(&p, &j)| camera.ray(p + j)).collect();
             assert_eq!(rays, expected, "{count} lanes");
         }
+    }
+
+    /// A clipped ray runs from the near plane to the far plane, at an angle or straight ahead.
+    #[test]
+    fn clip_planes_bound_every_ray() {
+        let camera = Camera::new(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, 200, 100).unwrap();
+        let clipped = camera.clipped(Clip { near: 0.5, far: 10.0 }).unwrap();
+        for film in [Vec2::new(100.0, 50.0), Vec2::ZERO, Vec2::new(13.0, 77.0)] {
+            let ray = clipped.ray(film);
+            let depth = |t: f32| -(ray.origin + t * ray.direction).z;
+            assert!(
+                (depth(ray.tnear) - 0.5).abs() < 1e-6 && (depth(ray.tfar) - 10.0).abs() < 1e-5,
+                "{ray:?}"
+            );
+        }
+        for (near, far) in [(-1.0, 2.0), (2.0, 2.0), (f32::INFINITY, f32::INFINITY), (0.0, f32::NAN)] {
+            assert!(matches!(camera.clipped(Clip { near, far }), Err(CameraError::Clip(..))), "{near} {far}");
+        }
+        assert_eq!(
+            camera.clipped(Clip { near: 0.0, far: f32::INFINITY }).unwrap().ray(Vec2::ZERO),
+            camera.ray(Vec2::ZERO)
+        );
     }
 
     #[test]

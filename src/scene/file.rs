@@ -63,6 +63,10 @@ pub struct CameraSection {
     pub target: Spanned<Triple>,
     pub up: Option<Spanned<Triple>>,
     pub fov: Spanned<f32>,
+    /// Distances along the view direction before and past which nothing is seen (Mitsuba's
+    /// perspective sensor clips at 0.01 and 10 000); unclipped when absent.
+    pub near_clip: Option<Spanned<f32>>,
+    pub far_clip: Option<Spanned<f32>>,
 }
 
 #[derive(Debug, Deserialize)]

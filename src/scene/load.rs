@@ -12,7 +12,9 @@ use super::file::{
     BuiltInShape, CameraSection, EnvironmentSection, InterpolationName, LightKind, LightSection,
     MaterialKind, MaterialSection, MeshSection, SceneFile, Triple,
 };
-use super::{Camera, Crop, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape};
+use super::{
+    Camera, Clip, Crop, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape,
+};
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::files::image_file::read_exr;
 use crate::light::{
@@ -167,10 +169,19 @@ impl Loader<'_> {
                         film.height.span()
                     }
                 }
-                super::CameraError::Crop(..) => file.film.span(),
+                super::CameraError::Crop(..) | super::CameraError::Clip(..) => file.film.span(),
             };
             self.error_at(span, e.to_string())
         })?;
+        let camera = match (&c.near_clip, &c.far_clip) {
+            (None, None) => camera,
+            (near, far) => {
+                let value = |v: &Option<Spanned<f32>>, default| v.as_ref().map_or(default, |v| *v.get_ref());
+                let clip = Clip { near: value(near, 0.0), far: value(far, f32::INFINITY) };
+                let span = near.as_ref().or(far.as_ref()).map_or(file.camera.span(), |v| v.span());
+                camera.clipped(clip).map_err(self.line_error(span))?
+            }
+        };
         match &film.crop {
             Some(crop) => {
                 let [x, y, width, height] = *crop.get_ref();

@@ -13,7 +13,7 @@ use std::path::PathBuf;
 
 use glam::{Affine3A, Mat3A};
 
-pub use camera::{Camera, CameraError, Crop};
+pub use camera::{Camera, CameraError, Clip, Crop};
 pub use error::{line_of, SceneError};
 pub use file_settings::{FileSettings, Origin, SettingsError};
 pub use surface::{EmitterHit, SurfacePoint};

@@ -102,6 +102,15 @@ fn every_fov_axis_and_camera_transform_is_mitsubas() {
     let default = camera_of(&dir, "default", "<float name=\"fov\" value=\"60\"/>\n");
     assert!(close_fov(default["fov"].as_float().unwrap(), vertical(200.0 / 300.0)));
 
+    // No fov: Mitsuba's 50 mm lens, 39.5978° across this 300 x 200 film (its x_fov), and its clip
+    // planes; the clip planes and focus distance as given.
+    let lens = camera_of(&dir, "lens", "<float name=\"focus_distance\" value=\"3\"/>\n");
+    let x_fov = 2.0 * ((lens["fov"].as_float().unwrap().to_radians() / 2.0).tan() * 1.5).atan().to_degrees();
+    assert!(close_fov(x_fov, 39.59775161743164), "{x_fov}");
+    assert_eq!((lens["near_clip"].as_float(), lens["far_clip"].as_float()), (Some(0.01), Some(1e4)));
+    let clipped = camera_of(&dir, "clip", "<float name=\"fov\" value=\"40\"/><float name=\"near_clip\" value=\"10\"/><float name=\"far_clip\" value=\"2800\"/>\n");
+    assert_eq!((clipped["near_clip"].as_float(), clipped["far_clip"].as_float()), (Some(10.0), Some(2800.0)));
+
     let lookat = "<float name=\"fov\" value=\"40\"/><transform name=\"to_world\"><lookat origin=\"1, 2, 3\" target=\"1, 2, 0\" up=\"0, 1, 0\"/></transform>\n";
     let camera = camera_of(&dir, "lookat", lookat);
     assert!(close(triple(&camera["eye"]), Vec3::new(1.0, 2.0, 3.0)));

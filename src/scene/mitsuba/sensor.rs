@@ -25,14 +25,21 @@ impl SceneText {
             )));
         }
         let properties = Properties::of(element)?;
-        let fov = properties.number("fov", f64::NAN)?;
-        if !(fov > 0.0 && fov < 180.0) {
-            return Err(element.error("<sensor type=\"perspective\"> needs a fov between 0 and 180 degrees (focal_length is not imported)"));
+        let (fov, axis) = field_of_view(element, &properties)?;
+        let near_clip = properties.number("near_clip", 1e-2)?;
+        let far_clip = properties.number("far_clip", 1e4)?;
+        if !(near_clip >= 0.0 && far_clip > near_clip) {
+            return Err(element.error(format!(
+                "near_clip {near_clip} and far_clip {far_clip} must satisfy 0 <= near_clip < far_clip"
+            )));
         }
-        let axis = properties.text("fov_axis")?.unwrap_or_else(|| "x".into());
-        for clip in ["near_clip", "far_clip"] {
-            if properties.number(clip, f64::NAN)?.is_finite() {
-                self.note(element, format!("{clip} is not modelled: veach's camera sees every distance"));
+        // A pinhole has no focus: Mitsuba's perspective sensor reads the distance and ignores it.
+        properties.number("focus_distance", 0.0)?;
+        for offset in ["principal_point_offset_x", "principal_point_offset_y"] {
+            if properties.number(offset, 0.0)? != 0.0 {
+                return Err(element.error(format!(
+                    "{offset}: not imported (veach's image is centred on the view direction)"
+                )));
             }
         }
         let to_world = properties.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
@@ -47,12 +54,14 @@ impl SceneText {
         })?;
         let _ = write!(
             self.camera,
-            "{}[camera]\neye = {}\ntarget = {}\nup = {}\nfov = {:?}\n\n[film]\nwidth = {width}\nheight = {height}\n",
+            "{}[camera]\neye = {}\ntarget = {}\nup = {}\nfov = {:?}\nnear_clip = {:?}\nfar_clip = {:?}\n\n[film]\nwidth = {width}\nheight = {height}\n",
             at(element),
             triple(eye),
             triple(target),
             triple(up),
-            vertical as f32
+            vertical as f32,
+            near_clip as f32,
+            far_clip as f32
         );
         if let Some([x, y, w, h]) = crop {
             let _ = writeln!(self.camera, "crop = [{x}, {y}, {w}, {h}]");
@@ -137,6 +146,32 @@ impl SceneText {
     }
 }
 
+/// The sensor's field of view in degrees and the axis it spans: `fov` along `fov_axis`, or a
+/// 35 mm equivalent `focal_length` (Mitsuba's default is 50 mm), which spans the diagonal.
+fn field_of_view(element: &Element, properties: &Properties) -> Result<(f64, String), ImportError> {
+    let fov = properties.number("fov", f64::NAN)?;
+    let focal_length = properties.text("focal_length")?;
+    if !fov.is_nan() {
+        if focal_length.is_some() {
+            return Err(element.error("give either fov or focal_length, not both"));
+        }
+        if !(fov > 0.0 && fov < 180.0) {
+            return Err(element.error(format!("fov must be between 0 and 180 degrees, not {fov}")));
+        }
+        return Ok((fov, properties.text("fov_axis")?.unwrap_or_else(|| "x".into())));
+    }
+    let text = focal_length.unwrap_or_else(|| "50mm".into());
+    let millimetres = text.trim().strip_suffix("mm").unwrap_or(&text).trim().parse::<f64>();
+    match millimetres {
+        Ok(length) if length > 0.0 && length.is_finite() => {
+            let diagonal = 36f64.hypot(24.0);
+            Ok((2.0 * (diagonal / (2.0 * length)).atan().to_degrees(), "diagonal".into()))
+        }
+        _ => Err(element
+            .error(format!("focal_length {text:?} is not a positive length in millimetres (as \"50mm\")"))),
+    }
+}
+
 /// The vertical field of view of a `fov` along `axis`, in degrees.
 fn vertical_fov(fov: f64, axis: &str, width: u32, height: u32) -> Option<f64> {
     let (w, h) = (width as f64, height as f64);
@@ -178,5 +213,58 @@ mod tests {
         let diagonal = vertical_fov(60.0, "diagonal", 300, 400).unwrap();
         assert!(close((diagonal.to_radians() / 2.0).tan(), (30f64).to_radians().tan() * 400.0 / 500.0));
         assert!(vertical_fov(60.0, "z", 1, 1).is_none());
+    }
+
+    /// Mitsuba 3.9.1's x_fov for these films and focal lengths (`mi.traverse(sensor)['x_fov']`).
+    #[test]
+    fn focal_lengths_span_the_diagonal_as_mitsuba_converts_them() {
+        let cases = [
+            (None, 300, 200, 39.59775161743164),
+            (None, 200, 300, 26.991466522216797),
+            (None, 100, 100, 34.022056579589844),
+            (Some("35mm"), 300, 200, 54.43222427368164),
+            (Some("35 mm"), 200, 300, 37.84928894042969),
+            (Some("28"), 300, 200, 65.47045135498047),
+        ];
+        for (focal_length, width, height, mitsuba_x_fov) in cases {
+            let element =
+                sensor(focal_length.map(|f| property("string", "focal_length", f)).into_iter().collect());
+            let properties = Properties::of(&element).unwrap();
+            let (fov, axis) = field_of_view(&element, &properties).unwrap();
+            let vertical = vertical_fov(fov, &axis, width, height).unwrap();
+            let x_fov = vertical_fov_to_x(vertical, width, height);
+            assert!((x_fov - mitsuba_x_fov).abs() < 1e-4, "{focal_length:?} {width}x{height}: {x_fov}");
+        }
+        let both = vec![property("float", "fov", "40"), property("string", "focal_length", "35mm")];
+        for bad in [
+            vec![property("string", "focal_length", "abc")],
+            vec![property("string", "focal_length", "-5mm")],
+            both,
+        ] {
+            let element = sensor(bad);
+            assert!(
+                field_of_view(&element, &Properties::of(&element).unwrap()).is_err(),
+                "{:?}",
+                element.children
+            );
+        }
+    }
+
+    fn element(tag: &str, attributes: &[(&str, &str)], children: Vec<Element>) -> Element {
+        let attributes = attributes.iter().map(|&(k, v)| (k.to_string(), v.to_string())).collect();
+        Element { tag: tag.into(), attributes, children, file: "scene.xml".into(), line: 1 }
+    }
+
+    fn property(tag: &str, name: &str, value: &str) -> Element {
+        element(tag, &[("name", name), ("value", value)], Vec::new())
+    }
+
+    fn sensor(properties: Vec<Element>) -> Element {
+        element("sensor", &[("type", "perspective")], properties)
+    }
+
+    /// The horizontal field of view of a vertical one, in degrees.
+    fn vertical_fov_to_x(vertical: f64, width: u32, height: u32) -> f64 {
+        2.0 * ((vertical.to_radians() / 2.0).tan() * width as f64 / height as f64).atan().to_degrees()
     }
 }
