@@ -202,6 +202,40 @@ fn parameters_includes_and_references_resolve() {
     );
 }
 
+/// Files are found as Mitsuba's resolver finds them: the newest `<path>` folder that holds the
+/// file first, then the scene's own folder; an include too.
+#[test]
+fn search_paths_find_files_newest_first() {
+    let dir = scratch("xml-search-paths");
+    for folder in ["older", "newer", "parts"] {
+        std::fs::create_dir_all(dir.join(folder)).unwrap();
+    }
+    let triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    for file in ["a.obj", "b.obj", "older/a.obj", "older/b.obj", "newer/a.obj"] {
+        write(&dir, file, triangle);
+    }
+    write(&dir, "parts/lens.xml", "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n</scene>\n");
+    let xml = write(
+        &dir,
+        "scene.xml",
+        "<scene version=\"3.0.0\">\n<path value=\"older\"/>\n<path value=\"newer\"/>\n<path value=\"parts\"/>\n<include filename=\"lens.xml\"/>\n\
+         <shape type=\"obj\"><string name=\"filename\" value=\"a.obj\"/></shape>\n\
+         <shape type=\"obj\"><string name=\"filename\" value=\"b.obj\"/></shape>\n</scene>\n",
+    );
+    let scene = imported(&xml, &[]);
+    let file = |index: usize| PathBuf::from(scene["mesh"][index]["file"].as_str().unwrap());
+    assert_eq!(file(0), std::path::absolute(dir.join("newer/a.obj")).unwrap());
+    assert_eq!(
+        file(1),
+        std::path::absolute(dir.join("older/b.obj")).unwrap(),
+        "older, before the scene's own folder"
+    );
+    let missing =
+        write(&dir, "missing.xml", "<scene version=\"3.0.0\">\n<path value=\"nowhere\"/>\n</scene>\n");
+    let run = veach(&["import", path(&missing), "-o", path(&dir.join("m.toml"))]);
+    assert_eq!(stderr(&run), format!("veach: {}:2: <path>: folder \"nowhere\" not found", missing.display()));
+}
+
 #[test]
 fn a_path_traced_scene_renders_its_direct_illumination_only_when_asked() {
     let dir = scratch("xml-direct-only");

@@ -37,7 +37,8 @@ pub fn import(path: &Path, options: &ImportOptions, scene_folder: &Path) -> Resu
         true => PathBuf::from("."),
         false => scene_folder.to_path_buf(),
     };
-    let mut scene = SceneText { folder: folder_of(path), scene_folder, ..Default::default() };
+    let search_paths = document.search_paths.clone();
+    let mut scene = SceneText { folder: folder_of(path), scene_folder, search_paths, ..Default::default() };
     let objects: HashMap<&str, &Element> =
         document.elements.iter().filter_map(|e| Some((e.attribute("id")?, e))).collect();
     let mut sensors = 0;

@@ -38,17 +38,30 @@ impl Element {
     }
 }
 
-/// The scene's elements, in order, and every file read.
+/// The scene's elements, in order, every file read, and the folders `<path>` added.
 pub struct Document {
     pub elements: Vec<Element>,
     pub files: Vec<PathBuf>,
+    /// In the order given; the last is searched first, as Mitsuba's file resolver does.
+    pub search_paths: Vec<PathBuf>,
+}
+
+/// Where a file the scene names is: itself if absolute, else in the newest `<path>` folder that
+/// holds it, else in `folder`.
+pub fn resolve(search_paths: &[PathBuf], folder: &Path, file: &str) -> PathBuf {
+    let file = Path::new(file);
+    if file.is_absolute() {
+        return file.to_path_buf();
+    }
+    let found = search_paths.iter().rev().map(|p| p.join(file)).find(|candidate| candidate.exists());
+    found.unwrap_or_else(|| folder.join(file))
 }
 
 /// Reads `path` and what it includes; `defines` (from `-D NAME=VALUE`) win over `<default>`.
 pub fn read(path: &Path, defines: &[(String, String)]) -> Result<Document, ImportError> {
     let mut parameters: HashMap<String, String> = defines.iter().cloned().collect();
-    let mut document = Document { elements: Vec::new(), files: Vec::new() };
-    let elements = read_file(path, &mut parameters, &mut document.files, 0)?;
+    let mut document = Document { elements: Vec::new(), files: Vec::new(), search_paths: Vec::new() };
+    let elements = read_file(path, &mut parameters, &mut document, 0)?;
     document.elements = elements;
     Ok(document)
 }
@@ -56,14 +69,14 @@ pub fn read(path: &Path, defines: &[(String, String)]) -> Result<Document, Impor
 fn read_file(
     path: &Path,
     parameters: &mut HashMap<String, String>,
-    files: &mut Vec<PathBuf>,
+    document: &mut Document,
     depth: usize,
 ) -> Result<Vec<Element>, ImportError> {
     let whole_file = |message: String| ImportError { file: path.to_path_buf(), line: 1, message };
     let bytes = crate::files::input::read_regular_file(path)
         .map_err(|e| whole_file(format!("the scene file {e}")))?;
     let text = String::from_utf8(bytes).map_err(|_| whole_file("the scene file is not UTF-8".into()))?;
-    files.push(path.to_path_buf());
+    document.files.push(path.to_path_buf());
     let xml = roxmltree::Document::parse(&text).map_err(|e| ImportError {
         file: path.to_path_buf(),
         line: e.pos().row as usize,
@@ -95,6 +108,11 @@ fn read_file(
     let mut elements = Vec::new();
     for node in root.children().filter(|n| n.is_element() && n.tag_name().name() != "default") {
         let element = convert(node, path, parameters, &line_of)?;
+        let folder = path.parent().unwrap_or(Path::new("."));
+        if element.tag == "path" {
+            document.search_paths.push(search_path(&element, folder)?);
+            continue;
+        }
         if element.tag != "include" {
             elements.push(element);
             continue;
@@ -107,10 +125,23 @@ fn read_file(
                 element.error(format!("<include> nests more than {MAX_INCLUDE_DEPTH} deep (a cycle?)"))
             );
         }
-        let included = path.parent().unwrap_or(Path::new(".")).join(file);
-        elements.extend(read_file(&included, parameters, files, depth + 1)?);
+        let included = resolve(&document.search_paths, folder, file);
+        elements.extend(read_file(&included, parameters, document, depth + 1)?);
     }
     Ok(elements)
+}
+
+/// A `<path value>` folder, relative to the file it is written in; Mitsuba refuses one that
+/// is not there.
+fn search_path(element: &Element, folder: &Path) -> Result<PathBuf, ImportError> {
+    let Some(value) = element.attribute("value") else {
+        return Err(element.error("<path> needs a value"));
+    };
+    let resolved = folder.join(value);
+    if !resolved.is_dir() {
+        return Err(element.error(format!("<path>: folder {value:?} not found")));
+    }
+    Ok(resolved)
 }
 
 fn convert(

@@ -25,6 +25,8 @@ pub(super) struct SceneText {
     pub(super) environment: String,
     pub(super) notes: Vec<String>,
     pub(super) direct_only: bool,
+    /// The `<path>` folders searched for the files the scene names, newest first.
+    pub(super) search_paths: Vec<PathBuf>,
 }
 
 /// A TOML basic string.
@@ -58,8 +60,9 @@ impl SceneText {
 
     /// A file named in the Mitsuba scene, as the veach scene file names it.
     pub(super) fn relative(&self, file: &str) -> String {
-        let full = self.folder.join(file);
-        if crate::files::outputs::same_file(&self.folder, &self.scene_folder) {
+        let full = super::document::resolve(&self.search_paths, &self.folder, file);
+        let beside = full == self.folder.join(file);
+        if beside && crate::files::outputs::same_file(&self.folder, &self.scene_folder) {
             return file.to_string();
         }
         std::path::absolute(&full).unwrap_or(full).display().to_string()
