@@ -259,6 +259,34 @@ fn a_path_traced_scene_renders_its_direct_illumination_only_when_asked() {
     assert_eq!(recorded["direct_only"], true, "--stats says so too");
 }
 
+/// An `aov` or `moment` integrator renders as the integrator it holds, the same bits, with a note.
+#[test]
+fn wrapped_integrators_render_as_the_one_they_hold() {
+    let dir = scratch("xml-wrapped");
+    std::fs::copy(bundled("floor.obj"), dir.join("floor.obj")).unwrap();
+    let text = std::fs::read_to_string(bundled("shapes-and-lights.xml")).unwrap();
+    let plain = write(&dir, "plain.xml", &text);
+    let render = |xml: &Path, out: &str| {
+        let run = veach(&["render", path(xml), "-o", path(&dir.join(out)), "-D", "spp=2"]);
+        assert!(run.status.success(), "{}", stderr(&run));
+        (stderr(&run), std::fs::read(dir.join(out)).unwrap())
+    };
+    let (_, expected) = render(&plain, "plain.exr");
+    for (kind, inside) in [("aov", "<string name=\"aovs\" value=\"dd.y:depth\"/>"), ("moment", "")] {
+        let wrapped = text.replace(
+            "<integrator type=\"direct\"/>",
+            &format!("<integrator type=\"{kind}\">{inside}<integrator type=\"direct\"/></integrator>"),
+        );
+        let xml = write(&dir, &format!("{kind}.xml"), &wrapped);
+        let (notes, image) = render(&xml, &format!("{kind}.exr"));
+        assert!(image == expected, "{kind}: the held integrator's bits");
+        assert!(
+            notes.contains(&format!("<integrator type=\"{kind}\"> rendered as the integrator it holds")),
+            "{notes}"
+        );
+    }
+}
+
 #[test]
 fn batch_renders_a_mitsuba_scene_as_render_does() {
     let dir = scratch("xml-batch");

@@ -47,27 +47,31 @@ pub struct Document {
 }
 
 /// Where a file the scene names is: itself if absolute, else in the newest `<path>` folder that
-/// holds it, else in `folder`.
-pub fn resolve(search_paths: &[PathBuf], folder: &Path, file: &str) -> PathBuf {
+/// holds it, else in the first of `folders` that does, else in the first of `folders`.
+pub fn resolve(search_paths: &[PathBuf], folders: &[&Path], file: &str) -> PathBuf {
     let file = Path::new(file);
     if file.is_absolute() {
         return file.to_path_buf();
     }
-    let found = search_paths.iter().rev().map(|p| p.join(file)).find(|candidate| candidate.exists());
-    found.unwrap_or_else(|| folder.join(file))
+    let candidates = search_paths.iter().rev().map(PathBuf::as_path).chain(folders.iter().copied());
+    let found = candidates.map(|p| p.join(file)).find(|candidate| candidate.exists());
+    found.unwrap_or_else(|| folders[0].join(file))
 }
 
 /// Reads `path` and what it includes; `defines` (from `-D NAME=VALUE`) win over `<default>`.
 pub fn read(path: &Path, defines: &[(String, String)]) -> Result<Document, ImportError> {
     let mut parameters: HashMap<String, String> = defines.iter().cloned().collect();
     let mut document = Document { elements: Vec::new(), files: Vec::new(), search_paths: Vec::new() };
-    let elements = read_file(path, &mut parameters, &mut document, 0)?;
+    let scene_folder = path.parent().unwrap_or(Path::new("."));
+    let elements = read_file(path, scene_folder, &mut parameters, &mut document, 0)?;
     document.elements = elements;
     Ok(document)
 }
 
+/// `scene_folder`: the folder of the scene file that includes the others.
 fn read_file(
     path: &Path,
+    scene_folder: &Path,
     parameters: &mut HashMap<String, String>,
     document: &mut Document,
     depth: usize,
@@ -108,9 +112,10 @@ fn read_file(
     let mut elements = Vec::new();
     for node in root.children().filter(|n| n.is_element() && n.tag_name().name() != "default") {
         let element = convert(node, path, parameters, &line_of)?;
-        let folder = path.parent().unwrap_or(Path::new("."));
+        // An included file's own folder, then the scene's, as Mitsuba's resolver has them.
+        let folders = [path.parent().unwrap_or(Path::new(".")), scene_folder];
         if element.tag == "path" {
-            document.search_paths.push(search_path(&element, folder)?);
+            document.search_paths.push(search_path(&element, &document.search_paths, &folders)?);
             continue;
         }
         if element.tag != "include" {
@@ -125,19 +130,22 @@ fn read_file(
                 element.error(format!("<include> nests more than {MAX_INCLUDE_DEPTH} deep (a cycle?)"))
             );
         }
-        let included = resolve(&document.search_paths, folder, file);
-        elements.extend(read_file(&included, parameters, document, depth + 1)?);
+        let included = resolve(&document.search_paths, &folders, file);
+        elements.extend(read_file(&included, scene_folder, parameters, document, depth + 1)?);
     }
     Ok(elements)
 }
 
-/// A `<path value>` folder, relative to the file it is written in; Mitsuba refuses one that
-/// is not there.
-fn search_path(element: &Element, folder: &Path) -> Result<PathBuf, ImportError> {
+/// A `<path value>` folder, found as a file is; Mitsuba refuses one that is not there.
+fn search_path(
+    element: &Element,
+    search_paths: &[PathBuf],
+    folders: &[&Path],
+) -> Result<PathBuf, ImportError> {
     let Some(value) = element.attribute("value") else {
         return Err(element.error("<path> needs a value"));
     };
-    let resolved = folder.join(value);
+    let resolved = resolve(search_paths, folders, value);
     if !resolved.is_dir() {
         return Err(element.error(format!("<path>: folder {value:?} not found")));
     }

@@ -14,6 +14,9 @@ impl SceneText {
         element: &Element,
         options: &ImportOptions,
     ) -> Result<(), ImportError> {
+        if let Some(kind @ ("aov" | "moment")) = element.attribute("type") {
+            return self.wrapped_integrator(element, kind, options);
+        }
         let properties = Properties::of(element)?;
         let (light, bsdf) = match element.attribute("type") {
             Some("direct") => {
@@ -61,5 +64,36 @@ impl SceneText {
         let (light, bsdf) = (light.max(1), bsdf.max(1));
         let _ = write!(self.render, "{}method = \"{method}\"\nheuristic = \"power\"\nlight_samples = {light}\nbsdf_samples = {bsdf}\n", at(element));
         Ok(())
+    }
+
+    /// `aov` and `moment` add channels (depths, normals, second moments) beside the image of the
+    /// integrator they hold: veach renders that image alone.
+    fn wrapped_integrator(
+        &mut self,
+        element: &Element,
+        kind: &str,
+        options: &ImportOptions,
+    ) -> Result<(), ImportError> {
+        let inner: Vec<&Element> = element.children.iter().filter(|c| c.tag == "integrator").collect();
+        let [image] = inner.as_slice() else {
+            return Err(element.error(format!(
+                "<integrator type=\"{kind}\"> holding {} integrators: veach renders the image of exactly one",
+                inner.len()
+            )));
+        };
+        let properties = Properties::of(element)?;
+        if kind == "aov" {
+            properties.text("aovs")?;
+        }
+        properties.object(|o| o.tag == "integrator");
+        properties.all_taken()?;
+        let extra = if kind == "aov" { "its AOV channels" } else { "its second moments" };
+        self.note(
+            element,
+            format!(
+                "<integrator type=\"{kind}\"> rendered as the integrator it holds; {extra} are not written"
+            ),
+        );
+        self.integrator(image, options)
     }
 }

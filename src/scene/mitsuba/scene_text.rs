@@ -60,7 +60,7 @@ impl SceneText {
 
     /// A file named in the Mitsuba scene, as the veach scene file names it.
     pub(super) fn relative(&self, file: &str) -> String {
-        let full = super::document::resolve(&self.search_paths, &self.folder, file);
+        let full = super::document::resolve(&self.search_paths, &[&self.folder], file);
         let beside = full == self.folder.join(file);
         if beside && crate::files::outputs::same_file(&self.folder, &self.scene_folder) {
             return file.to_string();

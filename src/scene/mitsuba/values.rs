@@ -29,8 +29,8 @@ pub struct Properties<'a> {
     objects: Vec<(&'a Element, Cell<bool>)>,
 }
 
-const OBJECT_TAGS: [&str; 8] =
-    ["bsdf", "emitter", "shape", "sensor", "film", "sampler", "rfilter", "texture"];
+const OBJECT_TAGS: [&str; 9] =
+    ["bsdf", "emitter", "shape", "sensor", "film", "sampler", "rfilter", "texture", "integrator"];
 
 impl<'a> Properties<'a> {
     pub fn of(element: &'a Element) -> Result<Self, ImportError> {
