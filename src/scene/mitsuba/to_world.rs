@@ -33,7 +33,45 @@ fn rotation(step: &Element) -> Result<Mat4, ImportError> {
     if axis.length_squared() == 0.0 {
         return Err(step.error("<rotate> needs a non-zero axis"));
     }
-    Ok(Mat4::from_axis_angle(axis.normalize(), (angle as f32).to_radians()))
+    Ok(Mat4::from_mat3(rodrigues(axis, angle.to_radians())))
+}
+
+/// cos θ I + (1 − cos θ) a aᵀ + sin θ [a]×, with the axis as given: Mitsuba does not normalise
+/// it, so an axis longer than 1 also scales and shears.
+fn rodrigues(axis: Vec3, radians: f64) -> Mat3 {
+    let (sin, cos) = radians.sin_cos();
+    let a = axis.as_dvec3();
+    let outer = glam::DMat3::from_cols(a * a.x, a * a.y, a * a.z);
+    let cross = glam::DMat3::from_cols(
+        glam::DVec3::new(0.0, a.z, -a.y),
+        glam::DVec3::new(-a.z, 0.0, a.x),
+        glam::DVec3::new(a.y, -a.x, 0.0),
+    );
+    (glam::DMat3::from_diagonal(glam::DVec3::splat(cos)) + outer * (1.0 - cos) + cross * sin).as_mat3()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `mi.ScalarTransform4f().rotate(axis, 30).matrix` in Mitsuba 3.9.1, row by row.
+    #[test]
+    fn rotations_are_mitsubas_for_any_axis_length() {
+        let cases = [
+            (Vec3::new(0.0, 1.0, 1.0), [[0.866025, -0.5, 0.5], [0.5, 1.0, 0.133975], [-0.5, 0.133975, 1.0]]),
+            (
+                Vec3::new(0.0, 1.0, 1.0).normalize(),
+                [[0.866025, -0.353553, 0.353553], [0.353553, 0.933013, 0.0669873], [-0.353553, 0.0669873, 0.933013]],
+            ),
+        ];
+        for (axis, rows) in cases {
+            let matrix = rodrigues(axis, 30f64.to_radians());
+            for (row, expected) in rows.iter().enumerate() {
+                let got = matrix.row(row);
+                assert!((got - Vec3::from_array(*expected)).abs().max_element() < 1e-5, "{axis} row {row}: {got}");
+            }
+        }
+    }
 }
 
 fn matrix(step: &Element) -> Result<Mat4, ImportError> {
