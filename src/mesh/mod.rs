@@ -12,10 +12,12 @@ pub mod ply_write;
 mod read;
 mod shared_buffer;
 mod triangle_mesh;
+mod vertex_normals;
 mod write;
 
 pub use mesh_file::{MeshError, MeshFile, MeshObject};
 pub use read::{load_mesh, load_mesh_file};
 pub use shared_buffer::SharedBuffer;
 pub use triangle_mesh::TriangleMesh;
+pub use vertex_normals::angle_weighted_normals;
 pub use write::{save_mesh, save_obj, MeshFormat};

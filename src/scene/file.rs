@@ -115,6 +115,10 @@ pub struct MeshSection {
     /// Turn the front side (and the vertex normals) around.
     #[serde(default)]
     pub flip_normals: bool,
+    /// Where the file has no vertex normals, compute them (angle-weighted, as Mitsuba 3 does)
+    /// rather than shade with the triangles' own.
+    #[serde(default)]
+    pub compute_normals: Option<Spanned<bool>>,
     pub material: Option<Spanned<String>>,
     pub emission: Option<Spanned<Triple>>,
 }

@@ -22,7 +22,7 @@ use crate::light::{
 };
 use crate::math::limits::{self, OutOfRange, MIN_SCENE_EXTENT};
 use crate::math::sphere::Sphere;
-use crate::mesh::{load_mesh_file, MeshFile, MeshObject};
+use crate::mesh::{angle_weighted_normals, load_mesh_file, MeshFile, MeshObject};
 use crate::tracer::{Bvh, TracerBuilder, TracerError};
 
 mod instances;
@@ -305,6 +305,21 @@ impl Loader<'_> {
             let object_to_world = super::transform::object_to_world(transform.get_ref())
                 .map_err(self.line_error(transform.span()))?;
             file.models.iter_mut().for_each(|model| model.mesh = transformed(&model.mesh, &object_to_world));
+        }
+        match &mesh.compute_normals {
+            Some(compute) if *compute.get_ref() && mesh.face_normals => {
+                return Err(
+                    self.error_at(compute.span(), "compute_normals and face_normals exclude each other")
+                );
+            }
+            // In world space, after the transform, as Mitsuba computes them.
+            Some(compute) if *compute.get_ref() => {
+                for model in file.models.iter_mut().filter(|model| model.mesh.normals.is_none()) {
+                    let normals = angle_weighted_normals(&model.mesh.positions, &model.mesh.triangles);
+                    model.mesh.normals = Some(normals);
+                }
+            }
+            _ => {}
         }
         Ok((path, file))
     }

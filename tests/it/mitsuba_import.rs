@@ -287,6 +287,35 @@ fn wrapped_integrators_render_as_the_one_they_hold() {
     }
 }
 
+/// A mesh file without normals is shaded smooth, as Mitsuba computes them, unless
+/// `face_normals` asks for facets.
+#[test]
+fn meshes_without_normals_get_mitsubas_vertex_normals() {
+    let dir = scratch("xml-vertex-normals");
+    // A tent of two triangles meeting at a ridge: facets are lit alike on each side, smooth
+    // normals vary across them.
+    write(
+        &dir,
+        "tent.obj",
+        "v -1 0 -1\nv -1 0 1\nv 0 0.5 1\nv 0 0.5 -1\nv 1 0 1\nv 1 0 -1\nf 1 2 3\nf 1 3 4\nf 4 3 5\nf 4 5 6\n",
+    );
+    let scene = |face_normals: &str| {
+        format!("<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"50\"/><transform name=\"to_world\"><lookat origin=\"0, 3, 0.01\" target=\"0, 0, 0\" up=\"0, 1, 0\"/></transform><film type=\"hdrfilm\"><integer name=\"width\" value=\"8\"/><integer name=\"height\" value=\"8\"/></film></sensor>\n\
+             <shape type=\"obj\"><string name=\"filename\" value=\"tent.obj\"/>{face_normals}</shape>\n<emitter type=\"constant\"/>\n</scene>\n")
+    };
+    let smooth = write(&dir, "smooth.xml", &scene(""));
+    let faceted = write(&dir, "faceted.xml", &scene("<boolean name=\"face_normals\" value=\"true\"/>"));
+    assert_eq!(imported(&smooth, &[])["mesh"][0]["compute_normals"].as_bool(), Some(true));
+    assert_eq!(imported(&faceted, &[])["mesh"][0].get("compute_normals"), None);
+    let render = |xml: &Path| {
+        let out = xml.with_extension("exr");
+        let run = veach(&["render", path(xml), "-o", path(&out), "--spp", "4"]);
+        assert!(run.status.success(), "{}", stderr(&run));
+        std::fs::read(out).unwrap()
+    };
+    assert!(render(&smooth) != render(&faceted), "computed normals shade the tent smooth");
+}
+
 #[test]
 fn batch_renders_a_mitsuba_scene_as_render_does() {
     let dir = scratch("xml-batch");

@@ -93,8 +93,15 @@ impl SceneText {
             let rows = matrix.transpose().to_cols_array().map(|v| format!("{v:?}")).join(", ");
             let _ = writeln!(self.meshes, "transform = {{ matrix = [{rows}] }}");
         }
-        if face_normals {
-            let _ = writeln!(self.meshes, "face_normals = true");
+        match (face_normals, kind) {
+            (true, _) => {
+                let _ = writeln!(self.meshes, "face_normals = true");
+            }
+            // Mitsuba computes the vertex normals a mesh file lacks.
+            (false, "obj" | "ply") => {
+                let _ = writeln!(self.meshes, "compute_normals = true");
+            }
+            _ => {}
         }
         if flip {
             let _ = writeln!(self.meshes, "flip_normals = true");

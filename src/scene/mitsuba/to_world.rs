@@ -61,14 +61,21 @@ mod tests {
             (Vec3::new(0.0, 1.0, 1.0), [[0.866025, -0.5, 0.5], [0.5, 1.0, 0.133975], [-0.5, 0.133975, 1.0]]),
             (
                 Vec3::new(0.0, 1.0, 1.0).normalize(),
-                [[0.866025, -0.353553, 0.353553], [0.353553, 0.933013, 0.0669873], [-0.353553, 0.0669873, 0.933013]],
+                [
+                    [0.866025, -0.353553, 0.353553],
+                    [0.353553, 0.933013, 0.0669873],
+                    [-0.353553, 0.0669873, 0.933013],
+                ],
             ),
         ];
         for (axis, rows) in cases {
             let matrix = rodrigues(axis, 30f64.to_radians());
             for (row, expected) in rows.iter().enumerate() {
                 let got = matrix.row(row);
-                assert!((got - Vec3::from_array(*expected)).abs().max_element() < 1e-5, "{axis} row {row}: {got}");
+                assert!(
+                    (got - Vec3::from_array(*expected)).abs().max_element() < 1e-5,
+                    "{axis} row {row}: {got}"
+                );
             }
         }
     }
