@@ -50,36 +50,6 @@ fn rodrigues(axis: Vec3, radians: f64) -> Mat3 {
     (glam::DMat3::from_diagonal(glam::DVec3::splat(cos)) + outer * (1.0 - cos) + cross * sin).as_mat3()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// `mi.ScalarTransform4f().rotate(axis, 30).matrix` in Mitsuba 3.9.1, row by row.
-    #[test]
-    fn rotations_are_mitsubas_for_any_axis_length() {
-        let cases = [
-            (Vec3::new(0.0, 1.0, 1.0), [[0.866025, -0.5, 0.5], [0.5, 1.0, 0.133975], [-0.5, 0.133975, 1.0]]),
-            (
-                Vec3::new(0.0, 1.0, 1.0).normalize(),
-                [
-                    [0.866025, -0.353553, 0.353553],
-                    [0.353553, 0.933013, 0.0669873],
-                    [-0.353553, 0.0669873, 0.933013],
-                ],
-            ),
-        ];
-        for (axis, rows) in cases {
-            let matrix = rodrigues(axis, 30f64.to_radians());
-            for (row, expected) in rows.iter().enumerate() {
-                let got = matrix.row(row);
-                assert!(
-                    (got - Vec3::from_array(*expected)).abs().max_element() < 1e-5,
-                    "{axis} row {row}: {got}"
-                );
-            }
-        }
-    }
-}
 
 fn matrix(step: &Element) -> Result<Mat4, ImportError> {
     let text = step.attribute("value").ok_or_else(|| step.error("<matrix> needs a value"))?;
@@ -115,4 +85,35 @@ fn look_at(step: &Element) -> Result<Mat4, ImportError> {
         direction.extend(0.0),
         Vec4::new(origin.x, origin.y, origin.z, 1.0),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `mi.ScalarTransform4f().rotate(axis, 30).matrix` in Mitsuba 3.9.1, row by row.
+    #[test]
+    fn rotations_are_mitsubas_for_any_axis_length() {
+        let cases = [
+            (Vec3::new(0.0, 1.0, 1.0), [[0.866025, -0.5, 0.5], [0.5, 1.0, 0.133975], [-0.5, 0.133975, 1.0]]),
+            (
+                Vec3::new(0.0, 1.0, 1.0).normalize(),
+                [
+                    [0.866025, -0.353553, 0.353553],
+                    [0.353553, 0.933013, 0.0669873],
+                    [-0.353553, 0.0669873, 0.933013],
+                ],
+            ),
+        ];
+        for (axis, rows) in cases {
+            let matrix = rodrigues(axis, 30f64.to_radians());
+            for (row, expected) in rows.iter().enumerate() {
+                let got = matrix.row(row);
+                assert!(
+                    (got - Vec3::from_array(*expected)).abs().max_element() < 1e-5,
+                    "{axis} row {row}: {got}"
+                );
+            }
+        }
+    }
 }
