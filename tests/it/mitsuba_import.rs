@@ -191,6 +191,10 @@ fn parameters_includes_and_references_resolve() {
         Vec3::splat(0.25),
         "a twosided BSDF holding a reference is the referenced BSDF"
     );
+    // An area emitter defined at the top and referred to by a shape, as Mitsuba's cbox-rgb.xml does.
+    let glowing = write(&dir, "glowing.xml", "<scene version=\"3.0.0\">\n<emitter type=\"area\" id=\"glow\"><rgb name=\"radiance\" value=\"4, 3, 2\"/></emitter>\n\
+         <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n<shape type=\"rectangle\"><ref id=\"glow\"/></shape>\n</scene>\n");
+    assert_eq!(triple(&imported(&glowing, &[])["mesh"][0]["emission"]), Vec3::new(4.0, 3.0, 2.0));
     let undefined = write(&dir, "undefined.xml", "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"$fov\"/></sensor>\n</scene>\n");
     let run = veach(&["import", path(&undefined), "-o", path(&dir.join("u.toml"))]);
     assert_eq!(

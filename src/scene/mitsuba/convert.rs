@@ -51,6 +51,8 @@ pub fn import(path: &Path, options: &ImportOptions, scene_folder: &Path) -> Resu
             }
             "sensor" => return Err(element.error("a second <sensor>: veach renders one camera")),
             "shape" => scene.shape(element, &objects)?,
+            // An area emitter with an id is defined here, used where a shape refers to it.
+            "emitter" if element.attribute("type") == Some("area") && element.attribute("id").is_some() => {}
             "emitter" => scene.emitter(element)?,
             // Defined here, used where a shape refers to them.
             "bsdf" | "texture" if element.attribute("id").is_some() => {}

@@ -14,22 +14,38 @@ use super::ImportError;
 pub(super) const EMITTERS_REFLECT_NOTHING: &str =
     "an emitter reflects nothing in veach; in Mitsuba it also reflects through its BSDF (by default diffuse 0.5)";
 
-/// A BSDF given in place or by reference.
-pub(super) fn is_bsdf(object: &Element) -> bool {
-    object.tag == "bsdf" || object.tag == "ref"
+/// A BSDF given in place or by reference: any reference but to an emitter, which a shape may
+/// also hold (`resolve` refuses one that names nothing, or something else).
+pub(super) fn is_bsdf(object: &Element, objects: &HashMap<&str, &Element>) -> bool {
+    object.tag == "bsdf"
+        || (object.tag == "ref" && referenced(object, objects).is_none_or(|o| o.tag != "emitter"))
 }
 
-/// The BSDF itself: `given`, or the top-level `<bsdf id>` it refers to.
-fn resolve<'a>(given: &'a Element, objects: &HashMap<&str, &'a Element>) -> Result<&'a Element, ImportError> {
+/// The top-level object a `<ref id>` names.
+pub(super) fn referenced<'a>(
+    reference: &Element,
+    objects: &HashMap<&str, &'a Element>,
+) -> Option<&'a Element> {
+    objects.get(reference.attribute("id").unwrap_or_default()).copied()
+}
+
+/// The object itself: `given`, or the top-level `<tag id>` it refers to.
+pub(super) fn resolve<'a>(
+    given: &'a Element,
+    objects: &HashMap<&str, &'a Element>,
+    tag: &str,
+) -> Result<&'a Element, ImportError> {
     if given.tag != "ref" {
         return Ok(given);
     }
     let id = given.attribute("id").unwrap_or_default();
-    objects
-        .get(id)
-        .copied()
-        .filter(|o| o.tag == "bsdf")
-        .ok_or_else(|| given.error(format!("<ref id=\"{id}\"> names no <bsdf> of the scene")))
+    match referenced(given, objects) {
+        Some(object) if object.tag == tag => Ok(object),
+        Some(object) => {
+            Err(given.error(format!("<ref id=\"{id}\"> names a <{}>, not a <{tag}>", object.tag)))
+        }
+        None => Err(given.error(format!("<ref id=\"{id}\"> names no object of the scene"))),
+    }
 }
 
 impl SceneText {
@@ -40,9 +56,9 @@ impl SceneText {
         properties: &Properties,
         objects: &HashMap<&str, &Element>,
     ) -> Result<String, ImportError> {
-        let given = properties.object(is_bsdf);
+        let given = properties.object(|o| is_bsdf(o, objects));
         let bsdf = match given {
-            Some(given) => resolve(given, objects)?,
+            Some(given) => resolve(given, objects, "bsdf")?,
             None => return Ok(self.diffuse_default(shape)),
         };
         let key = format!("{}:{}", bsdf.file.display(), bsdf.line);
@@ -51,14 +67,14 @@ impl SceneText {
         }
         let (inner, two_sided) = match bsdf.attribute("type") {
             Some("twosided") => {
-                if bsdf.children.iter().filter(|c| is_bsdf(c)).count() != 1 {
+                if bsdf.children.iter().filter(|c| is_bsdf(c, objects)).count() != 1 {
                     let message = "<bsdf type=\"twosided\"> must hold one <bsdf>: veach's materials are alike on both sides";
                     return Err(bsdf.error(message));
                 }
                 let wrapper = Properties::of(bsdf)?;
-                let inner = wrapper.object(is_bsdf).expect("counted above");
+                let inner = wrapper.object(|o| is_bsdf(o, objects)).expect("counted above");
                 wrapper.all_taken()?;
-                (resolve(inner, objects)?, true)
+                (resolve(inner, objects, "bsdf")?, true)
             }
             _ => (bsdf, false),
         };

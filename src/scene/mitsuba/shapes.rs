@@ -7,7 +7,7 @@ use std::fmt::Write;
 use glam::{Mat4, Vec3};
 
 use super::document::Element;
-use super::materials::{is_bsdf, EMITTERS_REFLECT_NOTHING};
+use super::materials::{is_bsdf, referenced, resolve, EMITTERS_REFLECT_NOTHING};
 use super::scene_text::{at, toml_string, triple, SceneText};
 use super::values::Properties;
 use super::ImportError;
@@ -33,7 +33,11 @@ impl SceneText {
         group_name: Option<&str>,
     ) -> Result<(), ImportError> {
         let properties = Properties::of(element)?;
-        let emitter = properties.object(|o| o.tag == "emitter");
+        let is_emitter = |o: &Element| {
+            o.tag == "emitter"
+                || (o.tag == "ref" && referenced(o, objects).is_some_and(|r| r.tag == "emitter"))
+        };
+        let emitter = properties.object(is_emitter).map(|e| resolve(e, objects, "emitter")).transpose()?;
         let radiance = match emitter {
             Some(emitter) if emitter.attribute("type") == Some("area") => {
                 let emitted = Properties::of(emitter)?;
@@ -57,7 +61,7 @@ impl SceneText {
             ));
         }
         if kind == "sphere" {
-            return self.sphere(element, &properties, radiance, to_world);
+            return self.sphere(element, &properties, objects, radiance, to_world);
         }
         let source = match kind {
             "obj" | "ply" => {
@@ -78,7 +82,7 @@ impl SceneText {
         let material = match radiance {
             Some(_) => {
                 // Dropped: veach's emitters reflect nothing.
-                properties.object(is_bsdf);
+                properties.object(|o| is_bsdf(o, objects));
                 self.note(element, EMITTERS_REFLECT_NOTHING.into());
                 None
             }
@@ -122,6 +126,7 @@ impl SceneText {
         &mut self,
         element: &Element,
         properties: &Properties,
+        objects: &HashMap<&str, &Element>,
         radiance: Option<Vec3>,
         to_world: Option<Mat4>,
     ) -> Result<(), ImportError> {
@@ -146,7 +151,7 @@ impl SceneText {
             );
         }
         let center = matrix.transform_point3(center);
-        properties.object(is_bsdf);
+        properties.object(|o| is_bsdf(o, objects));
         self.note(element, EMITTERS_REFLECT_NOTHING.into());
         properties.all_taken()?;
         let _ = write!(

@@ -50,7 +50,6 @@ fn rodrigues(axis: Vec3, radians: f64) -> Mat3 {
     (glam::DMat3::from_diagonal(glam::DVec3::splat(cos)) + outer * (1.0 - cos) + cross * sin).as_mat3()
 }
 
-
 fn matrix(step: &Element) -> Result<Mat4, ImportError> {
     let text = step.attribute("value").ok_or_else(|| step.error("<matrix> needs a value"))?;
     let values: Vec<f32> = numbers(step, text)?.into_iter().map(|v| v as f32).collect();

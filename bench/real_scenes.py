@@ -1,0 +1,65 @@
+"""Real Mitsuba 3 scenes, unedited, rendered by veach (`veach render SCENE.xml`, with
+`--direct-only` where the scene path-traces deeper) and by Mitsuba 3.9.1 (llvm_ad_rgb) with its
+`direct` integrator (1 emitter + 1 BSDF sample) on the same file, at equal spp. A scene agrees
+when the image means are within 3 % and every 8 x 8 block's mean within 5 standard errors
+(from two seeds of each renderer). Not part of `cargo test`; see the README's "Mitsuba 3 scenes".
+
+    python bench/real_scenes.py --data PATH_TO_MITSUBA_DATA [--veach target/release/veach] [--spp N]
+
+PATH_TO_MITSUBA_DATA is a checkout of https://github.com/mitsuba-renderer/mitsuba-data.
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+
+from run import OUT, ROOT, agreement, read_exr
+
+# (file in mitsuba-data, whether it path-traces deeper than direct light)
+SCENES = [
+    ("scenes/hello.xml", False),
+    ("scenes/cbox/cbox-rgb.xml", True),
+]
+
+MITSUBA = """
+import sys, numpy as np, mitsuba as mi
+mi.set_variant("llvm_ad_rgb")
+scene = mi.load_file(sys.argv[1])
+direct = mi.load_dict({"type": "direct"})
+for seed, out in enumerate(sys.argv[3:]):
+    image = mi.render(scene, integrator=direct, spp=int(sys.argv[2]), seed=seed)
+    mi.Bitmap(np.array(image)[..., :3]).write(out)
+"""
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--data", required=True, help="a checkout of mitsuba-renderer/mitsuba-data")
+    parser.add_argument("--veach", default=os.path.join(ROOT, "target", "release", "veach"))
+    parser.add_argument("--spp", type=int, default=256)
+    args = parser.parse_args()
+    os.makedirs(OUT, exist_ok=True)
+    env = dict(os.environ)
+    if "DRJIT_LIBLLVM_PATH" not in env:
+        sys.exit("set DRJIT_LIBLLVM_PATH to libLLVM.so.19.1 (dpkg -L libllvm19 shows where)")
+    print(f"{'scene':<34}{'spp':>6}{'veach mean':>12}{'mitsuba mean':>14}{'mean diff':>11}{'max |z|':>9}  agree")
+    for relative, deeper in SCENES:
+        scene = os.path.join(args.data, relative)
+        name = relative.replace("/", "-").removesuffix(".xml")
+        out = lambda tag: os.path.join(OUT, f"real-{name}-{tag}.exr")  # noqa: E731
+        flags = ["--direct-only"] if deeper else []
+        for seed, tag in ((0, "veach"), (1, "veach-seed1")):
+            subprocess.run([args.veach, "render", scene, "--spp", str(args.spp), "--seed", str(seed),
+                            "--sampler", "independent", "-o", out(tag), *flags], check=True, capture_output=True)
+        subprocess.run([sys.executable, "-c", MITSUBA, scene, str(args.spp), out("mitsuba"), out("mitsuba-seed1")],
+                       check=True, env=env, capture_output=True, cwd=os.path.dirname(scene))
+        images = [read_exr(out(tag)) for tag in ("veach", "veach-seed1", "mitsuba", "mitsuba-seed1")]
+        z, mean_difference = agreement(*images)
+        agree = "yes" if z < 5 and mean_difference < 0.03 else "no"
+        print(f"{relative:<34}{args.spp:>6}{images[0].mean():>12.5f}{images[2].mean():>14.5f}"
+              f"{100 * mean_difference:>10.2f}%{z:>9.1f}  {agree}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
