@@ -10,6 +10,7 @@ mod ply;
 mod ply_header;
 pub mod ply_write;
 mod read;
+mod serialized;
 mod shared_buffer;
 mod triangle_mesh;
 mod vertex_normals;
@@ -17,6 +18,7 @@ mod write;
 
 pub use mesh_file::{MeshError, MeshFile, MeshObject};
 pub use read::{load_mesh, load_mesh_file};
+pub use serialized::{parse_serialized, read_serialized};
 pub use shared_buffer::SharedBuffer;
 pub use triangle_mesh::TriangleMesh;
 pub use vertex_normals::angle_weighted_normals;

@@ -1,16 +1,19 @@
-//! Reading a mesh file, OBJ or PLY by its extension.
+//! Reading a mesh file, OBJ, PLY or Mitsuba's serialized format by its extension.
 
 use std::path::Path;
 
 use super::mesh_file::{MeshError, MeshFile};
 use super::triangle_mesh::TriangleMesh;
 
-/// Loads a mesh file by its extension: every object of an OBJ file with its MTL materials, or
-/// a PLY file as one object (polygons fan-triangulated in both).
+/// Loads a mesh file by its extension: every object of an OBJ file with its MTL materials, a
+/// PLY file as one object (polygons fan-triangulated in both), or the first shape of a
+/// `.serialized` file.
 pub fn load_mesh_file(path: &Path) -> Result<MeshFile, MeshError> {
-    let is_ply = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ply"));
-    if is_ply {
+    let extension = |name: &str| path.extension().is_some_and(|e| e.eq_ignore_ascii_case(name));
+    if extension("ply") {
         super::ply::read_ply(path)
+    } else if extension("serialized") {
+        super::serialized::read_serialized(path, 0)
     } else {
         super::obj::read_obj(path)
     }

@@ -108,6 +108,8 @@ pub struct MeshSection {
     pub name: Option<Spanned<String>>,
     pub file: Option<Spanned<String>>,
     pub shape: Option<Spanned<BuiltInShape>>,
+    /// Which shape of a Mitsuba `.serialized` file (0, the first, by default).
+    pub shape_index: Option<Spanned<u32>>,
     pub transform: Option<Spanned<TransformSection>>,
     /// Shade with the triangles' own normals, not the file's vertex normals.
     #[serde(default)]

@@ -22,7 +22,7 @@ use crate::light::{
 };
 use crate::math::limits::{self, OutOfRange, MIN_SCENE_EXTENT};
 use crate::math::sphere::Sphere;
-use crate::mesh::{angle_weighted_normals, load_mesh_file, MeshFile, MeshObject};
+use crate::mesh::{angle_weighted_normals, load_mesh_file, read_serialized, MeshFile, MeshObject};
 use crate::tracer::{Bvh, TracerBuilder, TracerError};
 
 mod instances;
@@ -282,7 +282,17 @@ impl Loader<'_> {
             (Some(file), None) => {
                 let path = self.relative(file.get_ref());
                 self.inputs.push(path.clone());
-                let loaded = load_mesh_file(&path)?;
+                let loaded = match &mesh.shape_index {
+                    None => load_mesh_file(&path)?,
+                    Some(index) if path.extension().is_some_and(|e| e == "serialized") => {
+                        read_serialized(&path, *index.get_ref())?
+                    }
+                    Some(index) => {
+                        return Err(
+                            self.error_at(index.span(), "shape_index picks a shape of a .serialized file")
+                        )
+                    }
+                };
                 self.inputs.extend(loaded.libraries.iter().cloned());
                 (path, loaded)
             }

@@ -43,6 +43,11 @@ fn ply_inputs() {
 }
 
 #[test]
+fn serialized_inputs() {
+    replay("serialized", harness::serialized);
+}
+
+#[test]
 fn saved_render_inputs() {
     replay("saved_render", harness::saved_render);
 }

@@ -64,11 +64,24 @@ impl SceneText {
             return self.sphere(element, &properties, objects, radiance, to_world);
         }
         let source = match kind {
-            "obj" | "ply" => {
+            "obj" | "ply" | "serialized" => {
                 let file = properties
                     .text("filename")?
                     .ok_or_else(|| element.error(format!("{} needs a filename", element.describe())))?;
-                format!("file = {}", toml_string(&self.relative(&file)))
+                let source = format!("file = {}", toml_string(&self.relative(&file)));
+                if kind != "serialized" {
+                    source
+                } else {
+                    match properties.number("shape_index", 0.0)? {
+                        index if (0.0..=u32::MAX as f64).contains(&index) && index.fract() == 0.0 => {
+                            format!("{source}\nshape_index = {index}")
+                        }
+                        index => {
+                            return Err(element
+                                .error(format!("shape_index must be a whole number from 0, not {index}")))
+                        }
+                    }
+                }
             }
             "rectangle" | "cube" | "disk" => format!("shape = \"{kind}\""),
             _ => {
@@ -102,7 +115,7 @@ impl SceneText {
                 let _ = writeln!(self.meshes, "face_normals = true");
             }
             // Mitsuba computes the vertex normals a mesh file lacks.
-            (false, "obj" | "ply") => {
+            (false, "obj" | "ply" | "serialized") => {
                 let _ = writeln!(self.meshes, "compute_normals = true");
             }
             _ => {}

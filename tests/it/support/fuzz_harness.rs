@@ -129,6 +129,18 @@ pub fn ply(data: &[u8]) {
     }
 }
 
+/// A Mitsuba `.serialized` mesh, its first and second shapes.
+pub fn serialized(data: &[u8]) {
+    let path = scratch().join("mesh.serialized");
+    std::fs::write(&path, data).expect("writable");
+    for index in [0, 1] {
+        match veach::mesh::read_serialized(&path, index) {
+            Ok(file) => assert_meshes_valid(&file),
+            Err(error) => assert_one_line(&error),
+        }
+    }
+}
+
 /// An EXR file read as an environment map and sampled.
 pub fn environment_map(data: &[u8]) {
     let path = scratch().join("map.exr");
