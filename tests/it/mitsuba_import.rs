@@ -195,6 +195,11 @@ fn parameters_includes_and_references_resolve() {
     let glowing = write(&dir, "glowing.xml", "<scene version=\"3.0.0\">\n<emitter type=\"area\" id=\"glow\"><rgb name=\"radiance\" value=\"4, 3, 2\"/></emitter>\n\
          <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n<shape type=\"rectangle\"><ref id=\"glow\"/></shape>\n</scene>\n");
     assert_eq!(triple(&imported(&glowing, &[])["mesh"][0]["emission"]), Vec3::new(4.0, 3.0, 2.0));
+    // Any object kind defined at the top and referred to inside another, as Mitsuba's
+    // documentation scenes define their sampler.
+    let sampled = write(&dir, "sampled.xml", "<scene version=\"3.0.0\">\n<sampler type=\"independent\" id=\"mine\"><integer name=\"sample_count\" value=\"16\"/></sampler>\n\
+         <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/><ref id=\"mine\"/></sensor>\n</scene>\n");
+    assert_eq!(imported(&sampled, &[])["render"]["spp"].as_integer(), Some(16));
     let undefined = write(&dir, "undefined.xml", "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"$fov\"/></sensor>\n</scene>\n");
     let run = veach(&["import", path(&undefined), "-o", path(&dir.join("u.toml"))]);
     assert_eq!(

@@ -54,8 +54,8 @@ pub fn import(path: &Path, options: &ImportOptions, scene_folder: &Path) -> Resu
             // An area emitter with an id is defined here, used where a shape refers to it.
             "emitter" if element.attribute("type") == Some("area") && element.attribute("id").is_some() => {}
             "emitter" => scene.emitter(element)?,
-            // Defined here, used where a shape refers to them.
-            "bsdf" | "texture" if element.attribute("id").is_some() => {}
+            // Defined here, used where an object refers to them.
+            "bsdf" | "texture" | "sampler" | "film" | "rfilter" if element.attribute("id").is_some() => {}
             _ => {
                 return Err(
                     element.error(format!("{}: not imported (veach has no equivalent)", element.describe()))

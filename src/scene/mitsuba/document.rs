@@ -64,8 +64,52 @@ pub fn read(path: &Path, defines: &[(String, String)]) -> Result<Document, Impor
     let mut document = Document { elements: Vec::new(), files: Vec::new(), search_paths: Vec::new() };
     let scene_folder = path.parent().unwrap_or(Path::new("."));
     let elements = read_file(path, scene_folder, &mut parameters, &mut document, 0)?;
-    document.elements = elements;
+    document.elements = substitute_references(elements)?;
     Ok(document)
+}
+
+/// How deep references may lead into objects that hold references: deeper is a cycle.
+const MAX_REFERENCE_DEPTH: usize = 16;
+
+/// Every `<ref id>` inside an object replaced by the top-level object it names (its `name`
+/// kept), as Mitsuba instantiates it there; references to shape groups stay, for the instances
+/// that place them, and references to nothing stay, for the message that names them.
+fn substitute_references(elements: Vec<Element>) -> Result<Vec<Element>, ImportError> {
+    let objects: HashMap<String, Element> =
+        elements.iter().filter_map(|e| Some((e.attribute("id")?.to_string(), e.clone()))).collect();
+    elements
+        .into_iter()
+        .map(|mut element| {
+            substitute_children(&mut element, &objects, 0)?;
+            Ok(element)
+        })
+        .collect()
+}
+
+fn substitute_children(
+    element: &mut Element,
+    objects: &HashMap<String, Element>,
+    depth: usize,
+) -> Result<(), ImportError> {
+    for child in &mut element.children {
+        let target = (child.tag == "ref").then(|| objects.get(child.attribute("id")?)).flatten();
+        match target {
+            Some(target) if target.tag != "shape" => {
+                if depth >= MAX_REFERENCE_DEPTH {
+                    let message = format!("references nest more than {MAX_REFERENCE_DEPTH} deep (a cycle?)");
+                    return Err(child.error(message));
+                }
+                let name = child.attribute("name").map(str::to_string);
+                let mut object = target.clone();
+                object.attributes.retain(|(key, _)| key != "name");
+                object.attributes.extend(name.map(|name| ("name".to_string(), name)));
+                substitute_children(&mut object, objects, depth + 1)?;
+                *child = object;
+            }
+            _ => substitute_children(child, objects, depth)?,
+        }
+    }
+    Ok(())
 }
 
 /// `scene_folder`: the folder of the scene file that includes the others.
