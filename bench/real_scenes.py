@@ -20,6 +20,8 @@ from run import OUT, ROOT, agreement, read_exr
 SCENES = [
     ("scenes/hello.xml", False),
     ("scenes/cbox/cbox-rgb.xml", True),
+    ("scenes/cbox/cbox.xml", True),
+    ("docs/scenes/bsdf_twosided_cbox.xml", True),
 ]
 
 MITSUBA = """

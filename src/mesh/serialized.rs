@@ -63,7 +63,7 @@ fn shape_span(bytes: &[u8], version: u16, index: u32) -> Result<(usize, usize), 
     };
     let start = offset(index as usize);
     let end = if index as usize + 1 < count { offset(index as usize + 1) } else { table as u64 };
-    if !(start + 4 <= end && end <= table as u64) {
+    if !(start.checked_add(4).is_some_and(|header_end| header_end <= end) && end <= table as u64) {
         return Err(format!("shape {index}'s offsets ({start} to {end}) lie outside the file's shapes"));
     }
     Ok((start as usize, end as usize))

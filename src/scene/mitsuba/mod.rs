@@ -12,6 +12,7 @@ mod scene_file;
 mod scene_text;
 mod sensor;
 mod shapes;
+mod spectra;
 mod to_world;
 mod values;
 

@@ -55,10 +55,13 @@ impl SceneText {
         };
         let to_world = properties.transform("to_world")?;
         let kind = element.attribute("type").unwrap_or_default();
-        if group_name.is_some() && (radiance.is_some() || kind == "sphere") {
+        if group_name.is_some() && radiance.is_some() {
             return Err(element.error(
                 "an emitter inside a shapegroup: veach's instanced meshes cannot emit (light sampling would need every copy)",
             ));
+        }
+        if group_name.is_some() && kind == "sphere" {
+            return Err(element.error("a sphere inside a shapegroup: veach instances meshes only"));
         }
         if kind == "sphere" {
             return self.sphere(element, &properties, objects, radiance, to_world);

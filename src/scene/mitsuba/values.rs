@@ -7,6 +7,7 @@ use glam::{Mat4, Vec3};
 
 use super::document::Element;
 use super::numbers::{number, numbers, xyz};
+use super::spectra::{spectrum_to_rgb, SpectrumKind};
 use super::to_world::to_world;
 use super::ImportError;
 
@@ -17,6 +18,11 @@ pub enum Value {
     Text(String),
     /// `rgb`, or `spectrum` with one value.
     Color(Vec3),
+    /// `spectrum` as wavelength:value pairs, wavelengths increasing.
+    Spectrum {
+        wavelengths: Vec<f64>,
+        values: Vec<f64>,
+    },
     /// `point` or `vector`.
     Triple(Vec3),
     Transform(Mat4),
@@ -94,6 +100,14 @@ impl<'a> Properties<'a> {
         match self.take(name) {
             None => Ok(default),
             Some((_, Value::Color(color))) => Ok(*color),
+            Some((_, Value::Spectrum { wavelengths, values })) => {
+                // Mitsuba reads a spectrum inside an emitter as light, any other as a reflectance.
+                let kind = match self.element.tag.as_str() {
+                    "emitter" => SpectrumKind::Emission,
+                    _ => SpectrumKind::Reflectance,
+                };
+                Ok(spectrum_to_rgb(wavelengths, values, kind))
+            }
             Some((_, Value::Number(number))) => Ok(Vec3::splat(*number as f32)),
             Some((element, _)) => Err(element.error(format!("{name} must be a color"))),
         }
@@ -152,18 +166,37 @@ fn value(element: &Element) -> Result<Value, ImportError> {
         },
         "string" => Value::Text(text("value")?.to_string()),
         "rgb" => Value::Color(color(element, text("value")?)?),
-        "spectrum" => match numbers(element, text("value")?)?.as_slice() {
-            [grey] => Value::Color(Vec3::splat(*grey as f32)),
-            _ => {
-                return Err(
-                    element.error("a spectrum of several values is not imported: give one value or an rgb")
-                )
-            }
-        },
+        "spectrum" => spectrum(element, text("value")?)?,
         "point" | "vector" => Value::Triple(xyz(element, 0.0)?),
         "transform" => Value::Transform(to_world(element)?),
         other => return Err(element.error(format!("<{other}> is not a Mitsuba 3 property veach reads"))),
     })
+}
+
+/// One value (grey) or wavelength:value pairs in increasing wavelength.
+fn spectrum(element: &Element, text: &str) -> Result<Value, ImportError> {
+    if !text.contains(':') {
+        return match numbers(element, text)?.as_slice() {
+            [grey] => Ok(Value::Color(Vec3::splat(*grey as f32))),
+            _ => Err(element.error(format!("spectrum {text:?}: give one value or wavelength:value pairs"))),
+        };
+    }
+    let (mut wavelengths, mut values) = (Vec::new(), Vec::new());
+    for pair in text.split(|c: char| c == ',' || c.is_whitespace()).filter(|w| !w.is_empty()) {
+        let Some((wavelength, value)) = pair.split_once(':') else {
+            return Err(element.error(format!("spectrum entry {pair:?} is not wavelength:value")));
+        };
+        let wavelength = number(element, wavelength)?;
+        if wavelengths.last().is_some_and(|&last| wavelength <= last) {
+            return Err(element.error(format!("spectrum wavelength {wavelength} does not increase")));
+        }
+        wavelengths.push(wavelength);
+        values.push(number(element, value)?);
+    }
+    if wavelengths.len() < 2 {
+        return Err(element.error(format!("spectrum {text:?} needs at least two wavelength:value pairs")));
+    }
+    Ok(Value::Spectrum { wavelengths, values })
 }
 
 fn color(element: &Element, text: &str) -> Result<Vec3, ImportError> {
