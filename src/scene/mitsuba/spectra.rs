@@ -173,11 +173,14 @@ fn xyz_to_linear_srgb([x, y, z]: [f64; 3]) -> Vec3 {
 mod tests {
     use super::*;
 
+    /// A spectrum's points, how it is read, and Mitsuba's sRGB of it.
+    type Case = (&'static [f64], &'static [f64], SpectrumKind, [f32; 3]);
+
     /// Mitsuba 3.9.1's `mi.spectrum_list_to_srgb(wavelengths, values, bounded, d65)` for these
     /// spectra, read as a reflectance (d65) and as an emission.
     #[test]
     fn spectra_become_mitsubas_rgb() {
-        let cases: [(&[f64], &[f64], SpectrumKind, [f32; 3]); 5] = [
+        let cases: [Case; 5] = [
             (&[400.0, 700.0], &[0.5, 0.5], SpectrumKind::Reflectance, [0.497671, 0.499878, 0.497455]),
             (&[400.0, 700.0], &[0.5, 0.5], SpectrumKind::Emission, [0.599847, 0.47476, 0.451722]),
             (&[360.0, 830.0], &[1.0, 1.0], SpectrumKind::Reflectance, [0.998985, 0.998874, 0.998802]),
