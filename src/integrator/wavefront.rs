@@ -69,6 +69,8 @@ pub struct Wave<'a> {
     lanes: Lanes<'a>,
     /// Every lane's camera ray, traced 16 at a time as coherent packets.
     camera_rays: Vec<Ray>,
+    /// Each lane's pixel-filter weight; empty for a box filter, whose weights are all one.
+    filter_weights: Vec<f32>,
     /// The values each lane drew in this stage, lane by lane.
     pairs: Vec<Vec2>,
     choices: Vec<f32>,
@@ -144,7 +146,7 @@ impl<'a> Wave<'a> {
     fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator) {
         let lanes = &mut self.lanes;
         lanes.samplers.next_vec2s(&mut self.pairs);
-        scene.camera.rays(&lanes.film_pixels, &self.pairs, &mut self.camera_rays);
+        scene.camera.rays(&lanes.film_pixels, &self.pairs, &mut self.camera_rays, &mut self.filter_weights);
         self.hits.clear();
         self.hits.resize(self.camera_rays.len(), None);
         let packets = self.camera_rays.chunks(WAVE_RUN as usize).zip(self.hits.chunks_mut(WAVE_RUN as usize));
@@ -301,6 +303,10 @@ impl Integrator {
                     });
                 }
             }
+        }
+        // A sample drawn from the pixel filter counts f / p of its value.
+        for (value, &weight) in wave.lanes.values.iter_mut().zip(&wave.filter_weights) {
+            *value *= weight;
         }
     }
 }

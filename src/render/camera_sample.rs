@@ -28,10 +28,12 @@ pub fn sample_start(scene: &Scene, source: &SampleSource, x: u32, y: u32, sample
     SampleStart { film_pixel: Vec2::new(film_x as f32, film_y as f32), sampler }
 }
 
-/// The sample's camera ray: the first 2D value jitters the film position (as a wave draws it
-/// for all its lanes at once).
+/// The sample's camera ray: the first 2D value places it on the film by the pixel filter (as a
+/// wave draws it for all its lanes at once). The filter's weight is left out: the pilot's
+/// statistics set MIS parameters only, which no weight of a sample changes.
 #[inline(always)]
 pub fn camera_sample(scene: &Scene, source: &SampleSource, x: u32, y: u32, sample: u64) -> CameraSample {
     let SampleStart { film_pixel, mut sampler } = sample_start(scene, source, x, y, sample);
-    CameraSample { ray: scene.camera.ray(film_pixel + sampler.next_vec2()), sampler }
+    let film = scene.camera.film_sample(film_pixel, sampler.next_vec2());
+    CameraSample { ray: scene.camera.ray(film.position), sampler }
 }

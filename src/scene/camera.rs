@@ -2,6 +2,7 @@
 
 use glam::{Vec2, Vec3};
 
+use super::pixel_filter::{FilmSample, PixelFilter};
 use crate::math::ray::Ray;
 
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -49,7 +50,7 @@ fn normalize(v: Vec3) -> Option<Vec3> {
     (v / largest).try_normalize()
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Camera {
     eye: Vec3,
     forward: Vec3,
@@ -62,6 +63,8 @@ pub struct Camera {
     crop: Crop,
     /// `None`: every distance from the eye on.
     clip: Option<Clip>,
+    /// Where in and around its pixel a sample lies, and its weight.
+    filter: PixelFilter,
 }
 
 impl Camera {
@@ -93,7 +96,19 @@ impl Camera {
             film_height: height,
             crop: Crop { x: 0, y: 0, width, height },
             clip: None,
+            filter: PixelFilter::Box,
         })
+    }
+
+    /// The camera whose samples lie where `filter` draws them.
+    pub fn filtered(self, filter: PixelFilter) -> Self {
+        Camera { filter, ..self }
+    }
+
+    /// Where a sample of the pixel with corner `pixel` lies on the film, from its 2D value.
+    #[inline(always)]
+    pub fn film_sample(&self, pixel: Vec2, u: Vec2) -> FilmSample {
+        self.filter.sample(pixel, u)
     }
 
     /// The camera seeing only what lies between the planes `clip.near` and `clip.far` in front
@@ -157,18 +172,28 @@ impl Camera {
         direction.normalize()
     }
 
-    /// `ray` through each pixel corner moved by its jitter, into `rays`, 16 lanes at a time as
-    /// arrays of each coordinate: loops of a fixed count, inlined, which the compiler vectorizes.
+    /// `ray` through each pixel's film sample from its jitter, into `rays`, 16 lanes at a time
+    /// as arrays of each coordinate: loops of a fixed count, inlined, which the compiler
+    /// vectorizes. `weights` gets each sample's filter weight, and stays empty for a box filter.
     #[inline(always)]
-    pub fn rays(&self, pixels: &[Vec2], jitters: &[Vec2], rays: &mut Vec<Ray>) {
+    pub fn rays(&self, pixels: &[Vec2], jitters: &[Vec2], rays: &mut Vec<Ray>, weights: &mut Vec<f32>) {
         const LANES: usize = 16;
         rays.clear();
         rays.resize(pixels.len(), Ray::new(self.eye, self.forward));
+        weights.clear();
+        let box_filter = self.filter.is_box();
         let batches = rays.chunks_mut(LANES).zip(pixels.chunks(LANES).zip(jitters.chunks(LANES)));
         for (rays, (pixels, jitters)) in batches {
             let mut film = [[0.0; LANES]; 2];
             for (lane, (&pixel, &jitter)) in pixels.iter().zip(jitters).enumerate() {
-                let position = pixel + jitter;
+                let position = match box_filter {
+                    true => pixel + jitter,
+                    false => {
+                        let sample = self.filter.sample(pixel, jitter);
+                        weights.push(sample.weight);
+                        sample.position
+                    }
+                };
                 (film[0][lane], film[1][lane]) = (position.x, position.y);
             }
             let (mut xs, mut ys, mut zs) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
@@ -215,14 +240,25 @@ mod tests {
     fn rays_in_batches_are_each_rays_own() {
         let camera = Camera::new(Vec3::new(0.3, 1.0, 3.4), Vec3::Y, Vec3::Y, 40.0, 64, 48).unwrap();
         let mut rng = crate::sampling::Rng::new(5, 1);
-        let clipped = camera.clipped(Clip { near: 0.5, far: 7.0 }).unwrap();
-        for (camera, count) in [(camera, 1), (camera, 16), (camera, 37), (clipped, 37)] {
+        let clipped = camera.clone().clipped(Clip { near: 0.5, far: 7.0 }).unwrap();
+        let gaussian =
+            camera.clone().filtered(PixelFilter::Gaussian(super::super::GaussianFilter::new(0.5).unwrap()));
+        let cameras =
+            [(camera.clone(), 1), (camera.clone(), 16), (camera.clone(), 37), (clipped, 37), (gaussian, 37)];
+        for (camera, count) in cameras {
             let pixels: Vec<Vec2> = (0..count).map(|i| Vec2::new((i % 64) as f32, (i / 3) as f32)).collect();
             let jitters: Vec<Vec2> = (0..count).map(|_| rng.next_vec2()).collect();
-            let mut rays = Vec::new();
-            camera.rays(&pixels, &jitters, &mut rays);
-            let expected: Vec<Ray> = pixels.iter().zip(&jitters).map(|(&p, &j)| camera.ray(p + j)).collect();
+            let (mut rays, mut weights) = (Vec::new(), Vec::new());
+            camera.rays(&pixels, &jitters, &mut rays, &mut weights);
+            let samples: Vec<FilmSample> =
+                pixels.iter().zip(&jitters).map(|(&p, &j)| camera.film_sample(p, j)).collect();
+            let expected: Vec<Ray> = samples.iter().map(|s| camera.ray(s.position)).collect();
             assert_eq!(rays, expected, "{count} lanes");
+            let expected_weights: Vec<f32> = samples.iter().map(|s| s.weight).collect();
+            assert!(
+                weights == expected_weights
+                    || (weights.is_empty() && expected_weights.iter().all(|&w| w == 1.0))
+            );
         }
     }
 
@@ -230,7 +266,7 @@ mod tests {
     #[test]
     fn clip_planes_bound_every_ray() {
         let camera = Camera::new(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, 200, 100).unwrap();
-        let clipped = camera.clipped(Clip { near: 0.5, far: 10.0 }).unwrap();
+        let clipped = camera.clone().clipped(Clip { near: 0.5, far: 10.0 }).unwrap();
         for film in [Vec2::new(100.0, 50.0), Vec2::ZERO, Vec2::new(13.0, 77.0)] {
             let ray = clipped.ray(film);
             let depth = |t: f32| -(ray.origin + t * ray.direction).z;
@@ -240,10 +276,13 @@ mod tests {
             );
         }
         for (near, far) in [(-1.0, 2.0), (2.0, 2.0), (f32::INFINITY, f32::INFINITY), (0.0, f32::NAN)] {
-            assert!(matches!(camera.clipped(Clip { near, far }), Err(CameraError::Clip(..))), "{near} {far}");
+            assert!(
+                matches!(camera.clone().clipped(Clip { near, far }), Err(CameraError::Clip(..))),
+                "{near} {far}"
+            );
         }
         assert_eq!(
-            camera.clipped(Clip { near: 0.0, far: f32::INFINITY }).unwrap().ray(Vec2::ZERO),
+            camera.clone().clipped(Clip { near: 0.0, far: f32::INFINITY }).unwrap().ray(Vec2::ZERO),
             camera.ray(Vec2::ZERO)
         );
     }
@@ -252,13 +291,13 @@ mod tests {
     fn a_cropped_camera_sees_its_window_of_the_film() {
         let camera = Camera::new(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, 200, 100).unwrap();
         let crop = Crop { x: 30, y: 20, width: 50, height: 10 };
-        let cropped = camera.cropped(crop).unwrap();
+        let cropped = camera.clone().cropped(crop).unwrap();
         assert_eq!((cropped.width(), cropped.height(), cropped.film_width()), (50, 10, 200));
         assert_eq!(cropped.film_pixel(4, 5), (34, 25));
         let position = Vec2::new(34.25, 25.5);
         assert_eq!(cropped.ray(position).direction, camera.ray(position).direction);
         for bad in [Crop { width: 0, ..crop }, Crop { x: 151, ..crop }, Crop { y: u32::MAX, ..crop }] {
-            assert!(matches!(camera.cropped(bad), Err(CameraError::Crop(..))), "{bad:?}");
+            assert!(matches!(camera.clone().cropped(bad), Err(CameraError::Crop(..))), "{bad:?}");
         }
     }
 

@@ -76,6 +76,17 @@ pub struct FilmSection {
     pub height: Spanned<u32>,
     /// `[x, y, width, height]`: render only this window of the film.
     pub crop: Option<Spanned<[u32; 4]>>,
+    /// The pixel filter: `box` by default.
+    pub filter: Option<Spanned<FilterName>>,
+    /// The Gaussian's standard deviation in pixels (0.5 by default, as Mitsuba's).
+    pub filter_stddev: Option<Spanned<f32>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FilterName {
+    Box,
+    Gaussian,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

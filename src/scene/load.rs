@@ -9,11 +9,12 @@ use instances::PrototypeMeshes;
 
 use super::error::{line_of, SceneError};
 use super::file::{
-    BuiltInShape, CameraSection, EnvironmentSection, InterpolationName, LightKind, LightSection,
-    MaterialKind, MaterialSection, MeshSection, SceneFile, Triple,
+    BuiltInShape, CameraSection, EnvironmentSection, FilmSection, FilterName, InterpolationName, LightKind,
+    LightSection, MaterialKind, MaterialSection, MeshSection, SceneFile, Triple,
 };
 use super::{
-    Camera, Clip, Crop, FileSettings, LoadReport, LoadedScene, MeshShape, Scene, Shape, SphereShape,
+    Camera, Clip, Crop, FileSettings, GaussianFilter, LoadReport, LoadedScene, MeshShape, PixelFilter, Scene,
+    Shape, SphereShape,
 };
 use crate::bsdf::{Diffuse, Ggx, Material, Ward};
 use crate::files::image_file::read_exr;
@@ -182,12 +183,34 @@ impl Loader<'_> {
                 camera.clipped(clip).map_err(self.line_error(span))?
             }
         };
+        let camera = camera.filtered(self.pixel_filter(film)?);
         match &film.crop {
             Some(crop) => {
                 let [x, y, width, height] = *crop.get_ref();
                 camera.cropped(Crop { x, y, width, height }).map_err(self.line_error(crop.span()))
             }
             None => Ok(camera),
+        }
+    }
+
+    fn pixel_filter(&self, film: &FilmSection) -> Result<PixelFilter, SceneError> {
+        let name = film.filter.as_ref().map_or(FilterName::Box, |f| *f.get_ref());
+        match (name, &film.filter_stddev) {
+            (FilterName::Box, None) => Ok(PixelFilter::Box),
+            (FilterName::Box, Some(stddev)) => Err(self
+                .error_at(stddev.span(), "filter_stddev is the Gaussian filter's (filter = \"gaussian\")")),
+            (FilterName::Gaussian, None) => {
+                Ok(PixelFilter::Gaussian(GaussianFilter::new(0.5).expect("in range")))
+            }
+            (FilterName::Gaussian, Some(stddev)) => {
+                let value = *stddev.get_ref();
+                GaussianFilter::new(value).map(PixelFilter::Gaussian).ok_or_else(|| {
+                    self.error_at(
+                        stddev.span(),
+                        format!("filter_stddev must be in (0, 16] pixels, not {value}"),
+                    )
+                })
+            }
         }
     }
 

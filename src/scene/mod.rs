@@ -6,6 +6,7 @@ pub mod file;
 mod file_settings;
 mod load;
 pub mod mitsuba;
+pub mod pixel_filter;
 mod surface;
 pub(crate) mod transform;
 
@@ -16,6 +17,7 @@ use glam::{Affine3A, Mat3A};
 pub use camera::{Camera, CameraError, Clip, Crop};
 pub use error::{line_of, SceneError};
 pub use file_settings::{FileSettings, Origin, SettingsError};
+pub use pixel_filter::{FilmSample, GaussianFilter, PixelFilter};
 pub use surface::{EmitterHit, SurfacePoint};
 
 use crate::bsdf::Material;

@@ -199,7 +199,9 @@ fn parameters_includes_and_references_resolve() {
     // documentation scenes define their sampler.
     let sampled = write(&dir, "sampled.xml", "<scene version=\"3.0.0\">\n<sampler type=\"independent\" id=\"mine\"><integer name=\"sample_count\" value=\"16\"/></sampler>\n\
          <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/><ref id=\"mine\"/></sensor>\n</scene>\n");
-    assert_eq!(imported(&sampled, &[])["render"]["spp"].as_integer(), Some(16));
+    let sampled = imported(&sampled, &[]);
+    assert_eq!(sampled["render"]["spp"].as_integer(), Some(16));
+    assert_eq!(sampled["film"]["filter"].as_str(), Some("gaussian"), "Mitsuba's default rfilter");
     let undefined = write(&dir, "undefined.xml", "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"$fov\"/></sensor>\n</scene>\n");
     let run = veach(&["import", path(&undefined), "-o", path(&dir.join("u.toml"))]);
     assert_eq!(

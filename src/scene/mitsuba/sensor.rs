@@ -14,6 +14,8 @@ struct Film {
     width: u32,
     height: u32,
     crop: Option<[u32; 4]>,
+    /// `[film]` keys of the pixel filter.
+    filter: String,
 }
 
 impl SceneText {
@@ -43,7 +45,7 @@ impl SceneText {
             }
         }
         let to_world = properties.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
-        let Film { width, height, crop } = self.film(&properties)?;
+        let Film { width, height, crop, filter } = self.film(&properties)?;
         let sample_count = self.sampler(&properties)?;
         properties.all_taken()?;
         let vertical = vertical_fov(fov, &axis, width, height).ok_or_else(|| {
@@ -66,13 +68,19 @@ impl SceneText {
         if let Some([x, y, w, h]) = crop {
             let _ = writeln!(self.camera, "crop = [{x}, {y}, {w}, {h}]");
         }
+        self.camera.push_str(&filter);
         self.spp = sample_count;
         Ok(())
     }
 
     fn film(&mut self, sensor: &Properties) -> Result<Film, ImportError> {
         let Some(film) = sensor.object(|o| o.tag == "film") else {
-            return Ok(Film { width: 768, height: 576, crop: None });
+            return Ok(Film {
+                width: 768,
+                height: 576,
+                crop: None,
+                filter: "filter = \"gaussian\"\n".into(),
+            });
         };
         let properties = Properties::of(film)?;
         let whole = |name: &str, default: f64, least: f64| match properties.number(name, default)? {
@@ -97,19 +105,36 @@ impl SceneText {
             properties.text(name)?;
         }
         properties.boolean("banner", false)?;
-        match properties.object(|o| o.tag == "rfilter").and_then(|f| f.attribute("type")) {
-            Some("box") => {}
-            other => self.note(
-                film,
-                format!(
-                    "reconstruction filter {} rendered as veach's box filter",
-                    other.unwrap_or("gaussian (Mitsuba's default)")
-                ),
-            ),
-        }
+        let filter = self.pixel_filter(film, &properties)?;
         properties.all_taken()?;
         let crop = (crop != [0, 0, width, height]).then_some(crop);
-        Ok(Film { width, height, crop })
+        Ok(Film { width, height, crop, filter })
+    }
+
+    /// The film's `rfilter` as `[film]` keys: box, or Gaussian (Mitsuba's default, σ = 0.5).
+    fn pixel_filter(&mut self, film: &Element, properties: &Properties) -> Result<String, ImportError> {
+        let Some(rfilter) = properties.object(|o| o.tag == "rfilter") else {
+            return Ok("filter = \"gaussian\"\n".into());
+        };
+        let filter = Properties::of(rfilter)?;
+        let keys = match rfilter.attribute("type") {
+            Some("box") => String::new(),
+            Some("gaussian") => match filter.number("stddev", 0.5)? {
+                stddev if stddev > 0.0 && stddev <= 16.0 => {
+                    format!("filter = \"gaussian\"\nfilter_stddev = {:?}\n", stddev as f32)
+                }
+                stddev => {
+                    return Err(rfilter.error(format!("stddev must be in (0, 16] pixels, not {stddev}")))
+                }
+            },
+            other => {
+                let name = other.unwrap_or("with no type");
+                self.note(film, format!("reconstruction filter {name} rendered as veach's box filter"));
+                return Ok(String::new());
+            }
+        };
+        filter.all_taken()?;
+        Ok(keys)
     }
 
     fn sampler(&mut self, sensor: &Properties) -> Result<u32, ImportError> {

@@ -9,6 +9,7 @@ mod failure_regimes;
 mod instances;
 mod kernel_levels;
 mod packets;
+mod pixel_filter;
 mod resume;
 mod scene_loading;
 mod unbiased;
