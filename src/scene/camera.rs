@@ -185,16 +185,18 @@ impl Camera {
         let batches = rays.chunks_mut(LANES).zip(pixels.chunks(LANES).zip(jitters.chunks(LANES)));
         for (rays, (pixels, jitters)) in batches {
             let mut film = [[0.0; LANES]; 2];
-            for (lane, (&pixel, &jitter)) in pixels.iter().zip(jitters).enumerate() {
-                let position = match box_filter {
-                    true => pixel + jitter,
-                    false => {
-                        let sample = self.filter.sample(pixel, jitter);
-                        weights.push(sample.weight);
-                        sample.position
-                    }
-                };
-                (film[0][lane], film[1][lane]) = (position.x, position.y);
+            // The box filter's loop apart, branch-free, so that it stays a vector loop.
+            if box_filter {
+                for (lane, (&pixel, &jitter)) in pixels.iter().zip(jitters).enumerate() {
+                    let position = pixel + jitter;
+                    (film[0][lane], film[1][lane]) = (position.x, position.y);
+                }
+            } else {
+                for (lane, (&pixel, &jitter)) in pixels.iter().zip(jitters).enumerate() {
+                    let sample = self.filter.sample(pixel, jitter);
+                    weights.push(sample.weight);
+                    (film[0][lane], film[1][lane]) = (sample.position.x, sample.position.y);
+                }
             }
             let (mut xs, mut ys, mut zs) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
             for lane in 0..LANES {
