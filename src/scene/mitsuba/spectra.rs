@@ -120,8 +120,8 @@ const TABLE: [[f32; 4]; 95] = [
 ];
 
 /// Linear sRGB of the spectrum through (`wavelengths`, `values`), zero outside their range;
-/// the wavelengths must increase.
-pub fn spectrum_to_rgb(wavelengths: &[f64], values: &[f64], kind: SpectrumKind) -> Vec3 {
+/// the wavelengths must increase. `None` where the colour overflows f32.
+pub fn spectrum_to_rgb(wavelengths: &[f64], values: &[f64], kind: SpectrumKind) -> Option<Vec3> {
     let mut xyz = [0.0f64; 3];
     for point in 0..INTEGRATION_POINTS {
         let wavelength = FIRST_NM + point as f64 / (INTEGRATION_POINTS - 1) as f64 * (LAST_NM - FIRST_NM);
@@ -134,10 +134,10 @@ pub fn spectrum_to_rgb(wavelengths: &[f64], values: &[f64], kind: SpectrumKind) 
     }
     let scale = (LAST_NM - FIRST_NM) / INTEGRATION_POINTS as f64 * Y_NORMALIZATION;
     let rgb = xyz_to_linear_srgb(xyz.map(|c| c * scale));
-    match kind {
+    rgb.is_finite().then(|| match kind {
         SpectrumKind::Reflectance => rgb.clamp(Vec3::ZERO, Vec3::ONE),
         SpectrumKind::Emission => rgb.max(Vec3::ZERO),
-    }
+    })
 }
 
 /// The spectrum at `wavelength`, linear between the given points; `None` outside them.
@@ -193,12 +193,17 @@ mod tests {
             (&[550.0, 560.0], &[1.0, 1.0], SpectrumKind::Reflectance, [0.0124793, 0.137198, 0.0]),
         ];
         for (wavelengths, values, kind, mitsuba) in cases {
-            let rgb = spectrum_to_rgb(wavelengths, values, kind);
+            let rgb = spectrum_to_rgb(wavelengths, values, kind).unwrap();
             let expected = Vec3::from_array(mitsuba);
             assert!(
                 (rgb - expected).abs().max_element() <= 2e-6 * expected.max_element().max(1.0),
                 "{values:?} {kind:?}: {rgb}"
             );
         }
+        assert_eq!(
+            spectrum_to_rgb(&[400.0, 700.0], &[1e308, 1e308], SpectrumKind::Emission),
+            None,
+            "overflows"
+        );
     }
 }

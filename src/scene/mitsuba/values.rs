@@ -100,13 +100,14 @@ impl<'a> Properties<'a> {
         match self.take(name) {
             None => Ok(default),
             Some((_, Value::Color(color))) => Ok(*color),
-            Some((_, Value::Spectrum { wavelengths, values })) => {
+            Some((element, Value::Spectrum { wavelengths, values })) => {
                 // Mitsuba reads a spectrum inside an emitter as light, any other as a reflectance.
                 let kind = match self.element.tag.as_str() {
                     "emitter" => SpectrumKind::Emission,
                     _ => SpectrumKind::Reflectance,
                 };
-                Ok(spectrum_to_rgb(wavelengths, values, kind))
+                spectrum_to_rgb(wavelengths, values, kind)
+                    .ok_or_else(|| element.error(format!("the spectrum {name} overflows as a colour")))
             }
             Some((_, Value::Number(number))) => Ok(Vec3::splat(*number as f32)),
             Some((element, _)) => Err(element.error(format!("{name} must be a color"))),
