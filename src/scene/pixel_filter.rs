@@ -65,26 +65,19 @@ impl GaussianFilter {
             return None;
         }
         let radius = 4.0 * stddev;
-        let filter = GaussianFilter { stddev, radius, bins: Discrete::new(&[1.0])?, integral: 1.0 };
         let width = 2.0 * radius as f64 / BINS as f64;
         let mass = |bin: usize| {
             let start = -radius as f64 + bin as f64 * width;
-            midpoint_integral(|x| filter.eval(x), start, start + width, QUADRATURE_POINTS / BINS)
+            midpoint_integral(|x| gaussian(stddev, x), start, start + width, QUADRATURE_POINTS / BINS)
         };
         let masses: Vec<f64> = (0..BINS).map(mass).collect();
         let integral = masses.iter().sum();
-        Some(GaussianFilter { bins: Discrete::new(&masses)?, integral, ..filter })
-    }
-
-    pub fn stddev(&self) -> f32 {
-        self.stddev
+        Some(GaussianFilter { stddev, radius, bins: Discrete::new(&masses)?, integral })
     }
 
     /// The filter at offset `x` from the pixel's centre.
     pub fn eval(&self, x: f64) -> f64 {
-        let alpha = -1.0 / (2.0 * self.stddev as f64 * self.stddev as f64);
-        let radius = self.radius as f64;
-        (alpha * x * x).exp().max(0.0) - (alpha * radius * radius).exp()
+        gaussian(self.stddev, x)
     }
 
     /// An offset drawn in proportion to the bins' masses, uniform within its bin, and its
@@ -97,6 +90,13 @@ impl GaussianFilter {
         let density = chosen.probability as f64 / width;
         (offset as f32, (self.eval(offset).max(0.0) / (density * self.integral)) as f32)
     }
+}
+
+/// exp(−x² / 2σ²) less its value at the radius 4σ (negative beyond it).
+fn gaussian(stddev: f32, x: f64) -> f64 {
+    let alpha = -1.0 / (2.0 * stddev as f64 * stddev as f64);
+    let radius = 4.0 * stddev as f64;
+    (alpha * x * x).exp() - (alpha * radius * radius).exp()
 }
 
 fn midpoint_integral(f: impl Fn(f64) -> f64, start: f64, end: f64, points: usize) -> f64 {
