@@ -22,6 +22,15 @@ SCENES = [
     ("scenes/cbox/cbox-rgb.xml", True),
     ("scenes/cbox/cbox.xml", True),
     ("docs/scenes/bsdf_twosided_cbox.xml", True),
+    ("docs/scenes/bsdf_twosided_cbox_onesided.xml", True),
+    ("docs/scenes/integrator_direct_both.xml", False),
+    ("docs/scenes/integrator_direct_bsdf.xml", False),
+    ("docs/scenes/integrator_direct_lum.xml", False),
+    ("docs/scenes/integrator_depth_2.xml", False),
+    ("docs/scenes/shape_sphere_light_analytic.xml", True),
+    ("docs/scenes/shape_sphere_light_mesh.xml", True),
+    ("docs/scenes/variants_cbox_rgb.xml", True),
+    ("scenes/cbox/cbox-spectral.xml", True),
 ]
 
 MITSUBA = """

@@ -1,12 +1,12 @@
 //! Isotropic Ward: f = ρd/π + ρs · exp(−tan²θh/α²) / (4π α² √(cosθi cosθo)); the specular
 //! lobe is sampled through the half vector (Walter 2005, "Notes on the Ward BRDF").
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use std::f32::consts::{FRAC_1_PI, PI, TAU};
 
+use super::choose_lobe;
 use crate::math::color::{luminance, Rgb};
-use crate::math::float_error::ONE_BELOW;
-use crate::sampling::{warp, BsdfValues, LobeValue};
+use crate::sampling::{warp, BsdfValues};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ward {
@@ -24,20 +24,6 @@ impl Ward {
             s / (d + s)
         } else {
             0.5
-        }
-    }
-
-    /// Whether the specular lobe is sampled, and the 2D value its direction takes.
-    #[inline(always)]
-    fn choose_lobe(&self, values: BsdfValues) -> (bool, Vec2) {
-        let p = self.specular_probability();
-        let u = values.direction;
-        match values.lobe {
-            LobeValue::Drawn(u_lobe) => (u_lobe < p, u),
-            LobeValue::SharedWithDirection if u.x < p => (true, Vec2::new((u.x / p).min(ONE_BELOW), u.y)),
-            LobeValue::SharedWithDirection => {
-                (false, Vec2::new(((u.x - p) / (1.0 - p)).clamp(0.0, ONE_BELOW), u.y))
-            }
         }
     }
 
@@ -71,7 +57,7 @@ impl Ward {
 
     #[inline(always)]
     pub fn sample(&self, wo: Vec3, values: BsdfValues) -> Vec3 {
-        let (specular, u) = self.choose_lobe(values);
+        let (specular, u) = choose_lobe(values, self.specular_probability());
         if !specular {
             return warp::cosine_hemisphere(u).direction;
         }

@@ -19,7 +19,9 @@ pub enum Technique {
     Bsdf,
 }
 
-/// One sampled direction: f · Le · |cos θ| and the densities p_light and p_bsdf of it.
+/// One sampled direction: f · Le · |cos θ| and the densities p_light and p_bsdf of it. A
+/// delta lobe's sample carries its lobe's share of Le, the probability of its lobe as p_bsdf,
+/// and p_light = 0: light sampling cannot find it, so every heuristic gives it weight 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TechniqueSample {
     pub integrand: Rgb,
@@ -36,6 +38,8 @@ pub struct ShadingPoint<'a> {
     /// Where every ray from this point starts, just off the surface on the side of ωo; both
     /// techniques sample directions from here, so their densities describe the same rays.
     pub origin: Vec3,
+    /// Where rays through a transmitting surface start, off its other side (else `origin`).
+    pub origin_behind: Vec3,
     pub material: &'a Material,
     pub wo: Vec3,
     /// Keep samples that carry no light but that the other technique could also draw: the
@@ -53,11 +57,13 @@ impl<'a> ShadingPoint<'a> {
         wo_world: Vec3,
         keeps_dark: bool,
     ) -> Self {
+        let origin = scene.spawn_origin(&point, wo_world);
         ShadingPoint {
             scene,
             lights,
             keeps_dark,
-            origin: scene.spawn_origin(&point, wo_world),
+            origin,
+            origin_behind: if material.transmits() { scene.spawn_origin(&point, -wo_world) } else { origin },
             wo: point.shading.to_local(wo_world),
             frame: point.shading,
             material,
@@ -83,16 +89,34 @@ impl<'a> ShadingPoint<'a> {
     }
 
     /// The point and normal light selection sees; both techniques must use the same. The
-    /// normal faces ωo's side: these materials reflect only light arriving on that side.
+    /// normal faces ωo's side, where a reflecting material takes its light from; a
+    /// transmitting one takes it from every side.
     fn receiver(&self) -> Receiver {
-        let normal = self.frame.normal;
-        Receiver { point: self.origin, normal: if self.wo.z < 0.0 { -normal } else { normal } }
+        let normal = match self.material.transmits() {
+            true => Vec3::ZERO,
+            false if self.wo.z < 0.0 => -self.frame.normal,
+            false => self.frame.normal,
+        };
+        Receiver { point: self.origin, normal }
+    }
+
+    /// The origin of a ray leaving in the local direction `wi`.
+    #[inline(always)]
+    fn origin_toward(&self, wi: Vec3) -> Vec3 {
+        if wi.z * self.wo.z < 0.0 {
+            self.origin_behind
+        } else {
+            self.origin
+        }
     }
 
     /// A light sample from `values` before its shadow ray is traced: what it adds if nothing
     /// blocks the ray.
     #[inline(always)]
     pub fn draw_light(&self, values: LightValues) -> Option<PendingLight> {
+        if !self.material.has_smooth_lobe() {
+            return None;
+        }
         let emitters = &self.scene.emitters;
         let selected = self.lights.sample(emitters, self.receiver(), values)?;
         let light = selected.sample;
@@ -110,8 +134,8 @@ impl<'a> ShadingPoint<'a> {
         if dark && sample.pdf_bsdf == 0.0 {
             return None;
         }
-        let shadow_ray =
-            self.scene.shadow_ray(self.origin, light.direction, light.distance, light.point_error);
+        let origin = self.origin_toward(wi);
+        let shadow_ray = self.scene.shadow_ray(origin, light.direction, light.distance, light.point_error);
         Some(PendingLight { shadow_ray, sample })
     }
 
@@ -121,10 +145,12 @@ impl<'a> ShadingPoint<'a> {
         let sample = self.material.sample(self.wo, values)?;
         let direction = self.frame.to_world(sample.wi);
         Some(PendingBsdf {
-            ray: Ray::new(self.origin, direction),
+            ray: Ray::new(self.origin_toward(sample.wi), direction),
             f: sample.f,
-            cos_theta: sample.wi.z.abs(),
+            // A delta lobe's share of the light already holds its cosine.
+            cos_theta: if sample.delta { 1.0 } else { sample.wi.z.abs() },
             pdf_bsdf: sample.pdf_solid_angle,
+            delta: sample.delta,
         })
     }
 
@@ -141,10 +167,10 @@ impl<'a> ShadingPoint<'a> {
                 (
                     hit.emitter,
                     hit.position,
-                    self.scene.shadow_ray(self.origin, ray.direction, hit.distance, error),
+                    self.scene.shadow_ray(ray.origin, ray.direction, hit.distance, error),
                 )
             }
-            None => (self.scene.environment?, Vec3::INFINITY, Ray::new(self.origin, ray.direction)),
+            None => (self.scene.environment?, Vec3::INFINITY, Ray::new(ray.origin, ray.direction)),
         };
         let radiance = emitters[emitter].radiance(point, ray.direction);
         (radiance != Rgb::ZERO || self.keeps_dark).then_some(BsdfTarget {
@@ -161,8 +187,16 @@ impl<'a> ShadingPoint<'a> {
     pub fn finish_bsdf(&self, pending: &PendingBsdf, target: &BsdfTarget) -> TechniqueSample {
         let emitters = &self.scene.emitters;
         let direction = pending.ray.direction;
-        let pdf_light =
-            self.lights.pdf_solid_angle(emitters, target.emitter, self.receiver(), direction, target.point);
+        let pdf_light = match pending.delta {
+            true => 0.0,
+            false => self.lights.pdf_solid_angle(
+                emitters,
+                target.emitter,
+                self.receiver(),
+                direction,
+                target.point,
+            ),
+        };
         TechniqueSample {
             integrand: pending.f * target.radiance * pending.cos_theta,
             pdf_light,
@@ -195,4 +229,5 @@ pub struct PendingBsdf {
     pub f: Rgb,
     pub cos_theta: f32,
     pub pdf_bsdf: f32,
+    pub delta: bool,
 }

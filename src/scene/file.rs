@@ -95,9 +95,24 @@ pub enum MaterialKind {
     Diffuse,
     Ward,
     Ggx,
+    Conductor,
+    RoughConductor,
+    Plastic,
+    RoughPlastic,
+    Dielectric,
+    ThinDielectric,
+    RoughDielectric,
 }
 
-/// diffuse: `albedo`; ward: `diffuse`, `specular`, `alpha`; ggx: `reflectance`, `alpha`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DistributionName {
+    Ggx,
+    Beckmann,
+}
+
+/// diffuse: `albedo`; ward: `diffuse`, `specular`, `alpha`; ggx: `reflectance`, `alpha`; the
+/// Mitsuba-named kinds take Mitsuba's parameters (README, "Materials").
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSection {
@@ -108,7 +123,15 @@ pub struct MaterialSection {
     pub diffuse: Option<Spanned<Triple>>,
     pub specular: Option<Spanned<Triple>>,
     pub reflectance: Option<Spanned<Triple>>,
+    pub transmittance: Option<Spanned<Triple>>,
     pub alpha: Option<Spanned<f32>>,
+    pub distribution: Option<Spanned<DistributionName>>,
+    /// A conductor's complex index of refraction η + i k, per channel.
+    pub eta: Option<Spanned<Triple>>,
+    pub k: Option<Spanned<Triple>>,
+    /// A dielectric's or a plastic coat's index relative to the outside, η_inside / η_outside.
+    pub ior: Option<Spanned<f32>>,
+    pub nonlinear: Option<Spanned<bool>>,
 }
 
 /// A mesh file, or a built-in `shape`, optionally moved by `transform`; with a `name`,

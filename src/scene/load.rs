@@ -6,17 +6,18 @@ use glam::{Affine3A, Vec3};
 use toml::Spanned;
 
 use instances::PrototypeMeshes;
+use materials::{material_from_mtl, DEFAULT_ALBEDO};
 
 use super::error::{line_of, SceneError};
 use super::file::{
     BuiltInShape, CameraSection, EnvironmentSection, FilmSection, FilterName, InterpolationName, LightKind,
-    LightSection, MaterialKind, MaterialSection, MeshSection, SceneFile, Triple,
+    LightSection, MeshSection, SceneFile, Triple,
 };
 use super::{
     Camera, Clip, Crop, FileSettings, GaussianFilter, LoadReport, LoadedScene, MeshShape, PixelFilter, Scene,
     Shape, SphereShape,
 };
-use crate::bsdf::{Diffuse, Ggx, Material, Ward};
+use crate::bsdf::{Diffuse, Material};
 use crate::files::image_file::read_exr;
 use crate::light::{
     Emitter, EnvironmentLight, EnvironmentMap, Interpolation, PointLight, SphereLight, TriangleLight,
@@ -27,9 +28,7 @@ use crate::mesh::{angle_weighted_normals, load_mesh_file, read_serialized, MeshF
 use crate::tracer::{Bvh, TracerBuilder, TracerError};
 
 mod instances;
-
-/// Used by meshes with neither a `material` key nor an MTL material (as pbrt and Mitsuba do).
-const DEFAULT_ALBEDO: f32 = 0.5;
+mod materials;
 
 /// Collects what the file describes before the tracer is built.
 struct Loader<'a> {
@@ -212,46 +211,6 @@ impl Loader<'_> {
                 })
             }
         }
-    }
-
-    fn add_material(&mut self, section: &Spanned<MaterialSection>) -> Result<(), SceneError> {
-        let m = section.get_ref();
-        let name = m.name.clone();
-        if self.material_names.contains(&name) {
-            return Err(self.error_at(section.span(), format!("material {name:?} is defined twice")));
-        }
-        let keys = [
-            ("albedo", span_of(&m.albedo)),
-            ("diffuse", span_of(&m.diffuse)),
-            ("specular", span_of(&m.specular)),
-            ("reflectance", span_of(&m.reflectance)),
-            ("alpha", span_of(&m.alpha)),
-        ];
-        let needed: &[&str] = match m.kind {
-            MaterialKind::Diffuse => &["albedo"],
-            MaterialKind::Ward => &["diffuse", "specular", "alpha"],
-            MaterialKind::Ggx => &["reflectance", "alpha"],
-        };
-        let kind = format!("a {} material", format!("{:?}", m.kind).to_lowercase());
-        self.check_keys(section.span(), &kind, &keys, needed)?;
-        let color = |value: &Option<Spanned<Triple>>, what: &str| {
-            self.checked(value, Triple([0.0; 3]), |c| limits::color(c.0, what))
-        };
-        let alpha = || self.checked(&m.alpha, 1.0, limits::roughness);
-        let built = match m.kind {
-            MaterialKind::Diffuse => Material::Diffuse(Diffuse { albedo: color(&m.albedo, "albedo")? }),
-            MaterialKind::Ward => Material::Ward(Ward {
-                diffuse: color(&m.diffuse, "diffuse")?,
-                specular: color(&m.specular, "specular")?,
-                alpha: alpha()?,
-            }),
-            MaterialKind::Ggx => {
-                Material::Ggx(Ggx { reflectance: color(&m.reflectance, "reflectance")?, alpha: alpha()? })
-            }
-        };
-        self.material_names.push(name);
-        self.materials.push(built);
-        Ok(())
     }
 
     fn add_mesh(&mut self, section: &Spanned<MeshSection>, instanced: &[String]) -> Result<(), SceneError> {
@@ -614,23 +573,6 @@ fn zero_area_message(index: usize, object: &str, [a, b, c]: [Vec3; 3]) -> String
         format!("emissive triangle {index} of object {object:?} is {size:e} across, too small for its area to be represented")
     } else {
         format!("emissive triangle {index} of object {object:?} has zero area")
-    }
-}
-
-/// MTL: `Pr` → GGX (α = Pr²); `Ks` with `Ns` → Ward (α = √(2 / (Ns + 2))); else `Kd` → diffuse.
-fn material_from_mtl(mtl: &tobj::Material) -> Material {
-    let diffuse = mtl.diffuse.map(Vec3::from_array).unwrap_or(Vec3::splat(DEFAULT_ALBEDO));
-    let specular = mtl.specular.map(Vec3::from_array).filter(|s| s.max_element() > 0.0);
-    let pr = mtl.unknown_param.get("Pr").and_then(|v| v.trim().parse::<f32>().ok());
-    if let Some(pr) = pr.filter(|p| *p > 0.0) {
-        let alpha = (pr * pr).clamp(1e-4, 1.0);
-        return Material::Ggx(Ggx { reflectance: specular.unwrap_or(diffuse), alpha });
-    }
-    match (specular, mtl.shininess) {
-        (Some(specular), Some(ns)) if ns >= 0.0 => {
-            Material::Ward(Ward { diffuse, specular, alpha: (2.0 / (ns + 2.0)).sqrt() })
-        }
-        _ => Material::Diffuse(Diffuse { albedo: diffuse }),
     }
 }
 

@@ -1,12 +1,12 @@
-//! `<bsdf>`: diffuse, GGX rough conductors, two-sided wrappers, as `[[material]]`.
+//! `<bsdf>`: a shape's BSDF found (in place, by reference, in a two-sided wrapper) and
+//! written once as a `[[material]]` (`material_sections.rs`).
 
 use std::collections::HashMap;
 use std::fmt::Write;
 
-use glam::Vec3;
-
 use super::document::Element;
-use super::scene_text::{at, triple, SceneText};
+use super::material_sections::material_section;
+use super::scene_text::{at, SceneText};
 use super::values::Properties;
 use super::ImportError;
 
@@ -48,6 +48,11 @@ pub(super) fn resolve<'a>(
     }
 }
 
+/// The dielectrics, two-sided in Mitsuba by nature (inside and outside differ).
+fn transmits(bsdf: &Element) -> bool {
+    matches!(bsdf.attribute("type"), Some("dielectric" | "thindielectric" | "roughdielectric"))
+}
+
 impl SceneText {
     /// The shape's BSDF (its own, a reference, or Mitsuba's default diffuse 0.5) as a material.
     pub(super) fn material(
@@ -74,11 +79,16 @@ impl SceneText {
                 let wrapper = Properties::of(bsdf)?;
                 let inner = wrapper.object(|o| is_bsdf(o, objects)).expect("counted above");
                 wrapper.all_taken()?;
-                (resolve(inner, objects, "bsdf")?, true)
+                let inner = resolve(inner, objects, "bsdf")?;
+                if transmits(inner) {
+                    let message = "a twosided wrapper around a BSDF that transmits: Mitsuba refuses it";
+                    return Err(bsdf.error(message));
+                }
+                (inner, true)
             }
             _ => (bsdf, false),
         };
-        if !two_sided {
+        if !two_sided && !transmits(inner) {
             self.note(
                 bsdf,
                 format!(
@@ -112,49 +122,4 @@ impl SceneText {
         );
         name
     }
-}
-
-fn material_section(bsdf: &Element, name: &str) -> Result<String, ImportError> {
-    let properties = Properties::of(bsdf)?;
-    let section = match bsdf.attribute("type") {
-        Some("diffuse") => {
-            let albedo = properties.color("reflectance", Vec3::splat(0.5))?;
-            format!("[[material]]\nname = \"{name}\"\ntype = \"diffuse\"\nalbedo = {}\n", triple(albedo))
-        }
-        Some("roughconductor") => {
-            let distribution = properties.text("distribution")?.unwrap_or_else(|| "beckmann".into());
-            if distribution != "ggx" {
-                return Err(bsdf.error(format!(
-                    "roughconductor with the {distribution} distribution: veach's rough conductor is GGX"
-                )));
-            }
-            if properties.text("material")?.is_some_and(|m| m != "none") {
-                return Err(bsdf.error(
-                    "roughconductor with a Fresnel material: veach's is material=\"none\" (no Fresnel)",
-                ));
-            }
-            let alpha = properties.number("alpha", f64::NAN)?;
-            let (u, v) = (properties.number("alpha_u", alpha)?, properties.number("alpha_v", alpha)?);
-            let alpha = if alpha.is_nan() { u } else { alpha };
-            if u != v || alpha.is_nan() && u.is_nan() {
-                return Err(bsdf.error("roughconductor with alpha_u ≠ alpha_v: veach's GGX is isotropic"));
-            }
-            let alpha = if alpha.is_nan() { 0.1 } else { alpha };
-            properties.boolean("sample_visible", true)?;
-            let reflectance = properties.color("specular_reflectance", Vec3::ONE)?;
-            format!(
-                "[[material]]\nname = \"{name}\"\ntype = \"ggx\"\nreflectance = {}\nalpha = {:?}\n",
-                triple(reflectance),
-                alpha as f32
-            )
-        }
-        _ => {
-            return Err(bsdf.error(format!(
-                "{}: not imported (veach's materials: diffuse, roughconductor with GGX)",
-                bsdf.describe()
-            )))
-        }
-    };
-    properties.all_taken()?;
-    Ok(section)
 }

@@ -1,7 +1,7 @@
 //! Spectra given as wavelength:value lists, turned into linear sRGB as Mitsuba 3's RGB variants
 //! turn them: the piecewise-linear spectrum against the CIE 1931 colour-matching functions
 //! (weighted by the D65 illuminant for reflectances) at 1000 points over 360–830 nm, then
-//! XYZ to sRGB; a reflectance clamped to [0, 1], an emission to non-negative values.
+//! XYZ to sRGB; a reflectance clamped to [0, 1], light and indices of refraction to non-negative values.
 
 use glam::Vec3;
 
@@ -12,11 +12,14 @@ const INTEGRATION_POINTS: usize = 1000;
 /// 1 / ∫ ȳ(λ) dλ over the table, Mitsuba's normalisation for every spectrum.
 const Y_NORMALIZATION: f64 = 0.009367658735689113;
 
-/// How a spectrum is read: Mitsuba reads one inside an emitter as light, else as a reflectance.
+/// How a spectrum is read: Mitsuba reads one inside an emitter as light, and a conductor's
+/// η and k unbounded too; any other as a reflectance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SpectrumKind {
+    /// Under D65, clamped to [0, 1].
     Reflectance,
-    Emission,
+    /// Light or an index of refraction: no illuminant, clamped at 0 only.
+    Unbounded,
 }
 
 /// x̄, ȳ, z̄ (CIE 1931, 2°) and the D65 illuminant (scaled to about 1 at 560 nm), every 5 nm
@@ -136,7 +139,7 @@ pub fn spectrum_to_rgb(wavelengths: &[f64], values: &[f64], kind: SpectrumKind) 
     let rgb = xyz_to_linear_srgb(xyz.map(|c| c * scale));
     rgb.is_finite().then(|| match kind {
         SpectrumKind::Reflectance => rgb.clamp(Vec3::ZERO, Vec3::ONE),
-        SpectrumKind::Emission => rgb.max(Vec3::ZERO),
+        SpectrumKind::Unbounded => rgb.max(Vec3::ZERO),
     })
 }
 
@@ -182,12 +185,12 @@ mod tests {
     fn spectra_become_mitsubas_rgb() {
         let cases: [Case; 5] = [
             (&[400.0, 700.0], &[0.5, 0.5], SpectrumKind::Reflectance, [0.497671, 0.499878, 0.497455]),
-            (&[400.0, 700.0], &[0.5, 0.5], SpectrumKind::Emission, [0.599847, 0.47476, 0.451722]),
+            (&[400.0, 700.0], &[0.5, 0.5], SpectrumKind::Unbounded, [0.599847, 0.47476, 0.451722]),
             (&[360.0, 830.0], &[1.0, 1.0], SpectrumKind::Reflectance, [0.998985, 0.998874, 0.998802]),
             (
                 &[400.0, 500.0, 600.0, 700.0],
                 &[0.0, 8.0, 15.6, 18.4],
-                SpectrumKind::Emission,
+                SpectrumKind::Unbounded,
                 [20.7108, 10.8546, 2.77115],
             ),
             (&[550.0, 560.0], &[1.0, 1.0], SpectrumKind::Reflectance, [0.0124793, 0.137198, 0.0]),
@@ -201,7 +204,7 @@ mod tests {
             );
         }
         assert_eq!(
-            spectrum_to_rgb(&[400.0, 700.0], &[1e308, 1e308], SpectrumKind::Emission),
+            spectrum_to_rgb(&[400.0, 700.0], &[1e308, 1e308], SpectrumKind::Unbounded),
             None,
             "overflows"
         );

@@ -81,6 +81,11 @@ impl<'a> Properties<'a> {
         }
     }
 
+    /// Whether the object sets `name` at all (taking nothing).
+    pub fn has(&self, name: &str) -> bool {
+        self.values.iter().any(|(e, _, _)| e.attribute("name") == Some(name))
+    }
+
     pub fn text(&self, name: &str) -> Result<Option<String>, ImportError> {
         match self.take(name) {
             None => Ok(None),
@@ -91,6 +96,16 @@ impl<'a> Properties<'a> {
 
     /// An `rgb`, a one-value `spectrum` or a number (grey); a texture is refused.
     pub fn color(&self, name: &str, default: Vec3) -> Result<Vec3, ImportError> {
+        // Mitsuba reads a spectrum inside an emitter as light, any other as a reflectance.
+        let kind = match self.element.tag.as_str() {
+            "emitter" => SpectrumKind::Unbounded,
+            _ => SpectrumKind::Reflectance,
+        };
+        self.color_as(name, default, kind)
+    }
+
+    /// A colour whose spectrum is read as `kind` (a conductor's η and k are unbounded).
+    pub fn color_as(&self, name: &str, default: Vec3, kind: SpectrumKind) -> Result<Vec3, ImportError> {
         // A texture given in place, or by reference.
         if let Some((texture, _)) = self.objects.iter().find(|(o, _)| o.attribute("name") == Some(name)) {
             let message =
@@ -101,11 +116,6 @@ impl<'a> Properties<'a> {
             None => Ok(default),
             Some((_, Value::Color(color))) => Ok(*color),
             Some((element, Value::Spectrum { wavelengths, values })) => {
-                // Mitsuba reads a spectrum inside an emitter as light, any other as a reflectance.
-                let kind = match self.element.tag.as_str() {
-                    "emitter" => SpectrumKind::Emission,
-                    _ => SpectrumKind::Reflectance,
-                };
                 spectrum_to_rgb(wavelengths, values, kind)
                     .ok_or_else(|| element.error(format!("the spectrum {name} overflows as a colour")))
             }

@@ -1,7 +1,7 @@
 //! Scene files and OBJ/MTL as specified: the MTL mapping, shading normals, overrides.
 
 use glam::Vec3;
-use veach::bsdf::{Diffuse, Ggx, Material, Ward};
+use veach::bsdf::{Diffuse, Distribution, Material, Microfacet, RoughConductor, Ward};
 use veach::integrator::Integrator;
 use veach::integrator::Method;
 use veach::light::Emitter;
@@ -41,7 +41,11 @@ fn mtl_materials_map_as_specified() {
         specular: Vec3::splat(0.5),
         alpha: (2.0f32 / 50.0).sqrt()
     })));
-    assert!(has(&Material::Ggx(Ggx { reflectance: Vec3::new(0.9, 0.8, 0.7), alpha: 0.3 * 0.3 })));
+    assert!(has(&Material::RoughConductor(RoughConductor {
+        reflectance: Vec3::new(0.9, 0.8, 0.7),
+        ior: None,
+        microfacet: Microfacet { distribution: Distribution::Ggx, alpha: 0.3 * 0.3 },
+    })));
     // The lamp quad (wound to face +y) is two emissive triangles of radiance Ke, seen from above.
     let lamps: Vec<&Emitter> = scene.emitters.iter().collect();
     assert_eq!(lamps.len(), 2);
