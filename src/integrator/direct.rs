@@ -115,12 +115,14 @@ pub fn first_hit<'a>(
     if let Some(emitter) = point.emitter {
         return FirstHit::Done(scene.emitters[emitter].radiance(point.position, ray.direction));
     }
-    match point.material.map(|m| &scene.materials[m]) {
-        Some(material) => {
-            FirstHit::Shade(ShadingPoint::new(scene, lights, point, material, -ray.direction, keeps_dark))
-        }
-        None => FirstHit::Done(Rgb::ZERO),
+    let Some(material) = point.material.map(|m| &scene.materials[m]) else {
+        return FirstHit::Done(Rgb::ZERO);
+    };
+    // A one-sided material seen from behind is black, as Mitsuba renders it.
+    if material.one_sided && ray.direction.dot(point.shading.normal) > 0.0 {
+        return FirstHit::Done(Rgb::ZERO);
     }
+    FirstHit::Shade(ShadingPoint::new(scene, lights, point, &material.bsdf, -ray.direction, keeps_dark))
 }
 
 #[cfg(test)]

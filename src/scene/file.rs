@@ -132,6 +132,8 @@ pub struct MaterialSection {
     /// A dielectric's or a plastic coat's index relative to the outside, η_inside / η_outside.
     pub ior: Option<Spanned<f32>>,
     pub nonlinear: Option<Spanned<bool>>,
+    /// Black from behind (the side away from the wound normal), as Mitsuba's BSDFs are.
+    pub one_sided: Option<Spanned<bool>>,
 }
 
 /// A mesh file, or a built-in `shape`, optionally moved by `transform`; with a `name`,

@@ -15,7 +15,7 @@ use super::file::{
 };
 use super::{
     Camera, Clip, Crop, FileSettings, GaussianFilter, LoadReport, LoadedScene, MeshShape, PixelFilter, Scene,
-    Shape, SphereShape,
+    Shape, SphereShape, SurfaceMaterial,
 };
 use crate::bsdf::{Diffuse, Material};
 use crate::files::image_file::read_exr;
@@ -34,7 +34,7 @@ mod materials;
 struct Loader<'a> {
     path: &'a Path,
     text: &'a str,
-    materials: Vec<Material>,
+    materials: Vec<SurfaceMaterial>,
     /// Names of the scene file's materials, which come first in `materials`.
     material_names: Vec<String>,
     shapes: Vec<Shape>,
@@ -229,7 +229,8 @@ impl Loader<'_> {
         };
         let (obj_path, obj) = self.mesh_file(section)?;
         let mtl_base = self.materials.len();
-        let mtl_materials: Vec<Material> = obj.materials.iter().map(material_from_mtl).collect();
+        let mtl_materials =
+            obj.materials.iter().map(|m| SurfaceMaterial { bsdf: material_from_mtl(m), one_sided: false });
         self.materials.extend(mtl_materials);
         let mut shapes = Vec::new();
         for model in obj.models.into_iter().filter(|m| !m.mesh.triangles.is_empty()) {
@@ -317,7 +318,8 @@ impl Loader<'_> {
     }
 
     fn default_material(&mut self) -> usize {
-        let default = Material::Diffuse(Diffuse { albedo: Vec3::splat(DEFAULT_ALBEDO) });
+        let bsdf = Material::Diffuse(Diffuse { albedo: Vec3::splat(DEFAULT_ALBEDO) });
+        let default = SurfaceMaterial { bsdf, one_sided: false };
         if let Some(index) = self.materials.iter().position(|m| *m == default) {
             return index;
         }

@@ -64,12 +64,20 @@ pub enum Shape {
     Instance(InstanceShape),
 }
 
+/// A material as surfaces wear it: its BSDF, and whether its back reflects nothing (Mitsuba's
+/// BSDFs outside a `twosided` wrapper); veach's own materials are alike on both sides.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceMaterial {
+    pub bsdf: Material,
+    pub one_sided: bool,
+}
+
 /// What is rendered: geometry, materials, emitters and camera. How it is rendered is the
 /// integrator's, built from the render settings.
 pub struct Scene {
     pub path: PathBuf,
     pub camera: Camera,
-    pub materials: Vec<Material>,
+    pub materials: Vec<SurfaceMaterial>,
     pub shapes: Vec<Shape>,
     pub prototypes: Vec<Prototype>,
     pub emitters: Vec<Emitter>,

@@ -4,6 +4,7 @@ use glam::Vec3;
 use toml::Spanned;
 
 use super::super::file::{DistributionName, MaterialKind, MaterialSection, Triple};
+use super::super::SurfaceMaterial;
 use super::{span_of, Loader, SceneError};
 use crate::bsdf::{
     ComplexIor, Dielectric, Diffuse, Distribution, Material, Microfacet, Plastic, RoughConductor,
@@ -43,7 +44,16 @@ impl Loader<'_> {
             return Err(self.error_at(section.span(), format!("material {name:?} is defined twice")));
         }
         self.check_material_keys(section)?;
-        let built = self.material(m)?;
+        let bsdf = self.material(m)?;
+        let one_sided = m.one_sided.as_ref().is_some_and(|o| *o.get_ref());
+        if one_sided && bsdf.transmits() {
+            let span = m.one_sided.as_ref().map_or(section.span(), Spanned::span);
+            return Err(self.error_at(
+                span,
+                "a dielectric has two sides by nature: `one_sided` is for reflecting materials",
+            ));
+        }
+        let built = SurfaceMaterial { bsdf, one_sided };
         self.material_names.push(name);
         self.materials.push(built);
         Ok(())

@@ -54,7 +54,8 @@ fn transmits(bsdf: &Element) -> bool {
 }
 
 impl SceneText {
-    /// The shape's BSDF (its own, a reference, or Mitsuba's default diffuse 0.5) as a material.
+    /// The shape's BSDF (its own, a reference, or Mitsuba's default one-sided diffuse 0.5) as a
+    /// material; one-sided unless a `twosided` wrapper holds it.
     pub(super) fn material(
         &mut self,
         shape: &Element,
@@ -88,17 +89,11 @@ impl SceneText {
             }
             _ => (bsdf, false),
         };
-        if !two_sided && !transmits(inner) {
-            self.note(
-                bsdf,
-                format!(
-                    "{} is one-sided in Mitsuba (black from behind); veach's materials are two-sided",
-                    bsdf.describe()
-                ),
-            );
-        }
         let name = format!("m{}", self.material_ids.len());
-        let section = material_section(inner, &name)?;
+        let mut section = material_section(inner, &name)?;
+        if !two_sided && !transmits(inner) {
+            section += "one_sided = true\n";
+        }
         let _ = write!(self.materials, "\n{}{section}", at(bsdf));
         self.material_ids.insert(key, name.clone());
         Ok(name)
@@ -112,14 +107,10 @@ impl SceneText {
         let name = format!("m{}", self.material_ids.len());
         let _ = write!(
             self.materials,
-            "\n{}[[material]]\nname = \"{name}\"\ntype = \"diffuse\"\nalbedo = [0.5, 0.5, 0.5]\n",
+            "\n{}[[material]]\nname = \"{name}\"\ntype = \"diffuse\"\nalbedo = [0.5, 0.5, 0.5]\none_sided = true\n",
             at(shape)
         );
         self.material_ids.insert(key, name.clone());
-        self.note(
-            shape,
-            "a shape without a BSDF: Mitsuba's default, one-sided diffuse 0.5, imported two-sided".into(),
-        );
         name
     }
 }

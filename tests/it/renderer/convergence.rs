@@ -18,7 +18,7 @@ fn sees_sharp_ward(scene: &Scene, x: u32, y: u32, alpha: f32) -> bool {
             .tracer
             .intersect(&ray)
             .and_then(|hit| scene.surface(&ray, &hit).material)
-            .is_some_and(|m| matches!(&scene.materials[m], Material::Ward(ward) if ward.alpha <= alpha))
+            .is_some_and(|m| matches!(&scene.materials[m].bsdf, Material::Ward(ward) if ward.alpha <= alpha))
     })
 }
 

@@ -13,4 +13,5 @@ mod packets;
 mod pixel_filter;
 mod resume;
 mod scene_loading;
+mod sidedness;
 mod unbiased;

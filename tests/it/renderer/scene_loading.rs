@@ -34,7 +34,7 @@ fn mtl_materials_map_as_specified() {
     write(&dir, "m.obj", &obj);
     let scene = write(&dir, "scene.toml", &format!("{HEADER}\n[[mesh]]\nfile = \"m.obj\"\n"));
     let scene = Scene::load(&scene).unwrap().scene;
-    let has = |m: &Material| scene.materials.contains(m);
+    let has = |m: &Material| scene.materials.iter().any(|s| s.bsdf == *m && !s.one_sided);
     assert!(has(&Material::Diffuse(Diffuse { albedo: Vec3::new(0.2, 0.3, 0.4) })));
     assert!(has(&Material::Ward(Ward {
         diffuse: Vec3::splat(0.1),
