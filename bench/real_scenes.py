@@ -16,27 +16,66 @@ import sys
 
 from run import OUT, ROOT, agreement, read_exr
 
-# (file in mitsuba-data, whether it path-traces deeper than direct light)
+# Files in mitsuba-data; each is rendered with --direct-only (a no-op where the scene's own
+# integrator is already `direct`), as Mitsuba renders it with `direct`.
 SCENES = [
-    ("scenes/hello.xml", False),
-    ("scenes/cbox/cbox-rgb.xml", True),
-    ("scenes/cbox/cbox.xml", True),
-    ("docs/scenes/bsdf_twosided_cbox.xml", True),
-    ("docs/scenes/bsdf_twosided_cbox_onesided.xml", True),
-    ("docs/scenes/integrator_direct_both.xml", False),
-    ("docs/scenes/integrator_direct_bsdf.xml", False),
-    ("docs/scenes/integrator_direct_lum.xml", False),
-    ("docs/scenes/integrator_depth_2.xml", False),
-    ("docs/scenes/shape_sphere_light_analytic.xml", True),
-    ("docs/scenes/shape_sphere_light_mesh.xml", True),
-    ("docs/scenes/variants_cbox_rgb.xml", True),
-    ("scenes/cbox/cbox-spectral.xml", True),
+    "docs/scenes/bsdf_bumpmap_without.xml",
+    "docs/scenes/bsdf_conductor_aluminium.xml",
+    "docs/scenes/bsdf_conductor_gold.xml",
+    "docs/scenes/bsdf_dielectric_diamond.xml",
+    "docs/scenes/bsdf_dielectric_glass.xml",
+    "docs/scenes/bsdf_diffuse_plain.xml",
+    "docs/scenes/bsdf_diffuse_textured.xml",
+    "docs/scenes/bsdf_mask_before.xml",
+    "docs/scenes/bsdf_normalmap_without.xml",
+    "docs/scenes/bsdf_plastic_default.xml",
+    "docs/scenes/bsdf_plastic_diffuse.xml",
+    "docs/scenes/bsdf_plastic_nopreserve.xml",
+    "docs/scenes/bsdf_plastic_preserve.xml",
+    "docs/scenes/bsdf_plastic_shiny.xml",
+    "docs/scenes/bsdf_roughconductor_copper.xml",
+    "docs/scenes/bsdf_roughdielectric_glass.xml",
+    "docs/scenes/bsdf_roughdielectric_rough.xml",
+    "docs/scenes/bsdf_roughplastic_beckmann.xml",
+    "docs/scenes/bsdf_roughplastic_diffuse.xml",
+    "docs/scenes/bsdf_roughplastic_ggx.xml",
+    "docs/scenes/bsdf_roughplastic_nopreserve.xml",
+    "docs/scenes/bsdf_roughplastic_preserve.xml",
+    "docs/scenes/bsdf_thindielectric_glass.xml",
+    "docs/scenes/bsdf_twosided_cbox.xml",
+    "docs/scenes/bsdf_twosided_cbox_onesided.xml",
+    "docs/scenes/integrator_aov.xml",
+    "docs/scenes/integrator_depth_2.xml",
+    "docs/scenes/integrator_depth_3.xml",
+    "docs/scenes/integrator_depth_inf.xml",
+    "docs/scenes/integrator_direct_both.xml",
+    "docs/scenes/integrator_direct_bsdf.xml",
+    "docs/scenes/integrator_direct_lum.xml",
+    "docs/scenes/shape_disk.xml",
+    "docs/scenes/shape_disk_parameterization.xml",
+    "docs/scenes/shape_ply_bunny.xml",
+    "docs/scenes/shape_ply_bunny_facet.xml",
+    "docs/scenes/shape_rectangle.xml",
+    "docs/scenes/shape_rectangle_parameterization.xml",
+    "docs/scenes/shape_sphere_light_analytic.xml",
+    "docs/scenes/shape_sphere_light_mesh.xml",
+    "docs/scenes/texture_checkerboard.xml",
+    "docs/scenes/variants_cbox_rgb.xml",
+    "docs/scenes/variants_cbox_spectral.xml",
+    "scenes/cbox/cbox-rgb.xml",
+    "scenes/cbox/cbox-spectral.xml",
+    "scenes/cbox/cbox.xml",
+    "scenes/hello.xml",
+    "scenes/matpreview/matpreview.xml",
 ]
 
 MITSUBA = """
 import sys, numpy as np, mitsuba as mi
 mi.set_variant("llvm_ad_rgb")
-scene = mi.load_file(sys.argv[1])
+try:
+    scene = mi.load_file(sys.argv[1], spp=int(sys.argv[2]))
+except Exception:
+    scene = mi.load_file(sys.argv[1])
 direct = mi.load_dict({"type": "direct"})
 for seed, out in enumerate(sys.argv[3:]):
     image = mi.render(scene, integrator=direct, spp=int(sys.argv[2]), seed=seed)
@@ -49,17 +88,18 @@ def main():
     parser.add_argument("--data", required=True, help="a checkout of mitsuba-renderer/mitsuba-data")
     parser.add_argument("--veach", default=os.path.join(ROOT, "target", "release", "veach"))
     parser.add_argument("--spp", type=int, default=256)
+    parser.add_argument("--only", help="render only the scenes whose path contains this")
     args = parser.parse_args()
     os.makedirs(OUT, exist_ok=True)
     env = dict(os.environ)
     if "DRJIT_LIBLLVM_PATH" not in env:
         sys.exit("set DRJIT_LIBLLVM_PATH to libLLVM.so.19.1 (dpkg -L libllvm19 shows where)")
     print(f"{'scene':<34}{'spp':>6}{'veach mean':>12}{'mitsuba mean':>14}{'mean diff':>11}{'max |z|':>9}  agree")
-    for relative, deeper in SCENES:
+    for relative in [s for s in SCENES if args.only is None or args.only in s]:
         scene = os.path.join(args.data, relative)
         name = relative.replace("/", "-").removesuffix(".xml")
         out = lambda tag: os.path.join(OUT, f"real-{name}-{tag}.exr")  # noqa: E731
-        flags = ["--direct-only"] if deeper else []
+        flags = ["--direct-only", "-D", f"spp={args.spp}"]
         for seed, tag in ((0, "veach"), (1, "veach-seed1")):
             subprocess.run([args.veach, "render", scene, "--spp", str(args.spp), "--seed", str(seed),
                             "--sampler", "independent", "-o", out(tag), *flags], check=True, capture_output=True)

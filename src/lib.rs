@@ -19,4 +19,5 @@ pub mod scene;
 pub mod session;
 pub mod settings;
 pub mod simd;
+pub mod texture;
 pub mod tracer;

@@ -70,6 +70,17 @@ pub enum Material {
     RoughDielectric(RoughDielectric),
 }
 
+/// A colour parameter of a material that a texture can vary over the surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColorSlot {
+    /// A diffuse material's albedo; a conductor's or dielectric's specular reflectance.
+    Reflectance,
+    /// The diffuse part of a plastic or of Ward's model.
+    Diffuse,
+    /// The specular part of a plastic or of Ward's model.
+    Specular,
+}
+
 /// Whether the first of two lobes is sampled, with probability `p`, and the 2D value its
 /// direction takes (rescaled within its share when the lobe shares the direction's x).
 #[inline(always)]
@@ -104,6 +115,25 @@ fn upper_pair(wo: Vec3, wi: Vec3) -> Option<(Vec3, Vec3)> {
 }
 
 impl Material {
+    /// The material with one colour parameter replaced (a texture's value at a point); `None`
+    /// when it has no such parameter.
+    pub fn with_color(&self, slot: ColorSlot, color: Rgb) -> Option<Material> {
+        let mut material = self.clone();
+        match (&mut material, slot) {
+            (Material::Diffuse(m), ColorSlot::Reflectance) => m.albedo = color,
+            (Material::Ward(m), ColorSlot::Diffuse) => m.diffuse = color,
+            (Material::Ward(m), ColorSlot::Specular) => m.specular = color,
+            (Material::RoughConductor(m), ColorSlot::Reflectance) => m.reflectance = color,
+            (Material::SmoothConductor(m), ColorSlot::Reflectance) => m.reflectance = color,
+            (Material::Plastic(m), ColorSlot::Diffuse) => m.set_diffuse(color),
+            (Material::Plastic(m), ColorSlot::Specular) => m.set_specular(color),
+            (Material::RoughPlastic(m), ColorSlot::Diffuse) => m.set_diffuse(color),
+            (Material::RoughPlastic(m), ColorSlot::Specular) => m.set_specular(color),
+            _ => return None,
+        }
+        Some(material)
+    }
+
     /// Whether light passes through to the other side.
     #[inline(always)]
     pub fn transmits(&self) -> bool {

@@ -20,14 +20,33 @@ pub struct Plastic {
     base: Rgb,
     /// The share of samples the coat's lobe would take if F were 1.
     specular_weight: f32,
+    /// The coat's internal diffuse reflectance F̄int, and whether the base's albedo enters it.
+    internal: f32,
+    nonlinear: bool,
 }
 
 impl Plastic {
     pub fn new(diffuse: Rgb, specular: Rgb, eta: f32, nonlinear: bool) -> Self {
         let internal = fresnel::diffuse_reflectance(1.0 / eta);
-        let base =
-            if nonlinear { diffuse / (Rgb::ONE - diffuse * internal) } else { diffuse / (1.0 - internal) };
-        Plastic { specular, eta, base, specular_weight: specular_weight(diffuse, specular) }
+        let base = base_albedo(diffuse, internal, nonlinear);
+        Plastic {
+            specular,
+            eta,
+            base,
+            specular_weight: specular_weight(diffuse, specular),
+            internal,
+            nonlinear,
+        }
+    }
+
+    /// A texture's value at a point: the lobes keep the weights of the texture's mean, as
+    /// Mitsuba's do.
+    pub fn set_diffuse(&mut self, diffuse: Rgb) {
+        self.base = base_albedo(diffuse, self.internal, self.nonlinear);
+    }
+
+    pub fn set_specular(&mut self, specular: Rgb) {
+        self.specular = specular;
     }
 
     /// The probability of the mirror lobe for ωo.
@@ -63,6 +82,15 @@ impl Plastic {
         } else {
             Sampled::Direction(warp::cosine_hemisphere(u).direction)
         }
+    }
+}
+
+/// The base's albedo seen through the coat: ρ / (1 − F̄int), or ρ / (1 − ρ F̄int) (`nonlinear`).
+pub(super) fn base_albedo(diffuse: Rgb, internal: f32, nonlinear: bool) -> Rgb {
+    if nonlinear {
+        diffuse / (Rgb::ONE - diffuse * internal)
+    } else {
+        diffuse / (1.0 - internal)
     }
 }
 

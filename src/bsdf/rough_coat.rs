@@ -2,6 +2,8 @@
 //! transmittance T(cos θ) into the coat from outside, tabulated, and the internal diffuse
 //! reflectance the base sees from below (Mitsuba's `roughplastic` tables).
 
+use std::sync::Arc;
+
 use glam::{Vec2, Vec3};
 
 use super::fresnel;
@@ -15,14 +17,15 @@ const POINTS: usize = 48;
 /// A coat's tables for one roughness and index.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoughCoat {
-    transmittance: Box<[f32; TABLE_SIZE]>,
+    /// Shared: a textured material's per-point copies refer to one table.
+    transmittance: Arc<[f32; TABLE_SIZE]>,
     /// 2 ∫ R_int(μ) μ dμ, light inside the coat reflected back down.
     pub internal_reflectance: f32,
 }
 
 impl RoughCoat {
     pub fn new(microfacet: &Microfacet, eta: f32) -> Self {
-        let mut transmittance = Box::new([0.0; TABLE_SIZE]);
+        let mut transmittance = [0.0; TABLE_SIZE];
         let mut internal = 0.0f64;
         for (i, entry) in transmittance.iter_mut().enumerate() {
             let cos_theta = table_cosine(i);
@@ -32,7 +35,10 @@ impl RoughCoat {
             internal += reflected * cos_theta as f64;
         }
         // Mitsuba's rule: the mean over the table's cosines, times 2.
-        RoughCoat { transmittance, internal_reflectance: (2.0 * internal / TABLE_SIZE as f64) as f32 }
+        RoughCoat {
+            transmittance: Arc::new(transmittance),
+            internal_reflectance: (2.0 * internal / TABLE_SIZE as f64) as f32,
+        }
     }
 
     /// T(cos θ), linearly interpolated.

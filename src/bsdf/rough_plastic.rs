@@ -8,7 +8,7 @@ use std::f32::consts::FRAC_1_PI;
 
 use super::fresnel;
 use super::microfacet::{reflect, Microfacet};
-use super::plastic::{lobe_probability, specular_weight};
+use super::plastic::{base_albedo, lobe_probability, specular_weight};
 use super::rough_coat::RoughCoat;
 use super::{choose_lobe, Sampled};
 use crate::math::color::Rgb;
@@ -23,22 +23,24 @@ pub struct RoughPlastic {
     /// The base's albedo after the coat's internal reflections.
     base: Rgb,
     specular_weight: f32,
+    nonlinear: bool,
 }
 
 impl RoughPlastic {
     pub fn new(diffuse: Rgb, specular: Rgb, eta: f32, nonlinear: bool, microfacet: Microfacet) -> Self {
         let coat = RoughCoat::new(&microfacet, eta);
-        let internal = coat.internal_reflectance;
-        let base =
-            if nonlinear { diffuse / (Rgb::ONE - diffuse * internal) } else { diffuse / (1.0 - internal) };
-        RoughPlastic {
-            specular,
-            eta,
-            microfacet,
-            coat,
-            base,
-            specular_weight: specular_weight(diffuse, specular),
-        }
+        let base = base_albedo(diffuse, coat.internal_reflectance, nonlinear);
+        let specular_weight = specular_weight(diffuse, specular);
+        RoughPlastic { specular, eta, microfacet, coat, base, specular_weight, nonlinear }
+    }
+
+    /// A texture's value at a point: the lobes keep the weights of the texture's mean.
+    pub fn set_diffuse(&mut self, diffuse: Rgb) {
+        self.base = base_albedo(diffuse, self.coat.internal_reflectance, self.nonlinear);
+    }
+
+    pub fn set_specular(&mut self, specular: Rgb) {
+        self.specular = specular;
     }
 
     #[inline(always)]

@@ -69,8 +69,10 @@ pub enum ImageReadError {
     Input(#[from] InputError),
     #[error("cannot read EXR: {0}")]
     Exr(exr::error::Error),
-    #[error("the EXR has {0} pixels, more than the {MAX_READ_PIXELS} veach reads")]
+    #[error("the image has {0} pixels, more than the {MAX_READ_PIXELS} veach reads")]
     TooManyPixels(usize),
+    #[error("cannot read the image: {0}")]
+    Decode(String),
     #[error(transparent)]
     Memory(#[from] TooLarge),
 }

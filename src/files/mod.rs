@@ -6,3 +6,4 @@ pub mod image_file;
 pub mod input;
 pub mod outputs;
 pub mod read_progress;
+pub mod texture_image;

@@ -1,6 +1,8 @@
 //! The two sampling techniques at one shading point: light sampling and BSDF sampling. Each
 //! returns the unweighted integrand with both techniques' densities, for the MIS weights.
 
+use std::borrow::Cow;
+
 use glam::Vec3;
 
 use super::ray_counts::RayCounts;
@@ -40,7 +42,8 @@ pub struct ShadingPoint<'a> {
     pub origin: Vec3,
     /// Where rays through a transmitting surface start, off its other side (else `origin`).
     pub origin_behind: Vec3,
-    pub material: &'a Material,
+    /// The scene's material, or its textured values at this point.
+    pub material: Cow<'a, Material>,
     pub wo: Vec3,
     /// Keep samples that carry no light but that the other technique could also draw: the
     /// optimal weights give them a value (α_i / n_i less the control variate's share).
@@ -53,7 +56,7 @@ impl<'a> ShadingPoint<'a> {
         scene: &'a Scene,
         lights: &'a LightSampler,
         point: SurfacePoint,
-        material: &'a Material,
+        material: Cow<'a, Material>,
         wo_world: Vec3,
         keeps_dark: bool,
     ) -> Self {

@@ -241,6 +241,7 @@ fn whole_file_mesh(joined: JoinedFile) -> Result<TriangleMesh, JoinedFile> {
         positions: joined.positions.into(),
         triangles: joined.triangles.into(),
         normals: has_normals.then_some(joined.normals),
+        uvs: None,
     })
 }
 
@@ -268,7 +269,7 @@ fn object_mesh(joined: &JoinedFile, range: std::ops::Range<usize>) -> TriangleMe
     };
     let triangles =
         triangles.iter().zip(corner_normals).map(|(t, n)| [0, 1, 2].map(|c| split(t[c], n[c]))).collect();
-    TriangleMesh { positions: positions.into(), triangles, normals: Some(normals) }
+    TriangleMesh { positions: positions.into(), triangles, normals: Some(normals), uvs: None }
 }
 
 /// The used vertices (and their normals, indexed alike) in file order, the triangles renumbered.
@@ -286,6 +287,7 @@ fn compacted(positions: &[Vec3], normals: Option<&[Vec3]>, triangles: &[[u32; 3]
         positions: kept.iter().map(|&v| positions[v]).collect(),
         triangles: triangles.iter().map(|t| t.map(|v| new_index[v as usize])).collect(),
         normals: normals.map(|normals| kept.iter().map(|&v| normals[v]).collect()),
+        uvs: None,
     }
 }
 

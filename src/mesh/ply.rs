@@ -55,6 +55,7 @@ pub fn parse_ply(bytes: &[u8]) -> Parsed<TriangleMesh> {
         positions: vertices.positions.into(),
         triangles: triangles.into(),
         normals: vertices.normals,
+        uvs: None,
     })
 }
 

@@ -88,14 +88,16 @@ fn read_shape(stream: &mut impl Read, version: u16) -> Result<MeshObject, String
         0 => None,
         _ => Some(read_vectors(stream, vertex_count, scalar, 3)?),
     };
-    // Texture coordinates and colours are read past: veach shades neither.
-    for (flag, width) in [(TEXTURE_COORDINATES, 2), (VERTEX_COLORS, 3)] {
-        if flags & flag != 0 {
-            skip(stream, vertex_count * width * scalar as u64)?;
-        }
+    let uvs = match flags & TEXTURE_COORDINATES {
+        0 => None,
+        _ => Some(read_vectors(stream, vertex_count, scalar, 2)?.iter().map(|uv| uv.truncate()).collect()),
+    };
+    // Colours are read past: veach does not shade with them.
+    if flags & VERTEX_COLORS != 0 {
+        skip(stream, vertex_count * 3 * scalar as u64)?;
     }
     let triangles = read_triangles(stream, triangle_count, vertex_count)?;
-    let mesh = TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals };
+    let mesh = TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals, uvs };
     Ok(MeshObject { name, mesh, material: None })
 }
 
@@ -238,7 +240,7 @@ mod tests {
     #[test]
     fn each_shape_of_a_file_is_found_by_its_index() {
         let normals = floats(&[0.0, 0.0, 1.0, 0.6, 0.0, 0.8, 0.0, 0.6, 0.8]);
-        let uv_and_colors = [floats(&[0.5; 6]), floats(&[0.25; 9])].concat();
+        let uv_and_colors = [floats(&[0.5, 0.75, 0.1, 0.2, 1.0, 0.0]), floats(&[0.25; 9])].concat();
         let wide = TRIANGLE.map(|p| p.map(|c| 2.0 * c));
         let shapes = [
             shape(4, 0x1000 | VERTEX_NORMALS, "tri", &TRIANGLE, &normals, &[[0, 1, 2]]),
@@ -261,11 +263,10 @@ mod tests {
             (second.mesh.positions[1], second.mesh.normals.is_none()),
             (Vec3::new(2.0, 0.0, 0.0), true)
         );
-        assert_eq!(
-            parse_serialized(&bytes, 2).unwrap().mesh.triangles[0],
-            [2, 1, 0],
-            "uv and colours read past"
-        );
+        let third = parse_serialized(&bytes, 2).unwrap().mesh;
+        assert_eq!(third.triangles[0], [2, 1, 0], "colours read past");
+        assert_eq!(third.uvs.unwrap()[1], glam::Vec2::new(0.1, 0.2), "texture coordinates as stored");
+        assert!(first.mesh.uvs.is_none());
         let old = file(3, &[shape(3, 0x1000, "", &TRIANGLE, &[], &[[0, 1, 2]])]);
         assert_eq!(parse_serialized(&old, 0).unwrap().mesh.positions[2], Vec3::Y, "version 3");
     }

@@ -1,6 +1,6 @@
-//! A triangle mesh: positions, triangles and optional shading normals.
+//! A triangle mesh: positions, triangles, and optional shading normals and texture coordinates.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use super::shared_buffer::SharedBuffer;
 
@@ -11,6 +11,9 @@ pub struct TriangleMesh {
     pub positions: SharedBuffer<Vec3>,
     pub triangles: SharedBuffer<[u32; 3]>,
     pub normals: Option<Vec<Vec3>>,
+    /// Texture coordinates per vertex, v pointing down the image (row 0 at v = 0), as Mitsuba
+    /// reads them; `None` for a mesh without them.
+    pub uvs: Option<Vec<Vec2>>,
 }
 
 impl TriangleMesh {
@@ -20,10 +23,11 @@ impl TriangleMesh {
         Some(self.positions.iter().fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p))))
     }
 
-    /// One mesh holding all of `meshes`; normals are kept only if every mesh has them.
+    /// One mesh holding all of `meshes`; normals and texture coordinates are kept only if
+    /// every mesh has them.
     pub fn merged<'a>(meshes: impl IntoIterator<Item = &'a TriangleMesh>) -> TriangleMesh {
         let (mut positions, mut triangles) = (Vec::new(), Vec::new());
-        let mut normals = Some(Vec::new());
+        let (mut normals, mut uvs) = (Some(Vec::new()), Some(Vec::new()));
         for mesh in meshes {
             let base = positions.len() as u32;
             positions.extend_from_slice(&mesh.positions);
@@ -32,8 +36,12 @@ impl TriangleMesh {
                 all.extend(n);
                 all
             });
+            uvs = uvs.zip(mesh.uvs.as_ref()).map(|(mut all, uv)| {
+                all.extend(uv);
+                all
+            });
         }
-        TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals }
+        TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals, uvs }
     }
 
     pub fn triangle(&self, index: usize) -> [Vec3; 3] {

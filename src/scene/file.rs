@@ -13,6 +13,8 @@ pub struct SceneFile {
     pub film: Spanned<FilmSection>,
     pub render: Option<Spanned<RenderSection>>,
     #[serde(default)]
+    pub texture: Vec<Spanned<TextureSection>>,
+    #[serde(default)]
     pub material: Vec<Spanned<MaterialSection>>,
     #[serde(default)]
     pub mesh: Vec<Spanned<MeshSection>>,
@@ -20,6 +22,8 @@ pub struct SceneFile {
     pub instance: Vec<Spanned<InstanceSection>>,
     #[serde(default)]
     pub light: Vec<Spanned<LightSection>>,
+    #[serde(default)]
+    pub sphere: Vec<Spanned<SphereSection>>,
     pub environment: Option<Spanned<EnvironmentSection>>,
 }
 
@@ -134,6 +138,61 @@ pub struct MaterialSection {
     pub nonlinear: Option<Spanned<bool>>,
     /// Black from behind (the side away from the wound normal), as Mitsuba's BSDFs are.
     pub one_sided: Option<Spanned<bool>>,
+    /// `[[texture]]` names standing for a colour: `albedo` and `reflectance`, `diffuse`,
+    /// `specular`.
+    pub albedo_texture: Option<Spanned<String>>,
+    pub reflectance_texture: Option<Spanned<String>>,
+    pub diffuse_texture: Option<Spanned<String>>,
+    pub specular_texture: Option<Spanned<String>>,
+}
+
+/// A sphere that reflects (sphere lights are `[[light]]`s): `center`, `radius`, `material`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphereSection {
+    pub center: Spanned<Triple>,
+    pub radius: Spanned<f32>,
+    pub material: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TextureKind {
+    Checkerboard,
+    Bitmap,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TextureFilterName {
+    Nearest,
+    Bilinear,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WrapName {
+    Repeat,
+    Mirror,
+    Clamp,
+}
+
+/// checkerboard: `color0`, `color1`; bitmap: `file` (PNG, JPEG or EXR), `filter`, `wrap`,
+/// `raw` (8-bit images are sRGB-decoded unless raw). Both: `to_uv` = [a, b, c, d, e, f],
+/// u' = a u + b v + c, v' = d u + e v + f.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TextureSection {
+    pub name: Spanned<String>,
+    #[serde(rename = "type")]
+    pub kind: TextureKind,
+    pub color0: Option<Spanned<Triple>>,
+    pub color1: Option<Spanned<Triple>>,
+    pub file: Option<Spanned<String>>,
+    pub filter: Option<Spanned<TextureFilterName>>,
+    pub wrap: Option<Spanned<WrapName>>,
+    pub raw: Option<Spanned<bool>>,
+    pub to_uv: Option<Spanned<[f32; 6]>>,
 }
 
 /// A mesh file, or a built-in `shape`, optionally moved by `transform`; with a `name`,

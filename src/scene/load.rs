@@ -29,6 +29,8 @@ use crate::tracer::{Bvh, TracerBuilder, TracerError};
 
 mod instances;
 mod materials;
+mod spheres;
+mod textures;
 
 /// Collects what the file describes before the tracer is built.
 struct Loader<'a> {
@@ -37,6 +39,8 @@ struct Loader<'a> {
     materials: Vec<SurfaceMaterial>,
     /// Names of the scene file's materials, which come first in `materials`.
     material_names: Vec<String>,
+    /// The `[[texture]]` sections by name, for materials to refer to.
+    textures: Vec<(String, std::sync::Arc<crate::texture::PlacedTexture>)>,
     shapes: Vec<Shape>,
     /// The named meshes that `[[instance]]` sections place, and where they place them.
     prototypes: Vec<PrototypeMeshes>,
@@ -83,6 +87,7 @@ impl Scene {
             text,
             materials: Vec::new(),
             material_names: Vec::new(),
+            textures: Vec::new(),
             shapes: Vec::new(),
             prototypes: Vec::new(),
             instances: Vec::new(),
@@ -91,11 +96,13 @@ impl Scene {
             inputs,
         };
         let camera = loader.camera(&file)?;
+        file.texture.iter().try_for_each(|t| loader.add_texture(t))?;
         file.material.iter().try_for_each(|m| loader.add_material(m))?;
         let instanced = instances::instanced_names(&file);
         file.mesh.iter().try_for_each(|m| loader.add_mesh(m, &instanced))?;
         file.instance.iter().try_for_each(|i| loader.add_instances(i))?;
         loader.add_lights(&file.light)?;
+        loader.add_spheres(&file.sphere)?;
         if let Some(section) = &file.environment {
             loader.environment = Some(loader.environment(section)?);
         }
@@ -229,8 +236,11 @@ impl Loader<'_> {
         };
         let (obj_path, obj) = self.mesh_file(section)?;
         let mtl_base = self.materials.len();
-        let mtl_materials =
-            obj.materials.iter().map(|m| SurfaceMaterial { bsdf: material_from_mtl(m), one_sided: false });
+        let mtl_materials = obj.materials.iter().map(|m| SurfaceMaterial {
+            bsdf: material_from_mtl(m),
+            one_sided: false,
+            textures: Vec::new(),
+        });
         self.materials.extend(mtl_materials);
         let mut shapes = Vec::new();
         for model in obj.models.into_iter().filter(|m| !m.mesh.triangles.is_empty()) {
@@ -319,7 +329,7 @@ impl Loader<'_> {
 
     fn default_material(&mut self) -> usize {
         let bsdf = Material::Diffuse(Diffuse { albedo: Vec3::splat(DEFAULT_ALBEDO) });
-        let default = SurfaceMaterial { bsdf, one_sided: false };
+        let default = SurfaceMaterial { bsdf, one_sided: false, textures: Vec::new() };
         if let Some(index) = self.materials.iter().position(|m| *m == default) {
             return index;
         }
@@ -361,7 +371,11 @@ impl Loader<'_> {
             self.emitters.push(Emitter::Sphere(light));
         }
         if !spheres.is_empty() {
-            self.shapes.push(Shape::Spheres(SphereShape { spheres, first_emitter }));
+            self.shapes.push(Shape::Spheres(SphereShape {
+                spheres,
+                first_emitter: Some(first_emitter),
+                materials: Vec::new(),
+            }));
         }
         for section in lights.iter().filter(|l| l.get_ref().kind == LightKind::Point) {
             let light = self.point_light(section)?;
@@ -510,7 +524,7 @@ impl Loader<'_> {
                     triangle_count += m.mesh.triangles.len();
                 }
                 Shape::Spheres(s) => {
-                    builder.add_spheres(&s.spheres).map_err(tracer_error)?;
+                    builder.add_spheres(&s.spheres, s.first_emitter.is_some()).map_err(tracer_error)?;
                     for sphere in &s.spheres {
                         bounds = (
                             bounds.0.min(sphere.center - sphere.radius),
@@ -601,12 +615,22 @@ fn transformed(mesh: &crate::mesh::TriangleMesh, object_to_world: &Affine3A) -> 
         .normals
         .as_ref()
         .map(|normals| normals.iter().map(|&n| (normal_to_world * n).normalize_or_zero()).collect());
-    crate::mesh::TriangleMesh { positions: positions.into(), triangles: mesh.triangles.clone(), normals }
+    crate::mesh::TriangleMesh {
+        positions: positions.into(),
+        triangles: mesh.triangles.clone(),
+        normals,
+        uvs: mesh.uvs.clone(),
+    }
 }
 
 /// `mesh` facing the other way: each triangle's winding reversed, its normals negated.
 fn flipped(mesh: &crate::mesh::TriangleMesh) -> crate::mesh::TriangleMesh {
     let triangles: Vec<[u32; 3]> = mesh.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect();
     let normals = mesh.normals.as_ref().map(|normals| normals.iter().map(|&n| -n).collect());
-    crate::mesh::TriangleMesh { positions: mesh.positions.clone(), triangles: triangles.into(), normals }
+    crate::mesh::TriangleMesh {
+        positions: mesh.positions.clone(),
+        triangles: triangles.into(),
+        normals,
+        uvs: mesh.uvs.clone(),
+    }
 }

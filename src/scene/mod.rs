@@ -11,6 +11,7 @@ mod surface;
 pub(crate) mod transform;
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use glam::{Affine3A, Mat3A};
 
@@ -20,10 +21,11 @@ pub use file_settings::{FileSettings, Origin, SettingsError};
 pub use pixel_filter::{FilmSample, GaussianFilter, PixelFilter};
 pub use surface::{EmitterHit, SurfacePoint};
 
-use crate::bsdf::Material;
+use crate::bsdf::{ColorSlot, Material};
 use crate::light::Emitter;
 use crate::math::sphere::Sphere;
 use crate::mesh::TriangleMesh;
+use crate::texture::PlacedTexture;
 use crate::tracer::Tracer;
 
 /// A triangle mesh with one material; emissive meshes know their first emitter index.
@@ -35,11 +37,13 @@ pub struct MeshShape {
     pub first_emitter: Option<usize>,
 }
 
-/// The sphere lights, one Embree geometry; sphere i is emitter `first_emitter + i`.
+/// Spheres of one traced geometry: lights, where sphere i is emitter `first_emitter + i`, or
+/// surfaces, where sphere i wears material `materials[i]`.
 #[derive(Debug, Clone)]
 pub struct SphereShape {
     pub spheres: Vec<Sphere>,
-    pub first_emitter: usize,
+    pub first_emitter: Option<usize>,
+    pub materials: Vec<usize>,
 }
 
 /// A copy of a prototype placed in the scene by an Embree instance.
@@ -64,12 +68,32 @@ pub enum Shape {
     Instance(InstanceShape),
 }
 
-/// A material as surfaces wear it: its BSDF, and whether its back reflects nothing (Mitsuba's
-/// BSDFs outside a `twosided` wrapper); veach's own materials are alike on both sides.
+/// A material as surfaces wear it: its BSDF, whether its back reflects nothing (Mitsuba's
+/// BSDFs outside a `twosided` wrapper; veach's own materials are alike on both sides), and
+/// the textures that vary its colours.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SurfaceMaterial {
     pub bsdf: Material,
     pub one_sided: bool,
+    pub textures: Vec<MaterialTexture>,
+}
+
+/// A texture standing for one colour of a material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MaterialTexture {
+    pub slot: ColorSlot,
+    pub texture: Arc<PlacedTexture>,
+}
+
+impl SurfaceMaterial {
+    /// The BSDF at texture coordinates `uv`: the textures' values in their slots.
+    pub fn at(&self, uv: glam::Vec2) -> Material {
+        let mut bsdf = self.bsdf.clone();
+        for texture in &self.textures {
+            bsdf = bsdf.with_color(texture.slot, texture.texture.eval(uv)).expect("slots checked at load");
+        }
+        bsdf
+    }
 }
 
 /// What is rendered: geometry, materials, emitters and camera. How it is rendered is the

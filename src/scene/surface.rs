@@ -40,7 +40,7 @@ impl Scene {
         let (emitter, position) = match self.shapes.get(hit.geometry.0 as usize)? {
             Shape::Mesh(mesh) => (mesh.first_emitter? + primitive, triangle_position(mesh, &hit).0),
             Shape::Spheres(spheres) => {
-                (spheres.first_emitter + primitive, sphere_position(spheres, ray, &hit).0)
+                (spheres.first_emitter? + primitive, sphere_position(spheres, ray, &hit).0)
             }
             Shape::Instance(_) => return None,
         };
@@ -63,12 +63,34 @@ impl Scene {
                     geometric_normal: normal,
                     error,
                     shading: Frame::from_normal(normal),
-                    material: None,
-                    emitter: Some(shape.first_emitter + hit.primitive as usize),
+                    material: shape.materials.get(hit.primitive as usize).copied(),
+                    emitter: shape.first_emitter.map(|first| first + hit.primitive as usize),
                 }
             }
             Shape::Instance(_) => unreachable!("Embree names the instance of every hit inside one"),
         }
+    }
+
+    /// The texture coordinates of a hit: the mesh's, interpolated, or else the barycentric
+    /// (u, v), as Mitsuba gives a mesh without them.
+    #[inline(always)]
+    pub fn texture_coordinates(&self, hit: &Hit) -> glam::Vec2 {
+        let shape = match hit.instance.map(|id| &self.shapes[id.0 as usize]) {
+            Some(Shape::Instance(instance)) => {
+                Some(&self.prototypes[instance.prototype].shapes[hit.geometry.0 as usize])
+            }
+            _ => match &self.shapes[hit.geometry.0 as usize] {
+                Shape::Mesh(shape) => Some(shape),
+                _ => None,
+            },
+        };
+        let barycentric = glam::Vec2::new(hit.u, hit.v);
+        let Some(uvs) = shape.and_then(|s| s.mesh.uvs.as_ref().map(|uvs| (s, uvs))) else {
+            return barycentric;
+        };
+        let (shape, uvs) = uvs;
+        let [a, b, c] = shape.mesh.triangles[hit.primitive as usize].map(|i| uvs[i as usize]);
+        (1.0 - hit.u - hit.v) * a + hit.u * b + hit.v * c
     }
 
     /// A ray origin just off `point` on the side `direction` points to.

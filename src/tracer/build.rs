@@ -65,17 +65,19 @@ impl TracerBuilder {
         Ok(id)
     }
 
-    /// Sphere lights, one geometry; a hit's primitive is the sphere's index. A few are
-    /// intersected by the tracer itself, many by Embree's sphere primitive.
-    pub fn add_spheres(&mut self, spheres: &[Sphere]) -> Result<GeometryId, TracerError> {
+    /// Spheres, one geometry, lights if `emissive`; a hit's primitive is the sphere's index.
+    /// A few are intersected by the tracer itself, many by Embree's sphere primitive.
+    pub fn add_spheres(&mut self, spheres: &[Sphere], emissive: bool) -> Result<GeometryId, TracerError> {
         if spheres.len() <= MAX_ANALYTIC_SPHERES {
             let geometry = self.scene.reserve_spheres(spheres)?;
-            self.spheres.push(SphereSet { geometry, spheres: spheres.to_vec() });
+            self.spheres.push(SphereSet { geometry, spheres: spheres.to_vec(), emissive });
             return Ok(geometry);
         }
         let id = self.scene.add_spheres(spheres)?;
-        self.emitters.add_spheres(spheres)?;
-        self.emitter_geometries.push(id);
+        if emissive {
+            self.emitters.add_spheres(spheres)?;
+            self.emitter_geometries.push(id);
+        }
         Ok(id)
     }
 

@@ -39,7 +39,7 @@ pub struct Tracer {
     pub(super) scene: embree::Scene,
     /// The emissive meshes' own scene, if any emit.
     pub(super) emitters: Option<EmitterScene>,
-    /// Sphere lights traced outside Embree; they are all emitters.
+    /// Spheres traced outside Embree, lights and not.
     pub(super) spheres: Vec<SphereSet>,
     pub(super) memory: BvhMemory,
 }
@@ -48,7 +48,7 @@ impl Tracer {
     /// The closest hit along the ray, if any.
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let mut hits = [self.scene.intersect(ray)];
-        closest_of_all(&self.spheres, std::slice::from_ref(ray), &mut hits);
+        closest_of_all(&self.spheres, std::slice::from_ref(ray), &mut hits, false);
         hits[0]
     }
 
@@ -60,7 +60,7 @@ impl Tracer {
     /// `intersect` for each ray, traced in packets (a batch of one ray alone).
     pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
         intersect_in(&self.scene, rays, hits, Coherence::Incoherent);
-        closest_of_all(&self.spheres, rays, hits);
+        closest_of_all(&self.spheres, rays, hits, false);
     }
 
     /// `intersect` for at most 16 neighbouring rays, traced together as one coherent packet
@@ -68,7 +68,7 @@ impl Tracer {
     pub fn intersect_run(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
         assert!(rays.len() <= 16, "a run is one packet");
         intersect_in(&self.scene, rays, hits, Coherence::Coherent);
-        closest_of_all(&self.spheres, rays, hits);
+        closest_of_all(&self.spheres, rays, hits, false);
     }
 
     /// `occluded` for each ray, traced in packets (a batch of one ray alone).
@@ -82,7 +82,7 @@ impl Tracer {
 
     /// Whether the scene has emissive shapes for `intersect_emitters` to find.
     pub fn has_emitters(&self) -> bool {
-        self.emitters.is_some() || !self.spheres.is_empty()
+        self.emitters.is_some() || self.spheres.iter().any(|set| set.emissive)
     }
 
     /// The closest emissive shape along the ray, ignoring everything else; its hit names the
@@ -90,7 +90,7 @@ impl Tracer {
     pub fn intersect_emitters(&self, ray: &Ray) -> Option<Hit> {
         let emitters = self.emitters.as_ref();
         let mut hits = [emitters.and_then(|e| e.scene.intersect(ray).map(|hit| e.in_scene(hit)))];
-        closest_of_all(&self.spheres, std::slice::from_ref(ray), &mut hits);
+        closest_of_all(&self.spheres, std::slice::from_ref(ray), &mut hits, true);
         hits[0]
     }
 
@@ -103,7 +103,7 @@ impl Tracer {
             }
             None => hits.iter_mut().for_each(|hit| *hit = None),
         }
-        closest_of_all(&self.spheres, rays, hits);
+        closest_of_all(&self.spheres, rays, hits, true);
     }
 
     pub fn memory(&self) -> BvhMemory {

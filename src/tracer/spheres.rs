@@ -13,6 +13,8 @@ pub const MAX_ANALYTIC_SPHERES: usize = 64;
 pub(super) struct SphereSet {
     pub(super) geometry: GeometryId,
     pub(super) spheres: Vec<Sphere>,
+    /// Lights, which `intersect_emitters` finds too.
+    pub(super) emissive: bool,
 }
 
 impl SphereSet {
@@ -48,10 +50,16 @@ impl SphereSet {
     }
 }
 
-/// Each set's hits merged into `hits` (from Embree, for the same rays).
+/// Each set's hits merged into `hits` (from Embree, for the same rays); with `emitters_only`,
+/// the lights' sets alone.
 #[inline(always)]
-pub(super) fn closest_of_all(sets: &[SphereSet], rays: &[Ray], hits: &mut [Option<Hit>]) {
-    for set in sets {
+pub(super) fn closest_of_all(
+    sets: &[SphereSet],
+    rays: &[Ray],
+    hits: &mut [Option<Hit>],
+    emitters_only: bool,
+) {
+    for set in sets.iter().filter(|set| set.emissive || !emitters_only) {
         for (ray, hit) in rays.iter().zip(hits.iter_mut()) {
             *hit = set.closest(ray, *hit);
         }

@@ -22,10 +22,11 @@ fn tracer(spheres: &[Sphere], per_set: usize) -> Tracer {
         .into(),
         triangles: vec![[0, 2, 1], [0, 3, 2]].into(),
         normals: None,
+        uvs: None,
     };
     builder.add_mesh(&floor, false).unwrap();
     for set in spheres.chunks(per_set) {
-        builder.add_spheres(set).unwrap();
+        builder.add_spheres(set, true).unwrap();
     }
     builder.commit().unwrap()
 }

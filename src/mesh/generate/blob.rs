@@ -23,7 +23,12 @@ pub fn blob(center: Vec3, radius: f32, min_triangles: usize) -> TriangleMesh {
     }
     let normals =
         normals.into_iter().zip(&sphere.positions).map(|(n, &d)| n.try_normalize().unwrap_or(d)).collect();
-    TriangleMesh { positions: positions.into(), triangles: sphere.triangles, normals: Some(normals) }
+    TriangleMesh {
+        positions: positions.into(),
+        triangles: sphere.triangles,
+        normals: Some(normals),
+        uvs: None,
+    }
 }
 
 /// Octaves of sine waves along fixed directions, in [-1, 1].

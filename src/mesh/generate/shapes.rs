@@ -13,7 +13,12 @@ pub fn rectangle() -> TriangleMesh {
         Vec3::new(1.0, 1.0, 0.0),
         Vec3::new(-1.0, 1.0, 0.0),
     ];
-    TriangleMesh { positions: positions.into(), triangles: vec![[0, 1, 2], [0, 2, 3]].into(), normals: None }
+    TriangleMesh {
+        positions: positions.into(),
+        triangles: vec![[0, 1, 2], [0, 2, 3]].into(),
+        normals: None,
+        uvs: None,
+    }
 }
 
 /// [-1, 1]³, each face two triangles facing out.
@@ -31,7 +36,7 @@ pub fn cube() -> TriangleMesh {
             triangles.extend([[base, base + 1, base + 2], [base, base + 2, base + 3]]);
         }
     }
-    TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals: None }
+    TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals: None, uvs: None }
 }
 
 /// Rim points of the disk: its polygon then lies within r·π²/(2n²) ≈ 2.9e-7 r of the circle and
@@ -47,7 +52,7 @@ pub fn disk() -> TriangleMesh {
     let positions: Vec<Vec3> = std::iter::once(Vec3::ZERO).chain(rim).collect();
     let triangles: Vec<[u32; 3]> =
         (0..DISK_SEGMENTS).map(|i| [0, 1 + i, 1 + (i + 1) % DISK_SEGMENTS]).collect();
-    TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals: None }
+    TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals: None, uvs: None }
 }
 
 #[cfg(test)]

@@ -35,7 +35,12 @@ pub fn uv_sphere(center: Vec3, radius: f32, min_triangles: usize) -> TriangleMes
             }
         }
     }
-    TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals: Some(normals) }
+    TriangleMesh {
+        positions: positions.into(),
+        triangles: triangles.into(),
+        normals: Some(normals),
+        uvs: None,
+    }
 }
 
 #[cfg(test)]

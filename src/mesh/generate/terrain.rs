@@ -25,7 +25,7 @@ pub fn terrain(min_triangles: usize) -> TriangleMesh {
             triangles.push([b, c, d]);
         }
     }
-    TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals: None }
+    TriangleMesh { positions: positions.into(), triangles: triangles.into(), normals: None, uvs: None }
 }
 
 /// Octaves of rotated sine ridges: smooth hills with detail down to small scales.

@@ -1,16 +1,20 @@
 //! `[[material]]` sections and OBJ's MTL materials, as the renderer's materials.
 
+use std::sync::Arc;
+
 use glam::Vec3;
 use toml::Spanned;
 
 use super::super::file::{DistributionName, MaterialKind, MaterialSection, Triple};
-use super::super::SurfaceMaterial;
+use super::super::{MaterialTexture, SurfaceMaterial};
 use super::{span_of, Loader, SceneError};
 use crate::bsdf::{
-    ComplexIor, Dielectric, Diffuse, Distribution, Material, Microfacet, Plastic, RoughConductor,
+    ColorSlot, ComplexIor, Dielectric, Diffuse, Distribution, Material, Microfacet, Plastic, RoughConductor,
     RoughDielectric, RoughPlastic, SmoothConductor, Ward,
 };
+use crate::math::color::Rgb;
 use crate::math::limits::{self, OutOfRange};
+use crate::texture::PlacedTexture;
 
 /// Used by meshes with neither a `material` key nor an MTL material (as pbrt and Mitsuba do).
 pub const DEFAULT_ALBEDO: f32 = 0.5;
@@ -44,7 +48,8 @@ impl Loader<'_> {
             return Err(self.error_at(section.span(), format!("material {name:?} is defined twice")));
         }
         self.check_material_keys(section)?;
-        let bsdf = self.material(m)?;
+        let textures = self.material_textures(section)?;
+        let bsdf = self.material(m, &textures)?;
         let one_sided = m.one_sided.as_ref().is_some_and(|o| *o.get_ref());
         if one_sided && bsdf.transmits() {
             let span = m.one_sided.as_ref().map_or(section.span(), Spanned::span);
@@ -53,7 +58,16 @@ impl Loader<'_> {
                 "a dielectric has two sides by nature: `one_sided` is for reflecting materials",
             ));
         }
-        let built = SurfaceMaterial { bsdf, one_sided };
+        let what = format!("a {} material", format!("{:?}", m.kind).to_lowercase());
+        let mut placed = Vec::new();
+        for texture in textures {
+            if bsdf.with_color(texture.slot, Rgb::ZERO).is_none() {
+                let message = format!("`{}_texture` is not a key of {what}", texture.key);
+                return Err(self.error_at(texture.span, message));
+            }
+            placed.push(MaterialTexture { slot: texture.slot, texture: texture.texture });
+        }
+        let built = SurfaceMaterial { bsdf, one_sided, textures: placed };
         self.material_names.push(name);
         self.materials.push(built);
         Ok(())
@@ -61,28 +75,32 @@ impl Loader<'_> {
 
     fn check_material_keys(&self, section: &Spanned<MaterialSection>) -> Result<(), SceneError> {
         let m = section.get_ref();
+        // (key, its value's span, its texture's span): a colour's texture stands for it.
         let keys = [
-            ("albedo", span_of(&m.albedo)),
-            ("diffuse", span_of(&m.diffuse)),
-            ("specular", span_of(&m.specular)),
-            ("reflectance", span_of(&m.reflectance)),
-            ("transmittance", span_of(&m.transmittance)),
-            ("alpha", span_of(&m.alpha)),
-            ("distribution", span_of(&m.distribution)),
-            ("eta", span_of(&m.eta)),
-            ("k", span_of(&m.k)),
-            ("ior", span_of(&m.ior)),
-            ("nonlinear", span_of(&m.nonlinear)),
+            ("albedo", span_of(&m.albedo), span_of(&m.albedo_texture)),
+            ("diffuse", span_of(&m.diffuse), span_of(&m.diffuse_texture)),
+            ("specular", span_of(&m.specular), span_of(&m.specular_texture)),
+            ("reflectance", span_of(&m.reflectance), span_of(&m.reflectance_texture)),
+            ("transmittance", span_of(&m.transmittance), None),
+            ("alpha", span_of(&m.alpha), None),
+            ("distribution", span_of(&m.distribution), None),
+            ("eta", span_of(&m.eta), None),
+            ("k", span_of(&m.k), None),
+            ("ior", span_of(&m.ior), None),
+            ("nonlinear", span_of(&m.nonlinear), None),
         ];
         let (needed, optional) = keys_of(m.kind);
         let what = format!("a {} material", format!("{:?}", m.kind).to_lowercase());
-        for (key, span) in keys {
-            match (needed.contains(&key), optional.contains(&key), span) {
-                (true, _, None) => return Err(self.error_at(section.span(), format!("{what} needs `{key}`"))),
-                (false, false, Some(span)) => {
-                    return Err(self.error_at(span, format!("`{key}` is not a key of {what}")))
-                }
-                _ => {}
+        for (key, value, texture) in keys {
+            let known = needed.contains(&key) || optional.contains(&key);
+            if needed.contains(&key) && value.is_none() && texture.is_none() {
+                return Err(self.error_at(section.span(), format!("{what} needs `{key}`")));
+            }
+            if let (false, Some(span)) = (known, value.clone()) {
+                return Err(self.error_at(span, format!("`{key}` is not a key of {what}")));
+            }
+            if let (false, Some(span)) = (known, texture) {
+                return Err(self.error_at(span, format!("`{key}_texture` is not a key of {what}")));
             }
         }
         if m.eta.is_some() != m.k.is_some() {
@@ -91,9 +109,40 @@ impl Loader<'_> {
         Ok(())
     }
 
-    fn material(&self, m: &MaterialSection) -> Result<Material, SceneError> {
-        let color = |value: &Option<Spanned<Triple>>, absent: f32, what: &str| {
-            self.checked(value, Triple([absent; 3]), |c| limits::color(c.0, what))
+    /// The `*_texture` keys, each a `[[texture]]` defined above; its key's colour may not also
+    /// be given.
+    fn material_textures(&self, section: &Spanned<MaterialSection>) -> Result<Vec<NamedTexture>, SceneError> {
+        let m = section.get_ref();
+        let keys = [
+            ("albedo", ColorSlot::Reflectance, &m.albedo_texture, m.albedo.is_some()),
+            ("reflectance", ColorSlot::Reflectance, &m.reflectance_texture, m.reflectance.is_some()),
+            ("diffuse", ColorSlot::Diffuse, &m.diffuse_texture, m.diffuse.is_some()),
+            ("specular", ColorSlot::Specular, &m.specular_texture, m.specular.is_some()),
+        ];
+        let mut textures = Vec::new();
+        for (key, slot, name, colour_given) in keys {
+            let Some(name) = name else { continue };
+            if colour_given {
+                return Err(self.error_at(name.span(), format!("give `{key}` or `{key}_texture`, not both")));
+            }
+            let Some((_, texture)) = self.textures.iter().find(|(n, _)| n == name.get_ref()) else {
+                return Err(
+                    self.error_at(name.span(), format!("texture {:?} does not exist", name.get_ref()))
+                );
+            };
+            textures.push(NamedTexture { key, slot, texture: texture.clone(), span: name.span() });
+        }
+        Ok(textures)
+    }
+
+    fn material(&self, m: &MaterialSection, textures: &[NamedTexture]) -> Result<Material, SceneError> {
+        // A textured colour's mean stands for it wherever a material weighs its lobes.
+        let color = |value: &Option<Spanned<Triple>>, absent: f32, what: &str| match textures
+            .iter()
+            .find(|t| t.key == what)
+        {
+            Some(texture) => Ok(texture.texture.mean()),
+            None => self.checked(value, Triple([absent; 3]), |c| limits::color(c.0, what)),
         };
         let alpha = || self.checked(&m.alpha, 1.0, limits::roughness);
         let microfacet = || -> Result<Microfacet, SceneError> {
@@ -164,6 +213,14 @@ impl Loader<'_> {
         };
         Ok(Some(ComplexIor { eta: part(eta, "eta")?, k: part(k, "k")? }))
     }
+}
+
+/// A texture named by a material's `{key}_texture`, for one of its colours.
+struct NamedTexture {
+    key: &'static str,
+    slot: ColorSlot,
+    texture: Arc<PlacedTexture>,
+    span: std::ops::Range<usize>,
 }
 
 /// A relative index of refraction: positive and finite.

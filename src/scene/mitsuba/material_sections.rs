@@ -15,7 +15,12 @@ use super::ImportError;
 /// Mitsuba clamps a microfacet roughness to this.
 const MIN_ALPHA: f64 = 1e-4;
 
-pub(super) fn material_section(bsdf: &Element, name: &str) -> Result<String, ImportError> {
+/// `texture` writes a texture's `[[texture]]` and gives its name.
+pub(super) fn material_section(
+    bsdf: &Element,
+    name: &str,
+    texture: &mut dyn FnMut(&Element) -> Result<String, ImportError>,
+) -> Result<String, ImportError> {
     let properties = Properties::of(bsdf)?;
     let kind = bsdf.attribute("type").unwrap_or_default();
     let mut section = format!("[[material]]\nname = \"{name}\"\ntype = \"{kind}\"\n");
@@ -23,13 +28,22 @@ pub(super) fn material_section(bsdf: &Element, name: &str) -> Result<String, Imp
         let _ = writeln!(section, "{key} = {value}");
     };
     let color = |name: &str, default: f32| properties.color(name, Vec3::splat(default)).map(triple);
+    // A colour or its texture: (`key` or `key_texture`, value).
+    let mut textured =
+        |name: &str, key: &'static str, default: f32| -> Result<(String, String), ImportError> {
+            match properties.texture(name) {
+                Some(given) => Ok((format!("{key}_texture"), format!("\"{}\"", texture(given)?))),
+                None => Ok((key.to_string(), color(name, default)?)),
+            }
+        };
     match kind {
         "diffuse" => {
-            section = format!("[[material]]\nname = \"{name}\"\ntype = \"diffuse\"\n");
-            let _ = writeln!(section, "albedo = {}", color("reflectance", 0.5)?);
+            let (albedo, value) = textured("reflectance", "albedo", 0.5)?;
+            section = format!("[[material]]\nname = \"{name}\"\ntype = \"diffuse\"\n{albedo} = {value}\n");
         }
         "conductor" | "roughconductor" => {
-            key("reflectance", color("specular_reflectance", 1.0)?);
+            let (reflectance, value) = textured("specular_reflectance", "reflectance", 1.0)?;
+            key(&reflectance, value);
             if let Some((eta, k)) = complex_ior(bsdf, &properties)? {
                 key("eta", triple(eta));
                 key("k", triple(k));
@@ -39,8 +53,10 @@ pub(super) fn material_section(bsdf: &Element, name: &str) -> Result<String, Imp
             }
         }
         "plastic" | "roughplastic" => {
-            key("diffuse", color("diffuse_reflectance", 0.5)?);
-            key("specular", color("specular_reflectance", 1.0)?);
+            let (diffuse, value) = textured("diffuse_reflectance", "diffuse", 0.5)?;
+            key(&diffuse, value);
+            let (specular, value) = textured("specular_reflectance", "specular", 1.0)?;
+            key(&specular, value);
             key("ior", format!("{:?}", relative_index(bsdf, &properties, "polypropylene")?));
             key("nonlinear", properties.boolean("nonlinear", false)?.to_string());
             if kind == "roughplastic" {

@@ -90,9 +90,12 @@ impl SceneText {
             _ => (bsdf, false),
         };
         let name = format!("m{}", self.material_ids.len());
-        let mut section = material_section(inner, &name)?;
+        let mut section = material_section(inner, &name, &mut |t| self.texture(t, objects))?;
         if !two_sided && !transmits(inner) {
             section += "one_sided = true\n";
+        }
+        if section.contains("_texture = ") {
+            self.textured_materials.insert(name.clone());
         }
         let _ = write!(self.materials, "\n{}{section}", at(bsdf));
         self.material_ids.insert(key, name.clone());

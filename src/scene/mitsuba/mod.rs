@@ -15,6 +15,7 @@ mod scene_text;
 mod sensor;
 mod shapes;
 mod spectra;
+mod textures;
 mod to_world;
 mod values;
 

@@ -17,8 +17,12 @@ pub(super) struct SceneText {
     pub(super) spp: u32,
     /// `[render]` keys after `spp`.
     pub(super) render: String,
+    pub(super) textures: String,
+    pub(super) texture_ids: HashMap<String, String>,
     pub(super) materials: String,
     pub(super) material_ids: HashMap<String, String>,
+    /// The materials that take a colour from a texture.
+    pub(super) textured_materials: std::collections::HashSet<String>,
     pub(super) meshes: String,
     pub(super) groups: Vec<ShapeGroup>,
     pub(super) lights: String,
@@ -46,6 +50,7 @@ impl SceneText {
     pub(super) fn text(&self, path: &Path) -> String {
         let mut text = format!("# Imported from the Mitsuba 3 scene {}.\n", path.display());
         let _ = write!(text, "{}\n[render]\nspp = {}\n{}", self.camera, self.spp, self.render);
+        text.push_str(&self.textures);
         text.push_str(&self.materials);
         text.push_str(&self.meshes);
         self.groups.iter().for_each(|group| text.push_str(&group.text()));

@@ -146,15 +146,10 @@ impl SceneText {
         radiance: Option<Vec3>,
         to_world: Option<Mat4>,
     ) -> Result<(), ImportError> {
-        let Some(radiance) = radiance else {
-            return Err(
-                element.error("<shape type=\"sphere\"> without an area emitter: veach's spheres are lights")
-            );
-        };
         let center = properties.triple("center")?.unwrap_or(Vec3::ZERO);
         let radius = properties.number("radius", 1.0)? as f32;
         if properties.boolean("flip_normals", false)? {
-            return Err(element.error("flip_normals on a sphere light: veach's spheres emit outward"));
+            return Err(element.error("flip_normals on a sphere: veach's spheres face outward"));
         }
         let matrix = to_world.unwrap_or(Mat4::IDENTITY);
         let scale = matrix.transform_vector3(Vec3::X).length();
@@ -167,6 +162,23 @@ impl SceneText {
             );
         }
         let center = matrix.transform_point3(center);
+        let Some(radiance) = radiance else {
+            let material = self.material(element, properties, objects)?;
+            if self.textured_materials.contains(&material) {
+                return Err(
+                    element.error("a textured BSDF on a sphere: veach's spheres have no texture coordinates")
+                );
+            }
+            properties.all_taken()?;
+            let _ = write!(
+                self.meshes,
+                "\n{}[[sphere]]\ncenter = {}\nradius = {:?}\nmaterial = \"{material}\"\n",
+                at(element),
+                triple(center),
+                radius * scale
+            );
+            return Ok(());
+        };
         properties.object(|o| is_bsdf(o, objects));
         self.note(element, EMITTERS_REFLECT_NOTHING.into());
         properties.all_taken()?;

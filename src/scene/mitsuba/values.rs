@@ -94,6 +94,11 @@ impl<'a> Properties<'a> {
         }
     }
 
+    /// The texture given for `name` (in place or by `<ref>`), taken.
+    pub fn texture(&self, name: &str) -> Option<&'a Element> {
+        self.object(|o| o.attribute("name") == Some(name) && (o.tag == "texture" || o.tag == "ref"))
+    }
+
     /// An `rgb`, a one-value `spectrum` or a number (grey); a texture is refused.
     pub fn color(&self, name: &str, default: Vec3) -> Result<Vec3, ImportError> {
         // Mitsuba reads a spectrum inside an emitter as light, any other as a reflectance.
@@ -108,8 +113,10 @@ impl<'a> Properties<'a> {
     pub fn color_as(&self, name: &str, default: Vec3, kind: SpectrumKind) -> Result<Vec3, ImportError> {
         // A texture given in place, or by reference.
         if let Some((texture, _)) = self.objects.iter().find(|(o, _)| o.attribute("name") == Some(name)) {
-            let message =
-                format!("{} as {name}: textures are not imported (veach has none)", texture.describe());
+            let message = format!(
+                "{} as {name}: not imported here (veach textures colours of BSDFs)",
+                texture.describe()
+            );
             return Err(texture.error(message));
         }
         match self.take(name) {

@@ -41,6 +41,7 @@ fn flattened(mesh: &TriangleMesh, transform: &Affine3A) -> TriangleMesh {
         positions: mesh.positions.iter().map(|&p| transform.transform_point3(p)).collect(),
         triangles: mesh.triangles.clone(),
         normals: mesh.normals.as_ref().map(|n| n.iter().map(|&n| normal_matrix.mul_vec3(n)).collect()),
+        uvs: mesh.uvs.clone(),
     }
 }
 

@@ -14,4 +14,5 @@ mod pixel_filter;
 mod resume;
 mod scene_loading;
 mod sidedness;
+mod textures_and_spheres;
 mod unbiased;

@@ -1,0 +1,102 @@
+//! Images for textures: PNG, JPEG and EXR, row 0 at the top, each size checked against the
+//! pixel and memory budgets from its header before anything is decoded.
+
+use std::io::BufReader;
+use std::path::Path;
+
+use glam::Vec3;
+
+use super::image_file::{read_exr, ImageReadError, MAX_READ_PIXELS};
+
+/// Memory per pixel while decoding and converting an 8-bit image.
+const BYTES_PER_TEXTURE_PIXEL: f64 = 24.0;
+
+/// An image's colours as stored: `srgb` when they are sRGB-encoded (8 or 16 bits per channel).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TextureImage {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<Vec3>,
+    pub srgb: bool,
+}
+
+/// Reads `path` by its extension.
+pub fn read_texture_image(path: &Path) -> Result<TextureImage, ImageReadError> {
+    super::input::check_regular_file(path)?;
+    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or_default().to_lowercase();
+    match extension.as_str() {
+        "png" => read_png(path),
+        "jpg" | "jpeg" => read_jpeg(path),
+        "exr" => {
+            let (width, height, texels) = read_exr(path)?;
+            Ok(TextureImage { width, height, texels, srgb: false })
+        }
+        other => Err(ImageReadError::Decode(format!("images .{other} are not read (PNG, JPEG and EXR are)"))),
+    }
+}
+
+fn check_size(width: u32, height: u32) -> Result<(), ImageReadError> {
+    let pixels = width as usize * height as usize;
+    if pixels > MAX_READ_PIXELS {
+        return Err(ImageReadError::TooManyPixels(pixels));
+    }
+    if pixels == 0 {
+        return Err(ImageReadError::Decode("the image is empty".into()));
+    }
+    crate::process::memory::check_fits(pixels as f64 * BYTES_PER_TEXTURE_PIXEL, "the image")?;
+    Ok(())
+}
+
+/// Grey, grey and alpha, RGB or RGBA samples (alpha dropped) as colours in [0, 1].
+fn colours(samples: &[f32], channels: usize) -> Vec<Vec3> {
+    samples
+        .chunks_exact(channels)
+        .map(|c| match channels {
+            1 | 2 => Vec3::splat(c[0]),
+            _ => Vec3::new(c[0], c[1], c[2]),
+        })
+        .collect()
+}
+
+fn read_png(path: &Path) -> Result<TextureImage, ImageReadError> {
+    let decode = |e: png::DecodingError| ImageReadError::Decode(e.to_string());
+    let file = std::fs::File::open(path).map_err(|e| ImageReadError::Decode(e.to_string()))?;
+    let mut decoder = png::Decoder::new(BufReader::new(file));
+    decoder.set_transformations(png::Transformations::EXPAND);
+    let mut reader = decoder.read_info().map_err(decode)?;
+    let (width, height) = (reader.info().width, reader.info().height);
+    check_size(width, height)?;
+    let mut buffer = vec![0; reader.output_buffer_size().ok_or(ImageReadError::TooManyPixels(usize::MAX))?];
+    let frame = reader.next_frame(&mut buffer).map_err(decode)?;
+    let bytes = &buffer[..frame.buffer_size()];
+    let channels = frame.color_type.samples();
+    let samples: Vec<f32> = match frame.bit_depth {
+        png::BitDepth::Sixteen => {
+            bytes.chunks_exact(2).map(|b| u16::from_be_bytes([b[0], b[1]]) as f32 / 65535.0).collect()
+        }
+        _ => bytes.iter().map(|&b| b as f32 / 255.0).collect(),
+    };
+    Ok(TextureImage { width, height, texels: colours(&samples, channels), srgb: true })
+}
+
+fn read_jpeg(path: &Path) -> Result<TextureImage, ImageReadError> {
+    let decode = |e: jpeg_decoder::Error| ImageReadError::Decode(e.to_string());
+    let file = std::fs::File::open(path).map_err(|e| ImageReadError::Decode(e.to_string()))?;
+    let mut decoder = jpeg_decoder::Decoder::new(BufReader::new(file));
+    decoder.read_info().map_err(decode)?;
+    let info = decoder.info().ok_or_else(|| ImageReadError::Decode("no JPEG header".into()))?;
+    check_size(info.width as u32, info.height as u32)?;
+    let channels = match info.pixel_format {
+        jpeg_decoder::PixelFormat::L8 => 1,
+        jpeg_decoder::PixelFormat::RGB24 => 3,
+        other => return Err(ImageReadError::Decode(format!("JPEG pixels {other:?} are not read"))),
+    };
+    let bytes = decoder.decode().map_err(decode)?;
+    let samples: Vec<f32> = bytes.iter().map(|&b| b as f32 / 255.0).collect();
+    Ok(TextureImage {
+        width: info.width as u32,
+        height: info.height as u32,
+        texels: colours(&samples, channels),
+        srgb: true,
+    })
+}
