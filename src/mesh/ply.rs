@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
 use super::mesh_file::{MeshError, MeshFile, MeshObject};
@@ -55,13 +55,19 @@ pub fn parse_ply(bytes: &[u8]) -> Parsed<TriangleMesh> {
         positions: vertices.positions.into(),
         triangles: triangles.into(),
         normals: vertices.normals,
-        uvs: None,
+        uvs: vertices.uvs,
     })
 }
 
 struct Vertices {
     positions: Vec<Vec3>,
     normals: Option<Vec<Vec3>>,
+    uvs: Option<Vec<Vec2>>,
+}
+
+/// (u, 1 − v): Mitsuba flips a PLY file's v so that v = 0 is an image's top row.
+fn texture_coordinate(u: f32, v: f32) -> Vec2 {
+    Vec2::new(u, 1.0 - v)
 }
 
 fn read_vertices(body: &mut Body, element: &Element) -> Parsed<Vertices> {
@@ -74,12 +80,20 @@ fn read_vertices(body: &mut Body, element: &Element) -> Parsed<Vertices> {
         [Some(nx), Some(ny), Some(nz)] => Some([nx, ny, nz]),
         _ => None,
     };
+    // The names writers give texture coordinates, as Mitsuba reads them.
+    let uv = [["u", "v"], ["s", "t"], ["texture_u", "texture_v"]].iter().find_map(|[u, v]| {
+        match (axis(u), axis(v)) {
+            (Some(u), Some(v)) => Some([u, v]),
+            _ => None,
+        }
+    });
     body.check_room(element)?;
-    if let Some(vertices) = body.float_records(element, position.map(|p| p.unwrap_or(0)), normal) {
+    if let Some(vertices) = body.float_records(element, position.map(|p| p.unwrap_or(0)), normal, uv) {
         return vertices;
     }
     let mut positions = Vec::with_capacity(element.count + 1);
     let mut normals = normal.map(|_| Vec::with_capacity(element.count));
+    let mut uvs = uv.map(|_| Vec::with_capacity(element.count));
     let mut values = vec![0.0f64; element.properties.len()];
     for index in 0..element.count {
         let at = |what: &str| format!("vertex {index} of {}: {what}", element.count);
@@ -101,8 +115,11 @@ fn read_vertices(body: &mut Body, element: &Element) -> Parsed<Vertices> {
         if let (Some(normals), Some([nx, ny, nz])) = (&mut normals, normal) {
             normals.push(Vec3::new(values[nx] as f32, values[ny] as f32, values[nz] as f32));
         }
+        if let (Some(uvs), Some([u, v])) = (&mut uvs, uv) {
+            uvs.push(texture_coordinate(values[u] as f32, values[v] as f32));
+        }
     }
-    Ok(Vertices { positions, normals })
+    Ok(Vertices { positions, normals, uvs })
 }
 
 fn read_faces(body: &mut Body, element: &Element, vertex_count: usize) -> Parsed<Vec<[u32; 3]>> {
@@ -183,6 +200,7 @@ impl<'a> Body<'a> {
         element: &Element,
         position: [usize; 3],
         normal: Option<[usize; 3]>,
+        uv: Option<[usize; 2]>,
     ) -> Option<Parsed<Vertices>> {
         let all_float = element.properties.iter().all(|p| p.kind == PropertyKind::Scalar(Scalar::F32));
         if self.is_ascii() || !all_float {
@@ -226,7 +244,14 @@ impl<'a> Body<'a> {
                 .map(|item| point(item, axes))
                 .collect()
         });
-        Some(Ok(Vertices { positions, normals }))
+        let uvs = uv.map(|[u, v]| {
+            bytes
+                .par_chunks_exact(record)
+                .with_min_len(RECORDS_PER_TASK)
+                .map(|item| texture_coordinate(float(item, u), float(item, v)))
+                .collect()
+        });
+        Some(Ok(Vertices { positions, normals, uvs }))
     }
 
     /// Faces that are all triangles in records of a `uchar` 3 and three 4-byte indices, the

@@ -309,3 +309,39 @@ element vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_head
     let message = load_error(&dir, "beyond.ply", beyond.as_bytes());
     assert!(message.ends_with(":11: face 1 of 2: vertex 4 does not exist (4 vertices)"), "{message}");
 }
+
+#[test]
+fn texture_coordinates_are_read_under_each_name_with_v_flipped_as_mitsuba_reads_them() {
+    let dir = scratch("ply-uv");
+    for (u, v) in [("u", "v"), ("s", "t"), ("texture_u", "texture_v")] {
+        let text = format!(
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+             property float {u}\nproperty float {v}\nelement face 1\nproperty list uchar int vertex_indices\n\
+             end_header\n0 0 0 0.25 0.5\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n"
+        );
+        let path = dir.join(format!("{u}.ply"));
+        std::fs::write(&path, text).unwrap();
+        let uvs = load_mesh(&path).unwrap().uvs.expect("texture coordinates");
+        assert_eq!(
+            uvs,
+            [glam::Vec2::new(0.25, 0.5), glam::Vec2::new(1.0, 1.0), glam::Vec2::new(0.0, 0.0)],
+            "{u}"
+        );
+    }
+    // The binary float fast path reads them alike.
+    let mut bytes = b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+property float z\nproperty float s\nproperty float t\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+        .to_vec();
+    for value in [0.0f32, 0.0, 0.0, 0.25, 0.5, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0] {
+        bytes.extend(value.to_le_bytes());
+    }
+    bytes.push(3);
+    for index in [0i32, 1, 2] {
+        bytes.extend(index.to_le_bytes());
+    }
+    let path = dir.join("binary.ply");
+    std::fs::write(&path, bytes).unwrap();
+    let uvs = load_mesh(&path).unwrap().uvs.expect("texture coordinates");
+    assert_eq!(uvs[0], glam::Vec2::new(0.25, 0.5));
+    assert!(load_mesh(&dir.join("binary.ply")).unwrap().normals.is_none());
+}
