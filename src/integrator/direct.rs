@@ -5,8 +5,6 @@
 //! Multi-sample: F = Σ_i (1/n_i) Σ_j w_i(X_ij) f(X_ij) / p_i(X_ij).
 //! One-sample:   each sample picks technique i with c_i = n_i / Σ n and adds f / Σ_k c_k p_k.
 
-use std::borrow::Cow;
-
 use super::adaptive_weights::PixelWeights;
 use super::technique::{ShadingPoint, Technique, TechniqueSample};
 use super::{Heuristic, Method, SampleCounts};
@@ -124,11 +122,11 @@ pub fn first_hit<'a>(
     if material.one_sided && ray.direction.dot(point.shading.normal) > 0.0 {
         return FirstHit::Done(Rgb::ZERO);
     }
-    let bsdf = match material.textures.is_empty() {
-        true => Cow::Borrowed(&material.bsdf),
-        false => Cow::Owned(material.at(scene.texture_coordinates(&hit))),
+    let uv = match material.textures.is_empty() {
+        true => glam::Vec2::ZERO,
+        false => scene.texture_coordinates(&hit),
     };
-    FirstHit::Shade(ShadingPoint::new(scene, lights, point, bsdf, -ray.direction, keeps_dark))
+    FirstHit::Shade(ShadingPoint::new(scene, lights, point, material, uv, -ray.direction, keeps_dark))
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 
 use std::borrow::Cow;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use super::ray_counts::RayCounts;
 use crate::bsdf::Material;
@@ -12,7 +12,7 @@ use crate::math::color::Rgb;
 use crate::math::frame::Frame;
 use crate::math::ray::{Hit, Ray};
 use crate::sampling::{BsdfValues, LightValues, PixelSampler};
-use crate::scene::{Scene, SurfacePoint};
+use crate::scene::{Scene, SurfaceMaterial, SurfacePoint};
 
 /// The two techniques of the multi-sample estimator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -42,8 +42,9 @@ pub struct ShadingPoint<'a> {
     pub origin: Vec3,
     /// Where rays through a transmitting surface start, off its other side (else `origin`).
     pub origin_behind: Vec3,
-    /// The scene's material, or its textured values at this point.
-    pub material: Cow<'a, Material>,
+    pub material: &'a SurfaceMaterial,
+    /// Where the material's textures are looked up (unused without textures).
+    pub uv: Vec2,
     pub wo: Vec3,
     /// Keep samples that carry no light but that the other technique could also draw: the
     /// optimal weights give them a value (α_i / n_i less the control variate's share).
@@ -56,7 +57,8 @@ impl<'a> ShadingPoint<'a> {
         scene: &'a Scene,
         lights: &'a LightSampler,
         point: SurfacePoint,
-        material: Cow<'a, Material>,
+        material: &'a SurfaceMaterial,
+        uv: Vec2,
         wo_world: Vec3,
         keeps_dark: bool,
     ) -> Self {
@@ -66,10 +68,25 @@ impl<'a> ShadingPoint<'a> {
             lights,
             keeps_dark,
             origin,
-            origin_behind: if material.transmits() { scene.spawn_origin(&point, -wo_world) } else { origin },
+            origin_behind: if material.bsdf.transmits() {
+                scene.spawn_origin(&point, -wo_world)
+            } else {
+                origin
+            },
             wo: point.shading.to_local(wo_world),
             frame: point.shading,
             material,
+            uv,
+        }
+    }
+
+    /// The material's BSDF here: the scene's own, or with its textures' values at `uv` (a copy
+    /// on the stack, so that shading points stay small for the untextured).
+    #[inline(always)]
+    fn bsdf(&self) -> Cow<'a, Material> {
+        match self.material.textures.is_empty() {
+            true => Cow::Borrowed(&self.material.bsdf),
+            false => Cow::Owned(self.material.at(self.uv)),
         }
     }
 
@@ -95,7 +112,7 @@ impl<'a> ShadingPoint<'a> {
     /// normal faces ωo's side, where a reflecting material takes its light from; a
     /// transmitting one takes it from every side.
     fn receiver(&self) -> Receiver {
-        let normal = match self.material.transmits() {
+        let normal = match self.material.bsdf.transmits() {
             true => Vec3::ZERO,
             false if self.wo.z < 0.0 => -self.frame.normal,
             false => self.frame.normal,
@@ -117,14 +134,14 @@ impl<'a> ShadingPoint<'a> {
     /// blocks the ray.
     #[inline(always)]
     pub fn draw_light(&self, values: LightValues) -> Option<PendingLight> {
-        if !self.material.has_smooth_lobe() {
+        if !self.material.bsdf.has_smooth_lobe() {
             return None;
         }
         let emitters = &self.scene.emitters;
         let selected = self.lights.sample(emitters, self.receiver(), values)?;
         let light = selected.sample;
         let wi = self.frame.to_local(light.direction);
-        let f = self.material.eval(self.wo, wi);
+        let f = self.bsdf().eval(self.wo, wi);
         let dark = f == Rgb::ZERO || light.radiance == Rgb::ZERO;
         if dark && !self.keeps_dark {
             return None;
@@ -132,7 +149,7 @@ impl<'a> ShadingPoint<'a> {
         let sample = TechniqueSample {
             integrand: f * light.radiance * wi.z.abs(),
             pdf_light: light.pdf_solid_angle,
-            pdf_bsdf: if light.is_delta { 0.0 } else { self.material.pdf(self.wo, wi) },
+            pdf_bsdf: if light.is_delta { 0.0 } else { self.bsdf().pdf(self.wo, wi) },
         };
         if dark && sample.pdf_bsdf == 0.0 {
             return None;
@@ -145,7 +162,7 @@ impl<'a> ShadingPoint<'a> {
     /// A BSDF sample from `values` before its ray is traced.
     #[inline(always)]
     pub fn draw_bsdf(&self, values: BsdfValues) -> Option<PendingBsdf> {
-        let sample = self.material.sample(self.wo, values)?;
+        let sample = self.bsdf().sample(self.wo, values)?;
         let direction = self.frame.to_world(sample.wi);
         Some(PendingBsdf {
             ray: Ray::new(self.origin_toward(sample.wi), direction),
