@@ -124,31 +124,35 @@ pub fn reflect(wo: Vec3, m: Vec3) -> Vec3 {
 mod tests {
     use super::*;
 
+    /// ∫ f(m) dω over the upper hemisphere, cos θ = 1 − t² concentrating points near the pole.
+    fn over_hemisphere(n_theta: usize, n_phi: usize, f: impl Fn(Vec3) -> f64) -> f64 {
+        let dphi = std::f64::consts::TAU / n_phi as f64;
+        let mut integral = 0.0;
+        for i in 0..n_theta {
+            let t = (i as f64 + 0.5) / n_theta as f64;
+            let cos_theta = 1.0 - t * t;
+            let jacobian = 2.0 * t / n_theta as f64;
+            let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
+            for j in 0..n_phi {
+                let phi = (j as f64 + 0.5) * dphi;
+                let m = Vec3::new(
+                    (sin_theta * phi.cos()) as f32,
+                    (sin_theta * phi.sin()) as f32,
+                    cos_theta as f32,
+                );
+                integral += f(m) * jacobian * dphi;
+            }
+        }
+        integral
+    }
+
     /// ∫ D(m) cos θm dω = 1: the projected microfacet area is the macro surface's.
     #[test]
     fn distributions_are_normalised() {
         for distribution in [Distribution::Ggx, Distribution::Beckmann] {
             for alpha in [0.05f32, 0.3, 0.9] {
                 let microfacet = Microfacet { distribution, alpha };
-                let (n_theta, n_phi) = (4000, 8);
-                let mut integral = 0.0f64;
-                for i in 0..n_theta {
-                    // cos θ = t² concentrates the points where a narrow lobe lives.
-                    let t = (i as f64 + 0.5) / n_theta as f64;
-                    let cos_theta = 1.0 - t * t;
-                    let jacobian = 2.0 * t / n_theta as f64;
-                    let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
-                    for j in 0..n_phi {
-                        let phi = (j as f64 + 0.5) * std::f64::consts::TAU / n_phi as f64;
-                        let m = Vec3::new(
-                            (sin_theta * phi.cos()) as f32,
-                            (sin_theta * phi.sin()) as f32,
-                            cos_theta as f32,
-                        );
-                        let dphi = std::f64::consts::TAU / n_phi as f64;
-                        integral += microfacet.density(m) as f64 * cos_theta * jacobian * dphi;
-                    }
-                }
+                let integral = over_hemisphere(4000, 8, |m| (microfacet.density(m) * m.z) as f64);
                 assert!((integral - 1.0).abs() < 2e-3, "{distribution:?} α {alpha}: {integral}");
             }
         }
@@ -161,24 +165,9 @@ mod tests {
             for alpha in [0.1f32, 0.5] {
                 let microfacet = Microfacet { distribution, alpha };
                 let v = Vec3::new(0.6, 0.0, 0.8);
-                let (n_theta, n_phi) = (3000, 64);
-                let mut integral = 0.0f64;
-                for i in 0..n_theta {
-                    let t = (i as f64 + 0.5) / n_theta as f64;
-                    let cos_theta = 1.0 - t * t;
-                    let jacobian = 2.0 * t / n_theta as f64;
-                    let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
-                    for j in 0..n_phi {
-                        let phi = (j as f64 + 0.5) * std::f64::consts::TAU / n_phi as f64;
-                        let m = Vec3::new(
-                            (sin_theta * phi.cos()) as f32,
-                            (sin_theta * phi.sin()) as f32,
-                            cos_theta as f32,
-                        );
-                        let visible = microfacet.masking(v, m) * v.dot(m).max(0.0) * microfacet.density(m);
-                        integral += visible as f64 * jacobian * std::f64::consts::TAU / n_phi as f64;
-                    }
-                }
+                let integral = over_hemisphere(3000, 64, |m| {
+                    (microfacet.masking(v, m) * v.dot(m).max(0.0) * microfacet.density(m)) as f64
+                });
                 // Beckmann's G1 is a fit within 0.35 %.
                 let tolerance = if distribution == Distribution::Ggx { 3e-3 } else { 6e-3 };
                 assert!((integral - 0.8).abs() < tolerance * 0.8, "{distribution:?} α {alpha}: {integral}");
