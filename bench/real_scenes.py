@@ -44,6 +44,7 @@ SCENES = [
     "docs/scenes/bsdf_thindielectric_glass.xml",
     "docs/scenes/bsdf_twosided_cbox.xml",
     "docs/scenes/bsdf_twosided_cbox_onesided.xml",
+    "docs/scenes/emitter_spot_no_texture.xml",
     "docs/scenes/integrator_aov.xml",
     "docs/scenes/integrator_depth_2.xml",
     "docs/scenes/integrator_depth_3.xml",
@@ -67,6 +68,7 @@ SCENES = [
     "scenes/cbox/cbox.xml",
     "scenes/hello.xml",
     "scenes/matpreview/matpreview.xml",
+    "tests/scenes/floating_sphere/test_directional_direct.xml",
 ]
 
 MITSUBA = """

@@ -2,11 +2,13 @@
 
 use glam::{Vec2, Vec3};
 
+use super::directional::DirectionalLight;
 use super::environment::EnvironmentLight;
 use super::light_bounds::LightBounds;
 use super::light_sample::{LightSample, SamplingMode};
 use super::point::PointLight;
 use super::sphere::SphereLight;
+use super::spot::SpotLight;
 use super::triangle::TriangleLight;
 use crate::math::color::Rgb;
 
@@ -15,6 +17,8 @@ pub enum Emitter {
     Triangle(TriangleLight),
     Sphere(SphereLight),
     Point(PointLight),
+    Spot(SpotLight),
+    Directional(DirectionalLight),
     Environment(EnvironmentLight),
 }
 
@@ -25,6 +29,8 @@ impl Emitter {
             Emitter::Triangle(light) => light.sample(reference, u, mode.triangles),
             Emitter::Sphere(light) => light.sample(reference, u),
             Emitter::Point(light) => light.sample(reference),
+            Emitter::Spot(light) => light.sample(reference),
+            Emitter::Directional(light) => Some(light.sample()),
             Emitter::Environment(light) => light.sample(u, mode.compensated),
         }
     }
@@ -36,27 +42,27 @@ impl Emitter {
         match self {
             Emitter::Triangle(light) => light.pdf_solid_angle(reference, direction, point, mode.triangles),
             Emitter::Sphere(light) => light.pdf_solid_angle(reference),
-            Emitter::Point(_) => 0.0,
+            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_) => 0.0,
             Emitter::Environment(light) => light.pdf_solid_angle(direction, mode.compensated),
         }
     }
 
-    /// Where it is and which way it emits, for the light BVH; `None` for points and the
+    /// Where it is and which way it emits, for the light BVH; `None` for delta lights and the
     /// environment, which are chosen beside it.
     pub fn light_bounds(&self) -> Option<LightBounds> {
         match self {
             Emitter::Triangle(light) => Some(light.light_bounds()),
             Emitter::Sphere(light) => Some(light.light_bounds()),
-            Emitter::Point(_) | Emitter::Environment(_) => None,
+            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_) | Emitter::Environment(_) => None,
         }
     }
 
-    /// Bound on the rounding error of a point on the emitter (zero for points and the environment).
+    /// Bound on the rounding error of a point on the emitter (zero for delta lights and the environment).
     pub fn point_error(&self) -> f32 {
         match self {
             Emitter::Triangle(light) => light.point_error(),
             Emitter::Sphere(light) => light.point_error(),
-            Emitter::Point(_) | Emitter::Environment(_) => 0.0,
+            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_) | Emitter::Environment(_) => 0.0,
         }
     }
 
@@ -67,7 +73,7 @@ impl Emitter {
         match self {
             Emitter::Triangle(light) => light.radiance(direction),
             Emitter::Sphere(light) => light.radiance(point, direction),
-            Emitter::Point(_) => Rgb::ZERO,
+            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_) => Rgb::ZERO,
             Emitter::Environment(light) => light.radiance(direction),
         }
     }
@@ -78,6 +84,8 @@ impl Emitter {
             Emitter::Triangle(light) => light.power(),
             Emitter::Sphere(light) => light.power(),
             Emitter::Point(light) => light.power(),
+            Emitter::Spot(light) => light.power(),
+            Emitter::Directional(light) => light.power(),
             Emitter::Environment(light) => light.power(),
         }
     }

@@ -1,7 +1,8 @@
-//! Emitters: area triangles, spheres, points and the environment, each able to sample a
+//! Emitters: area triangles, spheres, points, spots, directional lights and the environment, each able to sample a
 //! direction toward itself from a shading point and to give the density of a direction that
 //! reached it.
 
+mod directional;
 mod emitter;
 mod environment;
 mod environment_map;
@@ -15,8 +16,10 @@ mod receiver;
 mod selection;
 pub mod sky;
 mod sphere;
+mod spot;
 mod triangle;
 
+pub use directional::DirectionalLight;
 pub use emitter::Emitter;
 pub use environment::{direction_to_uv, uv_to_direction, EnvironmentLight};
 pub use environment_map::{EnvironmentMap, Interpolation, MapError};
@@ -27,4 +30,5 @@ pub use point::PointLight;
 pub use receiver::Receiver;
 pub use selection::{EmitterChoice, LightSampler, LightSelection, SelectedLight};
 pub use sphere::SphereLight;
+pub use spot::SpotLight;
 pub use triangle::TriangleLight;

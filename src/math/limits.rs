@@ -26,6 +26,24 @@ pub fn point(value: [f32; 3], what: &str) -> Result<Vec3, OutOfRange> {
     }
 }
 
+/// A direction: a point's bounds and a length that normalises, returned as a unit vector.
+pub fn direction(value: [f32; 3], what: &str) -> Result<Vec3, OutOfRange> {
+    let unit = point(value, what)?.normalize_or_zero();
+    if unit == Vec3::ZERO {
+        return Err(OutOfRange(format!("{what} must not be zero, not {value:?}")));
+    }
+    Ok(unit)
+}
+
+/// An angle in degrees within [`low`, `high`].
+pub fn angle_degrees(value: f32, what: &str, low: f32, high: f32) -> Result<f32, OutOfRange> {
+    if (low..=high).contains(&value) {
+        Ok(value)
+    } else {
+        Err(OutOfRange(format!("{what} must be in [{low}, {high}] degrees, not {value:?}")))
+    }
+}
+
 /// A colour with every component finite, in [0, `MAX_RADIANCE`].
 pub fn color(value: [f32; 3], what: &str) -> Result<Vec3, OutOfRange> {
     if value.iter().all(|c| (0.0..=MAX_RADIANCE).contains(c)) {

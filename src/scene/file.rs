@@ -264,9 +264,13 @@ pub enum Scale {
 pub enum LightKind {
     Sphere,
     Point,
+    Spot,
+    Directional,
 }
 
-/// sphere: `center`, `radius`, `radiance`; point: `position`, `intensity` (W/sr).
+/// sphere: `center`, `radius`, `radiance`; point: `position`, `intensity` (W/sr); spot: a
+/// point's keys, `direction` of its axis, `cutoff_angle` and `beam_width` (degrees);
+/// directional: `direction` the light travels and `irradiance` (W/m²).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LightSection {
@@ -277,4 +281,8 @@ pub struct LightSection {
     pub radiance: Option<Spanned<Triple>>,
     pub position: Option<Spanned<Triple>>,
     pub intensity: Option<Spanned<Triple>>,
+    pub direction: Option<Spanned<Triple>>,
+    pub cutoff_angle: Option<Spanned<f32>>,
+    pub beam_width: Option<Spanned<f32>>,
+    pub irradiance: Option<Spanned<Triple>>,
 }

@@ -10,24 +10,24 @@ use materials::{material_from_mtl, DEFAULT_ALBEDO};
 
 use super::error::{line_of, SceneError};
 use super::file::{
-    BuiltInShape, CameraSection, EnvironmentSection, FilmSection, FilterName, InterpolationName, LightKind,
-    LightSection, MeshSection, SceneFile, Triple,
+    BuiltInShape, CameraSection, EnvironmentSection, FilmSection, FilterName, InterpolationName, MeshSection,
+    SceneFile, Triple,
 };
 use super::{
     Camera, Clip, Crop, FileSettings, GaussianFilter, LoadReport, LoadedScene, MeshShape, PixelFilter, Scene,
-    Shape, SphereShape, SurfaceMaterial,
+    Shape, SurfaceMaterial,
 };
 use crate::bsdf::{Diffuse, Material};
 use crate::files::image_file::read_exr;
 use crate::light::{
-    Emitter, EnvironmentLight, EnvironmentMap, Interpolation, PointLight, SphereLight, TriangleLight,
+    DirectionalLight, Emitter, EnvironmentLight, EnvironmentMap, Interpolation, TriangleLight,
 };
 use crate::math::limits::{self, OutOfRange, MIN_SCENE_EXTENT};
-use crate::math::sphere::Sphere;
 use crate::mesh::{angle_weighted_normals, load_mesh_file, read_serialized, MeshFile, MeshObject};
 use crate::tracer::{Bvh, TracerBuilder, TracerError};
 
 mod instances;
+mod lights;
 mod materials;
 mod spheres;
 mod textures;
@@ -46,6 +46,8 @@ struct Loader<'a> {
     prototypes: Vec<PrototypeMeshes>,
     instances: Vec<(usize, Affine3A)>,
     emitters: Vec<Emitter>,
+    /// Directional lights, which become emitters once the scene's size is known.
+    directional: Vec<lights::PendingDirectional>,
     environment: Option<Environment>,
     inputs: Vec<std::path::PathBuf>,
 }
@@ -92,6 +94,7 @@ impl Scene {
             prototypes: Vec::new(),
             instances: Vec::new(),
             emitters: Vec::new(),
+            directional: Vec::new(),
             environment: None,
             inputs,
         };
@@ -361,29 +364,6 @@ impl Loader<'_> {
         Ok(MeshShape { mesh: model.mesh, material, first_emitter })
     }
 
-    /// Sphere lights first, so that they are consecutive emitters of one Embree geometry.
-    fn add_lights(&mut self, lights: &[Spanned<LightSection>]) -> Result<(), SceneError> {
-        let first_emitter = self.emitters.len();
-        let mut spheres = Vec::new();
-        for section in lights.iter().filter(|l| l.get_ref().kind == LightKind::Sphere) {
-            let light = self.sphere_light(section)?;
-            spheres.push(Sphere { center: light.center, radius: light.radius });
-            self.emitters.push(Emitter::Sphere(light));
-        }
-        if !spheres.is_empty() {
-            self.shapes.push(Shape::Spheres(SphereShape {
-                spheres,
-                first_emitter: Some(first_emitter),
-                materials: Vec::new(),
-            }));
-        }
-        for section in lights.iter().filter(|l| l.get_ref().kind == LightKind::Point) {
-            let light = self.point_light(section)?;
-            self.emitters.push(Emitter::Point(light));
-        }
-        Ok(())
-    }
-
     /// Every key of `needed` is set and no other key of `keys` is; `what` names the table
     /// ("a ward material"). Afterwards the table's needed values can be read as present.
     fn check_keys(
@@ -405,22 +385,6 @@ impl Loader<'_> {
         Ok(())
     }
 
-    fn check_light_keys(&self, section: &Spanned<LightSection>) -> Result<(), SceneError> {
-        let l = section.get_ref();
-        let keys = [
-            ("center", span_of(&l.center)),
-            ("radius", span_of(&l.radius)),
-            ("radiance", span_of(&l.radiance)),
-            ("position", span_of(&l.position)),
-            ("intensity", span_of(&l.intensity)),
-        ];
-        let (what, needed): (&str, &[&str]) = match l.kind {
-            LightKind::Sphere => ("a sphere light", &["center", "radius", "radiance"]),
-            LightKind::Point => ("a point light", &["position", "intensity"]),
-        };
-        self.check_keys(section.span(), what, &keys, needed)
-    }
-
     /// A key's value through its range check, an error at the key's own line. A needed key
     /// is present once `check_keys` passed; `absent` only keeps this free of unwraps.
     fn checked<T: Copy, U>(
@@ -433,25 +397,6 @@ impl Loader<'_> {
             Some(v) => check(*v.get_ref()).map_err(self.line_error(v.span())),
             None => check(absent).map_err(self.line_error(0..0)),
         }
-    }
-
-    fn sphere_light(&self, section: &Spanned<LightSection>) -> Result<SphereLight, SceneError> {
-        self.check_light_keys(section)?;
-        let l = section.get_ref();
-        Ok(SphereLight {
-            center: self.checked(&l.center, Triple([0.0; 3]), |c| limits::point(c.0, "center"))?,
-            radius: self.checked(&l.radius, 1.0, limits::radius)?,
-            radiance: self.checked(&l.radiance, Triple([0.0; 3]), |c| limits::color(c.0, "radiance"))?,
-        })
-    }
-
-    fn point_light(&self, section: &Spanned<LightSection>) -> Result<PointLight, SceneError> {
-        self.check_light_keys(section)?;
-        let l = section.get_ref();
-        Ok(PointLight {
-            position: self.checked(&l.position, Triple([0.0; 3]), |c| limits::point(c.0, "position"))?,
-            intensity: self.checked(&l.intensity, Triple([0.0; 3]), |c| limits::color(c.0, "intensity"))?,
-        })
     }
 
     /// A path of the scene file, relative to its folder.
@@ -552,8 +497,16 @@ impl Loader<'_> {
             bvh_bytes: memory.bytes,
             bvh_peak_bytes: memory.peak_bytes,
         };
+        let scene_radius = 0.5 * (bounds.1 - bounds.0).length();
+        for light in std::mem::take(&mut self.directional) {
+            let (direction, irradiance) = (light.direction, light.irradiance);
+            self.emitters.push(Emitter::Directional(DirectionalLight {
+                direction,
+                irradiance,
+                scene_radius,
+            }));
+        }
         if let Some(env) = self.environment.take() {
-            let scene_radius = 0.5 * (bounds.1 - bounds.0).length();
             let light = EnvironmentLight::new(env.map, env.scale, scene_radius);
             let light = match env.rotation {
                 Some(rotation) => light.rotated(rotation),

@@ -412,3 +412,32 @@ fn a_shapegroup_no_instance_places_is_not_drawn_and_is_named() {
         scene["mesh"].as_array().unwrap().iter().filter_map(|m| m["shape"].as_str()).collect();
     assert_eq!(shapes, ["rectangle"]);
 }
+
+#[test]
+fn spot_and_directional_emitters_take_mitsubas_frames_and_defaults() {
+    let dir = scratch("xml-delta-lights");
+    let xml = write(
+        &dir,
+        "scene.xml",
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n\
+         <shape type=\"rectangle\"/>\n\
+         <emitter type=\"spot\"><rgb name=\"intensity\" value=\"2, 3, 4\"/>\n\
+         <transform name=\"to_world\"><lookat origin=\"1, 2, 3\" target=\"1, 2, 0\" up=\"0, 1, 0\"/></transform></emitter>\n\
+         <emitter type=\"directional\"><transform name=\"to_world\"><rotate x=\"1\" angle=\"90\"/></transform></emitter>\n\
+         <emitter type=\"directional\"><vector name=\"direction\" value=\"0, 0, -2\"/>\
+         <rgb name=\"irradiance\" value=\"5\"/></emitter>\n</scene>\n",
+    );
+    let scene = imported(&xml, &[]);
+    let lights = scene["light"].as_array().unwrap();
+    assert_eq!(lights[0]["type"].as_str(), Some("spot"));
+    assert!(close(triple(&lights[0]["position"]), Vec3::new(1.0, 2.0, 3.0)));
+    assert!(close(triple(&lights[0]["direction"]), Vec3::new(0.0, 0.0, -1.0)));
+    assert!(close(triple(&lights[0]["intensity"]), Vec3::new(2.0, 3.0, 4.0)));
+    assert_eq!(lights[0]["cutoff_angle"].as_float(), Some(20.0));
+    assert_eq!(lights[0]["beam_width"].as_float(), Some(15.0), "3/4 of the cutoff");
+    // Rotated 90° about x, the z axis the light travels along becomes −y.
+    assert!(close(triple(&lights[1]["direction"]), Vec3::new(0.0, -1.0, 0.0)));
+    assert!(close(triple(&lights[1]["irradiance"]), Vec3::ONE), "Mitsuba's default irradiance");
+    assert!(close(triple(&lights[2]["direction"]), Vec3::new(0.0, 0.0, -2.0)));
+    assert!(close(triple(&lights[2]["irradiance"]), Vec3::splat(5.0)));
+}

@@ -1,4 +1,5 @@
-//! `<emitter>` outside shapes: point lights and the environment (constant or a map).
+//! `<emitter>` outside shapes: point, spot and directional lights and the environment
+//! (constant or a map).
 
 use std::fmt::Write;
 
@@ -27,6 +28,8 @@ impl SceneText {
                     triple(intensity)
                 );
             }
+            Some("spot") => self.spot(element, &properties)?,
+            Some("directional") => self.directional(element, &properties)?,
             Some("constant") => {
                 let radiance = properties.color("radiance", Vec3::ONE)?;
                 properties.all_taken()?;
@@ -41,11 +44,55 @@ impl SceneText {
             Some("envmap") => self.envmap(element, &properties)?,
             _ => {
                 return Err(element.error(format!(
-                    "{}: not imported (veach's emitters: area on shapes, point, constant, envmap)",
+                    "{}: not imported (veach's emitters: area on shapes, point, spot, directional, constant, envmap)",
                     element.describe()
                 )))
             }
         }
+        Ok(())
+    }
+
+    /// A spot at `to_world`'s origin, along its z axis.
+    fn spot(&mut self, element: &Element, properties: &Properties) -> Result<(), ImportError> {
+        if let Some(texture) = properties.texture("texture") {
+            return Err(texture.error("a spot light's texture: not imported (veach's spots are untextured)"));
+        }
+        let to_world = properties.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+        let intensity = properties.color("intensity", Vec3::ONE)?;
+        let cutoff = properties.number("cutoff_angle", 20.0)?;
+        let beam = properties.number("beam_width", 0.75 * cutoff)?;
+        properties.all_taken()?;
+        let _ = write!(
+            self.lights,
+            "\n{}[[light]]\ntype = \"spot\"\nposition = {}\ndirection = {}\nintensity = {}\ncutoff_angle = {:?}\nbeam_width = {:?}\n",
+            at(element),
+            triple(to_world.transform_point3(Vec3::ZERO)),
+            triple(to_world.transform_vector3(Vec3::Z)),
+            triple(intensity),
+            cutoff as f32,
+            beam as f32
+        );
+        Ok(())
+    }
+
+    /// Light travelling along `direction`, or along `to_world`'s z axis (Mitsuba takes one).
+    fn directional(&mut self, element: &Element, properties: &Properties) -> Result<(), ImportError> {
+        let direction = match (properties.triple("direction")?, properties.transform("to_world")?) {
+            (Some(_), Some(_)) => {
+                return Err(element.error("a directional emitter takes `direction` or `to_world`, not both"))
+            }
+            (Some(direction), None) => direction,
+            (None, to_world) => to_world.unwrap_or(Mat4::IDENTITY).transform_vector3(Vec3::Z),
+        };
+        let irradiance = properties.color("irradiance", Vec3::ONE)?;
+        properties.all_taken()?;
+        let _ = write!(
+            self.lights,
+            "\n{}[[light]]\ntype = \"directional\"\ndirection = {}\nirradiance = {}\n",
+            at(element),
+            triple(direction),
+            triple(irradiance)
+        );
         Ok(())
     }
 

@@ -3,6 +3,7 @@
 mod bad_input;
 mod compare;
 mod convergence;
+mod delta_lights;
 mod delta_lobes;
 mod determinism;
 mod environment;
