@@ -99,6 +99,9 @@ pub enum FirstHit<'a> {
 
 /// 1. Emitters seen directly (the environment, on a miss, behind everything); they reflect nothing.
 ///
+/// With `hide_emitters` the camera sees through emissive shapes to what is behind them, and
+/// black where it would see the environment (Mitsuba's `hide_emitters`).
+///
 /// `keeps_dark`: the shading point keeps samples that carry no light.
 #[inline(always)]
 pub fn first_hit<'a>(
@@ -107,14 +110,28 @@ pub fn first_hit<'a>(
     ray: &Ray,
     hit: Option<Hit>,
     keeps_dark: bool,
+    hide_emitters: bool,
 ) -> FirstHit<'a> {
-    let Some(hit) = hit else {
-        return FirstHit::Done(scene.environment_radiance(ray.direction));
+    let (mut ray, mut hit) = (*ray, hit);
+    let (point, found) = loop {
+        let Some(found) = hit else {
+            return FirstHit::Done(match hide_emitters {
+                true => Rgb::ZERO,
+                false => scene.environment_radiance(ray.direction),
+            });
+        };
+        let point = scene.surface(&ray, &found);
+        match point.emitter {
+            Some(_) if hide_emitters => {
+                ray = Ray::new(scene.spawn_origin(&point, ray.direction), ray.direction);
+                hit = scene.tracer.intersect(&ray);
+            }
+            Some(emitter) => {
+                return FirstHit::Done(scene.emitters[emitter].radiance(point.position, ray.direction))
+            }
+            None => break (point, found),
+        }
     };
-    let point = scene.surface(ray, &hit);
-    if let Some(emitter) = point.emitter {
-        return FirstHit::Done(scene.emitters[emitter].radiance(point.position, ray.direction));
-    }
     let Some(material) = point.material.map(|m| &scene.materials[m]) else {
         return FirstHit::Done(Rgb::ZERO);
     };
@@ -124,7 +141,7 @@ pub fn first_hit<'a>(
     }
     let uv = match material.textures.is_empty() {
         true => glam::Vec2::ZERO,
-        false => scene.texture_coordinates(&hit),
+        false => scene.texture_coordinates(&found),
     };
     FirstHit::Shade(ShadingPoint::new(scene, lights, point, material, uv, -ray.direction, keeps_dark))
 }

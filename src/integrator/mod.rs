@@ -64,7 +64,9 @@ impl Integrator {
     ) {
         rays.camera += 1;
         let hit = scene.tracer.intersect(ray);
-        let FirstHit::Shade(shading) = first_hit(scene, &self.lights, ray, hit, true) else {
+        let FirstHit::Shade(shading) =
+            first_hit(scene, &self.lights, ray, hit, true, self.settings.hide_emitters)
+        else {
             return;
         };
         statistics.add_shading_point();

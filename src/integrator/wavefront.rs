@@ -158,9 +158,10 @@ impl<'a> Wave<'a> {
             mix.camera.extend(kept_rays.clone().map(|(ray, _)| ray));
         }
         let keeps_dark = integrator.estimator.heuristic.is_adaptive();
+        let hide_emitters = integrator.settings.hide_emitters;
         for ((ray, hit), &kept) in self.camera_rays.iter().zip(&self.hits).zip(&lanes.kept) {
             let first = match kept {
-                true => first_hit(scene, &integrator.lights, ray, *hit, keeps_dark),
+                true => first_hit(scene, &integrator.lights, ray, *hit, keeps_dark, hide_emitters),
                 false => FirstHit::Done(Rgb::ZERO),
             };
             let (value, shading) = match first {

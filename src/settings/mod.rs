@@ -115,6 +115,8 @@ render_settings! {
     light_selection: LightSelection = LightSelection::Bvh, |_| Ok(());
     /// MIS compensation of environment sampling, while BSDF sampling is used too
     compensation: bool = true, |_| Ok(());
+    /// Camera rays see through emissive shapes and do not see the environment (Mitsuba's hide_emitters)
+    hide_emitters: bool = false, |_| Ok(());
     /// Trace each stage's rays together in Embree packets (false: one ray at a time, the reference path)
     packets: bool = true, |_| Ok(());
     /// How the scene's BVH is built: fast to build, balanced, or fast to trace

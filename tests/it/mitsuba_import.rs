@@ -441,3 +441,20 @@ fn spot_and_directional_emitters_take_mitsubas_frames_and_defaults() {
     assert!(close(triple(&lights[2]["direction"]), Vec3::new(0.0, 0.0, -2.0)));
     assert!(close(triple(&lights[2]["irradiance"]), Vec3::splat(5.0)));
 }
+
+#[test]
+fn hide_emitters_is_imported_into_the_render_settings() {
+    let dir = scratch("xml-hide-emitters");
+    let scene = |integrator: &str| {
+        let text = format!(
+            "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n\
+             <shape type=\"rectangle\"/>\n{integrator}\n</scene>\n"
+        );
+        imported(&write(&dir, "scene.xml", &text), &[])["render"].as_table().unwrap().clone()
+    };
+    let hidden =
+        scene("<integrator type=\"direct\"><boolean name=\"hide_emitters\" value=\"true\"/></integrator>");
+    assert_eq!(hidden["hide_emitters"].as_bool(), Some(true));
+    let shown = scene("<integrator type=\"direct\"/>");
+    assert!(shown.get("hide_emitters").is_none(), "the default is left out");
+}

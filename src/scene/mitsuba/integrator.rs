@@ -46,9 +46,7 @@ impl SceneText {
                 )))
             }
         };
-        if properties.boolean("hide_emitters", false)? {
-            return Err(element.error("hide_emitters: veach always shows emitters the camera sees"));
-        }
+        let hide_emitters = properties.boolean("hide_emitters", false)?;
         properties.all_taken()?;
         let count = |n: f64, what: &str| match n {
             n if (0.0..=1024.0).contains(&n) && n.fract() == 0.0 => Ok(n as u32),
@@ -63,6 +61,9 @@ impl SceneText {
         };
         let (light, bsdf) = (light.max(1), bsdf.max(1));
         let _ = write!(self.render, "{}method = \"{method}\"\nheuristic = \"power\"\nlight_samples = {light}\nbsdf_samples = {bsdf}\n", at(element));
+        if hide_emitters {
+            let _ = writeln!(self.render, "hide_emitters = true");
+        }
         Ok(())
     }
 

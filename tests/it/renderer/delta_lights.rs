@@ -81,6 +81,7 @@ fn a_directional_light_gives_its_irradiance_times_the_cosine_and_a_roof_shadows_
     // A roof at y = 1 over x, z in [−3, 0]: the floor's origin looks up-light through it.
     write(&dir, "roof.obj", "v -3 1 -3\nv 0 1 -3\nv 0 1 0\nv -3 1 0\nf 1 2 3\nf 1 3 4\n");
     let roofed = light + "\n[[mesh]]\nfile = \"roof.obj\"\n";
-    let shadowed = pixel(&render_with(&scene(&dir, DVec3::ZERO, &roofed), &RenderSection::default(), 2), 0, 0);
+    let shadowed =
+        pixel(&render_with(&scene(&dir, DVec3::ZERO, &roofed), &RenderSection::default(), 2), 0, 0);
     assert_eq!(shadowed.mean.x, 0.0, "under the roof");
 }

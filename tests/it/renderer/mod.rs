@@ -8,6 +8,7 @@ mod delta_lobes;
 mod determinism;
 mod environment;
 mod failure_regimes;
+mod hidden_emitters;
 mod instances;
 mod kernel_levels;
 mod packets;
