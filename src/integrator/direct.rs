@@ -11,7 +11,7 @@ use super::{Heuristic, Method, SampleCounts};
 use crate::light::LightSampler;
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
-use crate::scene::Scene;
+use crate::scene::{Scene, MAX_SEE_THROUGH};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimator {
@@ -113,6 +113,7 @@ pub fn first_hit<'a>(
     hide_emitters: bool,
 ) -> FirstHit<'a> {
     let (mut ray, mut hit) = (*ray, hit);
+    let mut layers = 0;
     let (point, found) = loop {
         let Some(found) = hit else {
             return FirstHit::Done(match hide_emitters {
@@ -121,16 +122,22 @@ pub fn first_hit<'a>(
             });
         };
         let point = scene.surface(&ray, &found);
-        match point.emitter {
-            Some(_) if hide_emitters => {
-                ray = Ray::new(scene.spawn_origin(&point, ray.direction), ray.direction);
-                hit = scene.tracer.intersect(&ray);
-            }
-            Some(emitter) => {
+        let see_through = match point.emitter {
+            Some(emitter) if !hide_emitters => {
                 return FirstHit::Done(scene.emitters[emitter].radiance(point.position, ray.direction))
             }
-            None => break (point, found),
+            Some(_) => true,
+            None => scene.cuts_out(&ray, &found, &point),
+        };
+        if !see_through {
+            break (point, found);
         }
+        layers += 1;
+        if layers > MAX_SEE_THROUGH {
+            return FirstHit::Done(Rgb::ZERO);
+        }
+        ray = scene.continued(&ray, &found, &point);
+        hit = scene.tracer.intersect(&ray);
     };
     let Some(material) = point.material.map(|m| &scene.materials[m]) else {
         return FirstHit::Done(Rgb::ZERO);

@@ -94,7 +94,7 @@ impl<'a> ShadingPoint<'a> {
     pub fn sample_light(&self, sampler: &mut PixelSampler, rays: &mut RayCounts) -> Option<TechniqueSample> {
         let pending = self.draw_light(sampler.next_light_values())?;
         rays.shadow += 1;
-        (!self.scene.tracer.occluded(&pending.shadow_ray)).then_some(pending.sample)
+        (!self.scene.occluded(&pending.shadow_ray)).then_some(pending.sample)
     }
 
     /// Samples the BSDF and follows the ray; it counts when it reaches an emitter.
@@ -105,7 +105,7 @@ impl<'a> ShadingPoint<'a> {
         let emitter_hit = tracer.intersect_emitters(&pending.ray);
         let target = self.bsdf_target(&pending, emitter_hit)?;
         rays.shadow += 1;
-        (!tracer.occluded(&target.visibility)).then(|| self.finish_bsdf(&pending, &target))
+        (!self.scene.occluded(&target.visibility)).then(|| self.finish_bsdf(&pending, &target))
     }
 
     /// The point and normal light selection sees; both techniques must use the same. The

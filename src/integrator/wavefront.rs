@@ -220,7 +220,7 @@ impl<'a> Wave<'a> {
         }
         self.occluded.clear();
         self.occluded.resize(self.rays.len(), false);
-        scene.tracer.occluded_batch(&self.rays, &mut self.occluded);
+        scene.occluded_batch(&self.rays, &mut self.occluded);
         let (light_occluded, target_occluded) = self.occluded.split_at(self.light_samples.len());
         let lanes = &mut self.lanes;
         for ((&index, sample), &occluded) in

@@ -144,6 +144,10 @@ pub struct MaterialSection {
     pub reflectance_texture: Option<Spanned<String>>,
     pub diffuse_texture: Option<Spanned<String>>,
     pub specular_texture: Option<Spanned<String>>,
+    /// In [0, 1]: where below 1 the surface is cut out with probability 1 − opacity (Mitsuba's
+    /// `mask`); `opacity_texture` names a `[[texture]]` whose luminance it is.
+    pub opacity: Option<Spanned<f32>>,
+    pub opacity_texture: Option<Spanned<String>>,
 }
 
 /// A sphere that reflects (sphere lights are `[[light]]`s): `center`, `radius`, `material`.

@@ -237,12 +237,20 @@ impl Loader<'_> {
             Some(e) => Some(limits::color(e.get_ref().0, "emission").map_err(self.line_error(e.span()))?),
             None => None,
         };
+        if let (Some(e), Some(material)) = (&mesh.emission, override_material) {
+            if self.materials[material].opacity.is_some() {
+                return Err(
+                    self.error_at(e.span(), "an emitter cannot have an opacity: veach's lights are solid")
+                );
+            }
+        }
         let (obj_path, obj) = self.mesh_file(section)?;
         let mtl_base = self.materials.len();
         let mtl_materials = obj.materials.iter().map(|m| SurfaceMaterial {
             bsdf: material_from_mtl(m),
             one_sided: false,
             textures: Vec::new(),
+            opacity: None,
         });
         self.materials.extend(mtl_materials);
         let mut shapes = Vec::new();
@@ -332,7 +340,7 @@ impl Loader<'_> {
 
     fn default_material(&mut self) -> usize {
         let bsdf = Material::Diffuse(Diffuse { albedo: Vec3::splat(DEFAULT_ALBEDO) });
-        let default = SurfaceMaterial { bsdf, one_sided: false, textures: Vec::new() };
+        let default = SurfaceMaterial { bsdf, one_sided: false, textures: Vec::new(), opacity: None };
         if let Some(index) = self.materials.iter().position(|m| *m == default) {
             return index;
         }
@@ -517,6 +525,7 @@ impl Loader<'_> {
         Ok(Scene {
             path: self.path.to_path_buf(),
             camera,
+            masked: self.materials.iter().any(|m| m.opacity.is_some()),
             materials: self.materials,
             shapes: self.shapes,
             prototypes,

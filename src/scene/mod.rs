@@ -6,6 +6,7 @@ pub mod file;
 mod file_settings;
 mod load;
 pub mod mitsuba;
+mod opacity;
 pub mod pixel_filter;
 mod surface;
 pub(crate) mod transform;
@@ -18,6 +19,7 @@ use glam::{Affine3A, Mat3A};
 pub use camera::{Camera, CameraError, Clip, Crop};
 pub use error::{line_of, SceneError};
 pub use file_settings::{FileSettings, Origin, SettingsError};
+pub use opacity::{Opacity, MAX_SEE_THROUGH};
 pub use pixel_filter::{FilmSample, GaussianFilter, PixelFilter};
 pub use surface::{EmitterHit, SurfacePoint};
 
@@ -76,6 +78,8 @@ pub struct SurfaceMaterial {
     pub bsdf: Material,
     pub one_sided: bool,
     pub textures: Vec<MaterialTexture>,
+    /// Below 1, the surface is partly cut out (Mitsuba's `mask`).
+    pub opacity: Option<Opacity>,
 }
 
 /// A texture standing for one colour of a material.
@@ -111,6 +115,8 @@ pub struct Scene {
     pub tracer: Tracer,
     /// Triangles held in memory (an instanced mesh counts once).
     pub triangle_count: usize,
+    /// Whether any material has an opacity: only then do rays test for cut-out surfaces.
+    pub masked: bool,
     /// The files the scene was made from: the scene file, its OBJ files and its map.
     pub inputs: Vec<PathBuf>,
     pub load: LoadReport,

@@ -458,3 +458,34 @@ fn hide_emitters_is_imported_into_the_render_settings() {
     let shown = scene("<integrator type=\"direct\"/>");
     assert!(shown.get("hide_emitters").is_none(), "the default is left out");
 }
+
+#[test]
+fn a_mask_becomes_the_opacity_of_the_material_it_holds_with_a_note() {
+    let dir = scratch("xml-mask");
+    let xml = write(
+        &dir,
+        "scene.xml",
+        "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n\
+         <shape type=\"rectangle\"><bsdf type=\"mask\"><float name=\"opacity\" value=\"0.3\"/>\n\
+         <bsdf type=\"twosided\"><bsdf type=\"diffuse\"/></bsdf></bsdf></shape>\n\
+         <shape type=\"cube\"><bsdf type=\"twosided\"><bsdf type=\"mask\">\n\
+         <texture name=\"opacity\" type=\"checkerboard\"/><bsdf type=\"diffuse\"/></bsdf></bsdf></shape>\n\
+         <shape type=\"disk\"><bsdf type=\"mask\"><bsdf type=\"diffuse\"/></bsdf></shape>\n</scene>\n",
+    );
+    let out = dir.join("scene.toml");
+    let run = veach(&["import", path(&xml), "-o", path(&out)]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert!(
+        stderr(&run).contains(&format!("{}:3: a mask cuts its surface out", xml.display())),
+        "{}",
+        stderr(&run)
+    );
+    let scene: toml::Table = std::fs::read_to_string(&out).unwrap().parse().unwrap();
+    let materials = scene["material"].as_array().unwrap();
+    assert_eq!(materials[0]["opacity"].as_float(), Some(0.3));
+    assert!(materials[0].get("one_sided").is_none(), "the mask's twosided holds the diffuse");
+    let texture = materials[1]["opacity_texture"].as_str().unwrap();
+    assert_eq!(scene["texture"].as_array().unwrap()[0]["name"].as_str(), Some(texture));
+    assert_eq!(materials[2]["opacity"].as_float(), Some(0.5), "Mitsuba's default opacity");
+    assert_eq!(materials[2]["one_sided"].as_bool(), Some(true));
+}

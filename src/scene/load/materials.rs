@@ -6,7 +6,7 @@ use glam::Vec3;
 use toml::Spanned;
 
 use super::super::file::{DistributionName, MaterialKind, MaterialSection, Triple};
-use super::super::{MaterialTexture, SurfaceMaterial};
+use super::super::{MaterialTexture, Opacity, SurfaceMaterial};
 use super::{span_of, Loader, SceneError};
 use crate::bsdf::{
     ColorSlot, ComplexIor, Dielectric, Diffuse, Distribution, Material, Microfacet, Plastic, RoughConductor,
@@ -67,7 +67,8 @@ impl Loader<'_> {
             }
             placed.push(MaterialTexture { slot: texture.slot, texture: texture.texture });
         }
-        let built = SurfaceMaterial { bsdf, one_sided, textures: placed };
+        let opacity = self.opacity(m)?;
+        let built = SurfaceMaterial { bsdf, one_sided, textures: placed, opacity };
         self.material_names.push(name);
         self.materials.push(built);
         Ok(())
@@ -107,6 +108,29 @@ impl Loader<'_> {
             return Err(self.error_at(section.span(), format!("{what} takes `eta` and `k` together")));
         }
         Ok(())
+    }
+
+    /// `opacity` or `opacity_texture`; none when the material is opaque everywhere.
+    fn opacity(&self, m: &MaterialSection) -> Result<Option<Opacity>, SceneError> {
+        match (&m.opacity, &m.opacity_texture) {
+            (Some(_), Some(name)) => {
+                Err(self.error_at(name.span(), "give `opacity` or `opacity_texture`, not both"))
+            }
+            (Some(value), None) => match *value.get_ref() {
+                opacity if opacity == 1.0 => Ok(None),
+                opacity if (0.0..1.0).contains(&opacity) => Ok(Some(Opacity::Constant(opacity))),
+                opacity => {
+                    Err(self.error_at(value.span(), format!("opacity must be in [0, 1], not {opacity}")))
+                }
+            },
+            (None, Some(name)) => match self.textures.iter().find(|(n, _)| n == name.get_ref()) {
+                Some((_, texture)) => Ok(Some(Opacity::Texture(texture.clone()))),
+                None => {
+                    Err(self.error_at(name.span(), format!("texture {:?} does not exist", name.get_ref())))
+                }
+            },
+            (None, None) => Ok(None),
+        }
     }
 
     /// The `*_texture` keys, each a `[[texture]]` defined above; its key's colour may not also

@@ -48,6 +48,26 @@ pub(super) fn resolve<'a>(
     }
 }
 
+/// Said of every mask: Mitsuba's `direct` sees through one along BSDF samples only.
+const MASKS_CUT_OUT: &str = "a mask cuts its surface out for every ray in veach, shadow rays included; \
+     Mitsuba's direct integrator shades it black there and lets it cast a solid shadow";
+
+/// The one BSDF a `twosided` or `mask` wrapper holds.
+fn held_bsdf<'a>(
+    wrapper: &'a Element,
+    objects: &HashMap<&str, &'a Element>,
+    kind: &str,
+) -> Result<&'a Element, ImportError> {
+    let mut held = wrapper.children.iter().filter(|c| is_bsdf(c, objects));
+    match (held.next(), held.next()) {
+        (Some(inner), None) => resolve(inner, objects, "bsdf"),
+        _ if kind == "twosided" => Err(wrapper.error(
+            "<bsdf type=\"twosided\"> must hold one <bsdf>: veach's materials are alike on both sides",
+        )),
+        _ => Err(wrapper.error(format!("<bsdf type=\"{kind}\"> must hold one <bsdf>"))),
+    }
+}
+
 /// The dielectrics, two-sided in Mitsuba by nature (inside and outside differ).
 fn transmits(bsdf: &Element) -> bool {
     matches!(bsdf.attribute("type"), Some("dielectric" | "thindielectric" | "roughdielectric"))
@@ -71,28 +91,14 @@ impl SceneText {
         if let Some(name) = self.material_ids.get(&key) {
             return Ok(name.clone());
         }
-        let (inner, two_sided) = match bsdf.attribute("type") {
-            Some("twosided") => {
-                if bsdf.children.iter().filter(|c| is_bsdf(c, objects)).count() != 1 {
-                    let message = "<bsdf type=\"twosided\"> must hold one <bsdf>: veach's materials are alike on both sides";
-                    return Err(bsdf.error(message));
-                }
-                let wrapper = Properties::of(bsdf)?;
-                let inner = wrapper.object(|o| is_bsdf(o, objects)).expect("counted above");
-                wrapper.all_taken()?;
-                let inner = resolve(inner, objects, "bsdf")?;
-                if transmits(inner) {
-                    let message = "a twosided wrapper around a BSDF that transmits: Mitsuba refuses it";
-                    return Err(bsdf.error(message));
-                }
-                (inner, true)
-            }
-            _ => (bsdf, false),
-        };
+        let (inner, two_sided, opacity) = self.unwrapped(bsdf, objects)?;
         let name = format!("m{}", self.material_ids.len());
         let mut section = material_section(inner, &name, &mut |t| self.texture(t, objects))?;
         if !two_sided && !transmits(inner) {
             section += "one_sided = true\n";
+        }
+        if let Some(opacity) = opacity {
+            section += &opacity;
         }
         if section.contains("_texture = ") {
             self.textured_materials.insert(name.clone());
@@ -100,6 +106,56 @@ impl SceneText {
         let _ = write!(self.materials, "\n{}{section}", at(bsdf));
         self.material_ids.insert(key, name.clone());
         Ok(name)
+    }
+
+    /// The BSDF inside `twosided` and `mask` wrappers (at most one of each, in either order),
+    /// whether it is two-sided, and the mask's opacity as a `[[material]]` line.
+    fn unwrapped<'a>(
+        &mut self,
+        bsdf: &'a Element,
+        objects: &HashMap<&str, &'a Element>,
+    ) -> Result<(&'a Element, bool, Option<String>), ImportError> {
+        let (mut inner, mut two_sided, mut opacity) = (bsdf, false, None);
+        loop {
+            match inner.attribute("type") {
+                Some("twosided") if !two_sided => {
+                    let wrapper = Properties::of(inner)?;
+                    wrapper.object(|o| is_bsdf(o, objects));
+                    wrapper.all_taken()?;
+                    inner = held_bsdf(inner, objects, "twosided")?;
+                    if transmits(inner) {
+                        let message = "a twosided wrapper around a BSDF that transmits: Mitsuba refuses it";
+                        return Err(bsdf.error(message));
+                    }
+                    two_sided = true;
+                }
+                Some("mask") if opacity.is_none() => {
+                    opacity = Some(self.mask_opacity(inner, objects)?);
+                    self.note(inner, MASKS_CUT_OUT.to_string());
+                    inner = held_bsdf(inner, objects, "mask")?;
+                }
+                _ => return Ok((inner, two_sided, opacity)),
+            }
+        }
+    }
+
+    /// A mask's `opacity` (Mitsuba's default 0.5, a number or a texture) as a material line.
+    fn mask_opacity(
+        &mut self,
+        mask: &Element,
+        objects: &HashMap<&str, &Element>,
+    ) -> Result<String, ImportError> {
+        let properties = Properties::of(mask)?;
+        let line = match properties.texture("opacity") {
+            Some(texture) => format!("opacity_texture = \"{}\"\n", self.texture(texture, objects)?),
+            None => match properties.number("opacity", 0.5)? {
+                opacity if (0.0..=1.0).contains(&opacity) => format!("opacity = {:?}\n", opacity as f32),
+                opacity => return Err(mask.error(format!("opacity must be in [0, 1], not {opacity}"))),
+            },
+        };
+        properties.object(|o| is_bsdf(o, objects));
+        properties.all_taken()?;
+        Ok(line)
     }
 
     fn diffuse_default(&mut self, shape: &Element) -> String {

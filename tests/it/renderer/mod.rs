@@ -11,6 +11,7 @@ mod failure_regimes;
 mod hidden_emitters;
 mod instances;
 mod kernel_levels;
+mod opacity;
 mod packets;
 mod pixel_filter;
 mod resume;
