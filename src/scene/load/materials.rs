@@ -117,7 +117,7 @@ impl Loader<'_> {
                 Err(self.error_at(name.span(), "give `opacity` or `opacity_texture`, not both"))
             }
             (Some(value), None) => match *value.get_ref() {
-                opacity if opacity == 1.0 => Ok(None),
+                1.0 => Ok(None),
                 opacity if (0.0..1.0).contains(&opacity) => Ok(Some(Opacity::Constant(opacity))),
                 opacity => {
                     Err(self.error_at(value.span(), format!("opacity must be in [0, 1], not {opacity}")))
