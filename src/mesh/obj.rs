@@ -5,12 +5,12 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 
 use super::mesh_file::{MeshError, MeshFile, MeshObject};
 use super::mtl::load_mtl_file;
-use super::obj_chunk::{line_boundary, Attribute, ObjChunk, StatementKind, NO_INDEX};
+use super::obj_chunk::{line_boundary, Attribute, CornerIndices, ObjChunk, StatementKind, NO_INDEX};
 use super::triangle_mesh::TriangleMesh;
 use crate::files::read_progress::LoadProgress;
 
@@ -23,9 +23,11 @@ const CHUNK_BYTES: usize = 4 << 20;
 struct JoinedFile {
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
+    uvs: Vec<Vec2>,
     triangles: Vec<[u32; 3]>,
-    /// Empty when no corner names a normal.
-    triangle_normals: Vec<[u32; 3]>,
+    /// Per triangle corner; empty when no corner names a normal (a texture coordinate).
+    normal_corners: Vec<[u32; 3]>,
+    uv_corners: Vec<[u32; 3]>,
     statements: Vec<(StatementKind, usize)>,
 }
 
@@ -86,28 +88,32 @@ fn join(chunks: Vec<ObjChunk>) -> Result<JoinedFile, (usize, String)> {
     for chunk in &chunks {
         check_chunk(chunk, &offsets)?;
         offsets.positions += chunk.positions.len();
-        offsets.texture_coordinates += chunk.texture_coordinates;
+        offsets.texture_coordinates += chunk.uvs.len();
         offsets.normals += chunk.normals.len();
         offsets.lines += chunk.lines;
     }
-    if offsets.positions >= NO_INDEX as usize || offsets.normals >= NO_INDEX as usize {
+    let largest = offsets.positions.max(offsets.normals).max(offsets.texture_coordinates);
+    if largest >= NO_INDEX as usize {
         return Err((
             offsets.lines,
             format!("{} vertices: more than an OBJ file may hold here", offsets.positions),
         ));
     }
     let triangle_count = chunks.iter().map(|c| c.triangles.len()).sum();
-    let with_normals = chunks.iter().any(|c| !c.triangle_normals.is_empty());
+    let with_normals = chunks.iter().any(|c| !c.normal_corners.triangles.is_empty());
+    let with_uvs = chunks.iter().any(|c| !c.uv_corners.triangles.is_empty());
     let mut joined = JoinedFile {
         // One more vertex of room: Embree reads positions 16 bytes at a time.
         positions: Vec::with_capacity(offsets.positions + 1),
         normals: Vec::with_capacity(offsets.normals),
+        uvs: Vec::with_capacity(offsets.texture_coordinates),
         triangles: Vec::with_capacity(triangle_count),
-        triangle_normals: Vec::with_capacity(if with_normals { triangle_count } else { 0 }),
+        normal_corners: Vec::with_capacity(if with_normals { triangle_count } else { 0 }),
+        uv_corners: Vec::with_capacity(if with_uvs { triangle_count } else { 0 }),
         statements: Vec::new(),
     };
     for chunk in chunks {
-        append(&mut joined, chunk, with_normals);
+        append(&mut joined, chunk, with_normals, with_uvs);
     }
     Ok(joined)
 }
@@ -132,26 +138,42 @@ fn check_chunk(chunk: &ObjChunk, before: &Offsets) -> Result<(), (usize, String)
     }
 }
 
-fn append(joined: &mut JoinedFile, chunk: ObjChunk, with_normals: bool) {
-    let (position_offset, normal_offset) = (joined.positions.len() as u32, joined.normals.len() as u32);
+fn append(joined: &mut JoinedFile, chunk: ObjChunk, with_normals: bool, with_uvs: bool) {
+    let offsets = [joined.positions.len(), joined.normals.len(), joined.uvs.len()].map(|n| n as u32);
     let first_triangle = joined.triangles.len();
     joined.positions.extend_from_slice(&chunk.positions);
     joined.normals.extend_from_slice(&chunk.normals);
+    joined.uvs.extend_from_slice(&chunk.uvs);
     joined.triangles.extend_from_slice(&chunk.triangles);
     for &corner in &chunk.relative_positions {
         let index = &mut joined.triangles[first_triangle + corner / 3][corner % 3];
-        *index = index.wrapping_add(position_offset);
+        *index = index.wrapping_add(offsets[0]);
     }
+    let count = joined.triangles.len();
     if with_normals {
-        joined.triangle_normals.extend_from_slice(&chunk.triangle_normals);
-        joined.triangle_normals.resize(joined.triangles.len(), [NO_INDEX; 3]);
-        for &corner in &chunk.relative_normals {
-            let index = &mut joined.triangle_normals[first_triangle + corner / 3][corner % 3];
-            *index = index.wrapping_add(normal_offset);
-        }
+        append_corners(&mut joined.normal_corners, &chunk.normal_corners, first_triangle, count, offsets[1]);
+    }
+    if with_uvs {
+        append_corners(&mut joined.uv_corners, &chunk.uv_corners, first_triangle, count, offsets[2]);
     }
     let statements = chunk.statements.into_iter().map(|s| (s.kind, first_triangle + s.triangle));
     joined.statements.extend(statements);
+}
+
+/// A chunk's corner indices after the file's first `first_triangle` triangles, padded to `count`.
+fn append_corners(
+    joined: &mut Vec<[u32; 3]>,
+    chunk: &CornerIndices,
+    first_triangle: usize,
+    count: usize,
+    offset: u32,
+) {
+    joined.extend_from_slice(&chunk.triangles);
+    joined.resize(count, [NO_INDEX; 3]);
+    for &corner in &chunk.relative {
+        let index = &mut joined[first_triangle + corner / 3][corner % 3];
+        *index = index.wrapping_add(offset);
+    }
 }
 
 /// A run of triangles that tobj would make one model.
@@ -227,53 +249,79 @@ fn build_models(joined: JoinedFile, ranges: Vec<ObjectRange>) -> Vec<MeshObject>
 }
 
 /// The file's arrays taken as one mesh without a copy, when they already are one (every vertex
-/// used; normals, if any, one per vertex with the vertex's index); else the file back.
+/// used; normals and texture coordinates, if any, one per vertex with the vertex's index);
+/// else the file back.
 fn whole_file_mesh(joined: JoinedFile) -> Result<TriangleMesh, JoinedFile> {
     let mut used = vec![false; joined.positions.len()];
     joined.triangles.iter().flatten().for_each(|&v| used[v as usize] = true);
-    let has_normals = !joined.triangle_normals.is_empty();
-    let aligned = !has_normals
-        || (joined.normals.len() == joined.positions.len() && joined.triangle_normals == joined.triangles);
-    if !aligned || !used.iter().all(|&u| u) {
+    let aligned = |corners: &Vec<[u32; 3]>, count: usize| {
+        corners.is_empty() || (count == joined.positions.len() && *corners == joined.triangles)
+    };
+    if !aligned(&joined.normal_corners, joined.normals.len())
+        || !aligned(&joined.uv_corners, joined.uvs.len())
+        || !used.iter().all(|&u| u)
+    {
         return Err(joined);
     }
     Ok(TriangleMesh {
         positions: joined.positions.into(),
         triangles: joined.triangles.into(),
-        normals: has_normals.then_some(joined.normals),
-        uvs: None,
+        normals: (!joined.normal_corners.is_empty()).then_some(joined.normals),
+        uvs: (!joined.uv_corners.is_empty()).then_some(joined.uvs),
     })
 }
 
+/// The corner indices of `range`'s triangles when every corner has one.
+fn complete<'a>(corners: &'a [[u32; 3]], range: &std::ops::Range<usize>) -> Option<&'a [[u32; 3]]> {
+    let corners = corners.get(range.clone())?;
+    (!corners.is_empty() && corners.iter().flatten().all(|&i| i != NO_INDEX)).then_some(corners)
+}
+
 /// The triangles of one object with just the vertices they use, in file order; with normals
-/// when every corner has one (one vertex per distinct position and normal pair).
+/// (texture coordinates) when every corner has one: one vertex per distinct combination.
 fn object_mesh(joined: &JoinedFile, range: std::ops::Range<usize>) -> TriangleMesh {
     let triangles = &joined.triangles[range.clone()];
-    let corner_normals = joined.triangle_normals.get(range).unwrap_or_default();
-    let all_have_normals =
-        !corner_normals.is_empty() && corner_normals.iter().flatten().all(|&n| n != NO_INDEX);
-    if !all_have_normals {
-        return compacted(&joined.positions, None, triangles);
-    }
-    if corner_normals == triangles {
-        return compacted(&joined.positions, Some(&joined.normals), triangles);
+    let normal_corners = complete(&joined.normal_corners, &range);
+    let uv_corners = complete(&joined.uv_corners, &range);
+    let aligned = |corners: Option<&[[u32; 3]]>| corners.is_none_or(|c| c == triangles);
+    if aligned(normal_corners) && aligned(uv_corners) {
+        let normals = normal_corners.map(|_| &joined.normals[..]);
+        return compacted(&joined.positions, normals, uv_corners.map(|_| &joined.uvs[..]), triangles);
     }
     let mut vertex_of = HashMap::new();
-    let (mut positions, mut normals) = (Vec::new(), Vec::new());
-    let mut split = |position: u32, normal: u32| {
-        *vertex_of.entry((position, normal)).or_insert_with(|| {
+    let (mut positions, mut normals, mut uvs) = (Vec::new(), Vec::new(), Vec::new());
+    let mut vertex = |t: usize, c: usize| {
+        let position = triangles[t][c];
+        let normal = normal_corners.map_or(NO_INDEX, |n| n[t][c]);
+        let uv = uv_corners.map_or(NO_INDEX, |n| n[t][c]);
+        *vertex_of.entry((position, normal, uv)).or_insert_with(|| {
             positions.push(joined.positions[position as usize]);
-            normals.push(joined.normals[normal as usize]);
+            if normal != NO_INDEX {
+                normals.push(joined.normals[normal as usize]);
+            }
+            if uv != NO_INDEX {
+                uvs.push(joined.uvs[uv as usize]);
+            }
             (positions.len() - 1) as u32
         })
     };
-    let triangles =
-        triangles.iter().zip(corner_normals).map(|(t, n)| [0, 1, 2].map(|c| split(t[c], n[c]))).collect();
-    TriangleMesh { positions: positions.into(), triangles, normals: Some(normals), uvs: None }
+    let triangles: Vec<[u32; 3]> = (0..triangles.len()).map(|t| [0, 1, 2].map(|c| vertex(t, c))).collect();
+    TriangleMesh {
+        positions: positions.into(),
+        triangles: triangles.into(),
+        normals: normal_corners.is_some().then_some(normals),
+        uvs: uv_corners.is_some().then_some(uvs),
+    }
 }
 
-/// The used vertices (and their normals, indexed alike) in file order, the triangles renumbered.
-fn compacted(positions: &[Vec3], normals: Option<&[Vec3]>, triangles: &[[u32; 3]]) -> TriangleMesh {
+/// The used vertices (and their normals and texture coordinates, indexed alike) in file order,
+/// the triangles renumbered.
+fn compacted(
+    positions: &[Vec3],
+    normals: Option<&[Vec3]>,
+    uvs: Option<&[Vec2]>,
+    triangles: &[[u32; 3]],
+) -> TriangleMesh {
     let mut new_index = vec![NO_INDEX; positions.len()];
     triangles.iter().flatten().for_each(|&v| new_index[v as usize] = 0);
     let mut kept = Vec::new();
@@ -287,7 +335,7 @@ fn compacted(positions: &[Vec3], normals: Option<&[Vec3]>, triangles: &[[u32; 3]
         positions: kept.iter().map(|&v| positions[v]).collect(),
         triangles: triangles.iter().map(|t| t.map(|v| new_index[v as usize])).collect(),
         normals: normals.map(|normals| kept.iter().map(|&v| normals[v]).collect()),
-        uvs: None,
+        uvs: uvs.map(|uvs| kept.iter().map(|&v| uvs[v]).collect()),
     }
 }
 
@@ -356,5 +404,27 @@ f -3 -2 -1 4\n\tf\t-1 -2 -3 # trailing comment\nl 1 2\n";
         assert_eq!(joined.triangles.len(), 101);
         assert_eq!(joined.triangles[57], [171, 172, 173]);
         assert_eq!(joined.triangles[100], [0, 299, 0]);
+    }
+
+    #[test]
+    fn texture_coordinates_are_read_with_v_flipped_and_split_vertices_they_differ_at() {
+        let dir = std::env::temp_dir().join(format!("veach-obj-uv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("quad.obj");
+        // Two triangles share vertices 1 and 3 but give vertex 3 two texture coordinates.
+        let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0.25\nvt 0.5 0.5\n\
+                    f 1/1 2/2 3/3\nf 1/1 3/5 4/4\n";
+        std::fs::write(&path, text).unwrap();
+        let mesh = read_obj(&path).unwrap().models.remove(0).mesh;
+        let uvs = mesh.uvs.as_ref().unwrap();
+        assert_eq!(mesh.positions.len(), 5, "vertex 3 once per texture coordinate");
+        let corner_uv = |t: usize, c: usize| uvs[mesh.triangles[t][c] as usize];
+        assert_eq!(corner_uv(0, 2), Vec2::new(1.0, 0.0), "v flipped: 1 − 1");
+        assert_eq!(corner_uv(1, 1), Vec2::new(0.5, 0.5));
+        assert_eq!(corner_uv(1, 2), Vec2::new(0.25, 1.0), "a missing v is 0");
+        // A face without texture coordinates leaves the object without any.
+        std::fs::write(&path, text.replace("f 1/1 3/5 4/4", "f 1 3 4")).unwrap();
+        assert!(read_obj(&path).unwrap().models[0].mesh.uvs.is_none());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -2,7 +2,7 @@
 //! continues. Indices that depend on what earlier chunks hold (relative ones, and absolute
 //! ones beyond what this chunk has seen) are settled when the chunks are joined.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use super::numbers::{parse_f32, parse_index};
 use crate::math::limits::MAX_COORDINATE;
@@ -62,20 +62,29 @@ impl Attribute {
     }
 }
 
+/// The indices of an attribute a corner may lack (normals, texture coordinates) per triangle
+/// corner (`NO_INDEX` for none); empty while no corner has one.
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct CornerIndices {
+    pub triangles: Vec<[u32; 3]>,
+    /// Flat corner indices (3 × triangle + corner) holding chunk-relative indices.
+    pub relative: Vec<usize>,
+}
+
 /// Everything a chunk defines, with its triangles' indices as far as the chunk knows them.
 #[derive(Debug, Default)]
 pub struct ObjChunk {
     pub positions: Vec<Vec3>,
     pub normals: Vec<Vec3>,
-    pub texture_coordinates: usize,
+    /// Texture coordinates with v flipped, as Mitsuba reads them (v = 0 at an image's top row).
+    pub uvs: Vec<Vec2>,
     /// Position indices of fan-triangulated faces, global where absolute; relative ones are
     /// counted from the chunk's first position (wrapping) and listed in `relative_positions`.
     pub triangles: Vec<[u32; 3]>,
-    /// Normal indices per triangle corner (`NO_INDEX` for none); empty while no corner has one.
-    pub triangle_normals: Vec<[u32; 3]>,
-    /// Flat corner indices (3 × triangle + corner) holding chunk-relative indices.
+    /// Flat corner indices (3 × triangle + corner) holding chunk-relative position indices.
     pub relative_positions: Vec<usize>,
-    pub relative_normals: Vec<usize>,
+    pub normal_corners: CornerIndices,
+    pub uv_corners: CornerIndices,
     pub statements: Vec<Statement>,
     /// The index of each attribute that needs the most of earlier chunks.
     pub pending: [Option<PendingIndex>; 3],
@@ -84,13 +93,11 @@ pub struct ObjChunk {
     pub error: Option<(usize, String)>,
 }
 
-/// One face corner's indices, as the chunk resolves them.
+/// One face corner's indices by `Attribute`, as the chunk resolves them.
 #[derive(Clone, Copy)]
 struct Corner {
-    position: u32,
-    normal: u32,
-    relative_position: bool,
-    relative_normal: bool,
+    indices: [u32; 3],
+    relative: [bool; 3],
 }
 
 impl ObjChunk {
@@ -136,8 +143,9 @@ impl ObjChunk {
                 self.normals.push(Vec3::from_slice(&numbers.values[..3]));
             }
             b"vt" => {
-                numbers(words, 1)?;
-                self.texture_coordinates += 1;
+                let numbers = numbers(words, 1)?;
+                let v = if numbers.count > 1 { numbers.values[1] } else { 0.0 };
+                self.uvs.push(Vec2::new(numbers.values[0], 1.0 - v));
             }
             b"f" => {
                 corners.clear();
@@ -164,8 +172,7 @@ impl ObjChunk {
     /// `v`, `v/vt`, `v//vn` or `v/vt/vn`.
     fn corner(&mut self, word: &[u8], line: usize) -> Result<Corner, String> {
         let mut parts = word.split(|&b| b == b'/');
-        let mut corner =
-            Corner { position: NO_INDEX, normal: NO_INDEX, relative_position: false, relative_normal: false };
+        let mut corner = Corner { indices: [NO_INDEX; 3], relative: [false; 3] };
         for attribute in Attribute::ALL {
             let part = match parts.next() {
                 Some(b"") if attribute != Attribute::Position => continue,
@@ -173,11 +180,7 @@ impl ObjChunk {
                 None => break,
             };
             let (index, relative) = self.index(part, attribute, line)?;
-            match attribute {
-                Attribute::Position => (corner.position, corner.relative_position) = (index, relative),
-                Attribute::Normal => (corner.normal, corner.relative_normal) = (index, relative),
-                Attribute::TextureCoordinate => {}
-            }
+            (corner.indices[attribute as usize], corner.relative[attribute as usize]) = (index, relative);
         }
         if parts.next().is_some() {
             return Err(format!("{:?} is not a face corner", String::from_utf8_lossy(word)));
@@ -217,33 +220,44 @@ impl ObjChunk {
     fn count(&self, attribute: Attribute) -> usize {
         match attribute {
             Attribute::Position => self.positions.len(),
-            Attribute::TextureCoordinate => self.texture_coordinates,
+            Attribute::TextureCoordinate => self.uvs.len(),
             Attribute::Normal => self.normals.len(),
         }
     }
 
     /// Triangles (0, i, i + 1) of a polygon's corners.
     fn add_fan(&mut self, corners: &[Corner]) {
-        let keep_normals = !self.triangle_normals.is_empty() || corners.iter().any(|c| c.normal != NO_INDEX);
-        if keep_normals {
-            self.triangle_normals.resize(self.triangles.len(), [NO_INDEX; 3]);
-        }
+        let position = Attribute::Position as usize;
         for i in 1..corners.len() - 1 {
             let triangle = [corners[0], corners[i], corners[i + 1]];
             let first_corner = 3 * self.triangles.len();
             for (offset, corner) in triangle.iter().enumerate() {
-                if corner.relative_position {
+                if corner.relative[position] {
                     self.relative_positions.push(first_corner + offset);
                 }
-                if corner.relative_normal {
-                    self.relative_normals.push(first_corner + offset);
-                }
             }
-            self.triangles.push(triangle.map(|c| c.position));
-            if keep_normals {
-                self.triangle_normals.push(triangle.map(|c| c.normal));
+            let count = self.triangles.len();
+            self.normal_corners.add(count, &triangle, Attribute::Normal);
+            self.uv_corners.add(count, &triangle, Attribute::TextureCoordinate);
+            self.triangles.push(triangle.map(|c| c.indices[position]));
+        }
+    }
+}
+
+impl CornerIndices {
+    /// The `attribute` indices of the triangle after the first `count`, kept once any corner has one.
+    fn add(&mut self, count: usize, triangle: &[Corner; 3], attribute: Attribute) {
+        let slot = attribute as usize;
+        if self.triangles.is_empty() && triangle.iter().all(|c| c.indices[slot] == NO_INDEX) {
+            return;
+        }
+        self.triangles.resize(count, [NO_INDEX; 3]);
+        for (offset, corner) in triangle.iter().enumerate() {
+            if corner.relative[slot] {
+                self.relative.push(3 * count + offset);
             }
         }
+        self.triangles.push(triangle.map(|c| c.indices[slot]));
     }
 }
 
