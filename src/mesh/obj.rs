@@ -231,13 +231,12 @@ fn split_objects(path: &Path, joined: JoinedFile) -> Result<MeshFile, MeshError>
 
 /// One mesh per object; a file that is one object using every vertex keeps its arrays.
 fn build_models(joined: JoinedFile, ranges: Vec<ObjectRange>) -> Vec<MeshObject> {
-    let joined = match &ranges[..] {
-        [range] => match whole_file_mesh(joined) {
-            Ok(mesh) => return vec![MeshObject { name: range.name.clone(), mesh, material: range.material }],
-            Err(joined) => joined,
-        },
-        _ => joined,
-    };
+    if let [range] = &ranges[..] {
+        if is_one_mesh(&joined) {
+            let (name, material) = (range.name.clone(), range.material);
+            return vec![MeshObject { name, mesh: whole_file_mesh(joined), material }];
+        }
+    }
     ranges
         .into_iter()
         .map(|range| MeshObject {
@@ -248,27 +247,27 @@ fn build_models(joined: JoinedFile, ranges: Vec<ObjectRange>) -> Vec<MeshObject>
         .collect()
 }
 
-/// The file's arrays taken as one mesh without a copy, when they already are one (every vertex
-/// used; normals and texture coordinates, if any, one per vertex with the vertex's index);
-/// else the file back.
-fn whole_file_mesh(joined: JoinedFile) -> Result<TriangleMesh, JoinedFile> {
+/// Whether the file's arrays already are one mesh: every vertex used; normals and texture
+/// coordinates, if any, one per vertex with the vertex's index.
+fn is_one_mesh(joined: &JoinedFile) -> bool {
     let mut used = vec![false; joined.positions.len()];
     joined.triangles.iter().flatten().for_each(|&v| used[v as usize] = true);
     let aligned = |corners: &Vec<[u32; 3]>, count: usize| {
         corners.is_empty() || (count == joined.positions.len() && *corners == joined.triangles)
     };
-    if !aligned(&joined.normal_corners, joined.normals.len())
-        || !aligned(&joined.uv_corners, joined.uvs.len())
-        || !used.iter().all(|&u| u)
-    {
-        return Err(joined);
-    }
-    Ok(TriangleMesh {
+    aligned(&joined.normal_corners, joined.normals.len())
+        && aligned(&joined.uv_corners, joined.uvs.len())
+        && used.iter().all(|&u| u)
+}
+
+/// The file's arrays taken as one mesh without a copy (`is_one_mesh`).
+fn whole_file_mesh(joined: JoinedFile) -> TriangleMesh {
+    TriangleMesh {
         positions: joined.positions.into(),
         triangles: joined.triangles.into(),
         normals: (!joined.normal_corners.is_empty()).then_some(joined.normals),
         uvs: (!joined.uv_corners.is_empty()).then_some(joined.uvs),
-    })
+    }
 }
 
 /// The corner indices of `range`'s triangles when every corner has one.
