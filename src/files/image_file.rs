@@ -83,11 +83,20 @@ impl From<exr::error::Error> for ImageReadError {
     }
 }
 
-/// Reads the R, G, B channels of an EXR file as linear RGB, row 0 at the top.
 /// Largest image `read_exr` decodes: 2^28 pixels (16384 × 16384).
 pub const MAX_READ_PIXELS: usize = 1 << 28;
 /// Memory per pixel while reading a map and building its sampling distributions.
-const BYTES_PER_READ_PIXEL: f64 = 64.0;
+pub const BYTES_PER_READ_PIXEL: f64 = 64.0;
+
+/// A linear image by its extension: Radiance RGBE (`.hdr`) or else OpenEXR.
+pub fn read_float_image(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadError> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("hdr") => super::rgbe_image::read_rgbe(path),
+        _ => read_exr(path),
+    }
+}
+
+/// Reads the R, G, B channels of an EXR file as linear RGB, row 0 at the top.
 
 /// Errors do not repeat the path: callers name it. The header is read first, so that a file
 /// that claims a huge size is refused before anything is allocated for it.

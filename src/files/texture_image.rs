@@ -1,4 +1,4 @@
-//! Images for textures: PNG, JPEG and EXR, row 0 at the top, each size checked against the
+//! Images for textures: PNG, JPEG, EXR and RGBE, row 0 at the top, each size checked against the
 //! pixel and memory budgets from its header before anything is decoded.
 
 use std::io::BufReader;
@@ -6,7 +6,7 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use super::image_file::{read_exr, ImageReadError, MAX_READ_PIXELS};
+use super::image_file::{read_float_image, ImageReadError, MAX_READ_PIXELS};
 
 /// Memory per pixel while decoding and converting an 8-bit image.
 const BYTES_PER_TEXTURE_PIXEL: f64 = 24.0;
@@ -27,11 +27,13 @@ pub fn read_texture_image(path: &Path) -> Result<TextureImage, ImageReadError> {
     match extension.as_str() {
         "png" => read_png(path),
         "jpg" | "jpeg" => read_jpeg(path),
-        "exr" => {
-            let (width, height, texels) = read_exr(path)?;
+        "exr" | "hdr" => {
+            let (width, height, texels) = read_float_image(path)?;
             Ok(TextureImage { width, height, texels, srgb: false })
         }
-        other => Err(ImageReadError::Decode(format!("images .{other} are not read (PNG, JPEG and EXR are)"))),
+        other => Err(ImageReadError::Decode(format!(
+            "images .{other} are not read (PNG, JPEG, EXR and RGBE .hdr are)"
+        ))),
     }
 }
 

@@ -18,7 +18,7 @@ use super::{
     Shape, SurfaceMaterial,
 };
 use crate::bsdf::{Diffuse, Material};
-use crate::files::image_file::read_exr;
+use crate::files::image_file::read_float_image;
 use crate::light::{
     DirectionalLight, Emitter, EnvironmentLight, EnvironmentMap, Interpolation, TriangleLight,
 };
@@ -419,7 +419,7 @@ impl Loader<'_> {
                 let path = self.relative(file.get_ref());
                 self.inputs.push(path.clone());
                 let (width, height, texels) =
-                    read_exr(&path).map_err(|e| SceneError::new(&path, e.to_string()))?;
+                    read_float_image(&path).map_err(|e| SceneError::new(&path, e.to_string()))?;
                 EnvironmentMap::from_texels(width as usize, height as usize, texels)
                     .map_err(|e| SceneError::new(&path, e.to_string()))?
             }

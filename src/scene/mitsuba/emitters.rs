@@ -103,15 +103,17 @@ impl SceneText {
         }
     }
 
-    /// A lat-long OpenEXR map, read bilinearly as Mitsuba does, turned by the rotation part of
+    /// A lat-long OpenEXR or RGBE map, read bilinearly as Mitsuba does, turned by the rotation part of
     /// `to_world` (Mitsuba turns directions only, so a translation changes nothing).
     fn envmap(&mut self, element: &Element, properties: &Properties) -> Result<(), ImportError> {
         let file = properties
             .text("filename")?
             .ok_or_else(|| element.error("<emitter type=\"envmap\"> needs a filename"))?;
-        if !file.to_ascii_lowercase().ends_with(".exr") {
-            return Err(element
-                .error(format!("envmap {file:?}: veach reads environment maps from OpenEXR files only")));
+        let lowercase = file.to_ascii_lowercase();
+        if !lowercase.ends_with(".exr") && !lowercase.ends_with(".hdr") {
+            return Err(element.error(format!(
+                "envmap {file:?}: veach reads environment maps from OpenEXR and RGBE (.hdr) files only"
+            )));
         }
         let scale = properties.number("scale", 1.0)?;
         if !(0.0..=crate::math::limits::MAX_RADIANCE as f64).contains(&scale) {

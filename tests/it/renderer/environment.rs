@@ -189,3 +189,28 @@ fn gen_sky_puts_a_small_bright_sun_where_asked_over_a_darker_ground() {
     let expected = 5000.0 * 2.0 * std::f64::consts::PI * (1.0 - 2f64.to_radians().cos());
     assert!((sun_power / expected - 1.0).abs() < 0.03, "sun {sun_power} vs {expected}");
 }
+
+#[test]
+fn an_rgbe_map_renders_the_bits_of_the_same_map_in_openexr() {
+    let dir = scratch("rgbe-map");
+    two_hemispheres(&dir.join("sky.exr"), 2.0, 0.5);
+    // 2.0 = 128 / 256 · 2^(130 − 128) and 0.5 = 128 / 256 · 2^(128 − 128), in flat scanlines.
+    let mut rgbe = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 8\n".to_vec();
+    (0..32).for_each(|i| rgbe.extend_from_slice(&[128, 128, 128, if i < 16 { 130 } else { 128 }]));
+    std::fs::write(dir.join("sky.hdr"), rgbe).unwrap();
+    write(&dir, "plane.obj", "v -3 0 -3\nv -3 0 3\nv 3 0 3\nv 3 0 -3\nf 1 2 3\nf 1 3 4\n");
+    let render = |map: &str| {
+        let text = format!(
+            "[camera]\neye = [0.5, 2.0, 0.5]\ntarget = [0.0, 0.0, 0.0]\nfov = 30.0\n\n[film]\nwidth = 4\nheight = 4\n\n\
+             [[mesh]]\nfile = \"plane.obj\"\n{}",
+            environment_table(&format!("file = \"{map}\""), true)
+        );
+        let scene = write(&dir, "scene.toml", &text);
+        crate::support::common::bits(&render_with(
+            &scene,
+            &RenderSection { spp: Some(16), ..Default::default() },
+            2,
+        ))
+    };
+    assert_eq!(render("sky.hdr"), render("sky.exr"));
+}
