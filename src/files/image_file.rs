@@ -97,7 +97,6 @@ pub fn read_float_image(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), Imag
 }
 
 /// Reads the R, G, B channels of an EXR file as linear RGB, row 0 at the top.
-
 /// Errors do not repeat the path: callers name it. The header is read first, so that a file
 /// that claims a huge size is refused before anything is allocated for it.
 pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadError> {
