@@ -4,9 +4,12 @@
 when the image means are within 3 % and every 8 x 8 block's mean within 5 standard errors
 (from two seeds of each renderer). Not part of `cargo test`; see the README's "Mitsuba 3 scenes".
 
-    python bench/real_scenes.py --data PATH_TO_MITSUBA_DATA [--veach target/release/veach] [--spp N]
+    python bench/real_scenes.py --data PATH_TO_MITSUBA_DATA [--tutorials PATH_TO_TUTORIALS]
+                                [--veach target/release/veach] [--spp N] [--only TEXT]
 
-PATH_TO_MITSUBA_DATA is a checkout of https://github.com/mitsuba-renderer/mitsuba-data.
+PATH_TO_MITSUBA_DATA is a checkout of https://github.com/mitsuba-renderer/mitsuba-data and
+PATH_TO_TUTORIALS one of https://github.com/mitsuba-renderer/mitsuba-tutorials (its scenes are
+skipped without it).
 """
 
 import argparse
@@ -69,6 +72,16 @@ SCENES = [
     "scenes/hello.xml",
     "scenes/matpreview/matpreview.xml",
     "tests/scenes/floating_sphere/test_directional_direct.xml",
+    "docs/scenes/bsdf_mask_after.xml",
+    "docs/scenes/texture_checkerboard.xml",
+    "tests/scenes/bsdf_spheres/test_arealight_path.xml",
+]
+
+# Files in mitsuba-tutorials.
+TUTORIAL_SCENES = [
+    "scenes/cbox.xml",
+    "scenes/simple.xml",
+    "scenes/lego/scene.xml",
 ]
 
 MITSUBA = """
@@ -88,6 +101,7 @@ for seed, out in enumerate(sys.argv[3:]):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--data", required=True, help="a checkout of mitsuba-renderer/mitsuba-data")
+    parser.add_argument("--tutorials", help="a checkout of mitsuba-renderer/mitsuba-tutorials")
     parser.add_argument("--veach", default=os.path.join(ROOT, "target", "release", "veach"))
     parser.add_argument("--spp", type=int, default=256)
     parser.add_argument("--only", help="render only the scenes whose path contains this")
@@ -97,9 +111,12 @@ def main():
     if "DRJIT_LIBLLVM_PATH" not in env:
         sys.exit("set DRJIT_LIBLLVM_PATH to libLLVM.so.19.1 (dpkg -L libllvm19 shows where)")
     print(f"{'scene':<34}{'spp':>6}{'veach mean':>12}{'mitsuba mean':>14}{'mean diff':>11}{'max |z|':>9}  agree")
-    for relative in [s for s in SCENES if args.only is None or args.only in s]:
-        scene = os.path.join(args.data, relative)
-        name = relative.replace("/", "-").removesuffix(".xml")
+    scenes = [(args.data, "", s) for s in SCENES]
+    if args.tutorials:
+        scenes += [(args.tutorials, "tutorials-", s) for s in TUTORIAL_SCENES]
+    for root, prefix, relative in [s for s in scenes if args.only is None or args.only in s[2]]:
+        scene = os.path.join(root, relative)
+        name = prefix + relative.replace("/", "-").removesuffix(".xml")
         out = lambda tag: os.path.join(OUT, f"real-{name}-{tag}.exr")  # noqa: E731
         flags = ["--direct-only", "-D", f"spp={args.spp}"]
         for seed, tag in ((0, "veach"), (1, "veach-seed1")):
@@ -110,7 +127,7 @@ def main():
         images = [read_exr(out(tag)) for tag in ("veach", "veach-seed1", "mitsuba", "mitsuba-seed1")]
         z, mean_difference = agreement(*images)
         agree = "yes" if z < 5 and mean_difference < 0.03 else "no"
-        print(f"{relative:<34}{args.spp:>6}{images[0].mean():>12.5f}{images[2].mean():>14.5f}"
+        print(f"{prefix + relative:<34}{args.spp:>6}{images[0].mean():>12.5f}{images[2].mean():>14.5f}"
               f"{100 * mean_difference:>10.2f}%{z:>9.1f}  {agree}", flush=True)
 
 

@@ -443,7 +443,7 @@ fn spot_and_directional_emitters_take_mitsubas_frames_and_defaults() {
 }
 
 #[test]
-fn hide_emitters_is_imported_into_the_render_settings() {
+fn hide_emitters_is_imported_into_the_render_settings_and_booleans_ignore_case() {
     let dir = scratch("xml-hide-emitters");
     let scene = |integrator: &str| {
         let text = format!(

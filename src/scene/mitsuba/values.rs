@@ -177,9 +177,10 @@ fn value(element: &Element) -> Result<Value, ImportError> {
     };
     Ok(match element.tag.as_str() {
         "float" | "integer" => Value::Number(number(element, text("value")?)?),
+        // Mitsuba compares without case: "False" is false.
         "boolean" => match text("value")? {
-            "true" => Value::Boolean(true),
-            "false" => Value::Boolean(false),
+            value if value.eq_ignore_ascii_case("true") => Value::Boolean(true),
+            value if value.eq_ignore_ascii_case("false") => Value::Boolean(false),
             other => return Err(element.error(format!("boolean {other:?} is neither true nor false"))),
         },
         "string" => Value::Text(text("value")?.to_string()),
