@@ -73,7 +73,6 @@ SCENES = [
     "scenes/matpreview/matpreview.xml",
     "tests/scenes/floating_sphere/test_directional_direct.xml",
     "docs/scenes/bsdf_mask_after.xml",
-    "docs/scenes/texture_checkerboard.xml",
     "tests/scenes/bsdf_spheres/test_arealight_path.xml",
 ]
 
