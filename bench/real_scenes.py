@@ -76,6 +76,9 @@ SCENES = [
     "tests/scenes/bsdf_spheres/test_arealight_path.xml",
 ]
 
+# Scenes whose own integrator hides the emitters: Mitsuba's `direct` is told so too.
+HIDE_EMITTERS = {"scenes/lego/scene.xml"}
+
 # Files in mitsuba-tutorials.
 TUTORIAL_SCENES = [
     "scenes/cbox.xml",
@@ -90,8 +93,8 @@ try:
     scene = mi.load_file(sys.argv[1], spp=int(sys.argv[2]))
 except Exception:
     scene = mi.load_file(sys.argv[1])
-direct = mi.load_dict({"type": "direct"})
-for seed, out in enumerate(sys.argv[3:]):
+direct = mi.load_dict({"type": "direct", "hide_emitters": sys.argv[3] == "hide"})
+for seed, out in enumerate(sys.argv[4:]):
     image = mi.render(scene, integrator=direct, spp=int(sys.argv[2]), seed=seed)
     mi.Bitmap(np.array(image)[..., :3]).write(out)
 """
@@ -121,7 +124,8 @@ def main():
         for seed, tag in ((0, "veach"), (1, "veach-seed1")):
             subprocess.run([args.veach, "render", scene, "--spp", str(args.spp), "--seed", str(seed),
                             "--sampler", "independent", "-o", out(tag), *flags], check=True, capture_output=True)
-        subprocess.run([sys.executable, "-c", MITSUBA, scene, str(args.spp), out("mitsuba"), out("mitsuba-seed1")],
+        hide = "hide" if relative in HIDE_EMITTERS else "show"
+        subprocess.run([sys.executable, "-c", MITSUBA, scene, str(args.spp), hide, out("mitsuba"), out("mitsuba-seed1")],
                        check=True, env=env, capture_output=True, cwd=os.path.dirname(scene))
         images = [read_exr(out(tag)) for tag in ("veach", "veach-seed1", "mitsuba", "mitsuba-seed1")]
         z, mean_difference = agreement(*images)
