@@ -88,12 +88,18 @@ pub const MAX_READ_PIXELS: usize = 1 << 28;
 /// Memory per pixel while reading a map and building its sampling distributions.
 pub const BYTES_PER_READ_PIXEL: f64 = 64.0;
 
-/// A linear image by its extension: Radiance RGBE (`.hdr`) or else OpenEXR.
-pub fn read_float_image(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadError> {
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("hdr") => super::rgbe_image::read_rgbe(path),
-        _ => read_exr(path),
+/// An image's size from its header against the pixel budget and the memory free for
+/// `bytes_per_pixel` each, before anything is allocated for it.
+pub fn check_image_size(width: u32, height: u32, bytes_per_pixel: f64) -> Result<(), ImageReadError> {
+    let pixels = width as usize * height as usize;
+    if pixels > MAX_READ_PIXELS {
+        return Err(ImageReadError::TooManyPixels(pixels));
     }
+    if pixels == 0 {
+        return Err(ImageReadError::Decode("the image is empty".into()));
+    }
+    crate::process::memory::check_fits(pixels as f64 * bytes_per_pixel, "the image")?;
+    Ok(())
 }
 
 /// Reads the R, G, B channels of an EXR file as linear RGB, row 0 at the top.

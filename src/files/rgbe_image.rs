@@ -6,7 +6,7 @@ use std::path::Path;
 
 use image::codecs::hdr::HdrDecoder;
 
-use super::image_file::{ImageReadError, BYTES_PER_READ_PIXEL, MAX_READ_PIXELS};
+use super::image_file::{check_image_size, ImageReadError, BYTES_PER_READ_PIXEL};
 
 /// Errors do not repeat the path: callers name it.
 pub fn read_rgbe(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadError> {
@@ -15,14 +15,7 @@ pub fn read_rgbe(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadEr
     let file = std::fs::File::open(path).map_err(|e| ImageReadError::Decode(e.to_string()))?;
     let decoder = HdrDecoder::new(BufReader::new(file)).map_err(decode)?;
     let (width, height) = (decoder.metadata().width, decoder.metadata().height);
-    let pixels = width as usize * height as usize;
-    if pixels > MAX_READ_PIXELS {
-        return Err(ImageReadError::TooManyPixels(pixels));
-    }
-    if pixels == 0 {
-        return Err(ImageReadError::Decode("the image is empty".into()));
-    }
-    crate::process::memory::check_fits(pixels as f64 * BYTES_PER_READ_PIXEL, "the RGBE image")?;
+    check_image_size(width, height, BYTES_PER_READ_PIXEL)?;
     let texels = decoder.read_image_hdr().map_err(decode)?;
     Ok((width, height, texels.into_iter().map(|pixel| glam::Vec3::from_array(pixel.0)).collect()))
 }

@@ -6,7 +6,8 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use super::image_file::{read_float_image, ImageReadError, MAX_READ_PIXELS};
+use super::image_file::{check_image_size, read_exr, ImageReadError};
+use super::rgbe_image::read_rgbe;
 
 /// Memory per pixel while decoding and converting an 8-bit image.
 const BYTES_PER_TEXTURE_PIXEL: f64 = 24.0;
@@ -37,16 +38,16 @@ pub fn read_texture_image(path: &Path) -> Result<TextureImage, ImageReadError> {
     }
 }
 
+/// A linear image by its extension: Radiance RGBE (`.hdr`) or else OpenEXR.
+pub fn read_float_image(path: &Path) -> Result<(u32, u32, Vec<Vec3>), ImageReadError> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("hdr") => read_rgbe(path),
+        _ => read_exr(path),
+    }
+}
+
 fn check_size(width: u32, height: u32) -> Result<(), ImageReadError> {
-    let pixels = width as usize * height as usize;
-    if pixels > MAX_READ_PIXELS {
-        return Err(ImageReadError::TooManyPixels(pixels));
-    }
-    if pixels == 0 {
-        return Err(ImageReadError::Decode("the image is empty".into()));
-    }
-    crate::process::memory::check_fits(pixels as f64 * BYTES_PER_TEXTURE_PIXEL, "the image")?;
-    Ok(())
+    check_image_size(width, height, BYTES_PER_TEXTURE_PIXEL)
 }
 
 /// Grey, grey and alpha, RGB or RGBA samples (alpha dropped) as colours in [0, 1].

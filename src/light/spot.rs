@@ -4,15 +4,15 @@ use glam::Vec3;
 use std::f32::consts::PI;
 
 use super::light_sample::LightSample;
+use super::point::PointLight;
 use crate::math::color::{luminance, Rgb};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpotLight {
-    pub position: Vec3,
+    /// Where it is, and its intensity (W/sr) inside the central beam.
+    pub point: PointLight,
     /// Unit vector along the cone's axis, the way the light travels.
     pub axis: Vec3,
-    /// Intensity (W/sr) inside the central beam.
-    pub intensity: Rgb,
     cutoff: f32,
     cos_cutoff: f32,
     cos_beam: f32,
@@ -24,9 +24,8 @@ impl SpotLight {
     /// Angles in radians, with 0 ≤ `beam_width` ≤ `cutoff` ≤ π (checked by the loader).
     pub fn new(position: Vec3, axis: Vec3, intensity: Rgb, cutoff: f32, beam_width: f32) -> Self {
         SpotLight {
-            position,
+            point: PointLight { position, intensity },
             axis: axis.normalize(),
-            intensity,
             cutoff,
             cos_cutoff: cutoff.cos(),
             cos_beam: beam_width.cos(),
@@ -49,30 +48,14 @@ impl SpotLight {
 
     #[inline(always)]
     pub fn sample(&self, reference: Vec3) -> Option<LightSample> {
-        let offset = self.position - reference;
-        let distance2 = offset.length_squared();
-        if distance2 <= 0.0 {
-            return None;
-        }
-        let distance = distance2.sqrt();
-        let direction = offset / distance;
-        let falloff = self.falloff(-direction.dot(self.axis));
-        if falloff <= 0.0 {
-            return None;
-        }
-        Some(LightSample {
-            direction,
-            distance,
-            radiance: self.intensity * (falloff / distance2),
-            pdf_solid_angle: 1.0,
-            is_delta: true,
-            point_error: 0.0,
-        })
+        let sample = self.point.sample(reference)?;
+        let falloff = self.falloff(-sample.direction.dot(self.axis));
+        (falloff > 0.0).then(|| LightSample { radiance: sample.radiance * falloff, ..sample })
     }
 
     /// Power for light selection: the ramp taken as halfway between beam and cutoff.
     pub fn power(&self) -> f32 {
-        2.0 * PI * (1.0 - 0.5 * (self.cos_beam + self.cos_cutoff)) * luminance(self.intensity)
+        2.0 * PI * (1.0 - 0.5 * (self.cos_beam + self.cos_cutoff)) * luminance(self.point.intensity)
     }
 }
 

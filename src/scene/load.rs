@@ -18,7 +18,7 @@ use super::{
     Shape, SurfaceMaterial,
 };
 use crate::bsdf::{Diffuse, Material};
-use crate::files::image_file::read_float_image;
+use crate::files::texture_image::read_float_image;
 use crate::light::{
     DirectionalLight, Emitter, EnvironmentLight, EnvironmentMap, Interpolation, TriangleLight,
 };
