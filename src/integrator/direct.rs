@@ -11,7 +11,7 @@ use super::{Heuristic, Method, SampleCounts};
 use crate::light::LightSampler;
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
-use crate::scene::{Scene, MAX_SEE_THROUGH};
+use crate::scene::{Scene, SurfacePoint, MAX_SEE_THROUGH};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimator {
@@ -112,32 +112,9 @@ pub fn first_hit<'a>(
     keeps_dark: bool,
     hide_emitters: bool,
 ) -> FirstHit<'a> {
-    let (mut ray, mut hit) = (*ray, hit);
-    let mut layers = 0;
-    let (point, found) = loop {
-        let Some(found) = hit else {
-            return FirstHit::Done(match hide_emitters {
-                true => Rgb::ZERO,
-                false => scene.environment_radiance(ray.direction),
-            });
-        };
-        let point = scene.surface(&ray, &found);
-        let see_through = match point.emitter {
-            Some(emitter) if !hide_emitters => {
-                return FirstHit::Done(scene.emitters[emitter].radiance(point.position, ray.direction))
-            }
-            Some(_) => true,
-            None => scene.cuts_out(&ray, &found, &point),
-        };
-        if !see_through {
-            break (point, found);
-        }
-        layers += 1;
-        if layers > MAX_SEE_THROUGH {
-            return FirstHit::Done(Rgb::ZERO);
-        }
-        ray = scene.continued(&ray, &found, &point);
-        hit = scene.tracer.intersect(&ray);
+    let (ray, point, found) = match visible_surface(scene, *ray, hit, hide_emitters) {
+        Ok(visible) => visible,
+        Err(radiance) => return FirstHit::Done(radiance),
     };
     let Some(material) = point.material.map(|m| &scene.materials[m]) else {
         return FirstHit::Done(Rgb::ZERO);
@@ -151,6 +128,39 @@ pub fn first_hit<'a>(
         false => scene.texture_coordinates(&found),
     };
     FirstHit::Shade(ShadingPoint::new(scene, lights, point, material, uv, -ray.direction, keeps_dark))
+}
+
+/// The surface a camera ray sees, past hidden emitters and cut-out surfaces, with the ray that
+/// reached it; or the radiance it sees instead (an emitter, the environment, or black).
+#[inline(always)]
+fn visible_surface(
+    scene: &Scene,
+    mut ray: Ray,
+    mut hit: Option<Hit>,
+    hide_emitters: bool,
+) -> Result<(Ray, SurfacePoint, Hit), Rgb> {
+    for _ in 0..=MAX_SEE_THROUGH {
+        let Some(found) = hit else {
+            return Err(match hide_emitters {
+                true => Rgb::ZERO,
+                false => scene.environment_radiance(ray.direction),
+            });
+        };
+        let point = scene.surface(&ray, &found);
+        let see_through = match point.emitter {
+            Some(emitter) if !hide_emitters => {
+                return Err(scene.emitters[emitter].radiance(point.position, ray.direction))
+            }
+            Some(_) => true,
+            None => scene.cuts_out(&ray, &found, &point),
+        };
+        if !see_through {
+            return Ok((ray, point, found));
+        }
+        ray = scene.continued(&ray, &found, &point);
+        hit = scene.tracer.intersect(&ray);
+    }
+    Err(Rgb::ZERO)
 }
 
 #[cfg(test)]
