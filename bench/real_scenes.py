@@ -5,11 +5,13 @@ when the image means are within 3 % and every 8 x 8 block's mean within 5 standa
 (from two seeds of each renderer). Not part of `cargo test`; see the README's "Mitsuba 3 scenes".
 
     python bench/real_scenes.py --data PATH_TO_MITSUBA_DATA [--tutorials PATH_TO_TUTORIALS]
-                                [--veach target/release/veach] [--spp N] [--only TEXT]
+                                [--plt PATH_TO_MITSUBA3_PLT] [--veach target/release/veach]
+                                [--spp N] [--only TEXT]
 
-PATH_TO_MITSUBA_DATA is a checkout of https://github.com/mitsuba-renderer/mitsuba-data and
-PATH_TO_TUTORIALS one of https://github.com/mitsuba-renderer/mitsuba-tutorials (its scenes are
-skipped without it).
+PATH_TO_MITSUBA_DATA is a checkout of https://github.com/mitsuba-renderer/mitsuba-data,
+PATH_TO_TUTORIALS one of https://github.com/mitsuba-renderer/mitsuba-tutorials and
+PATH_TO_MITSUBA3_PLT one of https://github.com/ZenithGD/mitsuba3-plt, a user's research
+repository (the scenes of each are skipped without it).
 """
 
 import argparse
@@ -86,6 +88,11 @@ TUTORIAL_SCENES = [
     "scenes/lego/scene.xml",
 ]
 
+# Files in ZenithGD/mitsuba3-plt that use only Mitsuba's own plugins.
+PLT_SCENES = [
+    "scenes/veach-mis/scene.xml",
+]
+
 MITSUBA = """
 import sys, numpy as np, mitsuba as mi
 mi.set_variant("llvm_ad_rgb")
@@ -104,6 +111,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--data", required=True, help="a checkout of mitsuba-renderer/mitsuba-data")
     parser.add_argument("--tutorials", help="a checkout of mitsuba-renderer/mitsuba-tutorials")
+    parser.add_argument("--plt", help="a checkout of ZenithGD/mitsuba3-plt")
     parser.add_argument("--veach", default=os.path.join(ROOT, "target", "release", "veach"))
     parser.add_argument("--spp", type=int, default=256)
     parser.add_argument("--only", help="render only the scenes whose path contains this")
@@ -116,6 +124,8 @@ def main():
     scenes = [(args.data, "", s) for s in SCENES]
     if args.tutorials:
         scenes += [(args.tutorials, "tutorials-", s) for s in TUTORIAL_SCENES]
+    if args.plt:
+        scenes += [(args.plt, "plt-", s) for s in PLT_SCENES]
     for root, prefix, relative in [s for s in scenes if args.only is None or args.only in s[2]]:
         scene = os.path.join(root, relative)
         name = prefix + relative.replace("/", "-").removesuffix(".xml")

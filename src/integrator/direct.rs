@@ -7,7 +7,7 @@
 
 use super::adaptive_weights::PixelWeights;
 use super::technique::{ShadingPoint, Technique, TechniqueSample};
-use super::{Heuristic, Method, SampleCounts};
+use super::{Heuristic, Method, RayCounts, SampleCounts};
 use crate::light::LightSampler;
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
@@ -111,8 +111,9 @@ pub fn first_hit<'a>(
     hit: Option<Hit>,
     keeps_dark: bool,
     hide_emitters: bool,
+    rays: &mut RayCounts,
 ) -> FirstHit<'a> {
-    let (ray, point, found) = match visible_surface(scene, *ray, hit, hide_emitters) {
+    let (ray, point, found) = match visible_surface(scene, *ray, hit, hide_emitters, rays) {
         Ok(visible) => visible,
         Err(radiance) => return FirstHit::Done(radiance),
     };
@@ -131,13 +132,15 @@ pub fn first_hit<'a>(
 }
 
 /// The surface a camera ray sees, past hidden emitters and cut-out surfaces, with the ray that
-/// reached it; or the radiance it sees instead (an emitter, the environment, or black).
+/// reached it; or the radiance it sees instead (an emitter, the environment, or black). Each
+/// ray traced again past a surface counts as a camera ray.
 #[inline(always)]
 fn visible_surface(
     scene: &Scene,
     mut ray: Ray,
     mut hit: Option<Hit>,
     hide_emitters: bool,
+    rays: &mut RayCounts,
 ) -> Result<(Ray, SurfacePoint, Hit), Rgb> {
     for _ in 0..=MAX_SEE_THROUGH {
         let Some(found) = hit else {
@@ -159,6 +162,7 @@ fn visible_surface(
         }
         ray = scene.continued(&ray, &found, &point);
         hit = scene.tracer.intersect(&ray);
+        rays.camera += 1;
     }
     Err(Rgb::ZERO)
 }

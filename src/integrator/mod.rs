@@ -65,7 +65,7 @@ impl Integrator {
         rays.camera += 1;
         let hit = scene.tracer.intersect(ray);
         let FirstHit::Shade(shading) =
-            first_hit(scene, &self.lights, ray, hit, true, self.settings.hide_emitters)
+            first_hit(scene, &self.lights, ray, hit, true, self.settings.hide_emitters, rays)
         else {
             return;
         };

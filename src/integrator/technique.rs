@@ -53,6 +53,7 @@ pub struct ShadingPoint<'a> {
 
 impl<'a> ShadingPoint<'a> {
     /// `wo_world` points away from the surface, toward the viewer.
+    #[inline(always)]
     pub fn new(
         scene: &'a Scene,
         lights: &'a LightSampler,

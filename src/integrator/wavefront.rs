@@ -143,7 +143,7 @@ impl<'a> Wave<'a> {
     }
 
     #[inline(always)]
-    fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator) {
+    fn trace_camera_rays(&mut self, scene: &'a Scene, integrator: &'a Integrator, rays: &mut RayCounts) {
         let lanes = &mut self.lanes;
         lanes.samplers.next_vec2s(&mut self.pairs);
         scene.camera.rays(&lanes.film_pixels, &self.pairs, &mut self.camera_rays, &mut self.filter_weights);
@@ -161,7 +161,7 @@ impl<'a> Wave<'a> {
         let hide_emitters = integrator.settings.hide_emitters;
         for ((ray, hit), &kept) in self.camera_rays.iter().zip(&self.hits).zip(&lanes.kept) {
             let first = match kept {
-                true => first_hit(scene, &integrator.lights, ray, *hit, keeps_dark, hide_emitters),
+                true => first_hit(scene, &integrator.lights, ray, *hit, keeps_dark, hide_emitters, rays),
                 false => FirstHit::Done(Rgb::ZERO),
             };
             let (value, shading) = match first {
@@ -272,7 +272,7 @@ impl Integrator {
     #[inline(always)]
     pub fn radiance_wave<'a>(&'a self, scene: &'a Scene, wave: &mut Wave<'a>, rays: &mut RayCounts) {
         rays.camera += wave.lanes.kept.iter().filter(|&&kept| kept).count() as u64;
-        wave.trace_camera_rays(scene, self);
+        wave.trace_camera_rays(scene, self, rays);
         let estimator = &self.estimator;
         match estimator.method {
             Method::OneSample => {

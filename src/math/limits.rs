@@ -26,13 +26,15 @@ pub fn point(value: [f32; 3], what: &str) -> Result<Vec3, OutOfRange> {
     }
 }
 
-/// A direction: a point's bounds and a length that normalises, returned as a unit vector.
+/// A direction: a point's bounds and not zero, returned as a unit vector.
 pub fn direction(value: [f32; 3], what: &str) -> Result<Vec3, OutOfRange> {
-    let unit = point(value, what)?.normalize_or_zero();
-    if unit == Vec3::ZERO {
+    let vector = point(value, what)?;
+    let largest = vector.abs().max_element();
+    if largest == 0.0 {
         return Err(OutOfRange(format!("{what} must not be zero, not {value:?}")));
     }
-    Ok(unit)
+    // Divided by its largest component first, so that a tiny vector's square does not underflow.
+    Ok((vector / largest).normalize())
 }
 
 /// An angle in degrees within [`low`, `high`].
@@ -68,5 +70,20 @@ pub fn roughness(value: f32) -> Result<f32, OutOfRange> {
         Ok(value)
     } else {
         Err(OutOfRange(format!("alpha must be in (0, 1], not {value:?}")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_direction_of_any_nonzero_length_within_bounds_becomes_its_unit_vector() {
+        for tiny in [1e-30, f32::MIN_POSITIVE, 1e-45] {
+            assert_eq!(direction([0.0, -tiny, 0.0], "d").unwrap(), Vec3::NEG_Y, "{tiny:e}");
+        }
+        let large = direction([MAX_COORDINATE, MAX_COORDINATE, 0.0], "d").unwrap();
+        assert!((large - Vec3::new(1.0, 1.0, 0.0).normalize()).length() < 1e-6, "{large}");
+        assert!(direction([0.0, -0.0, 0.0], "d").is_err());
     }
 }

@@ -84,12 +84,15 @@ pub struct FilmSection {
     pub filter: Option<Spanned<FilterName>>,
     /// The Gaussian's standard deviation in pixels (0.5 by default, as Mitsuba's).
     pub filter_stddev: Option<Spanned<f32>>,
+    /// The tent's radius in pixels (1 by default, as Mitsuba's).
+    pub filter_radius: Option<Spanned<f32>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum FilterName {
     Box,
+    Tent,
     Gaussian,
 }
 

@@ -15,7 +15,7 @@ use super::file::{
 };
 use super::{
     Camera, Clip, Crop, FileSettings, GaussianFilter, LoadReport, LoadedScene, MeshShape, PixelFilter, Scene,
-    Shape, SurfaceMaterial,
+    Shape, SurfaceMaterial, TentFilter,
 };
 use crate::bsdf::{Diffuse, Material};
 use crate::files::texture_image::read_float_image;
@@ -204,23 +204,34 @@ impl Loader<'_> {
 
     fn pixel_filter(&self, film: &FilmSection) -> Result<PixelFilter, SceneError> {
         let name = film.filter.as_ref().map_or(FilterName::Box, |f| *f.get_ref());
-        match (name, &film.filter_stddev) {
-            (FilterName::Box, None) => Ok(PixelFilter::Box),
-            (FilterName::Box, Some(stddev)) => Err(self
-                .error_at(stddev.span(), "filter_stddev is the Gaussian filter's (filter = \"gaussian\")")),
-            (FilterName::Gaussian, None) => {
-                Ok(PixelFilter::Gaussian(GaussianFilter::new(0.5).expect("in range")))
-            }
-            (FilterName::Gaussian, Some(stddev)) => {
-                let value = *stddev.get_ref();
-                GaussianFilter::new(value).map(PixelFilter::Gaussian).ok_or_else(|| {
-                    self.error_at(
-                        stddev.span(),
-                        format!("filter_stddev must be in (0, 16] pixels, not {value}"),
-                    )
-                })
+        let foreign = [
+            ("filter_stddev", &film.filter_stddev, FilterName::Gaussian, "gaussian"),
+            ("filter_radius", &film.filter_radius, FilterName::Tent, "tent"),
+        ];
+        for (key, value, owner, owner_name) in foreign {
+            if let (Some(value), true) = (value, name != owner) {
+                let message = format!("{key} is the {owner_name} filter's (filter = \"{owner_name}\")");
+                return Err(self.error_at(value.span(), message));
             }
         }
+        // A filter's width in pixels, checked within (0, 16].
+        let width = |key: &str, value: &Option<Spanned<f32>>, default: f32| match value {
+            Some(value) if !(*value.get_ref() > 0.0 && *value.get_ref() <= 16.0) => Err(self
+                .error_at(value.span(), format!("{key} must be in (0, 16] pixels, not {}", value.get_ref()))),
+            Some(value) => Ok(*value.get_ref()),
+            None => Ok(default),
+        };
+        Ok(match name {
+            FilterName::Box => PixelFilter::Box,
+            FilterName::Tent => {
+                let radius = width("filter_radius", &film.filter_radius, 1.0)?;
+                PixelFilter::Tent(TentFilter::new(radius).expect("in range"))
+            }
+            FilterName::Gaussian => {
+                let stddev = width("filter_stddev", &film.filter_stddev, 0.5)?;
+                PixelFilter::Gaussian(GaussianFilter::new(stddev).expect("in range"))
+            }
+        })
     }
 
     fn add_mesh(&mut self, section: &Spanned<MeshSection>, instanced: &[String]) -> Result<(), SceneError> {

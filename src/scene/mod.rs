@@ -20,7 +20,7 @@ pub use camera::{Camera, CameraError, Clip, Crop};
 pub use error::{line_of, SceneError};
 pub use file_settings::{FileSettings, Origin, SettingsError};
 pub use opacity::{Opacity, MAX_SEE_THROUGH};
-pub use pixel_filter::{FilmSample, GaussianFilter, PixelFilter};
+pub use pixel_filter::{FilmSample, GaussianFilter, PixelFilter, TentFilter};
 pub use surface::{EmitterHit, SurfacePoint};
 
 use crate::bsdf::{ColorSlot, Material};

@@ -1,6 +1,7 @@
 //! The pixel reconstruction filter: a box (each sample counts in its own pixel alone), or
-//! Mitsuba 3's Gaussian, sampled by importance: a sample's film position is drawn from the
-//! filter around its pixel's centre and its value weighted by f / p, whose mean is one.
+//! Mitsuba 3's tent or Gaussian, sampled by importance: a sample's film position is drawn from
+//! the filter around its pixel's centre and its value weighted by f / p, whose mean is one
+//! (exactly one for the tent, whose density is the filter itself).
 
 use glam::Vec2;
 
@@ -14,7 +15,14 @@ const QUADRATURE_POINTS: usize = 1 << 14;
 #[derive(Debug, Clone, PartialEq)]
 pub enum PixelFilter {
     Box,
+    Tent(TentFilter),
     Gaussian(GaussianFilter),
+}
+
+/// Mitsuba's `tent` rfilter per axis: 1 − |x| / radius, zero beyond.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TentFilter {
+    radius: f32,
 }
 
 /// Mitsuba's `gaussian` rfilter per axis: exp(−x² / 2σ²) less its value at the radius 4σ,
@@ -42,6 +50,10 @@ impl PixelFilter {
     pub fn sample(&self, pixel: Vec2, u: Vec2) -> FilmSample {
         match self {
             PixelFilter::Box => FilmSample { position: pixel + u, weight: 1.0 },
+            PixelFilter::Tent(tent) => FilmSample {
+                position: pixel + Vec2::splat(0.5) + Vec2::new(tent.sample(u.x), tent.sample(u.y)),
+                weight: 1.0,
+            },
             PixelFilter::Gaussian(gaussian) => {
                 let (x, weight_x) = gaussian.sample(u.x);
                 let (y, weight_y) = gaussian.sample(u.y);
@@ -55,6 +67,23 @@ impl PixelFilter {
 
     pub fn is_box(&self) -> bool {
         matches!(self, PixelFilter::Box)
+    }
+}
+
+impl TentFilter {
+    /// `None` unless the radius (in pixels) is positive and at most 16.
+    pub fn new(radius: f32) -> Option<Self> {
+        (radius > 0.0 && radius <= 16.0).then_some(TentFilter { radius })
+    }
+
+    /// An offset from the pixel's centre with density (1 − |x| / r) / r: the inverse of the
+    /// triangle's distribution function, one half on each side.
+    #[inline(always)]
+    fn sample(&self, u: f32) -> f32 {
+        match u < 0.5 {
+            true => self.radius * ((2.0 * u).sqrt() - 1.0),
+            false => self.radius * (1.0 - (2.0 - 2.0 * u).max(0.0).sqrt()),
+        }
     }
 }
 
@@ -162,6 +191,31 @@ mod tests {
             );
         }
         assert!(GaussianFilter::new(0.0).is_none() && GaussianFilter::new(f32::NAN).is_none());
+    }
+
+    /// The tent's offsets follow its distribution function, F(x) = (1 + x/r)² / 2 left of the
+    /// centre and 1 − (1 − x/r)² / 2 right of it, and stay within the radius.
+    #[test]
+    fn tent_offsets_have_the_triangles_distribution() {
+        for radius in [1.0f32, 2.5] {
+            let tent = TentFilter::new(radius).unwrap();
+            let count = 1 << 16;
+            let offsets: Vec<f32> =
+                (0..count).map(|i| tent.sample((i as f32 + 0.5) / count as f32)).collect();
+            assert!(offsets.iter().all(|x| x.abs() <= radius), "r {radius}");
+            for fraction in [-0.9f32, -0.5, -0.1, 0.0, 0.3, 0.75] {
+                let x = fraction * radius;
+                let t = 1.0 - x.abs() / radius;
+                let expected = if x < 0.0 { t * t / 2.0 } else { 1.0 - t * t / 2.0 };
+                let below = offsets.iter().filter(|&&o| o < x).count() as f32 / count as f32;
+                assert!(
+                    (below - expected).abs() < 2.0 / count as f32,
+                    "r {radius}, x {x}: {below} against {expected}"
+                );
+            }
+        }
+        assert!(TentFilter::new(0.0).is_none() && TentFilter::new(f32::NAN).is_none());
+        assert!(TentFilter::new(16.5).is_none());
     }
 
     #[test]

@@ -195,6 +195,20 @@ fn parameters_includes_and_references_resolve() {
     let glowing = write(&dir, "glowing.xml", "<scene version=\"3.0.0\">\n<emitter type=\"area\" id=\"glow\"><rgb name=\"radiance\" value=\"4, 3, 2\"/></emitter>\n\
          <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n<shape type=\"rectangle\"><ref id=\"glow\"/></shape>\n</scene>\n");
     assert_eq!(triple(&imported(&glowing, &[])["mesh"][0]["emission"]), Vec3::new(4.0, 3.0, 2.0));
+    // An emitter's BSDF is dropped; a note says so unless it is black, as exporters write it.
+    for (bsdf, noted) in [
+        ("", true),
+        ("<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0.2\"/></bsdf>", true),
+        ("<bsdf type=\"twosided\"><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0, 0, 0\"/></bsdf></bsdf>", false),
+        ("<bsdf type=\"diffuse\"><float name=\"reflectance\" value=\"0\"/></bsdf>", false),
+        ("<bsdf type=\"conductor\"/>", true),
+    ] {
+        let lamp = write(&dir, "lamp.xml", &format!("<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor>\n\
+             <shape type=\"sphere\">{bsdf}<emitter type=\"area\"/></shape>\n</scene>\n"));
+        let run = veach(&["import", path(&lamp), "-o", path(&dir.join("lamp.toml"))]);
+        assert!(run.status.success(), "{}", stderr(&run));
+        assert_eq!(stderr(&run).contains("an emitter reflects nothing in veach"), noted, "{bsdf}");
+    }
     // Any object kind defined at the top and referred to inside another, as Mitsuba's
     // documentation scenes define their sampler.
     let sampled = write(&dir, "sampled.xml", "<scene version=\"3.0.0\">\n<sampler type=\"independent\" id=\"mine\"><integer name=\"sample_count\" value=\"16\"/></sampler>\n\
@@ -202,6 +216,21 @@ fn parameters_includes_and_references_resolve() {
     let sampled = imported(&sampled, &[]);
     assert_eq!(sampled["render"]["spp"].as_integer(), Some(16));
     assert_eq!(sampled["film"]["filter"].as_str(), Some("gaussian"), "Mitsuba's default rfilter");
+    for (rfilter, radius) in [
+        ("<rfilter type=\"tent\"/>", 1.0),
+        ("<rfilter type=\"tent\"><float name=\"radius\" value=\"1.5\"/></rfilter>", 1.5),
+    ] {
+        let tent = write(
+            &dir,
+            "tent.xml",
+            &format!(
+                "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/>\
+             <film type=\"hdrfilm\">{rfilter}</film></sensor>\n</scene>\n"
+            ),
+        );
+        let film = imported(&tent, &[])["film"].clone();
+        assert_eq!((film["filter"].as_str(), film["filter_radius"].as_float()), (Some("tent"), Some(radius)));
+    }
     let undefined = write(&dir, "undefined.xml", "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"><float name=\"fov\" value=\"$fov\"/></sensor>\n</scene>\n");
     let run = veach(&["import", path(&undefined), "-o", path(&dir.join("u.toml"))]);
     assert_eq!(

@@ -4,14 +4,16 @@
 use std::collections::HashMap;
 use std::fmt::Write;
 
+use glam::Vec3;
+
 use super::document::Element;
 use super::material_sections::material_section;
 use super::scene_text::{at, SceneText};
 use super::values::Properties;
 use super::ImportError;
 
-/// Said of every emissive shape: Mitsuba's reflect light through their BSDF.
-pub(super) const EMITTERS_REFLECT_NOTHING: &str =
+/// Said of an emissive shape whose BSDF is not black: Mitsuba's reflect light through it.
+const EMITTERS_REFLECT_NOTHING: &str =
     "an emitter reflects nothing in veach; in Mitsuba it also reflects through its BSDF (by default diffuse 0.5)";
 
 /// A BSDF given in place or by reference: any reference but to an emitter, which a shape may
@@ -73,7 +75,39 @@ fn transmits(bsdf: &Element) -> bool {
     matches!(bsdf.attribute("type"), Some("dielectric" | "thindielectric" | "roughdielectric"))
 }
 
+/// Whether a BSDF is a black `diffuse` (perhaps two-sided), as exporters give emitters.
+fn is_black(given: &Element, objects: &HashMap<&str, &Element>) -> Result<bool, ImportError> {
+    let mut bsdf = resolve(given, objects, "bsdf")?;
+    if bsdf.attribute("type") == Some("twosided") {
+        bsdf = held_bsdf(bsdf, objects, "twosided")?;
+    }
+    if bsdf.attribute("type") != Some("diffuse") {
+        return Ok(false);
+    }
+    let properties = Properties::of(bsdf)?;
+    Ok(properties.texture("reflectance").is_none()
+        && properties.color("reflectance", Vec3::ONE)? == Vec3::ZERO)
+}
+
 impl SceneText {
+    /// An emissive shape's BSDF, dropped (veach's emitters reflect nothing), with a note unless
+    /// it is black, when Mitsuba's emitter reflects nothing either.
+    pub(super) fn drop_emitter_bsdf(
+        &mut self,
+        shape: &Element,
+        properties: &Properties,
+        objects: &HashMap<&str, &Element>,
+    ) -> Result<(), ImportError> {
+        let black = match properties.object(|o| is_bsdf(o, objects)) {
+            Some(given) => is_black(given, objects)?,
+            None => false,
+        };
+        if !black {
+            self.note(shape, EMITTERS_REFLECT_NOTHING.into());
+        }
+        Ok(())
+    }
+
     /// The shape's BSDF (its own, a reference, or Mitsuba's default one-sided diffuse 0.5) as a
     /// material; one-sided unless a `twosided` wrapper holds it.
     pub(super) fn material(

@@ -111,7 +111,8 @@ impl SceneText {
         Ok(Film { width, height, crop, filter })
     }
 
-    /// The film's `rfilter` as `[film]` keys: box, or Gaussian (Mitsuba's default, σ = 0.5).
+    /// The film's `rfilter` as `[film]` keys: box, tent (radius 1) or Gaussian (Mitsuba's
+    /// default, σ = 0.5).
     fn pixel_filter(&mut self, film: &Element, properties: &Properties) -> Result<String, ImportError> {
         let Some(rfilter) = properties.object(|o| o.tag == "rfilter") else {
             return Ok("filter = \"gaussian\"\n".into());
@@ -119,6 +120,14 @@ impl SceneText {
         let filter = Properties::of(rfilter)?;
         let keys = match rfilter.attribute("type") {
             Some("box") => String::new(),
+            Some("tent") => match filter.number("radius", 1.0)? {
+                radius if radius > 0.0 && radius <= 16.0 => {
+                    format!("filter = \"tent\"\nfilter_radius = {:?}\n", radius as f32)
+                }
+                radius => {
+                    return Err(rfilter.error(format!("radius must be in (0, 16] pixels, not {radius}")))
+                }
+            },
             Some("gaussian") => match filter.number("stddev", 0.5)? {
                 stddev if stddev > 0.0 && stddev <= 16.0 => {
                     format!("filter = \"gaussian\"\nfilter_stddev = {:?}\n", stddev as f32)

@@ -7,7 +7,7 @@ use std::fmt::Write;
 use glam::{Mat4, Vec3};
 
 use super::document::Element;
-use super::materials::{is_bsdf, referenced, resolve, EMITTERS_REFLECT_NOTHING};
+use super::materials::{referenced, resolve};
 use super::scene_text::{at, toml_string, triple, SceneText};
 use super::values::Properties;
 use super::ImportError;
@@ -97,9 +97,7 @@ impl SceneText {
         let flip = properties.boolean("flip_normals", false)?;
         let material = match radiance {
             Some(_) => {
-                // Dropped: veach's emitters reflect nothing.
-                properties.object(|o| is_bsdf(o, objects));
-                self.note(element, EMITTERS_REFLECT_NOTHING.into());
+                self.drop_emitter_bsdf(element, &properties, objects)?;
                 None
             }
             None => Some(self.material(element, &properties, objects)?),
@@ -179,8 +177,7 @@ impl SceneText {
             );
             return Ok(());
         };
-        properties.object(|o| is_bsdf(o, objects));
-        self.note(element, EMITTERS_REFLECT_NOTHING.into());
+        self.drop_emitter_bsdf(element, properties, objects)?;
         properties.all_taken()?;
         let _ = write!(
             self.lights,

@@ -30,9 +30,18 @@ fn scene(dir: &std::path::Path, target_z: f32, environment: &str) -> std::path::
     write(dir, "scene.toml", &text)
 }
 
+const SPP: u64 = 4;
+
+/// The pixel's red and the camera rays traced for it.
+fn red_and_camera_rays(scene: &std::path::Path, hide_emitters: bool) -> (f32, u64) {
+    let overrides =
+        RenderSection { hide_emitters: Some(hide_emitters), spp: Some(SPP as u32), ..Default::default() };
+    let result = render_with(scene, &overrides, 2);
+    (pixel(&result, 0, 0).mean.x, result.rays.camera)
+}
+
 fn red(scene: &std::path::Path, hide_emitters: bool) -> f32 {
-    let overrides = RenderSection { hide_emitters: Some(hide_emitters), spp: Some(4), ..Default::default() };
-    pixel(&render_with(scene, &overrides, 2), 0, 0).mean.x
+    red_and_camera_rays(scene, hide_emitters).0
 }
 
 #[test]
@@ -41,7 +50,8 @@ fn hidden_emitters_let_the_camera_see_what_is_behind_them_and_not_the_environmen
     let through_quad = scene(&dir, 0.0, "");
     assert_eq!(red(&through_quad, false), RADIANCE, "the quad, seen");
     let expected = ALBEDO / std::f32::consts::PI * INTENSITY * (1.0 / 2f32.sqrt()) / 2.0;
-    let floor = red(&through_quad, true);
+    let (floor, camera_rays) = red_and_camera_rays(&through_quad, true);
+    assert_eq!(camera_rays, 2 * SPP, "each sample's ray, and once more past the quad");
     assert!(
         (floor - expected).abs() < 1e-3 * expected,
         "the floor behind the quad: {floor}, expected {expected}"
