@@ -22,3 +22,4 @@ mod session;
 mod slurm;
 mod support;
 mod tracer_spheres;
+mod xml_limits;

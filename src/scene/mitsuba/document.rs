@@ -8,6 +8,14 @@ use super::ImportError;
 
 /// How deep `<include>` may nest: deeper is a cycle.
 const MAX_INCLUDE_DEPTH: usize = 16;
+/// How deep elements may nest in one file (Mitsuba's scenes nest a handful deep).
+pub const MAX_ELEMENT_DEPTH: usize = 64;
+/// Files read, over every include of a scene: includes may repeat, but not without end.
+pub const MAX_FILES_READ: usize = 1024;
+/// Elements, over every file read for a scene.
+pub const MAX_ELEMENTS: usize = 1_000_000;
+/// Bytes, over every file read for a scene.
+pub const MAX_SCENE_BYTES: usize = 256 << 20;
 
 /// One XML element with its attributes already substituted.
 #[derive(Debug, Clone)]
@@ -17,6 +25,9 @@ pub struct Element {
     pub children: Vec<Element>,
     pub file: PathBuf,
     pub line: usize,
+    /// Its place in the document, counted over every file read: what names an object, where
+    /// lines cannot (a one-line file).
+    pub position: usize,
 }
 
 impl Element {
@@ -44,6 +55,9 @@ pub struct Document {
     pub files: Vec<PathBuf>,
     /// In the order given; the last is searched first, as Mitsuba's file resolver does.
     pub search_paths: Vec<PathBuf>,
+    /// Elements and bytes read so far, against `MAX_ELEMENTS` and `MAX_SCENE_BYTES`.
+    elements_read: usize,
+    bytes_read: usize,
 }
 
 /// Where a file the scene names is: itself if absolute, else in the newest `<path>` folder that
@@ -61,7 +75,13 @@ pub fn resolve(search_paths: &[PathBuf], folders: &[&Path], file: &str) -> PathB
 /// Reads `path` and what it includes; `defines` (from `-D NAME=VALUE`) win over `<default>`.
 pub fn read(path: &Path, defines: &[(String, String)]) -> Result<Document, ImportError> {
     let mut parameters: HashMap<String, String> = defines.iter().cloned().collect();
-    let mut document = Document { elements: Vec::new(), files: Vec::new(), search_paths: Vec::new() };
+    let mut document = Document {
+        elements: Vec::new(),
+        files: Vec::new(),
+        search_paths: Vec::new(),
+        elements_read: 0,
+        bytes_read: 0,
+    };
     let scene_folder = path.parent().unwrap_or(Path::new("."));
     let elements = read_file(path, scene_folder, &mut parameters, &mut document, 0)?;
     document.elements = substitute_references(elements)?;
@@ -121,8 +141,18 @@ fn read_file(
     depth: usize,
 ) -> Result<Vec<Element>, ImportError> {
     let whole_file = |message: String| ImportError { file: path.to_path_buf(), line: 1, message };
+    if document.files.len() >= MAX_FILES_READ {
+        return Err(whole_file(format!(
+            "the scene reads more than {MAX_FILES_READ} files in all (includes that repeat?)"
+        )));
+    }
     let bytes = crate::files::input::read_regular_file(path)
         .map_err(|e| whole_file(format!("the scene file {e}")))?;
+    document.bytes_read += bytes.len();
+    if document.bytes_read > MAX_SCENE_BYTES {
+        let limit = MAX_SCENE_BYTES >> 20;
+        return Err(whole_file(format!("the scene's files hold more than {limit} MiB in all")));
+    }
     let text = String::from_utf8(bytes).map_err(|_| whole_file("the scene file is not UTF-8".into()))?;
     document.files.push(path.to_path_buf());
     let xml = roxmltree::Document::parse(&text).map_err(|e| ImportError {
@@ -130,8 +160,9 @@ fn read_file(
         line: e.pos().row as usize,
         message: format!("not well-formed XML: {e}"),
     })?;
+    let lines = LineIndex::of(&text);
+    let line_of = |node: roxmltree::Node| lines.line(node.range().start);
     let root = xml.root_element();
-    let line_of = |node: roxmltree::Node| xml.text_pos_at(node.range().start).row as usize;
     if root.tag_name().name() != "scene" {
         return Err(ImportError {
             file: path.to_path_buf(),
@@ -155,7 +186,8 @@ fn read_file(
     }
     let mut elements = Vec::new();
     for node in root.children().filter(|n| n.is_element() && n.tag_name().name() != "default") {
-        let element = convert(node, path, parameters, &line_of)?;
+        let reading = Reading { path, parameters, line_of: &line_of };
+        let element = convert(node, &reading, document, 1)?;
         // An included file's own folder, then the scene's, as Mitsuba's resolver has them.
         let folders = [path.parent().unwrap_or(Path::new(".")), scene_folder];
         if element.tag == "path" {
@@ -196,34 +228,69 @@ fn search_path(
     Ok(resolved)
 }
 
+/// What `convert` needs of the file being read.
+struct Reading<'a> {
+    path: &'a Path,
+    parameters: &'a HashMap<String, String>,
+    line_of: &'a dyn Fn(roxmltree::Node) -> usize,
+}
+
+/// `node` and what it holds, `depth` levels below the root, counted against the budgets.
 fn convert(
     node: roxmltree::Node,
-    path: &Path,
-    parameters: &HashMap<String, String>,
-    line_of: &dyn Fn(roxmltree::Node) -> usize,
+    reading: &Reading,
+    document: &mut Document,
+    depth: usize,
 ) -> Result<Element, ImportError> {
-    let line = line_of(node);
+    let line = (reading.line_of)(node);
+    let error = |message: String| ImportError { file: reading.path.to_path_buf(), line, message };
+    if depth > MAX_ELEMENT_DEPTH {
+        return Err(error(format!("elements nest more than {MAX_ELEMENT_DEPTH} deep")));
+    }
+    document.elements_read += 1;
+    if document.elements_read > MAX_ELEMENTS {
+        return Err(error(format!("the scene holds more than {MAX_ELEMENTS} elements in all")));
+    }
+    if node.tag_name().namespace().is_some() {
+        let message =
+            format!("<{}> is in an XML namespace, which Mitsuba's scenes do not use", node.tag_name().name());
+        return Err(error(message));
+    }
     let mut attributes = Vec::new();
     for attribute in node.attributes() {
-        let value = substitute(attribute.value(), parameters).map_err(|message| ImportError {
-            file: path.to_path_buf(),
-            line,
-            message,
-        })?;
+        let value = substitute(attribute.value(), reading.parameters).map_err(error)?;
         attributes.push((attribute.name().to_string(), value));
     }
-    let children = node
-        .children()
-        .filter(|n| n.is_element())
-        .map(|child| convert(child, path, parameters, line_of))
-        .collect::<Result<_, _>>()?;
+    let position = document.elements_read;
+    let mut children = Vec::new();
+    for child in node.children().filter(|n| n.is_element()) {
+        children.push(convert(child, reading, document, depth + 1)?);
+    }
     Ok(Element {
         tag: node.tag_name().name().to_string(),
         attributes,
         children,
-        file: path.to_path_buf(),
+        file: reading.path.to_path_buf(),
         line,
+        position,
     })
+}
+
+/// The line of each byte offset of a text, from one pass over it.
+struct LineIndex {
+    /// The offset at which each line after the first starts.
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    fn of(text: &str) -> Self {
+        LineIndex { starts: text.match_indices('\n').map(|(i, _)| i + 1).collect() }
+    }
+
+    /// The 1-based line of `offset`.
+    fn line(&self, offset: usize) -> usize {
+        self.starts.partition_point(|&start| start <= offset) + 1
+    }
 }
 
 /// `text` with every `$name` replaced by its parameter's value.

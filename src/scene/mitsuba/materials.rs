@@ -121,7 +121,7 @@ impl SceneText {
             Some(given) => resolve(given, objects, "bsdf")?,
             None => return Ok(self.diffuse_default(shape)),
         };
-        let key = format!("{}:{}", bsdf.file.display(), bsdf.line);
+        let key = bsdf.position;
         if let Some(name) = self.material_ids.get(&key) {
             return Ok(name.clone());
         }
@@ -193,7 +193,8 @@ impl SceneText {
     }
 
     fn diffuse_default(&mut self, shape: &Element) -> String {
-        let key = "default".to_string();
+        // No element's position (they count from 1): Mitsuba's default BSDF.
+        let key = 0;
         if let Some(name) = self.material_ids.get(&key) {
             return name.clone();
         }

@@ -18,9 +18,11 @@ pub(super) struct SceneText {
     /// `[render]` keys after `spp`.
     pub(super) render: String,
     pub(super) textures: String,
-    pub(super) texture_ids: HashMap<String, String>,
+    /// The name written for each `<texture>`, by its position in the document.
+    pub(super) texture_ids: HashMap<usize, String>,
     pub(super) materials: String,
-    pub(super) material_ids: HashMap<String, String>,
+    /// The name written for each `<bsdf>`, by its position in the document.
+    pub(super) material_ids: HashMap<usize, String>,
     /// The materials that take a colour from a texture.
     pub(super) textured_materials: std::collections::HashSet<String>,
     pub(super) meshes: String,

@@ -286,7 +286,7 @@ mod tests {
 
     fn element(tag: &str, attributes: &[(&str, &str)], children: Vec<Element>) -> Element {
         let attributes = attributes.iter().map(|&(k, v)| (k.to_string(), v.to_string())).collect();
-        Element { tag: tag.into(), attributes, children, file: "scene.xml".into(), line: 1 }
+        Element { tag: tag.into(), attributes, children, file: "scene.xml".into(), line: 1, position: 0 }
     }
 
     fn property(tag: &str, name: &str, value: &str) -> Element {

@@ -19,7 +19,7 @@ impl SceneText {
         objects: &HashMap<&str, &Element>,
     ) -> Result<String, ImportError> {
         let texture = resolve(given, objects, "texture")?;
-        let key = format!("{}:{}", texture.file.display(), texture.line);
+        let key = texture.position;
         if let Some(name) = self.texture_ids.get(&key) {
             return Ok(name.clone());
         }
