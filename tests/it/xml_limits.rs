@@ -87,3 +87,42 @@ fn one_line_files_keep_each_shape_its_own_bsdf() {
     assert_eq!(albedo_of(0), toml::Value::try_from([0.0, 1.0, 0.0]).unwrap(), "green");
     assert_eq!(albedo_of(1), toml::Value::try_from([1.0, 0.0, 0.0]).unwrap(), "red");
 }
+
+#[test]
+fn file_names_with_newlines_quotes_and_hashes_stay_names() {
+    let dir = scratch("xml-odd-names");
+    let include = "i\nlight_selection = \"uniform\"\n#\".xml";
+    write(&dir, include, "<scene version=\"3.0.0\"><shape type=\"cube\"/></scene>");
+    let scene = format!(
+        "<scene version=\"3.0.0\"><include filename=\"{}\"/>\
+         <sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor></scene>",
+        include.replace('\n', "&#10;").replace('"', "&quot;")
+    );
+    let xml = write(&dir, "s\nx #\".xml", &scene);
+    let out = dir.join("s.toml");
+    let run = veach(&["import", xml.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let table: toml::Table = text.parse().unwrap_or_else(|e| panic!("{e}\n{text}"));
+    assert!(!text.lines().any(|line| line.starts_with("light_selection")), "{text}");
+    assert!(table.get("light_selection").is_none() && table["render"].get("light_selection").is_none());
+    assert_eq!(table["mesh"].as_array().unwrap().len(), 1, "the included cube");
+}
+
+#[test]
+fn a_scene_without_an_integrator_is_imported_with_a_note() {
+    let dir = scratch("xml-no-integrator");
+    let xml = write(
+        &dir,
+        "s.xml",
+        "<scene version=\"3.0.0\"><sensor type=\"perspective\"><float name=\"fov\" value=\"40\"/></sensor></scene>",
+    );
+    let out = dir.join("s.toml");
+    let run = veach(&["import", xml.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let note = format!(
+        "veach: note: {}:1: no <integrator>: Mitsuba's default is a path tracer; veach renders the direct illumination",
+        xml.display()
+    );
+    assert!(stderr(&run).lines().any(|line| line == note), "{}", stderr(&run));
+}

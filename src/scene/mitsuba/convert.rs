@@ -41,10 +41,16 @@ pub fn import(path: &Path, options: &ImportOptions, scene_folder: &Path) -> Resu
     let mut scene = SceneText { folder: folder_of(path), scene_folder, search_paths, ..Default::default() };
     let objects: HashMap<&str, &Element> =
         document.elements.iter().filter_map(|e| Some((e.attribute("id")?, e))).collect();
-    let mut sensors = 0;
+    let (mut sensors, mut integrators) = (0, 0);
     for element in &document.elements {
         match element.tag.as_str() {
-            "integrator" => scene.integrator(element, options)?,
+            "integrator" if integrators == 0 => {
+                integrators += 1;
+                scene.integrator(element, options)?
+            }
+            "integrator" => {
+                return Err(element.error("a second <integrator>: a scene has one, as in Mitsuba"))
+            }
             "sensor" if sensors == 0 => {
                 sensors += 1;
                 scene.sensor(element)?
@@ -64,6 +70,11 @@ pub fn import(path: &Path, options: &ImportOptions, scene_folder: &Path) -> Resu
         }
     }
     scene.note_unplaced_groups(&objects);
+    if integrators == 0 {
+        let message =
+            "no <integrator>: Mitsuba's default is a path tracer; veach renders the direct illumination";
+        scene.notes.push(format!("{}:1: {message}", path.display()));
+    }
     if sensors == 0 {
         return Err(ImportError {
             file: path.to_path_buf(),

@@ -95,8 +95,16 @@ const MAX_REFERENCE_DEPTH: usize = 16;
 /// kept), as Mitsuba instantiates it there; references to shape groups stay, for the instances
 /// that place them, and references to nothing stay, for the message that names them.
 fn substitute_references(elements: Vec<Element>) -> Result<Vec<Element>, ImportError> {
-    let objects: HashMap<String, Element> =
-        elements.iter().filter_map(|e| Some((e.attribute("id")?.to_string(), e.clone()))).collect();
+    let mut objects: HashMap<String, Element> = HashMap::new();
+    for element in &elements {
+        let Some(id) = element.attribute("id") else { continue };
+        if let Some(first) = objects.insert(id.to_string(), element.clone()) {
+            let first = format!("{}:{}", first.file.display(), first.line);
+            return Err(
+                element.error(format!("id {id:?} is given twice (first at {first}), which Mitsuba refuses"))
+            );
+        }
+    }
     elements
         .into_iter()
         .map(|mut element| {
@@ -256,6 +264,12 @@ fn convert(
             format!("<{}> is in an XML namespace, which Mitsuba's scenes do not use", node.tag_name().name());
         return Err(error(message));
     }
+    let tag = node.tag_name().name();
+    if let Some(allowed) = allowed_attributes(tag) {
+        if let Some(stray) = node.attributes().find(|a| !allowed.contains(&a.name())) {
+            return Err(error(format!("<{tag}> has no attribute {:?}, as in Mitsuba", stray.name())));
+        }
+    }
     let mut attributes = Vec::new();
     for attribute in node.attributes() {
         let value = substitute(attribute.value(), reading.parameters).map_err(error)?;
@@ -273,6 +287,29 @@ fn convert(
         file: reading.path.to_path_buf(),
         line,
         position,
+    })
+}
+
+/// The attributes Mitsuba's parser accepts on `tag`; `None` for a tag it does not know (the
+/// import refuses the tag itself).
+fn allowed_attributes(tag: &str) -> Option<&'static [&'static str]> {
+    const OBJECT: &[&str] = &["type", "id", "name"];
+    const PROPERTY: &[&str] = &["name", "value"];
+    const XYZ: &[&str] = &["name", "value", "x", "y", "z"];
+    Some(match tag {
+        "scene" => &["version"],
+        "shape" | "bsdf" | "emitter" | "sensor" | "film" | "sampler" | "rfilter" | "texture"
+        | "integrator" | "medium" | "phase" | "volume" => OBJECT,
+        "float" | "integer" | "boolean" | "string" | "rgb" | "default" | "matrix" => PROPERTY,
+        "spectrum" => &["name", "value", "filename"],
+        "point" | "vector" | "translate" | "scale" => XYZ,
+        "rotate" => &["name", "value", "x", "y", "z", "angle"],
+        "lookat" => &["origin", "target", "up"],
+        "transform" => &["name"],
+        "ref" => &["id", "name"],
+        "include" => &["filename"],
+        "path" => &["value"],
+        _ => return None,
     })
 }
 
@@ -302,8 +339,11 @@ fn substitute(text: &str, parameters: &HashMap<String, String>) -> Result<String
         let after = &rest[at + 1..];
         let length = after.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).unwrap_or(after.len());
         let name = &after[..length];
+        if name.is_empty() {
+            return Err("a $ names no parameter: a name of letters, digits and _ must follow it".into());
+        }
         match parameters.get(name) {
-            Some(value) if !name.is_empty() => result.push_str(value),
+            Some(value) => result.push_str(value),
             _ => {
                 return Err(format!(
                     "${name} is not defined: add <default name=\"{name}\" value=\"...\"/> or -D {name}=VALUE"

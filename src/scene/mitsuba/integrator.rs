@@ -35,7 +35,10 @@ impl SceneText {
                     _ if !(0.0..=2.0).contains(&depth) => {
                         return Err(element.error(format!("<integrator type=\"path\"> with max_depth {depth}: veach renders direct illumination (max_depth 2); --direct-only renders this scene's direct illumination")))
                     }
-                    _ => return Err(element.error(format!("<integrator type=\"path\"> with max_depth {depth} shows emitters alone; veach always adds their direct illumination"))),
+                    _ => {
+                        let image = if depth == 0.0 { "renders black" } else { "shows emitters alone" };
+                        return Err(element.error(format!("<integrator type=\"path\"> with max_depth {depth} {image} in Mitsuba; veach always renders the direct illumination")));
+                    }
                 }
                 (1.0, 1.0)
             }

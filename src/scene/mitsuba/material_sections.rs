@@ -131,8 +131,11 @@ fn complex_ior(bsdf: &Element, properties: &Properties) -> Result<Option<(Vec3, 
         return Ok(Some((eta, k)));
     }
     named_conductor(&material).map(Some).ok_or_else(|| {
-        let names: Vec<&str> = conductor_names().collect();
-        bsdf.error(format!("no conductor named {material:?}; Mitsuba's are {}", names.join(", ")))
+        let names: Vec<&str> = conductor_names().filter(|name| !name.ends_with("_palik")).collect();
+        let names = names.join(", ");
+        bsdf.error(format!(
+            "no conductor named {material:?}; Mitsuba's are {names}, and _palik forms such as Cu_palik"
+        ))
     })
 }
 

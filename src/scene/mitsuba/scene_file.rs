@@ -19,6 +19,12 @@ pub fn load_scene_file(
     options: &ImportOptions,
 ) -> Result<(LoadedScene, Option<Imported>), SceneError> {
     if !is_mitsuba(path) {
+        if let Some((name, _)) = options.defines.first() {
+            let message = format!(
+                "-D {name}=...: parameters belong to Mitsuba XML scenes, and a veach scene file has none"
+            );
+            return Err(SceneError::new(path, message));
+        }
         return Ok((Scene::load_with_bvh(path, bvh)?, None));
     }
     let start = std::time::Instant::now();

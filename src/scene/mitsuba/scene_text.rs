@@ -45,12 +45,14 @@ pub(super) fn triple(v: Vec3) -> String {
 }
 
 pub(super) fn at(element: &Element) -> String {
-    format!("# from {}:{}\n", element.file.display(), element.line)
+    // A file name may hold a newline: a comment must stay one line.
+    format!("# from {}:{}\n", element.file.display().to_string().escape_debug(), element.line)
 }
 
 impl SceneText {
     pub(super) fn text(&self, path: &Path) -> String {
-        let mut text = format!("# Imported from the Mitsuba 3 scene {}.\n", path.display());
+        let mut text =
+            format!("# Imported from the Mitsuba 3 scene {}.\n", path.display().to_string().escape_debug());
         let _ = write!(text, "{}\n[render]\nspp = {}\n{}", self.camera, self.spp, self.render);
         text.push_str(&self.textures);
         text.push_str(&self.materials);

@@ -82,6 +82,9 @@ impl SceneText {
                 filter: "filter = \"gaussian\"\n".into(),
             });
         };
+        if film.attribute("type") != Some("hdrfilm") {
+            return Err(film.error(format!("{}: veach renders Mitsuba's hdrfilm alone", film.describe())));
+        }
         let properties = Properties::of(film)?;
         let whole = |name: &str, default: f64, least: f64| match properties.number(name, default)? {
             n if (least..=32768.0).contains(&n) && n.fract() == 0.0 => Ok(n as u32),

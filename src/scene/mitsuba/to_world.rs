@@ -23,6 +23,9 @@ pub fn to_world(element: &Element) -> Result<Mat4, ImportError> {
             }
         };
         transform = matrix * transform;
+        if !transform.is_finite() {
+            return Err(step.error(format!("<{}> overflows the transform's single precision", step.tag)));
+        }
     }
     Ok(transform)
 }
@@ -72,6 +75,9 @@ fn look_at(step: &Element) -> Result<Mat4, ImportError> {
     };
     let (origin, target) = (point("origin")?, point("target")?);
     let up = if step.attribute("up").is_some() { point("up")? } else { Vec3::Y };
+    if !(target - origin).is_finite() {
+        return Err(step.error("<lookat>: target − origin overflows single precision"));
+    }
     let direction = (target - origin).normalize_or_zero();
     let left = up.cross(direction).normalize_or_zero();
     if direction == Vec3::ZERO || left == Vec3::ZERO {

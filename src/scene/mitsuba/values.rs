@@ -2,6 +2,7 @@
 //! read once and taken by name, so that a property nobody took can be refused.
 
 use std::cell::Cell;
+use std::collections::HashMap;
 
 use glam::{Mat4, Vec3};
 
@@ -40,13 +41,21 @@ const OBJECT_TAGS: [&str; 9] =
 
 impl<'a> Properties<'a> {
     pub fn of(element: &'a Element) -> Result<Self, ImportError> {
-        let mut values = Vec::new();
-        let mut objects = Vec::new();
+        let (mut values, mut objects) = (Vec::new(), Vec::new());
+        let mut lines_by_name: HashMap<&str, usize> = HashMap::new();
         for child in &element.children {
-            match child.tag.as_str() {
-                tag if OBJECT_TAGS.contains(&tag) || tag == "ref" => objects.push((child, Cell::new(false))),
-                _ => values.push((child, value(child)?, Cell::new(false))),
+            if OBJECT_TAGS.contains(&child.tag.as_str()) || child.tag == "ref" {
+                objects.push((child, Cell::new(false)));
+                continue;
             }
+            if let Some(name) = child.attribute("name") {
+                if let Some(first) = lines_by_name.insert(name, child.line) {
+                    let message =
+                        format!("{name} is given twice (first at line {first}), which Mitsuba refuses");
+                    return Err(child.error(message));
+                }
+            }
+            values.push((child, value(child)?, Cell::new(false)));
         }
         Ok(Properties { element, values, objects })
     }
