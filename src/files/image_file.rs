@@ -112,6 +112,8 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadErr
     if pixels > MAX_READ_PIXELS {
         return Err(ImageReadError::TooManyPixels(pixels));
     }
+    let file_bytes = std::fs::metadata(path).map_err(|e| ImageReadError::Decode(e.to_string()))?.len();
+    check_exr_fits_its_file(&meta.headers, file_bytes)?;
     crate::process::memory::check_fits(pixels as f64 * BYTES_PER_READ_PIXEL, "the EXR")?;
     struct Pixels {
         width: usize,
@@ -137,6 +139,62 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadErr
         .from_file(path)?;
     let size = image.layer_data.size;
     Ok((size.width() as u32, size.height() as u32, image.layer_data.channel_data.pixels.data))
+}
+
+/// An image's size from its header against the bytes of its file: a compressed image still needs
+/// a byte for every `most_pixels_per_byte` of its pixels, so a short file that claims a huge
+/// image is refused before the image is allocated.
+pub fn check_file_holds(
+    path: &Path,
+    width: u32,
+    height: u32,
+    most_pixels_per_byte: u64,
+) -> Result<(), ImageReadError> {
+    let file_bytes = std::fs::metadata(path).map_err(|e| ImageReadError::Decode(e.to_string()))?.len();
+    let least_bytes = (width as u64 * height as u64).div_ceil(most_pixels_per_byte);
+    if least_bytes > file_bytes {
+        return Err(ImageReadError::Decode(format!(
+            "the header claims {width} x {height} pixels, which need at least {least_bytes} bytes, and the file has {file_bytes} (cut short?)"
+        )));
+    }
+    Ok(())
+}
+
+/// The most each EXR compression can shrink pixel data (deflate's 1032:1 for the zip family,
+/// a 128-byte run in 2 bytes for RLE, a flat 4 × 4 block in 3 bytes for B44A); PIZ, DWA and HTJ2K have
+/// no such bound and get 2^16.
+fn most_shrinking(compression: exr::compression::Compression) -> u64 {
+    use exr::compression::Compression::*;
+    match compression {
+        Uncompressed => 1,
+        RLE => 64,
+        ZIP1 | ZIP16 => 1032,
+        PXR24 => 1376,
+        B44 => 3,
+        B44A => 11,
+        PIZ | DWAA(_) | DWAB(_) | HTJ2K32 | HTJ2K256 => 1 << 16,
+    }
+}
+
+/// A header's claims against the file that holds it: each chunk has an 8-byte offset and at
+/// least an 8-byte chunk header, and its pixels shrink no more than its compression can.
+fn check_exr_fits_its_file(
+    headers: &[exr::meta::header::Header],
+    file_bytes: u64,
+) -> Result<(), ImageReadError> {
+    let mut least_bytes = 0u64;
+    for header in headers.iter().filter(|h| !h.deep) {
+        let pixel_bytes = header.total_pixel_bytes() as u64;
+        least_bytes = least_bytes
+            .saturating_add(16 * header.chunk_count as u64)
+            .saturating_add(pixel_bytes.div_ceil(most_shrinking(header.compression)));
+    }
+    if least_bytes > file_bytes {
+        return Err(ImageReadError::Decode(format!(
+            "the header claims pixels that need at least {least_bytes} bytes, and the file has {file_bytes} (cut short?)"
+        )));
+    }
+    Ok(())
 }
 
 /// Writes 8-bit RGB bytes (already sRGB) as one PNG file.

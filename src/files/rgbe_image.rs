@@ -6,7 +6,11 @@ use std::path::Path;
 
 use image::codecs::hdr::HdrDecoder;
 
-use super::image_file::{check_image_size, ImageReadError, BYTES_PER_READ_PIXEL};
+use super::image_file::{check_file_holds, check_image_size, ImageReadError, BYTES_PER_READ_PIXEL};
+
+/// Run-length rows hold at most 127 pixels in 2 bytes per channel (16 a byte); the old format's
+/// repeat counts can hold more, so the bound is set far above any photograph's.
+const RGBE_PIXELS_PER_BYTE: u64 = 4096;
 
 /// Errors do not repeat the path: callers name it.
 pub fn read_rgbe(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadError> {
@@ -16,6 +20,7 @@ pub fn read_rgbe(path: &Path) -> Result<(u32, u32, Vec<glam::Vec3>), ImageReadEr
     let decoder = HdrDecoder::new(BufReader::new(file)).map_err(decode)?;
     let (width, height) = (decoder.metadata().width, decoder.metadata().height);
     check_image_size(width, height, BYTES_PER_READ_PIXEL)?;
+    check_file_holds(path, width, height, RGBE_PIXELS_PER_BYTE)?;
     let texels = decoder.read_image_hdr().map_err(decode)?;
     Ok((width, height, texels.into_iter().map(|pixel| glam::Vec3::from_array(pixel.0)).collect()))
 }

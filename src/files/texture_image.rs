@@ -6,8 +6,13 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use super::image_file::{check_image_size, read_exr, ImageReadError};
+use super::image_file::{check_file_holds, check_image_size, read_exr, ImageReadError};
 use super::rgbe_image::read_rgbe;
+
+/// At most deflate's 1032:1 over pixels of 1 bit: what a PNG's bytes can hold.
+const PNG_PIXELS_PER_BYTE: u64 = 8 * 1032;
+/// A baseline or progressive JPEG spends at least a bit on each 8 × 8 block (its DC term).
+const JPEG_PIXELS_PER_BYTE: u64 = 512;
 
 /// Memory per pixel while decoding and converting an 8-bit image.
 const BYTES_PER_TEXTURE_PIXEL: f64 = 24.0;
@@ -69,6 +74,7 @@ fn read_png(path: &Path) -> Result<TextureImage, ImageReadError> {
     let mut reader = decoder.read_info().map_err(decode)?;
     let (width, height) = (reader.info().width, reader.info().height);
     check_size(width, height)?;
+    check_file_holds(path, width, height, PNG_PIXELS_PER_BYTE)?;
     let mut buffer = vec![0; reader.output_buffer_size().ok_or(ImageReadError::TooManyPixels(usize::MAX))?];
     let frame = reader.next_frame(&mut buffer).map_err(decode)?;
     let bytes = &buffer[..frame.buffer_size()];
@@ -89,6 +95,7 @@ fn read_jpeg(path: &Path) -> Result<TextureImage, ImageReadError> {
     decoder.read_info().map_err(decode)?;
     let info = decoder.info().ok_or_else(|| ImageReadError::Decode("no JPEG header".into()))?;
     check_size(info.width as u32, info.height as u32)?;
+    check_file_holds(path, info.width as u32, info.height as u32, JPEG_PIXELS_PER_BYTE)?;
     let channels = match info.pixel_format {
         jpeg_decoder::PixelFormat::L8 => 1,
         jpeg_decoder::PixelFormat::RGB24 => 3,

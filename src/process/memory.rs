@@ -1,12 +1,33 @@
 //! Refusing sizes that cannot fit: an allocation beyond the machine's memory would otherwise
 //! grow until the process is killed.
 
-/// Bytes of memory available now (MemAvailable in /proc/meminfo), if the system says.
+/// Bytes of memory available now: the machine's (MemAvailable in /proc/meminfo), or less when
+/// `ulimit -v` leaves the process less address space than that.
 fn available_bytes() -> Option<u64> {
+    let machine = machine_available_bytes();
+    let process = address_space_left();
+    match (machine, process) {
+        (Some(machine), Some(process)) => Some(machine.min(process)),
+        _ => machine.or(process),
+    }
+}
+
+fn machine_available_bytes() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
     let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
     let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kib * 1024)
+}
+
+/// The soft address-space limit (`ulimit -v`) less the address space in use (VmSize).
+fn address_space_left() -> Option<u64> {
+    let limits = std::fs::read_to_string("/proc/self/limits").ok()?;
+    let line = limits.lines().find(|l| l.starts_with("Max address space"))?;
+    let limit: u64 = line["Max address space".len()..].split_whitespace().next()?.parse().ok()?;
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmSize:"))?;
+    let used_kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(limit.saturating_sub(used_kib * 1024))
 }
 
 /// The process's peak resident memory so far (VmHWM in /proc/self/status), if the system says.

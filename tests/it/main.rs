@@ -12,6 +12,7 @@ mod embree_queries;
 mod environment_sampling;
 mod fuzz_corpus;
 mod hostile_use;
+mod image_headers;
 mod light_sampling;
 mod light_tree;
 mod mitsuba_import;
