@@ -545,6 +545,7 @@ impl Loader<'_> {
             tracer,
             triangle_count,
             inputs: self.inputs,
+            parameters: Default::default(),
             load,
         })
     }

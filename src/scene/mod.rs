@@ -119,6 +119,8 @@ pub struct Scene {
     pub masked: bool,
     /// The files the scene was made from: the scene file, its OBJ files and its map.
     pub inputs: Vec<PathBuf>,
+    /// The `-D NAME=VALUE` a Mitsuba scene was imported with: with `inputs`, what it was made from.
+    pub parameters: std::collections::BTreeMap<String, String>,
     pub load: LoadReport,
 }
 

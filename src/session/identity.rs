@@ -2,12 +2,13 @@
 //! checkpoint or a part of a frame carries it, so that it is only ever resumed or merged with
 //! samples of the same render.
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
 use crate::files::content_hash::{hash_file, hex, ContentHasher};
-use crate::files::input::InputError;
+use crate::files::input::{one_line, InputError};
 use crate::sampling::SampleSource;
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
@@ -17,6 +18,9 @@ pub struct RenderIdentity {
     pub scene: String,
     /// Of every file the scene was made from, in load order.
     pub scene_hash: String,
+    /// The `-D` values of a Mitsuba scene (none in files from before they were recorded).
+    #[serde(default)]
+    pub parameters: BTreeMap<String, String>,
     /// Every setting, as `--stats` writes them.
     pub settings: serde_json::Map<String, serde_json::Value>,
     pub width: u32,
@@ -69,6 +73,7 @@ impl RenderIdentity {
         Ok(RenderIdentity {
             scene: scene.path.display().to_string(),
             scene_hash: hex(scene_hash),
+            parameters: scene.parameters.clone(),
             settings: table,
             width: scene.camera.width(),
             height: scene.camera.height(),
@@ -79,10 +84,10 @@ impl RenderIdentity {
     pub fn differences(&self, other: &RenderIdentity) -> Vec<String> {
         let mut differences = Vec::new();
         if self.scene_hash != other.scene_hash {
-            let (then, now) =
-                (crate::files::input::one_line(&self.scene), crate::files::input::one_line(&other.scene));
+            let (then, now) = (one_line(&self.scene), one_line(&other.scene));
             differences.push(format!("the scene's files differ ({then} then, {now} now)"));
         }
+        differences.extend(parameter_differences(&self.parameters, &other.parameters));
         if (self.width, self.height) != (other.width, other.height) {
             differences.push(format!(
                 "the image is {}x{}, not {}x{}",
@@ -90,16 +95,29 @@ impl RenderIdentity {
             ));
         }
         // Both ways: a key one side lacks (a file from before the key existed) is a difference.
-        let keys: std::collections::BTreeSet<&String> =
-            self.settings.keys().chain(other.settings.keys()).collect();
+        let keys: BTreeSet<&String> = self.settings.keys().chain(other.settings.keys()).collect();
         for key in keys.into_iter().filter(|&key| key != SAMPLE_COUNT_KEY) {
             let missing = serde_json::Value::String("not set".to_string());
             let then = self.settings.get(key).unwrap_or(&missing);
             let now = other.settings.get(key).unwrap_or(&missing);
             if then != now {
-                differences.push(format!("{} = {then}, not {now}", crate::files::input::one_line(key)));
+                differences.push(format!("{} = {then}, not {now}", one_line(key)));
             }
         }
         differences
     }
+}
+
+/// Each `-D` that differs, as "-D c=0.9 then, c=0.05 now".
+fn parameter_differences(then: &BTreeMap<String, String>, now: &BTreeMap<String, String>) -> Vec<String> {
+    let given = |values: &BTreeMap<String, String>, name: &str| match values.get(name) {
+        Some(value) => one_line(&format!("{name}={value}")),
+        None => format!("{} unset", one_line(name)),
+    };
+    let names: BTreeSet<&String> = then.keys().chain(now.keys()).collect();
+    names
+        .into_iter()
+        .filter(|&name| then.get(name) != now.get(name))
+        .map(|name| format!("-D {} then, {} now", given(then, name), given(now, name)))
+        .collect()
 }

@@ -24,3 +24,4 @@ mod slurm;
 mod support;
 mod tracer_spheres;
 mod xml_limits;
+mod xml_parameters;

@@ -38,12 +38,14 @@ fn the_thesis_scene_and_its_import_render_the_same_bits() {
     for scene in ["thesis-mis.xml", "shapes-and-lights.xml", "envmap.xml", "disk-crop.xml", "instances.xml"] {
         let xml = bundled(scene);
         let (from_xml, from_toml) = (dir.join("xml.exr"), dir.join("toml.exr"));
-        let small = ["-D", "spp=4", "-D", "width=48"];
-        let run = veach(&[&["render", path(&xml), "-o", path(&from_xml)], &small[..]].concat());
+        // A -D the scene does not read is refused, so width is given only where it is read.
+        let reads_width = std::fs::read_to_string(&xml).unwrap().contains("$width");
+        let small: &[&str] = if reads_width { &["-D", "spp=4", "-D", "width=48"] } else { &["-D", "spp=4"] };
+        let run = veach(&[&["render", path(&xml), "-o", path(&from_xml)], small].concat());
         assert!(run.status.success(), "{}", stderr(&run));
         let toml = dir.join(scene.replace(".xml", ".toml"));
         // Written beside the XML's meshes' folder names: the import names them from `dir`.
-        let import = veach(&[&["import", path(&xml), "-o", path(&toml)], &small[..]].concat());
+        let import = veach(&[&["import", path(&xml), "-o", path(&toml)], small].concat());
         assert!(import.status.success(), "{}", stderr(&import));
         let run = veach(&["render", path(&toml), "-o", path(&from_toml)]);
         assert!(run.status.success(), "{}", stderr(&run));

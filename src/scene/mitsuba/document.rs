@@ -1,7 +1,7 @@
 //! A Mitsuba 3 scene file read into elements: `<include>` spliced in, `<default>` parameters and
 //! `-D` definitions substituted for `$name`, each element knowing its file and line.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use super::ImportError;
@@ -58,6 +58,8 @@ pub struct Document {
     /// Elements and bytes read so far, against `MAX_ELEMENTS` and `MAX_SCENE_BYTES`.
     elements_read: usize,
     bytes_read: usize,
+    /// The parameters some `$name` has read, so that a `-D` nothing reads is refused.
+    parameters_read: HashSet<String>,
 }
 
 /// Where a file the scene names is: itself if absolute, else in the newest `<path>` folder that
@@ -81,9 +83,14 @@ pub fn read(path: &Path, defines: &[(String, String)]) -> Result<Document, Impor
         search_paths: Vec::new(),
         elements_read: 0,
         bytes_read: 0,
+        parameters_read: HashSet::new(),
     };
     let scene_folder = path.parent().unwrap_or(Path::new("."));
     let elements = read_file(path, scene_folder, &mut parameters, &mut document, 0)?;
+    if let Some((name, _)) = defines.iter().find(|(name, _)| !document.parameters_read.contains(name)) {
+        let message = format!("-D {name}=...: the scene reads no ${name}, so the value would change nothing");
+        return Err(ImportError { file: path.to_path_buf(), line: 1, message });
+    }
     document.elements = substitute_references(elements)?;
     Ok(document)
 }
@@ -272,7 +279,8 @@ fn convert(
     }
     let mut attributes = Vec::new();
     for attribute in node.attributes() {
-        let value = substitute(attribute.value(), reading.parameters).map_err(error)?;
+        let value = substitute(attribute.value(), reading.parameters, &mut document.parameters_read)
+            .map_err(error)?;
         attributes.push((attribute.name().to_string(), value));
     }
     let position = document.elements_read;
@@ -330,8 +338,12 @@ impl LineIndex {
     }
 }
 
-/// `text` with every `$name` replaced by its parameter's value.
-fn substitute(text: &str, parameters: &HashMap<String, String>) -> Result<String, String> {
+/// `text` with every `$name` replaced by its parameter's value; each name read joins `read`.
+fn substitute(
+    text: &str,
+    parameters: &HashMap<String, String>,
+    read: &mut HashSet<String>,
+) -> Result<String, String> {
     let mut result = String::with_capacity(text.len());
     let mut rest = text;
     while let Some(at) = rest.find('$') {
@@ -343,7 +355,10 @@ fn substitute(text: &str, parameters: &HashMap<String, String>) -> Result<String
             return Err("a $ names no parameter: a name of letters, digits and _ must follow it".into());
         }
         match parameters.get(name) {
-            Some(value) => result.push_str(value),
+            Some(value) => {
+                result.push_str(value);
+                read.insert(name.to_string());
+            }
             _ => {
                 return Err(format!(
                     "${name} is not defined: add <default name=\"{name}\" value=\"...\"/> or -D {name}=VALUE"
@@ -363,9 +378,13 @@ mod tests {
     #[test]
     fn parameters_are_substituted_and_unknown_ones_refused() {
         let parameters: HashMap<String, String> = [("spp".to_string(), "64".to_string())].into();
-        assert_eq!(substitute("$spp", &parameters).unwrap(), "64");
-        assert_eq!(substitute("a$spp-b", &parameters).unwrap(), "a64-b");
-        assert!(substitute("$res", &parameters).unwrap_err().starts_with("$res is not defined"));
-        assert!(substitute("cost $", &parameters).is_err());
+        let mut read = HashSet::new();
+        assert_eq!(substitute("plain", &parameters, &mut read).unwrap(), "plain");
+        assert!(read.is_empty());
+        assert_eq!(substitute("$spp", &parameters, &mut read).unwrap(), "64");
+        assert_eq!(substitute("a$spp-b", &parameters, &mut read).unwrap(), "a64-b");
+        assert_eq!(read, HashSet::from(["spp".to_string()]));
+        assert!(substitute("$res", &parameters, &mut read).unwrap_err().starts_with("$res is not defined"));
+        assert!(substitute("cost $", &parameters, &mut read).is_err());
     }
 }

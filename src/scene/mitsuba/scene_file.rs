@@ -31,8 +31,9 @@ pub fn load_scene_file(
     let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let imported = import(path, options, folder)
         .map_err(|e: ImportError| SceneError::at_line(&e.file, e.line, e.message))?;
-    let loaded = Scene::load_text(path, &imported.toml, imported.inputs.clone(), bvh, start)
+    let mut loaded = Scene::load_text(path, &imported.toml, imported.inputs.clone(), bvh, start)
         .map_err(|error| in_the_xml(error, &imported.toml))?;
+    loaded.scene.parameters = options.defines.iter().cloned().collect();
     Ok((loaded, Some(imported)))
 }
 
