@@ -140,7 +140,7 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         None => SamplePlan::whole(&settings, budget.is_some()),
     };
     let start = match (resumed, &args.resumable.resume) {
-        (Some(saved), Some(path)) => Start::Resume { path: path.clone(), saved },
+        (Some(saved), Some(path)) => Start::Resume { path: path.clone(), saved: Box::new(saved) },
         _ => Start::Fresh,
     };
     let options = SessionOptions {

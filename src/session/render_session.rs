@@ -23,7 +23,7 @@ pub enum Start {
     #[default]
     Fresh,
     /// From a checkpoint read beforehand (from `path`); one of another render is refused.
-    Resume { path: PathBuf, saved: SavedRender },
+    Resume { path: PathBuf, saved: Box<SavedRender> },
     /// From the checkpoint at `path` if one of this render is there, else fresh.
     ResumeIfThere(PathBuf),
 }
@@ -130,7 +130,7 @@ fn starting_sums(
     plan: &SamplePlan,
 ) -> Result<Accumulation, SessionError> {
     Ok(match (start, identity) {
-        (Start::Resume { path, saved }, Some(identity)) => continue_from(saved, &path, identity, plan)?,
+        (Start::Resume { path, saved }, Some(identity)) => continue_from(*saved, &path, identity, plan)?,
         (Start::ResumeIfThere(path), Some(identity)) if path.exists() => {
             // A checkpoint of another version of the render is started over.
             resume(&path, identity, plan).unwrap_or_else(|_| Accumulation::new(plan.start))
