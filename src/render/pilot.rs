@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use super::camera_sample::{camera_sample, CameraSample};
 use crate::integrator::{Integrator, PilotStatistics, PixelWeights, RayCounts, Solution};
 use crate::process::cancel::Cancel;
+use crate::scene::camera::{Camera, Crop};
 use crate::scene::Scene;
 
 /// Set in a pilot sample's stream index, above every pixel sample's index (< 2²⁴).
@@ -47,30 +48,38 @@ pub fn run_pilot(
     cancel: &Cancel,
 ) -> Option<(WeightImage, PilotReport, RayCounts)> {
     let start = std::time::Instant::now();
-    let (width, height) = (scene.camera.width(), scene.camera.height());
-    let rows: Option<Vec<(Vec<PilotStatistics>, RayCounts)>> = (0..height)
+    let window = measured_window(&scene.camera);
+    let rows: Option<Vec<(Vec<PilotStatistics>, RayCounts)>> = (window.y..window.y + window.height)
         .into_par_iter()
-        .map(|y| {
+        .map(|film_y| {
             if cancel.is_cancelled() {
                 return None;
             }
             let mut rays = RayCounts::default();
-            let row = (0..width).map(|x| pilot_pixel(scene, integrator, x, y, &mut rays)).collect();
+            let film_xs = window.x..window.x + window.width;
+            let row =
+                film_xs.map(|film_x| pilot_pixel(scene, integrator, film_x, film_y, &mut rays)).collect();
             Some((row, rays))
         })
         .collect();
     let mut rays = RayCounts::default();
-    let mut statistics = Vec::with_capacity(width as usize * height as usize);
+    let mut statistics = Vec::with_capacity(window.width as usize * window.height as usize);
     for (row, row_rays) in rows? {
         statistics.extend(row);
         rays.add(&row_rays);
     }
-    let grid = Grid { width: width as i64, height: height as i64, statistics: &statistics };
-    let solved: Vec<(PixelWeights, Solution)> = (0..statistics.len())
+    let grid = Grid { width: window.width as i64, height: window.height as i64, statistics: &statistics };
+    let crop = scene.camera.crop();
+    // The rendered pixels' places in the measured window.
+    let in_window = |pixel: usize| {
+        let (x, y) = (pixel as u32 % crop.width, pixel as u32 / crop.width);
+        ((y + crop.y - window.y) * window.width + x + crop.x - window.x) as usize
+    };
+    let solved: Vec<(PixelWeights, Solution)> = (0..crop.width as usize * crop.height as usize)
         .into_par_iter()
-        .map(|index| match statistics[index].is_empty() {
+        .map(|pixel| match statistics[in_window(pixel)].is_empty() {
             true => (PixelWeights::BALANCE, Solution::Unused),
-            false => integrator.pixel_weights(&grid.pooled(index)),
+            false => integrator.pixel_weights(&grid.pooled(in_window(pixel))),
         })
         .collect();
     let mut report = PilotReport { spp: integrator.settings.pilot_spp, ..PilotReport::default() };
@@ -80,10 +89,20 @@ pub fn run_pilot(
     }
     report.seconds = start.elapsed().as_secs_f64();
     let weights = solved.into_iter().map(|(weights, _)| weights).collect();
-    Some((WeightImage { width: width as usize, weights }, report, rays))
+    Some((WeightImage { width: crop.width as usize, weights }, report, rays))
 }
 
-/// Every pixel's pilot statistics, row-major.
+/// The film pixels the pilot measures: the rendered window and `POOL_RADIUS` around it, inside
+/// the film, so that a crop's pixels pool exactly what the whole film's pixels there pool.
+fn measured_window(camera: &Camera) -> Crop {
+    let (crop, radius) = (camera.crop(), POOL_RADIUS as u32);
+    let (x, y) = (crop.x.saturating_sub(radius), crop.y.saturating_sub(radius));
+    let right = (crop.x + crop.width).saturating_add(radius).min(camera.film_width());
+    let bottom = (crop.y + crop.height).saturating_add(radius).min(camera.film_height());
+    Crop { x, y, width: right - x, height: bottom - y }
+}
+
+/// The pilot statistics of a window of the film, row-major.
 struct Grid<'a> {
     width: i64,
     height: i64,
@@ -91,7 +110,7 @@ struct Grid<'a> {
 }
 
 impl Grid<'_> {
-    /// The sum over the pixels within `POOL_RADIUS` of pixel `index`, inside the image.
+    /// The sum over the pixels within `POOL_RADIUS` of pixel `index`, inside the window.
     fn pooled(&self, index: usize) -> PilotStatistics {
         let (x, y) = (index as i64 % self.width, index as i64 / self.width);
         let mut sum = PilotStatistics::default();
@@ -107,14 +126,15 @@ impl Grid<'_> {
 fn pilot_pixel(
     scene: &Scene,
     integrator: &Integrator,
-    x: u32,
-    y: u32,
+    film_x: u32,
+    film_y: u32,
     rays: &mut RayCounts,
 ) -> PilotStatistics {
     let mut statistics = PilotStatistics::default();
     for sample in 0..integrator.settings.pilot_spp {
         let stream = PILOT_STREAM | sample as u64;
-        let CameraSample { ray, mut sampler } = camera_sample(scene, &integrator.samples, x, y, stream);
+        let CameraSample { ray, mut sampler } =
+            camera_sample(scene, &integrator.samples, film_x, film_y, stream);
         integrator.pilot_sample(scene, &ray, &mut sampler, rays, &mut statistics);
     }
     statistics

@@ -144,6 +144,15 @@ impl Camera {
         self.film_width
     }
 
+    pub fn film_height(&self) -> u32 {
+        self.film_height
+    }
+
+    /// The window of the film that is rendered.
+    pub fn crop(&self) -> Crop {
+        self.crop
+    }
+
     /// The film pixel that pixel (x, y) of the rendered image is.
     pub fn film_pixel(&self, x: u32, y: u32) -> (u32, u32) {
         (x + self.crop.x, y + self.crop.y)

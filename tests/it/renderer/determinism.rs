@@ -118,11 +118,20 @@ fn a_cropped_film_renders_exactly_its_window_of_the_whole_film() {
         text.replace("height = 40", &format!("height = 40\ncrop = [{x0}, {y0}, {width}, {height}]"));
     assert_ne!(cropped, text);
     let cropped = crate::support::common::write(&dir, "cropped.toml", &cropped);
-    for sampler in ["independent", "sobol", "zsobol"] {
+    // The pilot of optimal and variance-aware pools its pixels' neighbours, inside the crop too.
+    let runs = [
+        ("independent", "power"),
+        ("sobol", "power"),
+        ("zsobol", "power"),
+        ("independent", "optimal"),
+        ("zsobol", "optimal"),
+        ("sobol", "variance-aware"),
+    ];
+    for (sampler, heuristic) in runs {
         let render = |scene: &std::path::Path, name: &str| {
-            let out = dir.join(format!("{name}-{sampler}.exr"));
+            let out = dir.join(format!("{name}-{sampler}-{heuristic}.exr"));
             let args = ["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--spp", "8"];
-            let run = veach(&[&args[..], &["--sampler", sampler]].concat());
+            let run = veach(&[&args[..], &["--sampler", sampler, "--heuristic", heuristic]].concat());
             assert!(run.status.success(), "{run:?}");
             read_exr(&out).unwrap()
         };
@@ -135,7 +144,7 @@ fn a_cropped_film_renders_exactly_its_window_of_the_whole_film() {
                 assert_eq!(
                     a.to_array().map(f32::to_bits),
                     b.to_array().map(f32::to_bits),
-                    "{sampler}: ({x}, {y})"
+                    "{sampler}, {heuristic}: ({x}, {y})"
                 );
             }
         }
