@@ -176,6 +176,20 @@ fn most_shrinking(compression: exr::compression::Compression) -> u64 {
     }
 }
 
+/// The bytes of a header's full-resolution pixels, each channel at its subsampling (one of 0 is
+/// left for the reader to refuse); mip levels would only add to it.
+fn base_level_bytes(header: &exr::meta::header::Header) -> u64 {
+    let (width, height) = (header.layer_size.width() as u64, header.layer_size.height() as u64);
+    let channel_bytes = |channel: &exr::meta::attribute::ChannelDescription| {
+        let (x, y) = (channel.sampling.x() as u64, channel.sampling.y() as u64);
+        match x == 0 || y == 0 {
+            true => 0,
+            false => (width / x) * (height / y) * channel.sample_type.bytes_per_sample() as u64,
+        }
+    };
+    header.channels.list.iter().map(channel_bytes).fold(0u64, u64::saturating_add)
+}
+
 /// A header's claims against the file that holds it: each chunk has an 8-byte offset and at
 /// least an 8-byte chunk header, and its pixels shrink no more than its compression can.
 fn check_exr_fits_its_file(
@@ -184,7 +198,7 @@ fn check_exr_fits_its_file(
 ) -> Result<(), ImageReadError> {
     let mut least_bytes = 0u64;
     for header in headers.iter().filter(|h| !h.deep) {
-        let pixel_bytes = header.total_pixel_bytes() as u64;
+        let pixel_bytes = base_level_bytes(header);
         least_bytes = least_bytes
             .saturating_add(16 * header.chunk_count as u64)
             .saturating_add(pixel_bytes.div_ceil(most_shrinking(header.compression)));

@@ -4,6 +4,7 @@
 use glam::Vec2;
 
 use crate::math::color::{luminance, Rgb};
+use crate::math::limits::MAX_RADIANCE;
 
 /// A map that cannot light a scene, and why.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -44,8 +45,8 @@ impl EnvironmentMap {
         EnvironmentMap { width: 1, height: 1, texels: vec![radiance], interpolation: Interpolation::Nearest }
     }
 
-    /// Checks a map read from a file: it must have texels, all finite; negative components
-    /// (left by some filtering tools) are clamped to 0.
+    /// Checks a map read from a file: it must have texels, all finite and at most
+    /// `MAX_RADIANCE`; negative components (left by some filtering tools) are clamped to 0.
     pub fn from_texels(width: usize, height: usize, texels: Vec<Rgb>) -> Result<Self, MapError> {
         if width == 0 || height == 0 || texels.len() != width * height {
             return Err(MapError(format!("the map has no texels ({width} x {height})")));
@@ -55,7 +56,23 @@ impl EnvironmentMap {
             return Err(MapError(format!("texel ({x}, {y}) is {}, not a finite radiance", texels[index])));
         }
         let texels = texels.into_iter().map(|t| t.max(Rgb::ZERO)).collect();
-        Ok(EnvironmentMap { width, height, texels, interpolation: Interpolation::Nearest })
+        let map = EnvironmentMap { width, height, texels, interpolation: Interpolation::Nearest };
+        map.check_scaled(1.0)?;
+        Ok(map)
+    }
+
+    /// Every texel times `scale` must be at most `MAX_RADIANCE`: beyond it radiance over a pdf
+    /// overflows f32.
+    pub fn check_scaled(&self, scale: f32) -> Result<(), MapError> {
+        let Some(index) = self.texels.iter().position(|t| t.max_element() * scale > MAX_RADIANCE) else {
+            return Ok(());
+        };
+        let (x, y) = (index % self.width, index / self.width);
+        let brightest = self.texels[index].max_element() * scale;
+        let scaled = if scale == 1.0 { String::new() } else { format!(" scaled by {scale}") };
+        Err(MapError(format!(
+            "texel ({x}, {y}){scaled} has radiance {brightest:e}, above the largest, {MAX_RADIANCE:e}"
+        )))
     }
 
     /// The map read with `interpolation`; bilinear needs two rows, the zenith's and the nadir's,

@@ -60,16 +60,17 @@ impl SkyOptions {
         let mut texels = Vec::with_capacity(width * height);
         for y in 0..height {
             for x in 0..width {
-                let mut sum = Rgb::ZERO;
+                // In f64, so that a texel inside the sun is the sun's radiance exactly.
+                let mut sum = glam::DVec3::ZERO;
                 for sy in 0..SUPERSAMPLING {
                     for sx in 0..SUPERSAMPLING {
                         let offset = (Vec2::new(sx as f32, sy as f32) + 0.5) / SUPERSAMPLING as f32;
                         let uv =
                             (Vec2::new(x as f32, y as f32) + offset) / Vec2::new(width as f32, height as f32);
-                        sum += self.radiance(uv_to_direction(uv));
+                        sum += self.radiance(uv_to_direction(uv)).as_dvec3();
                     }
                 }
-                texels.push(sum / (SUPERSAMPLING * SUPERSAMPLING) as f32);
+                texels.push((sum / (SUPERSAMPLING * SUPERSAMPLING) as f64).as_vec3());
             }
         }
         EnvironmentMap { width, height, texels, interpolation: Interpolation::Nearest }

@@ -448,7 +448,10 @@ impl Loader<'_> {
                     format!("scale must be in [0, {:e}], not {}", limits::MAX_RADIANCE, scale.get_ref());
                 return Err(self.error_at(scale.span(), message));
             }
-            Some(scale) => *scale.get_ref(),
+            Some(scale) => {
+                map.check_scaled(*scale.get_ref()).map_err(self.line_error(scale.span()))?;
+                *scale.get_ref()
+            }
             None => 1.0,
         };
         let map = match env.interpolation.as_ref().map(|i| (*i.get_ref(), i.span())) {

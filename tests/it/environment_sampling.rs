@@ -134,6 +134,14 @@ fn map_texels_are_checked() {
     assert!(EnvironmentMap::from_texels(2, 1, vec![Vec3::ONE]).is_err());
     let inf = EnvironmentMap::from_texels(2, 1, vec![Vec3::ONE, Vec3::splat(f32::INFINITY)]);
     assert!(inf.unwrap_err().0.contains("texel (1, 0)"));
+    // Finite, but radiance over a pdf would overflow f32.
+    let near_max = vec![Vec3::ONE, Vec3::ONE, Vec3::new(1.0, 3e38, 1.0), Vec3::ONE];
+    let bright = EnvironmentMap::from_texels(2, 2, near_max).unwrap_err().0;
+    assert!(bright.starts_with("texel (0, 1) has radiance 3e38, above the largest, 1e10"), "{bright}");
+    let map = EnvironmentMap::from_texels(2, 1, vec![Vec3::ONE, Vec3::splat(1e9)]).unwrap();
+    assert!(map.check_scaled(10.0).is_ok());
+    let scaled = map.check_scaled(11.0).unwrap_err().0;
+    assert!(scaled.starts_with("texel (1, 0) scaled by 11 has radiance 1.1e10, above"), "{scaled}");
     let clamped = EnvironmentMap::from_texels(1, 1, vec![Vec3::new(-1.0, 0.5, -0.0)]).unwrap();
     assert_eq!(clamped.texels[0], Vec3::new(0.0, 0.5, 0.0), "negative components become 0");
 }
