@@ -13,6 +13,8 @@ use crate::session::SessionError;
 pub enum JobError {
     #[error("{}: cannot create: {cause}", path.display())]
     CreateDir { path: PathBuf, cause: std::io::Error },
+    #[error("{}: cannot lock the job there: {cause}", path.display())]
+    Lock { path: PathBuf, cause: std::io::Error },
     /// The scene of the job's group did not load, or its files could not be hashed.
     #[error("{0}")]
     SceneUnavailable(String),

@@ -7,6 +7,8 @@
 use std::fs::{File, TryLockError};
 use std::path::Path;
 
+use super::job_error::JobError;
+
 /// Held while the job is being done; dropping it unlocks the folder.
 pub struct JobLock {
     _folder: File,
@@ -26,19 +28,19 @@ impl JobLock {
     }
 
     /// Creates the folder if need be and locks it, or `None` if another process holds it.
-    pub fn try_acquire(folder: &Path) -> std::io::Result<Option<JobLock>> {
+    pub fn try_acquire(folder: &Path) -> Result<Option<JobLock>, JobError> {
         let file = open(folder)?;
         match file.try_lock() {
             Ok(()) => Ok(Some(JobLock { _folder: file })),
             Err(TryLockError::WouldBlock) => Ok(None),
-            Err(TryLockError::Error(error)) => Err(error),
+            Err(TryLockError::Error(cause)) => Err(JobError::Lock { path: folder.join(LOCK_FILE), cause }),
         }
     }
 
     /// Creates the folder if need be and waits until it is locked.
-    pub fn acquire(folder: &Path) -> std::io::Result<JobLock> {
+    pub fn acquire(folder: &Path) -> Result<JobLock, JobError> {
         let file = open(folder)?;
-        file.lock()?;
+        file.lock().map_err(|cause| JobError::Lock { path: folder.join(LOCK_FILE), cause })?;
         Ok(JobLock { _folder: file })
     }
 }
@@ -46,12 +48,21 @@ impl JobLock {
 /// The lock file in a job's folder.
 pub const LOCK_FILE: &str = "job.lock";
 
-fn open(folder: &Path) -> std::io::Result<File> {
-    std::fs::create_dir_all(folder)?;
-    std::fs::OpenOptions::new()
+fn open(folder: &Path) -> Result<File, JobError> {
+    std::fs::create_dir_all(folder)
+        .map_err(|cause| JobError::CreateDir { path: folder.to_path_buf(), cause })?;
+    let path = folder.join(LOCK_FILE);
+    let lock_error = |cause| JobError::Lock { path: path.clone(), cause };
+    let file = std::fs::OpenOptions::new()
         .read(true)
         .write(true)
         .create(true)
         .truncate(false)
-        .open(folder.join(LOCK_FILE))
+        .open(&path)
+        .map_err(lock_error)?;
+    // A FIFO or device opens for writing too, but is no file for processes to lock in common.
+    if !file.metadata().map_err(lock_error)?.is_file() {
+        return Err(lock_error(std::io::Error::other("it is not a regular file")));
+    }
+    Ok(file)
 }

@@ -183,7 +183,7 @@ fn locked(
         false => job_lock::JobLock::try_acquire(&dir),
     };
     match lock {
-        Err(cause) => job_run::failed(job, JobError::CreateDir { path: dir, cause }, options),
+        Err(error) => job_run::failed(job, error, options),
         Ok(None) => Outcome::Busy,
         Ok(Some(held)) => {
             held.remove_stale_temporaries(&dir);

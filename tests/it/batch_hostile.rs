@@ -230,3 +230,23 @@ fn a_cached_reference_of_another_size_is_rendered_again_and_a_bad_one_is_named()
         format!("veach: {}: reference pixel (1, 1) is [inf, 1, 1], not a finite radiance", cached.display());
     assert_eq!(stderr(&run), expected);
 }
+
+#[test]
+fn a_lock_file_that_is_a_folder_or_a_fifo_is_named_as_the_lock() {
+    let dir = scratch("lock-not-a-file");
+    scene_with_mtl(&dir);
+    let jobs = dir.join("jobs.toml");
+    std::fs::write(&jobs, "[[job]]\nname = \"a\"\nscene = \"scene.toml\"\n").unwrap();
+    let (out, lock) = (dir.join("out"), dir.join("out/a/job.lock"));
+    std::fs::create_dir_all(&lock).unwrap();
+    let folder = veach(&["batch", path(&jobs), "-o", path(&out)]);
+    let expected = format!("a: failed: {}: cannot lock the job there: Is a directory", lock.display());
+    assert!(!folder.status.success() && stderr(&folder).contains(&expected), "{}", stderr(&folder));
+    std::fs::remove_dir(&lock).unwrap();
+    let made = std::process::Command::new("mkfifo").arg(&lock).status().unwrap();
+    assert!(made.success());
+    let fifo = veach(&["batch", path(&jobs), "-o", path(&out)]);
+    let expected = format!("{}: cannot lock the job there: it is not a regular file", lock.display());
+    assert!(!fifo.status.success() && stderr(&fifo).contains(&expected), "{}", stderr(&fifo));
+    assert!(!out.join("a/image.exr").exists());
+}
