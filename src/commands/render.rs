@@ -7,7 +7,7 @@ use veach::simd::Isa;
 
 use anyhow::bail;
 
-use veach::files::outputs::{check_not_inputs, is_special_file};
+use veach::files::outputs::{check_not_inputs, is_special_file, remove_stale_temporaries};
 use veach::render::{RenderControl, SamplePlan};
 use veach::scene::Origin;
 use veach::session::checkpoint::read_checkpoint;
@@ -135,6 +135,8 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let scene = &loaded.scene;
     check_not_inputs(paths.all(), &scene.inputs, "the scene")?;
     let settings = loaded.settings.resolve(&args.settings, &Origin::CommandLine)?;
+    // What a killed run of this render left, its checkpoint's temporaries above all.
+    paths.all().chain(args.resumable.resume.as_deref()).for_each(remove_stale_temporaries);
     let plan = match args.resumable.samples.clone() {
         Some(range) => SamplePlan::samples(&settings, range)?,
         None => SamplePlan::whole(&settings, budget.is_some()),

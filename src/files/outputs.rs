@@ -116,6 +116,27 @@ fn create_temporary(path: &Path) -> io::Result<(PathBuf, File)> {
     }
 }
 
+/// Removes the temporaries that processes now gone (killed before they could clean up) left for
+/// `path`, so that the next run that writes it leaves its folder clean; a live process's stay.
+pub fn remove_stale_temporaries(path: &Path) {
+    let Some(name) = path.file_name().map(|n| n.to_string_lossy().into_owned()) else { return };
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let Ok(entries) = std::fs::read_dir(folder) else { return };
+    let prefix = format!(".{name}.");
+    for entry in entries.flatten() {
+        let entry_name = entry.file_name().to_string_lossy().into_owned();
+        let Some(rest) = entry_name.strip_prefix(&prefix).and_then(|r| r.strip_suffix(".tmp")) else {
+            continue;
+        };
+        let Some((pid, number)) = rest.split_once('.') else { continue };
+        let (Ok(pid), Ok(_)) = (pid.parse::<u32>(), number.parse::<u64>()) else { continue };
+        let gone = pid != std::process::id() && !Path::new("/proc").join(pid.to_string()).exists();
+        if gone {
+            let _ = remove_regular_file(&entry.path());
+        }
+    }
+}
+
 /// Removes `path` if it is a regular file: a device, FIFO or folder named as an output is
 /// never unlinked, whoever runs veach.
 pub fn remove_regular_file(path: &Path) -> io::Result<()> {

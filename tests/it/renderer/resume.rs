@@ -372,3 +372,35 @@ fn a_part_of_more_passes_than_a_megabyte_of_header_lists_is_merged() {
     assert!(merge.status.success(), "{}", stderr(&merge));
     assert!(out.exists());
 }
+
+#[test]
+fn the_next_run_removes_what_a_killed_run_left_and_only_that() {
+    let dir = scratch("resume-stale-temporaries");
+    let scene = bundled_scene("veach-mis", &dir, 16, 16);
+    let (checkpoint, out) = (dir.join("c.vckpt"), dir.join("o.exr"));
+    let partial = dir.join("p.vpart");
+    let run = render(&scene, &["--samples", "0..16", "--partial", partial.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let mut saved = veach::session::saved_render::SavedRender::read(&partial).unwrap();
+    saved.kind = veach::session::saved_render::SavedKind::Checkpoint;
+    saved.write(&checkpoint).unwrap();
+    // A process that has exited: what SIGKILL leaves, named by its PID.
+    let mut gone = Command::new("true").spawn().unwrap();
+    let gone_pid = gone.id();
+    gone.wait().unwrap();
+    let live_pid = std::process::id();
+    let left = [format!(".c.vckpt.{gone_pid}.0.tmp"), format!(".o.exr.{gone_pid}.7.tmp")];
+    let kept = [format!(".c.vckpt.{live_pid}.0.tmp"), format!(".c.vckpt.{gone_pid}.tmp"), "c.vckpt.tmp".into()];
+    for name in left.iter().chain(&kept) {
+        std::fs::write(dir.join(name), b"partly written").unwrap();
+    }
+    let (c, o) = (checkpoint.to_str().unwrap(), out.to_str().unwrap());
+    let run = render(&scene, &["--resume", c, "--checkpoint", c, "-o", o, "--spp", "32"]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    for name in &left {
+        assert!(!dir.join(name).exists(), "{name} is left");
+    }
+    for name in &kept {
+        assert!(dir.join(name).exists(), "{name}, not a dead process's temporary, is removed");
+    }
+}
