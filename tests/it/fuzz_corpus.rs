@@ -66,3 +66,13 @@ fn results_log_inputs() {
 fn mitsuba_xml_inputs() {
     replay("mitsuba_xml", harness::mitsuba_xml);
 }
+
+#[test]
+fn mitsuba_include_inputs() {
+    replay("mitsuba_includes", harness::mitsuba_includes);
+}
+
+#[test]
+fn mitsuba_define_inputs() {
+    replay("mitsuba_defines", harness::mitsuba_defines);
+}

@@ -390,7 +390,8 @@ fn the_next_run_removes_what_a_killed_run_left_and_only_that() {
     gone.wait().unwrap();
     let live_pid = std::process::id();
     let left = [format!(".c.vckpt.{gone_pid}.0.tmp"), format!(".o.exr.{gone_pid}.7.tmp")];
-    let kept = [format!(".c.vckpt.{live_pid}.0.tmp"), format!(".c.vckpt.{gone_pid}.tmp"), "c.vckpt.tmp".into()];
+    let kept =
+        [format!(".c.vckpt.{live_pid}.0.tmp"), format!(".c.vckpt.{gone_pid}.tmp"), "c.vckpt.tmp".into()];
     for name in left.iter().chain(&kept) {
         std::fs::write(dir.join(name), b"partly written").unwrap();
     }

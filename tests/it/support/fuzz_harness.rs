@@ -235,16 +235,56 @@ pub fn results_log(data: &[u8]) {
 /// A Mitsuba 3 scene file: refused in one line, or imported to a scene file that loads or is
 /// refused in one line.
 pub fn mitsuba_xml(data: &[u8]) {
-    use veach::scene::mitsuba::{import, ImportOptions};
     let dir = scratch();
     let path = dir.join("scene.xml");
     std::fs::write(&path, data).expect("writable");
-    let imported = match import(&path, &ImportOptions::default(), &dir) {
+    import_and_load(&path, &veach::scene::mitsuba::ImportOptions::default(), &dir);
+}
+
+/// Files of an include graph at most this many.
+const MOST_INCLUDED_FILES: usize = 8;
+
+/// An include graph: the input's parts, split at lines `----`, are `0.xml` (the scene),
+/// `1.xml` and so on, which may include each other.
+pub fn mitsuba_includes(data: &[u8]) {
+    let dir = scratch();
+    for index in 0..MOST_INCLUDED_FILES {
+        let _ = std::fs::remove_file(dir.join(format!("{index}.xml")));
+    }
+    let mut rest = data;
+    for index in 0..MOST_INCLUDED_FILES {
+        let (file, after) = split(rest);
+        std::fs::write(dir.join(format!("{index}.xml")), file).expect("writable");
+        rest = after;
+    }
+    import_and_load(&dir.join("0.xml"), &veach::scene::mitsuba::ImportOptions::default(), &dir);
+}
+
+/// `-D NAME=VALUE` lines, then a line `----`, then the scene.
+pub fn mitsuba_defines(data: &[u8]) {
+    let (head, xml) = split(data);
+    let defines = String::from_utf8_lossy(head)
+        .lines()
+        .filter_map(|line| line.split_once('='))
+        .map(|(name, value)| (name.to_string(), value.to_string()))
+        .collect();
+    let dir = scratch();
+    let path = dir.join("defined.xml");
+    std::fs::write(&path, xml).expect("writable");
+    import_and_load(&path, &veach::scene::mitsuba::ImportOptions { defines, direct_only: false }, &dir);
+}
+
+fn import_and_load(
+    path: &std::path::Path,
+    options: &veach::scene::mitsuba::ImportOptions,
+    dir: &std::path::Path,
+) {
+    let imported = match veach::scene::mitsuba::import(path, options, dir) {
         Ok(imported) => imported,
         Err(error) => return assert_one_line(&error),
     };
     let start = std::time::Instant::now();
-    if let Err(error) = Scene::load_text(&path, &imported.toml, imported.inputs, None, start) {
+    if let Err(error) = Scene::load_text(path, &imported.toml, imported.inputs, None, start) {
         assert_one_line(&error);
     }
 }
