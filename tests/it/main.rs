@@ -16,6 +16,7 @@ mod image_headers;
 mod light_sampling;
 mod light_tree;
 mod mitsuba_import;
+mod mitsuba_objects;
 mod obj_reader;
 mod ply_reader;
 mod renderer;

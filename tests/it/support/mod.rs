@@ -5,3 +5,4 @@ pub mod chi_square;
 pub mod common;
 pub mod fuzz_harness;
 pub mod lambert;
+pub mod mitsuba;
