@@ -4,10 +4,10 @@
 
 use clap::ValueEnum;
 
-use crate::integrator::{HeuristicName, Method};
 use crate::light::{LightSelection, TriangleSampling};
 use crate::sampling::Sampler;
-use crate::scene::file::RenderSection;
+use crate::settings::RenderSection;
+use crate::settings::{HeuristicName, Method};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Configuration {

@@ -12,7 +12,7 @@ pub use direct::Estimator;
 use direct::{first_hit, FirstHit};
 pub use heuristic::Heuristic;
 // The names the estimator is chosen by, where users of the integrator look for them.
-pub use crate::settings::{HeuristicName, Method, SampleCounts};
+use crate::settings::{Method, SampleCounts};
 pub use ray_counts::RayCounts;
 pub use technique::{PendingBsdf, PendingLight, ShadingPoint, Technique, TechniqueSample};
 pub use wavefront::{RayMix, Wave, WAVE_RUN};

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Deserializer};
 use toml::Spanned;
 
-pub use crate::settings::RenderSection;
+use crate::settings::RenderSection;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -8,7 +8,7 @@ use toml::Spanned;
 
 use super::error::line_of;
 use super::SceneError;
-use crate::settings::{RenderSection, RenderSettings, SettingError};
+use crate::settings::{InvalidSetting, RenderSection, RenderSettings};
 
 /// Where the overrides of a scene file's settings come from, for messages.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -25,7 +25,7 @@ pub enum Origin {
 }
 
 impl Origin {
-    fn blame(&self, error: &SettingError) -> String {
+    fn blame(&self, error: &InvalidSetting) -> String {
         match self {
             Origin::CommandLine => format!("{} {}", error.flag(), error.message),
             Origin::Configuration(label) => {
@@ -43,7 +43,7 @@ impl Origin {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum SettingsError {
     #[error("{}", origin.blame(error))]
-    Given { origin: Origin, error: SettingError },
+    Given { origin: Origin, error: InvalidSetting },
     #[error(transparent)]
     InFile(SceneError),
 }
@@ -101,7 +101,7 @@ impl FileSettings {
         })
     }
 
-    fn blame(&self, e: &SettingError) -> SceneError {
+    fn blame(&self, e: &InvalidSetting) -> SceneError {
         let message = format!("{} {}", e.key, e.message);
         match self.key_lines.iter().find(|(key, _)| *key == e.key) {
             Some(&(_, line)) => SceneError::at_line(&self.path, line, message),

@@ -16,12 +16,12 @@ use crate::tracer::Bvh;
 
 /// A value out of its range: the key (or flag) it came from and why.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct SettingError {
+pub struct InvalidSetting {
     pub key: &'static str,
     pub message: String,
 }
 
-impl SettingError {
+impl InvalidSetting {
     /// The key as a command-line flag, `--light-samples`.
     pub fn flag(&self) -> String {
         format!("--{}", self.key.replace('_', "-"))
@@ -61,11 +61,11 @@ macro_rules! render_settings {
             }
 
             /// The first key whose value is out of its range.
-            pub fn check(&self) -> Result<(), SettingError> {
+            pub fn check(&self) -> Result<(), InvalidSetting> {
                 $(
                     if let Some(value) = self.$key {
                         let check: fn($type) -> Result<(), String> = $check;
-                        check(value).map_err(|message| SettingError { key: stringify!($key), message })?;
+                        check(value).map_err(|message| InvalidSetting { key: stringify!($key), message })?;
                     }
                 )*
                 Ok(())
@@ -140,14 +140,14 @@ fn in_range(value: u32, low: u32, high: u32) -> Result<(), String> {
 
 impl RenderSettings {
     /// `section` with the defaults filled in, its values and their combination checked.
-    pub fn new(section: &RenderSection) -> Result<Self, SettingError> {
+    pub fn new(section: &RenderSection) -> Result<Self, InvalidSetting> {
         section.check()?;
         let settings = section.with_defaults();
         let counts = settings.method.sample_counts(settings.light_samples, settings.bsdf_samples);
         if counts.light + counts.bsdf == 0 {
             let key = if settings.method == Method::Light { "light_samples" } else { "bsdf_samples" };
             let method = value_name(settings.method);
-            return Err(SettingError { key, message: format!("must be at least 1 for method {method}") });
+            return Err(InvalidSetting { key, message: format!("must be at least 1 for method {method}") });
         }
         Ok(settings)
     }

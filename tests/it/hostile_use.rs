@@ -7,8 +7,8 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use glam::Vec3;
-use veach::integrator::Method;
 use veach::render::RenderResult;
+use veach::settings::Method;
 
 use crate::support::common::{assert_lit, bits, render_settings, scratch, stderr, veach};
 use veach::scene::Origin;

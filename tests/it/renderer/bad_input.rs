@@ -4,8 +4,8 @@
 use std::path::Path;
 use std::process::Command;
 
-use veach::integrator::Method;
-use veach::scene::file::RenderSection;
+use veach::settings::Method;
+use veach::settings::RenderSection;
 
 use crate::support::common::{assert_all_finite, render_with, scratch, write};
 

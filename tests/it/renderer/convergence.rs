@@ -4,9 +4,9 @@
 
 use glam::Vec2;
 use veach::bsdf::Material;
-use veach::integrator::{HeuristicName, Method};
-use veach::scene::file::RenderSection;
 use veach::scene::Scene;
+use veach::settings::RenderSection;
+use veach::settings::{HeuristicName, Method};
 
 use crate::support::common::{assert_all_finite, block_estimates, bundled_scene, render_loaded, scratch};
 

@@ -4,8 +4,8 @@
 //! and black under BSDF sampling alone, which cannot find a delta light.
 
 use glam::DVec3;
-use veach::integrator::Method;
-use veach::scene::file::RenderSection;
+use veach::settings::Method;
+use veach::settings::RenderSection;
 
 use crate::support::common::{assert_within_four_sigma, every_method, pixel, render_with, scratch, write};
 

@@ -5,8 +5,8 @@
 
 use glam::{DVec3, Vec3};
 use veach::bsdf::{Material, Plastic};
-use veach::integrator::Method;
-use veach::scene::file::RenderSection;
+use veach::settings::Method;
+use veach::settings::RenderSection;
 
 use crate::support::common::{assert_within_four_sigma, every_method, pixel, render_with, scratch, write};
 

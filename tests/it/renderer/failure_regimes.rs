@@ -1,10 +1,10 @@
 //! Where one technique fails: BSDF sampling under a tiny light, light sampling under a big
 //! light on a near-specular surface. MIS stays close to the better technique in both.
 
-use veach::integrator::{HeuristicName, Method};
 use veach::math::color::luminance;
 use veach::render::RenderResult;
-use veach::scene::file::RenderSection;
+use veach::settings::RenderSection;
+use veach::settings::{HeuristicName, Method};
 
 use crate::support::common::{assert_all_finite, bundled_scene, render_with, scratch};
 

@@ -2,7 +2,7 @@
 //! if the quad were not in view (ρ/π · I cos θ / d² under a point light), and black where it
 //! would see the environment; without it, the quad's radiance and the environment's.
 
-use veach::scene::file::RenderSection;
+use veach::settings::RenderSection;
 
 use crate::support::common::{pixel, render_with, scratch, write};
 

@@ -1,10 +1,10 @@
 //! The tile kernels compiled for each instruction-set level this CPU has, against the
 //! baseline (x86-64) kernel: the same arithmetic in the same order, so the same bits.
 
-use veach::integrator::Method;
 use veach::render::RenderControl;
 use veach::scene::Scene;
 use veach::session::{Session, SessionOptions};
+use veach::settings::Method;
 use veach::settings::RenderSection;
 use veach::simd::Isa;
 

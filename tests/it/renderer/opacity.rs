@@ -4,7 +4,7 @@
 //! the scalar paths. The camera sees through a cut-out surface to the floor behind it.
 
 use glam::DVec3;
-use veach::scene::file::RenderSection;
+use veach::settings::RenderSection;
 
 use crate::support::common::{assert_within_four_sigma, pixel, render_with, scratch, write};
 use crate::support::lambert::polygon_irradiance;

@@ -3,11 +3,11 @@
 //! may break a tie on a shared edge another way than a single ray; these scenes have none.)
 
 use clap::ValueEnum;
-use veach::integrator::Method;
 use veach::render::{RenderControl, RenderResult, SamplePlan};
 use veach::sampling::Sampler;
 use veach::scene::{Origin, Scene};
 use veach::session::{Session, SessionOptions};
+use veach::settings::Method;
 use veach::settings::{RenderSection, RenderSettings};
 
 use crate::support::common::{assert_lit, bits, bundled_scene, every_method, render_loaded, scratch, write};

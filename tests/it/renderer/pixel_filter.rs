@@ -1,7 +1,7 @@
 //! The tent and Gaussian pixel filters end to end: an emitter's straight edge seen directly
 //! renders as the edge convolved with the filter, the closed form of each pixel column.
 
-use veach::scene::file::RenderSection;
+use veach::settings::RenderSection;
 
 use crate::support::common::{pixel, render_with, scratch, write};
 

@@ -3,11 +3,11 @@
 use glam::Vec3;
 use veach::bsdf::{Diffuse, Distribution, Material, Microfacet, RoughConductor, Ward};
 use veach::integrator::Integrator;
-use veach::integrator::Method;
 use veach::light::Emitter;
 use veach::math::ray::Ray;
 use veach::scene::Origin;
 use veach::scene::Scene;
+use veach::settings::Method;
 use veach::settings::RenderSection;
 use veach::settings::RenderSettings;
 

@@ -2,8 +2,8 @@
 //! unchanged from the front; a dielectric refuses it.
 
 use glam::Vec3;
-use veach::scene::file::RenderSection;
 use veach::scene::Scene;
+use veach::settings::RenderSection;
 
 use crate::support::common::{pixel, render_with, scratch, write};
 

@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 use veach::files::image_file::rgb8_png_bytes;
-use veach::scene::file::RenderSection;
+use veach::settings::RenderSection;
 use veach::texture::srgb_to_linear;
 
 use crate::support::common::{assert_within_four_sigma, pixel, render_with, scratch, write};

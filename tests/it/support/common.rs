@@ -6,11 +6,11 @@ use std::process::{Command, Output};
 use glam::{DVec3, Vec3};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use veach::integrator::{HeuristicName, Method};
 use veach::render::{RenderControl, RenderResult};
 use veach::sampling::Sampler;
 use veach::scene::{LoadedScene, Origin, Scene};
 use veach::session::{Session, SessionOptions};
+use veach::settings::{HeuristicName, Method};
 use veach::settings::{RenderSection, RenderSettings};
 
 /// A fresh folder of its own for each call: every test of the binary shares one process id.

@@ -4,12 +4,12 @@
 
 use std::path::PathBuf;
 
-use veach::integrator::HeuristicName;
 use veach::light::EnvironmentLight;
 use veach::render::RenderControl;
 use veach::scene::Origin;
 use veach::scene::Scene;
 use veach::session::{Session, SessionOptions};
+use veach::settings::HeuristicName;
 use veach::settings::RenderSection;
 
 /// The two files of an input, split at its first line `----`.
