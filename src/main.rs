@@ -5,7 +5,7 @@ mod commands;
 
 use clap::{Parser, Subcommand};
 
-use commands::{batch, bench, compare, convert, generate, import, merge, metrics, render};
+use commands::{batch, bench_rays, compare, convert, gen_mesh, gen_sky, import, merge, metrics, render};
 
 #[derive(Parser)]
 #[command(
@@ -31,13 +31,13 @@ enum Command {
     /// Print the error of an EXR image against a reference EXR (relMSE with ε = 0.01, RMSE, MAPE).
     Metrics(metrics::MetricsArgs),
     /// Measure Embree build time and ray throughput on a mesh file or a scene's meshes.
-    BenchRays(bench::BenchArgs),
+    BenchRays(bench_rays::BenchArgs),
     /// Write a generated mesh as OBJ or PLY (PLY for an output ending in .ply).
-    GenMesh(generate::GenMeshArgs),
+    GenMesh(gen_mesh::GenMeshArgs),
     /// Convert an OBJ or PLY mesh to OBJ or PLY (PLY for an output ending in .ply).
     Convert(convert::ConvertArgs),
     /// Write a procedural lat-long sky (gradient, ground, small bright sun) as EXR.
-    GenSky(generate::GenSkyArgs),
+    GenSky(gen_sky::GenSkyArgs),
     /// Import a Mitsuba 3 scene file (.xml) as a veach scene file (.toml).
     Import(import::ImportArgs),
 }
@@ -46,7 +46,7 @@ fn main() {
     commands::interrupt::install();
     let command = Cli::parse().command;
     // A bad level is refused before any work, so that no render falls back to another.
-    if let Err(error) = veach::simd::Isa::from_environment() {
+    if let Err(error) = veach::Isa::from_environment() {
         eprintln!("veach: {error}");
         std::process::exit(2);
     }
@@ -56,15 +56,15 @@ fn main() {
         Command::Merge(args) => merge::merge(args),
         Command::Compare(args) => compare::compare(args),
         Command::Metrics(args) => metrics::metrics(args),
-        Command::BenchRays(args) => bench::bench_rays(args),
-        Command::GenMesh(args) => generate::gen_mesh(args),
+        Command::BenchRays(args) => bench_rays::bench_rays(args),
+        Command::GenMesh(args) => gen_mesh::gen_mesh(args),
         Command::Convert(args) => convert::convert(args),
-        Command::GenSky(args) => generate::gen_sky(args),
+        Command::GenSky(args) => gen_sky::gen_sky(args),
         Command::Import(args) => import::import(args),
     };
     if let Err(error) = result {
         // One line whatever the message quotes: a newline in a file name is shown as \n.
-        eprintln!("veach: {}", veach::files::input::one_line(&format!("{error:#}")));
+        eprintln!("veach: {}", veach::one_line(&format!("{error:#}")));
         let interrupted = commands::interrupt::requested();
         std::process::exit(if interrupted { commands::interrupt::EXIT_CODE } else { 1 });
     }

@@ -172,7 +172,7 @@ fn merge_files(
     hashes: &mut FileHashes,
 ) -> Result<Outcome, JobError> {
     let started = std::time::Instant::now();
-    let merged = crate::session::merge::merge(read_parts(files)?)?;
+    let merged = crate::session::merge::merge_parts(read_parts(files)?)?;
     let dir = folder(options, job);
     let stats = serde_json::json!({
         "scene": merged.identity.scene,

@@ -142,7 +142,11 @@ fn render_group(
     // One failure for every job of the group: the scene, or the hash of its files.
     progress.scene_loads += 1;
     let import = crate::scene::mitsuba::ImportOptions::default();
-    let prepared = match crate::scene::mitsuba::load_scene_file(&group.scene, group.bvh, &import) {
+    let prepared = match crate::scene::mitsuba::load_scene_file(
+        &group.scene,
+        &crate::scene::LoadOptions { bvh: group.bvh, ..Default::default() },
+        &import,
+    ) {
         Ok((loaded, _)) => {
             scene_hash(&loaded.scene.inputs).map(|hash| (loaded, hash)).map_err(|e| e.to_string())
         }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use anyhow::{bail, Context};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 
 use veach::batch::{
     read_job_file, run, slurm_script, BatchOptions, JobOutcome, Outcome, Shard, SlurmOptions, Status,
@@ -136,11 +136,7 @@ fn progress_bar(jobs: usize) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
-    let bar = ProgressBar::new(jobs as u64);
-    if let Ok(style) = ProgressStyle::with_template("batch [{bar:40}] {pos}/{len} jobs {elapsed}") {
-        bar.set_style(style);
-    }
-    bar
+    super::progress_bars::bar("batch [{bar:40}] {pos}/{len} jobs {elapsed}", jobs as u64)
 }
 
 fn print_slurm_script(args: &BatchArgs, jobs: usize) -> anyhow::Result<()> {

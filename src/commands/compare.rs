@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
-use veach::settings::MAX_SPP;
+use veach::MAX_SPP;
 
 #[derive(clap::Args)]
 pub struct CompareArgs {
@@ -13,7 +13,7 @@ pub struct CompareArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Configurations: METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING][#LIGHT_SELECTION], comma-separated.
-    #[arg(long, default_value = veach::compare::configuration::DEFAULT_CONFIGURATIONS)]
+    #[arg(long, default_value = veach::compare::DEFAULT_CONFIGURATIONS)]
     pub methods: String,
     /// Equal-time ladder: runs of 1/8, 1/4, 1/2 and all of this many seconds.
     #[arg(long, conflicts_with = "spp", allow_negative_numbers = true)]
@@ -78,14 +78,14 @@ fn run(
     output: &std::path::Path,
 ) -> anyhow::Result<()> {
     use veach::compare::{self, Configuration};
-    let import = veach::scene::mitsuba::ImportOptions::default();
-    let (loaded, _) = veach::scene::mitsuba::load_scene_file(scene, None, &import)?;
-    veach::files::outputs::check_folder_holds_no_inputs(output, &loaded.scene.inputs, "the scene").map_err(
-        |error| anyhow::anyhow!("{error}: the report folder {} is written over", output.display()),
-    )?;
+    let import = veach::ImportOptions::default();
+    let (loaded, _) = veach::load_scene_file(scene, &Default::default(), &import)?;
+    veach::check_folder_holds_no_inputs(output, &loaded.scene.inputs, "the scene").map_err(|error| {
+        anyhow::anyhow!("{error}: the report folder {} is written over", output.display())
+    })?;
     let comparison = compare::compare(&loaded, options, output)?;
     let slugs: Vec<String> = options.configurations.iter().map(Configuration::slug).collect();
-    compare::report::write_report(&comparison, output, &slugs)?;
+    compare::write_report(&comparison, output, &slugs)?;
     for result in &comparison.results {
         if let Some(last) = result.budgets.last() {
             let slope = result.error_slope.map_or(String::new(), |s| format!("  slope {s:.2}"));

@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
-use veach::files::outputs::check_not_inputs;
-use veach::mesh::ply_write::PlyFormat;
+use veach::check_not_inputs;
+use veach::mesh::PlyFormat;
 use veach::mesh::{load_mesh_file, save_mesh, MeshFormat, TriangleMesh};
 
 #[derive(clap::Args)]
@@ -23,11 +23,10 @@ pub struct ConvertArgs {
 pub fn convert(args: ConvertArgs) -> anyhow::Result<()> {
     let ConvertArgs { mesh, output, ply_format } = args;
     let format = MeshFormat::for_path(&output, ply_format);
-    veach::files::outputs::check_writable(&output)
-        .map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
+    veach::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
     let of = "the conversion";
     check_not_inputs([output.as_path()], std::slice::from_ref(&mesh), of)?;
-    let file = load_mesh_file(&mesh)?;
+    let file = load_mesh_file(&mesh, &super::progress_bars::terminal())?;
     check_not_inputs([output.as_path()], &file.libraries, of)?;
     let objects = file.models.len();
     let merged = TriangleMesh::merged(file.models.iter().map(|m| &m.mesh));

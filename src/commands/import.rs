@@ -5,9 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::bail;
 
-use veach::scene::mitsuba::{import as import_scene, load_scene_file, ImportOptions, Imported};
-use veach::scene::LoadedScene;
-use veach::tracer::Bvh;
+use veach::{import_scene, load_scene_file, ImportOptions, Imported, LoadOptions, LoadedScene};
 
 #[derive(clap::Args)]
 pub struct ImportArgs {
@@ -48,16 +46,13 @@ pub fn import(args: ImportArgs) -> anyhow::Result<()> {
     if args.output.extension().is_none_or(|e| e != "toml") {
         bail!("{}: the output must be named .toml", args.output.display());
     }
-    veach::files::outputs::check_writable(&args.output)
-        .map_err(|m| anyhow::anyhow!("{}: {m}", args.output.display()))?;
+    veach::check_writable(&args.output).map_err(|m| anyhow::anyhow!("{}: {m}", args.output.display()))?;
     let folder = args.output.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let imported = import_scene(&args.scene, &args.mitsuba.options(), folder)?;
-    veach::files::outputs::check_not_inputs([args.output.as_path()], &imported.inputs, "the scene")?;
+    veach::check_not_inputs([args.output.as_path()], &imported.inputs, "the scene")?;
     print_notes(&imported);
-    veach::files::outputs::write_atomically(&args.output, |out| {
-        std::io::Write::write_all(out, imported.toml.as_bytes())
-    })
-    .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", args.output.display()))?;
+    veach::write_atomically(&args.output, |out| std::io::Write::write_all(out, imported.toml.as_bytes()))
+        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", args.output.display()))?;
     println!("{} -> {}", args.scene.display(), args.output.display());
     Ok(())
 }
@@ -70,8 +65,12 @@ pub fn print_notes(imported: &Imported) {
 
 /// A scene file of either kind, its import's notes printed; whether it renders a path-traced
 /// scene's direct illumination.
-pub fn load(path: &Path, mitsuba: &MitsubaArgs, bvh: Option<Bvh>) -> anyhow::Result<(LoadedScene, bool)> {
-    let (loaded, imported) = load_scene_file(path, bvh, &mitsuba.options())?;
+pub fn load(
+    path: &Path,
+    mitsuba: &MitsubaArgs,
+    options: &LoadOptions,
+) -> anyhow::Result<(LoadedScene, bool)> {
+    let (loaded, imported) = load_scene_file(path, options, &mitsuba.options())?;
     imported.iter().for_each(print_notes);
     Ok((loaded, imported.is_some_and(|i| i.direct_only)))
 }

@@ -5,7 +5,7 @@
 use std::sync::OnceLock;
 use std::time::Duration;
 
-use veach::process::cancel::Cancel;
+use veach::Cancel;
 
 /// How long a stop request may take (a checkpoint of a large film being written) before the
 /// handler ends the process itself.
@@ -26,7 +26,7 @@ pub fn install() {
     let _ = ctrlc::set_handler(move || {
         stop.cancel();
         std::thread::sleep(GRACE);
-        veach::process::temporaries::remove_all();
+        veach::remove_all_temporaries();
         eprintln!("veach: interrupted");
         std::process::exit(EXIT_CODE);
     });

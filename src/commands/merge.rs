@@ -2,8 +2,7 @@
 
 use std::path::PathBuf;
 
-use veach::session::merge::{merge as merge_parts, read_parts};
-use veach::session::OutputFiles;
+use veach::{merge_parts, read_parts, OutputFiles};
 
 #[derive(clap::Args)]
 pub struct MergeArgs {
@@ -19,7 +18,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let (exr, png) = super::render::image_paths(args.output.clone())?;
     let files = OutputFiles { exr, png, ..Default::default() };
     super::render::check_outputs(&files.all().collect::<Vec<_>>())?;
-    veach::files::outputs::check_not_inputs(files.all(), &args.parts, "the merge")?;
+    veach::check_not_inputs(files.all(), &args.parts, "the merge")?;
     let parts = read_parts(&args.parts)?;
     let count = parts.len();
     let merged = merge_parts(parts)?;

@@ -11,9 +11,7 @@ pub struct MetricsArgs {
 
 pub fn metrics(args: MetricsArgs) -> anyhow::Result<()> {
     let MetricsArgs { image, reference } = args;
-    let read = |path: &PathBuf| {
-        veach::files::image_file::read_exr(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))
-    };
+    let read = |path: &PathBuf| veach::read_exr(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()));
     let (width, height, pixels) = read(&image)?;
     let (ref_width, ref_height, ref_pixels) = read(&reference)?;
     if let Some(index) = ref_pixels.iter().position(|p| !p.is_finite()) {
@@ -24,14 +22,12 @@ pub fn metrics(args: MetricsArgs) -> anyhow::Result<()> {
             ref_pixels[index]
         );
     }
-    let error = veach::measure::image_error::image_error(&pixels, width, &ref_pixels, ref_width).ok_or_else(
-        || {
-            anyhow::anyhow!(
-                "{}: {width} x {height} does not match the reference's {ref_width} x {ref_height}",
-                image.display()
-            )
-        },
-    )?;
+    let error = veach::measure::image_error(&pixels, width, &ref_pixels, ref_width).ok_or_else(|| {
+        anyhow::anyhow!(
+            "{}: {width} x {height} does not match the reference's {ref_width} x {ref_height}",
+            image.display()
+        )
+    })?;
     println!(
         "{}: relMSE {:.6}  RMSE {:.6}  MAPE {:.6}",
         image.display(),

@@ -1,14 +1,16 @@
 //! One file per subcommand: its arguments and what it does.
 
 pub mod batch;
-pub mod bench;
+pub mod bench_rays;
 pub mod compare;
 pub mod convert;
-pub mod generate;
+pub mod gen_mesh;
+pub mod gen_sky;
 pub mod import;
 pub mod interrupt;
 pub mod merge;
 pub mod metrics;
+pub mod progress_bars;
 pub mod render;
 
 /// `--threads`: at least 1 and at most 4 per core; one per core when not given.

@@ -3,16 +3,13 @@
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
-use veach::simd::Isa;
+use veach::{
+    check_not_inputs, is_special_file, read_checkpoint, remove_stale_temporaries, CheckpointOptions, Isa,
+    LoadOptions, Origin, OutputFiles, RenderControl, RenderSection, SamplePlan, Session, SessionOptions,
+    Start,
+};
 
 use anyhow::bail;
-
-use veach::files::outputs::{check_not_inputs, is_special_file, remove_stale_temporaries};
-use veach::render::{RenderControl, SamplePlan};
-use veach::scene::Origin;
-use veach::session::checkpoint::read_checkpoint;
-use veach::session::{CheckpointOptions, OutputFiles, Session, SessionOptions, Start};
-use veach::settings::RenderSection;
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -97,8 +94,7 @@ impl OutputPaths {
 
 /// The EXR and PNG an output name stands for.
 pub fn image_paths(output: PathBuf) -> anyhow::Result<(Option<PathBuf>, Option<PathBuf>)> {
-    veach::files::outputs::check_writable(&output)
-        .map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
+    veach::check_writable(&output).map_err(|m| anyhow::anyhow!("{}: {m}", output.display()))?;
     let extension = output.extension().map(|e| e.to_string_lossy().to_lowercase());
     Ok(match extension.as_deref() {
         _ if is_special_file(&output) => (Some(output), None),
@@ -111,11 +107,10 @@ pub fn image_paths(output: PathBuf) -> anyhow::Result<(Option<PathBuf>, Option<P
 /// Every output can be written, and no file is named for two.
 pub fn check_outputs(all: &[&Path]) -> anyhow::Result<()> {
     for path in all {
-        veach::files::outputs::check_writable(path)
-            .map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;
+        veach::check_writable(path).map_err(|m| anyhow::anyhow!("{}: {m}", path.display()))?;
     }
     for (i, a) in all.iter().enumerate() {
-        if all[i + 1..].iter().any(|b| veach::files::outputs::same_file(a, b)) {
+        if all[i + 1..].iter().any(|b| veach::same_file(a, b)) {
             bail!("{}: named for two outputs", a.display());
         }
     }
@@ -123,7 +118,6 @@ pub fn check_outputs(all: &[&Path]) -> anyhow::Result<()> {
 }
 
 pub fn render(args: RenderArgs) -> anyhow::Result<()> {
-    use std::io::IsTerminal;
     let paths = OutputPaths::new(&args)?;
     check_not_inputs(paths.all(), std::slice::from_ref(&args.scene), "the scene")?;
     let budget = time_budget(&args)?;
@@ -131,7 +125,9 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
     let threads = super::thread_count(args.threads)?;
     // A bad checkpoint fails before the scene is loaded.
     let resumed = args.resumable.resume.as_deref().map(read_checkpoint).transpose()?;
-    let (loaded, direct_only) = super::import::load(&args.scene, &args.mitsuba, args.settings.bvh)?;
+    let progress = super::progress_bars::terminal();
+    let load_options = LoadOptions { bvh: args.settings.bvh, progress: progress.clone() };
+    let (loaded, direct_only) = super::import::load(&args.scene, &args.mitsuba, &load_options)?;
     let scene = &loaded.scene;
     check_not_inputs(paths.all(), &scene.inputs, "the scene")?;
     let settings = loaded.settings.resolve(&args.settings, &Origin::CommandLine)?;
@@ -150,7 +146,7 @@ pub fn render(args: RenderArgs) -> anyhow::Result<()> {
         control: RenderControl {
             threads,
             time_budget: budget,
-            progress_bar: std::io::stderr().is_terminal(),
+            progress,
             cancel: super::interrupt::token(),
             isa: Isa::selected(),
         },

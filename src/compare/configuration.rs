@@ -2,12 +2,11 @@
 //! `METHOD[:HEURISTIC][:NL+NB][@TRIANGLE_SAMPLING][#LIGHT_SELECTION][~SAMPLER]`, e.g.
 //! `mis:power:2+1@solid-angle`, `mis:power#uniform`, `mis:power~sobol`.
 
-use clap::ValueEnum;
-
-use crate::light::{LightSelection, TriangleSampling};
+use crate::light::TriangleSampling;
+use crate::light_selection::LightSelection;
 use crate::sampling::Sampler;
 use crate::settings::RenderSection;
-use crate::settings::{HeuristicName, Method};
+use crate::settings::{parse_value_name, HeuristicName, Method};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Configuration {
@@ -32,7 +31,7 @@ pub const DEFAULT_CONFIGURATIONS: &str =
     "bsdf,light,mis:balance,mis:power,mis:optimal,mis:variance-aware,one-sample";
 
 /// `text` without its `MARKER VALUE` ending, and the value, named as the user types it.
-fn suffix<'a, T: ValueEnum>(
+fn suffix<'a, T: serde::de::DeserializeOwned>(
     text: &'a str,
     marker: char,
     what: &str,
@@ -41,7 +40,7 @@ fn suffix<'a, T: ValueEnum>(
         return Ok((text, None));
     };
     let value =
-        T::from_str(name, false).map_err(|_| ConfigurationError(format!("unknown {what} {name:?}")))?;
+        parse_value_name(name).ok_or_else(|| ConfigurationError(format!("unknown {what} {name:?}")))?;
     Ok((body, Some(value)))
 }
 
@@ -56,8 +55,8 @@ impl Configuration {
             suffix::<TriangleSampling>(body, '@', "triangle sampling").map_err(|e| bad(e.0))?;
         let mut parts = body.split(':');
         let method_name = parts.next().unwrap_or_default();
-        let method = Method::from_str(method_name, false)
-            .map_err(|_| bad(format!("unknown method {method_name:?}")))?;
+        let method: Method =
+            parse_value_name(method_name).ok_or_else(|| bad(format!("unknown method {method_name:?}")))?;
         let mut configuration = Configuration {
             label: label.clone(),
             method,
@@ -74,8 +73,8 @@ impl Configuration {
                 configuration.light_samples = Some(count(light)?);
                 configuration.bsdf_samples = Some(count(bsdf)?);
             } else {
-                let heuristic = HeuristicName::from_str(part, false)
-                    .map_err(|_| bad(format!("unknown heuristic {part:?}")))?;
+                let heuristic: HeuristicName =
+                    parse_value_name(part).ok_or_else(|| bad(format!("unknown heuristic {part:?}")))?;
                 configuration.heuristic = Some(heuristic);
             }
         }

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use super::{CompareError, Comparison};
 use crate::files::image_file::{srgb8, write_rgb8_png};
 use crate::math::color::luminance;
-use crate::measure::image_error::RELATIVE_EPSILON;
+use crate::measure::RELATIVE_EPSILON;
 
 /// Stops of the error colour map, from no error (black) to 100 % or more (white).
 const ERROR_COLOURS: [[f32; 3]; 5] =

@@ -2,10 +2,10 @@
 //! runs each, and measures every image against a reference.
 
 mod charts;
-pub mod configuration;
+mod configuration;
 mod images;
-pub mod reference;
-pub mod report;
+mod reference;
+mod report;
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -14,15 +14,16 @@ use glam::Vec3;
 use serde::Serialize;
 
 use crate::math::color::luminance;
-use crate::measure::image_error::{image_error, ImageError};
+use crate::measure::{image_error, ImageError};
 use crate::process::cancel::Cancel;
 use crate::render::{RenderControl, RenderResult};
 use crate::scene::{LoadedScene, Origin, Scene, SceneError, SettingsError};
 use crate::session::identity::IdentityError;
 use crate::session::{Session, SessionError, SessionOptions};
 use crate::settings::RenderSettings;
-pub use configuration::Configuration;
-pub use reference::{Reference, ReferenceSource};
+pub use configuration::{Configuration, ConfigurationError, DEFAULT_CONFIGURATIONS};
+pub use reference::{Reference, ReferenceInfo, ReferenceSource, REFERENCE_CONFIGURATION};
+pub use report::write_report;
 
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
@@ -206,7 +207,7 @@ fn compare_one(
         });
     }
     let points: Vec<(f64, f64)> = budgets.iter().map(|b| (b.spp.mean, b.relmse.mean)).collect();
-    let error_slope = crate::measure::convergence_rate::log_log_slope(&points);
+    let error_slope = crate::measure::log_log_slope(&points);
     Ok(ConfigurationResult { label: configuration.label.clone(), budgets, error_slope, image })
 }
 

@@ -31,7 +31,7 @@ pub fn write_report(
         width: comparison.width,
         height: comparison.height,
         reference: &comparison.reference.info,
-        relative_epsilon: crate::measure::image_error::RELATIVE_EPSILON,
+        relative_epsilon: crate::measure::RELATIVE_EPSILON,
         configurations: &comparison.results,
     };
     let json = serde_json::to_string_pretty(&results).map_err(|e| CompareError::Message(e.to_string()))?;
@@ -93,7 +93,7 @@ fn index_html(comparison: &Comparison, slugs: &[String], charts: &[String]) -> S
         comparison.height,
         escape(&comparison.reference.info.source),
         escape(&reference_settings(&comparison.reference.info)),
-        crate::measure::image_error::RELATIVE_EPSILON
+        crate::measure::RELATIVE_EPSILON
     );
     html.push_str("<h2>Error and efficiency</h2>\n");
     for chart in charts {

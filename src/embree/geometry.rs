@@ -140,6 +140,7 @@ impl Drop for GeometryHandle {
     }
 }
 
+#[cfg(any(test, feature = "internals"))]
 pub(crate) fn triangle_mesh(
     device: &Device,
     positions: &[Vec3],

@@ -1,7 +1,7 @@
 //! Safe wrappers over Embree; the only module of veach with `unsafe`.
 #![allow(unsafe_code)]
 
-mod build;
+mod build_options;
 mod device;
 mod error;
 mod geometry;
@@ -11,11 +11,16 @@ mod scene;
 pub(crate) mod sys;
 mod thread;
 
-pub use build::{BuildOptions, BuildQuality};
-pub use device::{Device, MemoryUse};
+pub use build_options::{BuildOptions, BuildQuality};
+pub use device::Device;
+#[cfg(feature = "internals")]
+pub use device::MemoryUse;
 pub use error::EmbreeError;
 pub use query::Coherence;
+#[cfg(feature = "internals")]
 pub use ray::RAY_MASK;
 pub use scene::{Scene, SceneBuilder};
 pub use sys::EMBREE_MAJOR;
-pub use thread::{enable_flush_to_zero, tracing_thread_pool};
+#[cfg(feature = "internals")]
+pub use thread::enable_flush_to_zero;
+pub use thread::tracing_thread_pool;

@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use glam::{Affine3A, Vec3};
 
-use super::build::BuildOptions;
+use super::build_options::BuildOptions;
 use super::device::Device;
 use super::error::EmbreeError;
 use super::geometry::{self, GeometryHandle};
@@ -59,6 +59,7 @@ impl SceneBuilder {
     }
 
     /// Adds a triangle mesh; triangles wound counter-clockwise face their geometric normal.
+    #[cfg(any(test, feature = "internals"))]
     pub fn add_triangle_mesh(
         &mut self,
         positions: &[Vec3],
@@ -127,7 +128,12 @@ impl SceneBuilder {
         // SAFETY: the scene is live and only this thread can reach it.
         unsafe { sys::rtcCommitScene(self.handle.raw) };
         self.handle.device.check("scene commit")?;
-        Ok(Scene { handle: self.handle, geometry_count: self.geometry_count, _shared: self.shared })
+        Ok(Scene {
+            handle: self.handle,
+            #[cfg(any(test, feature = "internals"))]
+            geometry_count: self.geometry_count,
+            _shared: self.shared,
+        })
     }
 }
 
@@ -135,6 +141,7 @@ impl SceneBuilder {
 pub struct Scene {
     // Declared first so that Embree lets go of the shared arrays before they are freed.
     handle: SceneHandle,
+    #[cfg(any(test, feature = "internals"))]
     geometry_count: u32,
     _shared: KeptBuffers,
 }
@@ -150,6 +157,7 @@ impl Scene {
         self.handle.raw
     }
 
+    #[cfg(any(test, feature = "internals"))]
     pub fn geometry_count(&self) -> u32 {
         self.geometry_count
     }

@@ -1,47 +1,40 @@
-//! A progress bar over reading and parsing a large mesh file, on a terminal only.
+//! Progress over reading and parsing a mesh file, reported to the caller's reporter.
 
-use std::io::{IsTerminal, Read};
-use std::path::Path;
-
-use indicatif::{ProgressBar, ProgressStyle};
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::input::InputError;
+use crate::process::progress::{Progress, ProgressReporter};
 
-/// Files smaller than this load in well under a second: no bar.
-const MIN_BYTES: u64 = 100_000_000;
-/// Bytes read between two updates of the bar.
+/// Bytes read between two reports.
 const READ_BLOCK: usize = 16 << 20;
 
-/// Counts a file's bytes twice: once read, once parsed.
-pub struct LoadProgress {
-    bar: ProgressBar,
+/// Counts a file's bytes twice: once read, once parsed (from any thread).
+pub struct LoadProgress<'a> {
+    reporter: &'a ProgressReporter,
+    file: PathBuf,
+    total: u64,
+    done: AtomicU64,
 }
 
-impl LoadProgress {
-    /// A bar for `path` when it holds more than 100 MB and stderr is a terminal; else hidden.
-    pub fn new(path: &Path, bytes: u64) -> Self {
-        if bytes < MIN_BYTES || !std::io::stderr().is_terminal() {
-            return LoadProgress { bar: ProgressBar::hidden() };
-        }
-        let bar = ProgressBar::new(2 * bytes);
-        if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {percent}% {elapsed}") {
-            bar.set_style(style);
-        }
-        bar.set_message(format!("loading {}", path.display()));
-        LoadProgress { bar }
+impl<'a> LoadProgress<'a> {
+    pub fn new(reporter: &'a ProgressReporter, path: &Path, bytes: u64) -> Self {
+        LoadProgress { reporter, file: path.to_path_buf(), total: 2 * bytes, done: AtomicU64::new(0) }
     }
 
-    /// `bytes` more of the file parsed.
+    /// `bytes` more of the file read or parsed.
     pub fn parsed(&self, bytes: usize) {
-        self.bar.inc(bytes as u64);
+        let done = self.done.fetch_add(bytes as u64, Ordering::Relaxed) + bytes as u64;
+        self.reporter.report(Progress::Loading { file: &self.file, done, total: self.total });
     }
 
-    /// The regular file at `path`, read in blocks that move the bar.
-    pub fn read(path: &Path) -> Result<(Vec<u8>, LoadProgress), InputError> {
+    /// The regular file at `path`, read in blocks that are reported as they come.
+    pub fn read(path: &Path, reporter: &'a ProgressReporter) -> Result<(Vec<u8>, Self), InputError> {
         super::input::check_regular_file(path)?;
         let mut file = std::fs::File::open(path)?;
         let size = file.metadata()?.len();
-        let progress = LoadProgress::new(path, size);
+        let progress = LoadProgress::new(reporter, path, size);
         let mut bytes = Vec::with_capacity(size as usize);
         loop {
             let mut block = (&mut file).take(READ_BLOCK as u64);
@@ -54,8 +47,8 @@ impl LoadProgress {
     }
 }
 
-impl Drop for LoadProgress {
+impl Drop for LoadProgress<'_> {
     fn drop(&mut self) {
-        self.bar.finish_and_clear();
+        self.reporter.report(Progress::Finished);
     }
 }

@@ -8,87 +8,10 @@
 use super::adaptive_weights::PixelWeights;
 use super::technique::{ShadingPoint, Technique, TechniqueSample};
 use super::{Heuristic, Method, RayCounts, SampleCounts};
-use crate::light::LightSampler;
+use crate::light_selection::LightSampler;
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
 use crate::scene::{Scene, SurfacePoint, MAX_SEE_THROUGH};
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Estimator {
-    pub method: Method,
-    pub heuristic: Heuristic,
-    pub counts: SampleCounts,
-}
-
-impl Estimator {
-    pub fn new(method: Method, heuristic: Heuristic, light_samples: u32, bsdf_samples: u32) -> Self {
-        Estimator { method, heuristic, counts: method.sample_counts(light_samples, bsdf_samples) }
-    }
-
-    /// A light sample's share of the multi-sample estimate: w_l f / (n_l p_l).
-    pub fn weighted_light(&self, s: &TechniqueSample, pixel: &PixelWeights) -> Rgb {
-        if self.heuristic.is_adaptive() {
-            return self.adapted(s, Technique::Light, pixel);
-        }
-        let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
-        let weight = self.heuristic.weight(n_light * s.pdf_light, n_bsdf * s.pdf_bsdf);
-        s.integrand * (weight / (n_light * s.pdf_light))
-    }
-
-    /// A BSDF sample's share: w_b f / (n_b p_b).
-    pub fn weighted_bsdf(&self, s: &TechniqueSample, pixel: &PixelWeights) -> Rgb {
-        if self.heuristic.is_adaptive() {
-            return self.adapted(s, Technique::Bsdf, pixel);
-        }
-        let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
-        let weight = self.heuristic.weight(n_bsdf * s.pdf_bsdf, n_light * s.pdf_light);
-        s.integrand * (weight / (n_bsdf * s.pdf_bsdf))
-    }
-
-    /// The optimal and variance-aware share of technique i's sample, with w_i as in the paper:
-    /// α_i / n_i + c_i (f − α_l p_l − α_b p_b) / (c_l n_l p_l + c_b n_b p_b).
-    fn adapted(&self, s: &TechniqueSample, from: Technique, pixel: &PixelWeights) -> Rgb {
-        let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
-        let mixture = pixel.scale_light * n_light * s.pdf_light + pixel.scale_bsdf * n_bsdf * s.pdf_bsdf;
-        if !(mixture > 0.0 && mixture.is_finite()) {
-            return Rgb::ZERO;
-        }
-        let (alpha, count, scale) = match from {
-            Technique::Light => (pixel.alpha_light, n_light, pixel.scale_light),
-            Technique::Bsdf => (pixel.alpha_bsdf, n_bsdf, pixel.scale_bsdf),
-        };
-        let residual = s.integrand - pixel.alpha_light * s.pdf_light - pixel.alpha_bsdf * s.pdf_bsdf;
-        alpha / count + residual * (scale / mixture)
-    }
-
-    /// The BSDF samples multi-sample MIS draws: n_b, or none where no direction reaches an
-    /// emitter (point lights alone). They are a pixel sample's last draws, so skipping them
-    /// moves no other, and n_b still weighs the light samples.
-    pub fn bsdf_draws(&self, scene: &Scene) -> u32 {
-        if scene.directions_can_reach_emitters() {
-            self.counts.bsdf
-        } else {
-            0
-        }
-    }
-
-    /// Samples one-sample MIS draws per pixel sample: n_l + n_b.
-    pub fn one_sample_count(&self) -> u32 {
-        self.counts.light + self.counts.bsdf
-    }
-
-    /// c_l, the probability that a one-sample draw samples a light.
-    pub fn light_fraction(&self) -> f32 {
-        self.counts.light as f32 / self.one_sample_count().max(1) as f32
-    }
-
-    /// A one-sample draw's value, f / Σ_k c_k p_k (before dividing by the draw count).
-    pub fn one_sample_weighted(&self, s: &TechniqueSample) -> Rgb {
-        let light_fraction = self.light_fraction();
-        let mixture = light_fraction * s.pdf_light + (1.0 - light_fraction) * s.pdf_bsdf;
-        s.integrand / mixture
-    }
-}
 
 /// What a camera ray found: a value already (the environment, an emitter, a surface that
 /// reflects nothing), or a point to shade.
@@ -165,6 +88,84 @@ fn visible_surface(
         rays.camera += 1;
     }
     Err(Rgb::ZERO)
+}
+
+/// 2 and 3. The weights of light and BSDF samples, multi-sample and one-sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimator {
+    pub method: Method,
+    pub heuristic: Heuristic,
+    pub counts: SampleCounts,
+}
+
+impl Estimator {
+    pub fn new(method: Method, heuristic: Heuristic, light_samples: u32, bsdf_samples: u32) -> Self {
+        Estimator { method, heuristic, counts: method.sample_counts(light_samples, bsdf_samples) }
+    }
+
+    /// A light sample's share of the multi-sample estimate: w_l f / (n_l p_l).
+    pub fn weighted_light(&self, s: &TechniqueSample, pixel: &PixelWeights) -> Rgb {
+        if self.heuristic.is_adaptive() {
+            return self.adapted(s, Technique::Light, pixel);
+        }
+        let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
+        let weight = self.heuristic.weight(n_light * s.pdf_light, n_bsdf * s.pdf_bsdf);
+        s.integrand * (weight / (n_light * s.pdf_light))
+    }
+
+    /// A BSDF sample's share: w_b f / (n_b p_b).
+    pub fn weighted_bsdf(&self, s: &TechniqueSample, pixel: &PixelWeights) -> Rgb {
+        if self.heuristic.is_adaptive() {
+            return self.adapted(s, Technique::Bsdf, pixel);
+        }
+        let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
+        let weight = self.heuristic.weight(n_bsdf * s.pdf_bsdf, n_light * s.pdf_light);
+        s.integrand * (weight / (n_bsdf * s.pdf_bsdf))
+    }
+
+    /// The optimal and variance-aware share of technique i's sample, with w_i as in the paper:
+    /// α_i / n_i + c_i (f − α_l p_l − α_b p_b) / (c_l n_l p_l + c_b n_b p_b).
+    fn adapted(&self, s: &TechniqueSample, from: Technique, pixel: &PixelWeights) -> Rgb {
+        let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
+        let mixture = pixel.scale_light * n_light * s.pdf_light + pixel.scale_bsdf * n_bsdf * s.pdf_bsdf;
+        if !(mixture > 0.0 && mixture.is_finite()) {
+            return Rgb::ZERO;
+        }
+        let (alpha, count, scale) = match from {
+            Technique::Light => (pixel.alpha_light, n_light, pixel.scale_light),
+            Technique::Bsdf => (pixel.alpha_bsdf, n_bsdf, pixel.scale_bsdf),
+        };
+        let residual = s.integrand - pixel.alpha_light * s.pdf_light - pixel.alpha_bsdf * s.pdf_bsdf;
+        alpha / count + residual * (scale / mixture)
+    }
+
+    /// The BSDF samples multi-sample MIS draws: n_b, or none where no direction reaches an
+    /// emitter (point lights alone). They are a pixel sample's last draws, so skipping them
+    /// moves no other, and n_b still weighs the light samples.
+    pub fn bsdf_draws(&self, scene: &Scene) -> u32 {
+        if scene.directions_can_reach_emitters() {
+            self.counts.bsdf
+        } else {
+            0
+        }
+    }
+
+    /// Samples one-sample MIS draws per pixel sample: n_l + n_b.
+    pub fn one_sample_count(&self) -> u32 {
+        self.counts.light + self.counts.bsdf
+    }
+
+    /// c_l, the probability that a one-sample draw samples a light.
+    pub fn light_fraction(&self) -> f32 {
+        self.counts.light as f32 / self.one_sample_count().max(1) as f32
+    }
+
+    /// A one-sample draw's value, f / Σ_k c_k p_k (before dividing by the draw count).
+    pub fn one_sample_weighted(&self, s: &TechniqueSample) -> Rgb {
+        let light_fraction = self.light_fraction();
+        let mixture = light_fraction * s.pdf_light + (1.0 - light_fraction) * s.pdf_bsdf;
+        s.integrand / mixture
+    }
 }
 
 #[cfg(test)]

@@ -1,4 +1,8 @@
-//! The MIS direct-illumination estimator and its weighting heuristics.
+//! The MIS direct-illumination estimator and its weighting heuristics. Read it in this order:
+//! `direct.rs` (what a camera ray's first hit gives, then the weights of light and BSDF
+//! samples), `technique.rs` (the two techniques at a shading point), `wavefront.rs` (the loop
+//! that draws every sample and traces its rays, `Integrator::radiance_wave`); then the pilot
+//! below and `adaptive_weights.rs` for the optimal and variance-aware weights.
 
 mod adaptive_weights;
 mod direct;
@@ -14,10 +18,13 @@ pub use heuristic::Heuristic;
 // The names the estimator is chosen by, where users of the integrator look for them.
 use crate::settings::{Method, SampleCounts};
 pub use ray_counts::RayCounts;
-pub use technique::{PendingBsdf, PendingLight, ShadingPoint, Technique, TechniqueSample};
+pub use technique::Technique;
+#[cfg(feature = "internals")]
+pub use technique::{PendingBsdf, PendingLight, ShadingPoint, TechniqueSample};
 pub use wavefront::{RayMix, Wave, WAVE_RUN};
 
-use crate::light::{LightSampler, SamplingMode};
+use crate::light::SamplingMode;
+use crate::light_selection::LightSampler;
 use crate::math::ray::Ray;
 use crate::sampling::{PixelSampler, SampleSource};
 use crate::scene::Scene;

@@ -7,7 +7,8 @@ use glam::{Vec2, Vec3};
 
 use super::ray_counts::RayCounts;
 use crate::bsdf::Material;
-use crate::light::{LightSampler, Receiver};
+use crate::light::Receiver;
+use crate::light_selection::LightSampler;
 use crate::math::color::Rgb;
 use crate::math::frame::Frame;
 use crate::math::ray::{Hit, Ray};

@@ -29,9 +29,7 @@ pub struct SamplingMode {
 }
 
 /// How a triangle light picks its points.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TriangleSampling {
     /// Uniform in area; the pdf is converted to solid angle, ‖x − y‖² / (A cos θy).

@@ -22,11 +22,11 @@ impl Frame {
         }
     }
 
-    pub fn to_world(&self, local: Vec3) -> Vec3 {
+    pub fn to_world(self, local: Vec3) -> Vec3 {
         local.x * self.tangent + local.y * self.bitangent + local.z * self.normal
     }
 
-    pub fn to_local(&self, world: Vec3) -> Vec3 {
+    pub fn to_local(self, world: Vec3) -> Vec3 {
         Vec3::new(world.dot(self.tangent), world.dot(self.bitangent), world.dot(self.normal))
     }
 }

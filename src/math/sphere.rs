@@ -13,6 +13,7 @@ pub struct Sphere {
 
 /// The bound on how far `ray.at(t)` of a hit from `Sphere::intersect` lies from the sphere,
 /// in units of `f32::EPSILON × (|origin − centre| + radius)`; checked against f64 in the tests.
+#[cfg(any(test, feature = "internals"))]
 pub const SURFACE_ERROR_ULPS: f32 = 8.0;
 
 impl Sphere {

@@ -7,6 +7,7 @@
 //! true value (`stays_within_two_ulp_over_the_domain` checks it against f64).
 
 /// The largest |t| the polynomials are accurate for.
+#[cfg(any(test, feature = "internals"))]
 pub const EIGHTH_TURN: f32 = std::f32::consts::FRAC_PI_4;
 
 /// (sin t, cos t) for |t| ≤ π/4.

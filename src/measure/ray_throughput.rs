@@ -11,7 +11,8 @@ use crate::math::ray::Ray;
 use crate::mesh::TriangleMesh;
 use crate::sampling::{warp, Rng};
 use crate::scene::Camera;
-use crate::tracer::throughput::{answer, QueryForm, Target};
+pub use crate::tracer::throughput::Target;
+use crate::tracer::throughput::{answer, QueryForm};
 use crate::tracer::{thread_pool, Bvh, Tracer, TracerBuilder, TracerError};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,6 +1,6 @@
 //! Triangle meshes: OBJ (with MTL) and PLY reading and writing, and generated meshes.
 
-pub mod generate;
+mod generate;
 mod mesh_file;
 mod mtl;
 mod numbers;
@@ -8,7 +8,7 @@ mod obj;
 mod obj_chunk;
 mod ply;
 mod ply_header;
-pub mod ply_write;
+mod ply_write;
 mod read;
 mod serialized;
 mod shared_buffer;
@@ -16,7 +16,9 @@ mod triangle_mesh;
 mod vertex_normals;
 mod write;
 
+pub use generate::{blob::blob, shapes, sphere_mesh::uv_sphere, terrain::terrain};
 pub use mesh_file::{MeshError, MeshFile, MeshObject};
+pub use ply_write::{save_ply, PlyFormat};
 pub use read::{load_mesh, load_mesh_file};
 pub use serialized::{parse_serialized, read_serialized};
 pub use shared_buffer::SharedBuffer;

@@ -13,6 +13,7 @@ use super::mtl::load_mtl_file;
 use super::obj_chunk::{line_boundary, Attribute, CornerIndices, ObjChunk, StatementKind, NO_INDEX};
 use super::triangle_mesh::TriangleMesh;
 use crate::files::read_progress::LoadProgress;
+use crate::process::progress::ProgressReporter;
 
 /// Bytes per chunk: enough to keep a thread busy for a few milliseconds, small enough that
 /// every thread gets several.
@@ -32,9 +33,9 @@ struct JoinedFile {
 }
 
 /// Loads every object of an OBJ file (polygons fan-triangulated) with its MTL materials.
-pub fn read_obj(path: &Path) -> Result<MeshFile, MeshError> {
+pub fn read_obj(path: &Path, reporter: &ProgressReporter) -> Result<MeshFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
-    let (text, progress) = LoadProgress::read(path).map_err(|e| error(None, e.to_string()))?;
+    let (text, progress) = LoadProgress::read(path, reporter).map_err(|e| error(None, e.to_string()))?;
     let chunks = parse_chunks(&text, CHUNK_BYTES, &progress);
     drop(text);
     let joined = join(chunks).map_err(|(line, message)| error(Some(line), message))?;
@@ -343,7 +344,11 @@ mod tests {
     use super::*;
 
     fn parse(text: &[u8], chunk_bytes: usize) -> Result<JoinedFile, (usize, String)> {
-        join(parse_chunks(text, chunk_bytes, &LoadProgress::new(Path::new("test"), 0)))
+        join(parse_chunks(
+            text,
+            chunk_bytes,
+            &LoadProgress::new(&ProgressReporter::default(), Path::new("test"), 0),
+        ))
     }
 
     /// Every feature at once: relative and absolute indices of each kind, polygons, objects,
@@ -414,7 +419,7 @@ f -3 -2 -1 4\n\tf\t-1 -2 -3 # trailing comment\nl 1 2\n";
         let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0.25\nvt 0.5 0.5\n\
                     f 1/1 2/2 3/3\nf 1/1 3/5 4/4\n";
         std::fs::write(&path, text).unwrap();
-        let mesh = read_obj(&path).unwrap().models.remove(0).mesh;
+        let mesh = read_obj(&path, &ProgressReporter::default()).unwrap().models.remove(0).mesh;
         let uvs = mesh.uvs.as_ref().unwrap();
         assert_eq!(mesh.positions.len(), 5, "vertex 3 once per texture coordinate");
         let corner_uv = |t: usize, c: usize| uvs[mesh.triangles[t][c] as usize];
@@ -423,7 +428,7 @@ f -3 -2 -1 4\n\tf\t-1 -2 -3 # trailing comment\nl 1 2\n";
         assert_eq!(corner_uv(1, 2), Vec2::new(0.25, 1.0), "a missing v is 0");
         // A face without texture coordinates leaves the object without any.
         std::fs::write(&path, text.replace("f 1/1 3/5 4/4", "f 1 3 4")).unwrap();
-        assert!(read_obj(&path).unwrap().models[0].mesh.uvs.is_none());
+        assert!(read_obj(&path, &ProgressReporter::default()).unwrap().models[0].mesh.uvs.is_none());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -13,14 +13,15 @@ use super::ply_header::{Element, PlyFormat, PlyHeader, PropertyKind, Scalar};
 use super::triangle_mesh::TriangleMesh;
 use crate::files::read_progress::LoadProgress;
 use crate::math::limits::MAX_COORDINATE;
+use crate::process::progress::ProgressReporter;
 
 /// What is wrong, with the line for an ASCII body.
 type Parsed<T> = Result<T, (Option<usize>, String)>;
 
 /// Reads a PLY file as one object without materials, named after the file.
-pub fn read_ply(path: &Path) -> Result<MeshFile, MeshError> {
+pub fn read_ply(path: &Path, reporter: &ProgressReporter) -> Result<MeshFile, MeshError> {
     let error = |line: Option<usize>, message: String| MeshError { path: path.to_path_buf(), line, message };
-    let (bytes, progress) = LoadProgress::read(path).map_err(|e| error(None, e.to_string()))?;
+    let (bytes, progress) = LoadProgress::read(path, reporter).map_err(|e| error(None, e.to_string()))?;
     let mesh = parse_ply(&bytes).map_err(|(line, message)| error(line, message))?;
     progress.parsed(bytes.len());
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();

@@ -1,7 +1,7 @@
 //! A PLY file's header: its format and its elements with their properties, in order.
 
 /// How the body is stored.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PlyFormat {
     Ascii,
     BinaryLittleEndian,

@@ -20,7 +20,7 @@ pub fn unregister(path: &Path) {
 }
 
 /// Removes every registered temporary, for a handler about to end the process.
-pub fn remove_all() {
+pub fn remove_all_temporaries() {
     if let Ok(list) = TEMPORARIES.lock() {
         for path in list.iter() {
             let _ = std::fs::remove_file(path);

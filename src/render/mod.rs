@@ -11,4 +11,6 @@ pub mod tiles;
 
 pub use passes::{render_plan, RenderControl, RenderError, RenderResult};
 pub use sample_plan::SamplePlan;
-pub use tiles::{aligned_run, record_rays};
+#[cfg(feature = "internals")]
+pub use tiles::aligned_run;
+pub use tiles::record_rays;

@@ -2,9 +2,9 @@
 //! stream of every (pixel, sample index) comes from the seed, so any thread count gives the
 //! same image.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use super::accumulation::Accumulation;
@@ -14,18 +14,20 @@ use super::sample_plan::SamplePlan;
 use super::tiles::{tiles, TileKernel};
 use crate::integrator::{Integrator, RayCounts, Wave};
 use crate::process::cancel::Cancel;
+use crate::process::progress::{Progress, ProgressReporter};
 use crate::scene::Scene;
 use crate::simd::Isa;
 use crate::tracer::thread_pool;
 
-/// How long to render and what to show while doing it.
+/// How long to render and whom to tell how it goes.
 #[derive(Debug, Clone, Default)]
 pub struct RenderControl {
     /// 0: one thread per core.
     pub threads: usize,
     /// Keep rendering passes while another pass fits in this budget.
     pub time_budget: Option<Duration>,
-    pub progress_bar: bool,
+    /// Told of the pilot and of every tile of every pass.
+    pub progress: ProgressReporter,
     /// Asked to stop: the render ends within a pixel and returns what its passes took.
     pub cancel: Cancel,
     /// The instruction set the tile kernels run with; the image is the same at every level.
@@ -71,8 +73,22 @@ impl From<rayon::ThreadPoolBuildError> for RenderError {
     }
 }
 
-/// Renders what `accumulation` lacks of `plan`, calling `after_pass` once each pass is added.
+/// Renders what `accumulation` lacks of `plan`, calling `after_pass` once each pass is added;
+/// however it ends, the progress reporter hears `Finished`.
 pub fn render_plan<E: std::error::Error + Send + Sync + 'static>(
+    scene: &Scene,
+    integrator: &Integrator,
+    control: &RenderControl,
+    plan: SamplePlan,
+    accumulation: Accumulation,
+    after_pass: impl FnMut(&Accumulation) -> Result<(), E>,
+) -> Result<Accumulation, RenderError> {
+    let result = render_passes(scene, integrator, control, plan, accumulation, after_pass);
+    control.progress.report(Progress::Finished);
+    result
+}
+
+fn render_passes<E: std::error::Error + Send + Sync + 'static>(
     scene: &Scene,
     integrator: &Integrator,
     control: &RenderControl,
@@ -84,12 +100,12 @@ pub fn render_plan<E: std::error::Error + Send + Sync + 'static>(
     let cancel = &control.cancel;
     let (width, height) = (scene.camera.width(), scene.camera.height());
     let tiles = tiles(width, height);
-    let bar = progress_bar(control.progress_bar, tiles.len());
+    let progress = &control.progress;
     let start = Instant::now();
     let resumed_seconds = accumulation.seconds;
     let weights = match integrator.uses_pilot() {
         true => {
-            bar.set_message("pilot");
+            progress.report(Progress::Pilot);
             let pilot = pool.install(|| run_pilot(scene, integrator, &control.cancel));
             let Some((weights, report, rays)) = pilot else {
                 return Err(RenderError::Interrupted(Box::new(accumulation)));
@@ -106,8 +122,9 @@ pub fn render_plan<E: std::error::Error + Send + Sync + 'static>(
         if passes_here > 0 && !next_pass_fits(control.time_budget, start.elapsed(), passes_here) {
             break;
         }
-        bar.set_message(format!("pass {}", accumulation.passes + 1));
-        bar.set_position(0);
+        let pass = accumulation.passes + 1;
+        progress.report(Progress::Pass { pass, done: 0, tiles: tiles.len() });
+        let tiles_done = AtomicUsize::new(0);
         let results: Option<Vec<(Vec<PixelSums>, RayCounts)>> = pool.install(|| {
             tiles
                 .par_iter()
@@ -115,7 +132,8 @@ pub fn render_plan<E: std::error::Error + Send + Sync + 'static>(
                     let samples = samples.clone();
                     let kernel = TileKernel { scene, integrator, weights, tile, samples, wave, cancel };
                     let result = control.isa.run(kernel);
-                    bar.inc(1);
+                    let done = tiles_done.fetch_add(1, Ordering::Relaxed) + 1;
+                    progress.report(Progress::Pass { pass, done, tiles: tiles.len() });
                     result
                 })
                 .collect()
@@ -133,22 +151,10 @@ pub fn render_plan<E: std::error::Error + Send + Sync + 'static>(
         passes_here += 1;
         after_pass(&accumulation).map_err(|e| RenderError::AfterPass(Box::new(e)))?;
     }
-    bar.finish_and_clear();
     Ok(accumulation)
 }
 
 /// Without a budget every pass fits; with one, another fits if a pass of the mean time does.
 fn next_pass_fits(budget: Option<Duration>, elapsed: Duration, passes: u32) -> bool {
     budget.is_none_or(|budget| elapsed + elapsed / passes <= budget)
-}
-
-fn progress_bar(visible: bool, tiles: usize) -> ProgressBar {
-    if !visible {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(tiles as u64);
-    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} tiles {elapsed}") {
-        bar.set_style(style);
-    }
-    bar
 }

@@ -9,6 +9,7 @@ use super::pilot::WeightImage;
 use crate::integrator::{Integrator, PixelWeights, RayCounts, RayMix, Wave, WAVE_RUN};
 use crate::process::cancel::Cancel;
 use crate::scene::Scene;
+use crate::settings::RenderSettings;
 
 /// Tiles are squares of this many pixels a side.
 pub const TILE: u32 = 16;
@@ -91,7 +92,8 @@ impl pulp::WithSimd for TileKernel<'_, '_, '_> {
 }
 
 /// Every ray one pass of the packet path traces, tile by tile in render order, on this thread.
-pub fn record_rays(scene: &Scene, integrator: &Integrator) -> RayMix {
+pub fn record_rays(scene: &Scene, settings: RenderSettings) -> RayMix {
+    let integrator = &Integrator::new(scene, settings);
     let mut wave = Wave::recording();
     for tile in tiles(scene.camera.width(), scene.camera.height()) {
         let samples = 0..integrator.settings.spp;

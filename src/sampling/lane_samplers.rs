@@ -5,9 +5,10 @@
 
 use glam::Vec2;
 
-use super::pixel_sampler::{sobol_pair, PixelSampler, TechniqueValues};
+use super::pixel_sampler::{sobol_pair, PixelSampler};
 use super::rng::{output, step};
 use super::sobol::unit_float;
+use super::technique_values::TechniqueValues;
 
 /// Every lane's stream, field by field: Sobol keys and mirrored indices, or PCG states and
 /// increments, whichever the wave's sampler is.

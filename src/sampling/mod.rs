@@ -5,13 +5,19 @@ pub mod distribution2d;
 pub mod lane_samplers;
 pub mod pixel_sampler;
 pub mod rng;
+mod sampler;
 pub mod sobol;
+mod technique_values;
 pub mod warp;
 
-pub use discrete::{Discrete, DiscreteSample};
-pub use distribution2d::{Distribution2D, PlanarSample};
+pub use discrete::Discrete;
+#[cfg(feature = "internals")]
+pub use discrete::DiscreteSample;
+pub use distribution2d::Distribution2D;
+#[cfg(feature = "internals")]
+pub use distribution2d::PlanarSample;
 pub use lane_samplers::LaneSamplers;
-pub use pixel_sampler::{
-    BsdfValues, LightValues, LobeValue, PixelSampler, PointValues, SampleSource, Sampler, TechniqueValues,
-};
+pub use pixel_sampler::PixelSampler;
 pub use rng::Rng;
+pub use sampler::{SampleSource, Sampler};
+pub use technique_values::{BsdfValues, LightValues, LobeValue, PointValues, TechniqueValues};

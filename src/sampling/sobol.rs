@@ -29,6 +29,7 @@ fn laine_karras_permutation(mut x: u32, seed: u32) -> u32 {
 }
 
 /// `value` (a point's 32 fractional bits) Owen-scrambled with `seed`.
+#[cfg(any(test, feature = "internals"))]
 pub fn owen_scramble(value: u32, seed: u32) -> u32 {
     laine_karras_permutation(value.reverse_bits(), seed).reverse_bits()
 }

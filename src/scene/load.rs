@@ -13,6 +13,7 @@ use super::file::SceneFile;
 use super::{Camera, FileSettings, LoadReport, LoadedScene, Scene, Shape, SurfaceMaterial};
 use crate::light::{DirectionalLight, Emitter, EnvironmentLight, EnvironmentMap};
 use crate::math::limits::{OutOfRange, MIN_SCENE_EXTENT};
+use crate::process::progress::ProgressReporter;
 use crate::tracer::{Bvh, TracerBuilder, TracerError};
 
 mod camera;
@@ -42,6 +43,16 @@ struct Loader<'a> {
     directional: Vec<lights::PendingDirectional>,
     environment: Option<Environment>,
     inputs: Vec<std::path::PathBuf>,
+    progress: &'a ProgressReporter,
+}
+
+/// How a scene is loaded, besides its file.
+#[derive(Debug, Clone, Default)]
+pub struct LoadOptions {
+    /// The BVH build; else the file's `[render]` table says.
+    pub bvh: Option<Bvh>,
+    /// Where reading and parsing large mesh files is reported.
+    pub progress: ProgressReporter,
 }
 
 /// The `[environment]` table, read and checked; it becomes an emitter once the scene's size is known.
@@ -54,14 +65,14 @@ struct Environment {
 impl Scene {
     /// Loads a scene file: what it renders, and its `[render]` table (checked, not yet applied).
     pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
-        Self::load_with_bvh(path, None)
+        Self::load_with(path, &LoadOptions::default())
     }
 
-    /// As `load`, with the BVH built as `bvh` says, or else as the file's `[render]` table does.
-    pub fn load_with_bvh(path: &Path, bvh: Option<Bvh>) -> Result<LoadedScene, SceneError> {
+    /// As `load`, with the BVH and progress reports as `options` say.
+    pub fn load_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene, SceneError> {
         let start = std::time::Instant::now();
         let text = read_scene_text(path)?;
-        Self::load_text(path, &text, vec![path.to_path_buf()], bvh, start)
+        Self::load_text(path, &text, vec![path.to_path_buf()], options, start)
     }
 
     /// A scene file's text that has no file of its own (an imported Mitsuba scene): `path`
@@ -71,7 +82,7 @@ impl Scene {
         path: &Path,
         text: &str,
         inputs: Vec<std::path::PathBuf>,
-        bvh: Option<Bvh>,
+        options: &LoadOptions,
         start: std::time::Instant,
     ) -> Result<LoadedScene, SceneError> {
         let file = parse_scene_text(path, text)?;
@@ -89,6 +100,7 @@ impl Scene {
             directional: Vec::new(),
             environment: None,
             inputs,
+            progress: &options.progress,
         };
         let camera = loader.camera(&file)?;
         file.texture.iter().try_for_each(|t| loader.add_texture(t))?;
@@ -101,7 +113,7 @@ impl Scene {
         if let Some(section) = &file.environment {
             loader.environment = Some(loader.environment(section)?);
         }
-        let bvh = bvh.or(settings.section.bvh).unwrap_or_default();
+        let bvh = options.bvh.or(settings.section.bvh).unwrap_or_default();
         let scene = loader.finish(camera, bvh, start)?;
         Ok(LoadedScene { scene, settings })
     }

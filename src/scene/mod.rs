@@ -5,6 +5,7 @@ mod error;
 pub mod file;
 mod file_settings;
 mod load;
+pub use load::LoadOptions;
 pub mod mitsuba;
 mod opacity;
 pub mod pixel_filter;
@@ -20,8 +21,12 @@ pub use camera::{Camera, CameraError, Clip, Crop};
 pub use error::{line_of, SceneError};
 pub use file_settings::{FileSettings, Origin, SettingsError};
 pub use opacity::{Opacity, MAX_SEE_THROUGH};
-pub use pixel_filter::{FilmSample, GaussianFilter, PixelFilter, TentFilter};
-pub use surface::{EmitterHit, SurfacePoint};
+#[cfg(feature = "internals")]
+pub use pixel_filter::FilmSample;
+pub use pixel_filter::{GaussianFilter, PixelFilter, TentFilter};
+#[cfg(feature = "internals")]
+pub use surface::EmitterHit;
+pub use surface::SurfacePoint;
 
 use crate::bsdf::{ColorSlot, Material};
 use crate::light::Emitter;

@@ -46,7 +46,7 @@ pub fn read_parts(paths: &[PathBuf]) -> Result<Vec<Part>, MergeError> {
 }
 
 /// Parts that come from one render and tile its samples 0..N, added in sample order.
-pub fn merge(mut parts: Vec<Part>) -> Result<Merged, MergeError> {
+pub fn merge_parts(mut parts: Vec<Part>) -> Result<Merged, MergeError> {
     let first = parts.first().ok_or(MergeError::NoParts)?;
     let identity = first.file.identity.clone();
     for part in &parts {

@@ -2,15 +2,15 @@
 //! name), its command-line flag (the same name in kebab case), its help, its default, its valid
 //! range and its field in `--stats`.
 
+mod choices;
 mod heuristic_name;
 mod method;
 
 pub use heuristic_name::HeuristicName;
 pub use method::{Method, SampleCounts};
 
-use clap::ValueEnum;
-
-use crate::light::{LightSelection, TriangleSampling};
+use crate::light::TriangleSampling;
+use crate::light_selection::LightSelection;
 use crate::sampling::Sampler;
 use crate::tracer::Bvh;
 
@@ -179,6 +179,14 @@ typed_by_display!(u32, u64, f32, bool);
 typed_by_name!(Method, HeuristicName, TriangleSampling, LightSelection, Bvh, Sampler);
 
 /// An enum value as the user types it: `one-sample`, `solid-angle`.
-pub fn value_name(value: impl ValueEnum) -> String {
-    value.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+pub fn value_name(value: impl serde::Serialize) -> String {
+    match serde_json::to_value(value) {
+        Ok(serde_json::Value::String(name)) => name,
+        _ => String::new(),
+    }
+}
+
+/// The enum value the user typed as `name`, spelled as in scene files.
+pub fn parse_value_name<T: serde::de::DeserializeOwned>(name: &str) -> Option<T> {
+    serde_json::from_value(serde_json::Value::String(name.to_string())).ok()
 }

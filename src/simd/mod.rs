@@ -2,4 +2,6 @@
 
 pub mod isa;
 
-pub use isa::{cpu_model, Isa, IsaError};
+#[cfg(feature = "internals")]
+pub use isa::IsaError;
+pub use isa::{cpu_model, Isa};

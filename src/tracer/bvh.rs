@@ -2,9 +2,7 @@
 
 use crate::embree::{BuildOptions, BuildQuality};
 
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Bvh {
     /// Embree's default build with compact leaves: half the build time and memory, slower to

@@ -2,13 +2,16 @@
 //! closest hit, for occlusion, or for the first emitter along a ray, one ray or many at once,
 //! and never names an Embree type.
 
-mod build;
 mod bvh;
 mod scene_tracer;
 mod spheres;
 pub mod throughput;
+mod tracer_builder;
 
-pub use build::TracerBuilder;
 pub use bvh::Bvh;
-pub use scene_tracer::{thread_pool, BvhMemory, Tracer, TracerError, BACKEND_MAJOR_VERSION};
+#[cfg(feature = "internals")]
+pub use scene_tracer::BvhMemory;
+pub use scene_tracer::{thread_pool, Tracer, TracerError, BACKEND_MAJOR_VERSION};
+#[cfg(feature = "internals")]
 pub use spheres::MAX_ANALYTIC_SPHERES;
+pub use tracer_builder::TracerBuilder;

@@ -5,7 +5,7 @@ use glam::Vec3;
 use veach::embree::{Device, SceneBuilder};
 use veach::math::ray::Ray;
 use veach::math::sphere::Sphere;
-use veach::mesh::generate::terrain::terrain;
+use veach::mesh::terrain;
 
 /// Set in the child that measures.
 const ALONE: &str = "VEACH_MEMORY_TEST_ALONE";

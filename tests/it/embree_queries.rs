@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use veach::embree::{Coherence, Device, EmbreeError, Scene, SceneBuilder};
 use veach::math::ray::{GeometryId, Hit, Ray};
 use veach::math::sphere::Sphere;
-use veach::mesh::generate::terrain::terrain;
+use veach::mesh::terrain;
 use veach::sampling::Rng;
 
 /// A counter-clockwise unit right triangle in z = 0 (id 0) and a sphere at (5, 0, 0), r = 0.5 (id 1).

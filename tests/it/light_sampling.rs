@@ -4,10 +4,11 @@ use crate::support::lambert;
 
 use glam::{Vec2, Vec3};
 use veach::light::{
-    Emitter, LightSampler, LightSelection, PointLight, Receiver, SamplingMode, SphereLight, TriangleLight,
-    TriangleSampling,
+    Emitter, PointLight, Receiver, SamplingMode, SphereLight, TriangleLight, TriangleSampling,
 };
+use veach::light_selection::LightSampler;
 use veach::sampling::{LightValues, PointValues, Rng};
+use veach::LightSelection;
 
 struct Estimate {
     mean: f64,

@@ -5,11 +5,10 @@
 use crate::support::chi_square;
 
 use glam::{Vec2, Vec3};
-use veach::light::{
-    Emitter, EmitterChoice, LightSampler, LightSelection, PointLight, Receiver, SamplingMode, SphereLight,
-    TriangleLight,
-};
+use veach::light::{Emitter, PointLight, Receiver, SamplingMode, SphereLight, TriangleLight};
+use veach::light_selection::{EmitterChoice, LightSampler};
 use veach::sampling::{LightValues, PointValues, Rng};
+use veach::LightSelection;
 
 /// 400 small triangles of random places, orientations and colours, 3 spheres and 2 points.
 fn many_emitters(rng: &mut Rng) -> Vec<Emitter> {

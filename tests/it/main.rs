@@ -1,9 +1,8 @@
 //! Every integration test in one binary, linked once: one module per area, helpers in `support`.
 
-mod bad_inputs;
+mod bad_input;
 mod batch;
 mod batch_concurrency;
-mod batch_hostile;
 mod bsdf_sampling;
 mod cli_bench_rays;
 mod embree_discovery;
@@ -11,7 +10,6 @@ mod embree_memory;
 mod embree_queries;
 mod environment_sampling;
 mod fuzz_corpus;
-mod hostile_use;
 mod image_headers;
 mod light_sampling;
 mod light_tree;
@@ -23,6 +21,7 @@ mod renderer;
 mod session;
 mod slurm;
 mod support;
+mod surface;
 mod tracer_spheres;
 mod xml_limits;
 mod xml_parameters;

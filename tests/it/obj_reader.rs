@@ -56,7 +56,7 @@ fn tobj_reference(path: &Path) -> (Vec<Object>, Vec<String>) {
 }
 
 fn assert_agrees(path: &Path) {
-    let file = load_mesh_file(path).unwrap_or_else(|e| panic!("{e}"));
+    let file = load_mesh_file(path, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
     let (models, material_names) = tobj_reference(path);
     let ours = ours(&file);
     assert_eq!(ours.len(), models.len(), "{}: object count", path.display());
@@ -141,7 +141,7 @@ fn continuations_and_non_utf8_bytes_read_as_their_plain_form() {
         std::fs::write(&special_path, special).unwrap();
         std::fs::write(&plain_path, plain).unwrap();
         assert_agrees(&plain_path);
-        let read = |path: &Path| ours(&load_mesh_file(path).unwrap());
+        let read = |path: &Path| ours(&load_mesh_file(path, &Default::default()).unwrap());
         assert_eq!(read(&special_path), read(&plain_path), "case {index}");
     }
 }

@@ -5,9 +5,9 @@ use std::path::Path;
 use std::process::Command;
 
 use glam::Vec3;
-use veach::mesh::generate::{sphere_mesh::uv_sphere, terrain::terrain};
-use veach::mesh::ply_write::PlyFormat;
+use veach::mesh::PlyFormat;
 use veach::mesh::{load_mesh, load_mesh_file, save_mesh, MeshFormat, TriangleMesh};
+use veach::mesh::{terrain, uv_sphere};
 
 use crate::support::common::scratch;
 
@@ -31,7 +31,11 @@ fn meshes_round_trip_bit_for_bit_in_every_encoding() {
         for format in FORMATS {
             let path = dir.join(format!("{name}-{format:?}.ply"));
             save_mesh(mesh, &path, MeshFormat::Ply(format), &Default::default()).unwrap();
-            assert_same_mesh(&load_mesh(&path).unwrap(), mesh, &format!("{name} {format:?}"));
+            assert_same_mesh(
+                &load_mesh(&path, &Default::default()).unwrap(),
+                mesh,
+                &format!("{name} {format:?}"),
+            );
         }
     }
 }
@@ -41,7 +45,7 @@ fn convert_turns_obj_into_ply_and_back() {
     let dir = scratch("convert");
     let obj = dir.join("sphere.obj");
     save_mesh(&uv_sphere(Vec3::ZERO, 1.0, 2000), &obj, MeshFormat::Obj, &Default::default()).unwrap();
-    let mesh = load_mesh(&obj).unwrap();
+    let mesh = load_mesh(&obj, &Default::default()).unwrap();
     for flag in ["ascii", "binary-big-endian", "binary-little-endian"] {
         let ply = dir.join(format!("sphere-{flag}.ply"));
         let back = dir.join(format!("back-{flag}.obj"));
@@ -60,8 +64,8 @@ fn convert_turns_obj_into_ply_and_back() {
         veach(&[&ply, &back], &[]);
         let header = format!("ply\nformat {} 1.0\n", flag.replace('-', "_"));
         assert!(std::fs::read(&ply).unwrap().starts_with(header.as_bytes()), "{flag}");
-        assert_same_mesh(&load_mesh(&ply).unwrap(), &mesh, flag);
-        assert_same_mesh(&load_mesh(&back).unwrap(), &mesh, flag);
+        assert_same_mesh(&load_mesh(&ply, &Default::default()).unwrap(), &mesh, flag);
+        assert_same_mesh(&load_mesh(&back, &Default::default()).unwrap(), &mesh, flag);
     }
 }
 
@@ -120,7 +124,7 @@ fn reads_what_other_exporters_write() {
     let dir = scratch("exporters");
     let path = dir.join("quad.ply");
     std::fs::write(&path, exporter_style_file()).unwrap();
-    let mesh = load_mesh(&path).unwrap();
+    let mesh = load_mesh(&path, &Default::default()).unwrap();
     let expected = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.1], [0.0, 1.0, 0.0]];
     assert_eq!(mesh.positions.iter().map(|p| p.to_array()).collect::<Vec<_>>(), expected);
     assert_eq!(&mesh.triangles[..], &[[0, 1, 2], [0, 2, 3], [3, 2, 0]]);
@@ -130,7 +134,7 @@ property float nx\nproperty float ny\nproperty float nz\nelement face 1\npropert
 end_header\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1e0 0 0 0.6 0.8\n3 0 1 2\n";
     let path = dir.join("ascii.ply");
     std::fs::write(&path, ascii).unwrap();
-    let file = load_mesh_file(&path).unwrap();
+    let file = load_mesh_file(&path, &Default::default()).unwrap();
     assert_eq!(file.models.len(), 1);
     assert_eq!(file.models[0].name, "ascii");
     assert_eq!(file.models[0].mesh.normals.as_ref().unwrap()[2], Vec3::new(0.0, 0.6, 0.8));
@@ -139,7 +143,7 @@ end_header\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1e0 0 0 0.6 0.8\n3 0 1 2\n";
 fn load_error(dir: &Path, name: &str, bytes: &[u8]) -> String {
     let path = dir.join(name);
     std::fs::write(&path, bytes).unwrap();
-    match load_mesh(&path) {
+    match load_mesh(&path, &Default::default()) {
         Ok(mesh) => panic!("{name} loaded: {} triangles", mesh.triangles.len()),
         Err(error) => error.to_string(),
     }
@@ -295,14 +299,18 @@ fn comments_are_opaque_to_their_line_end_and_faces_may_come_first() {
         let commented = [&header[..split], &tricky, &header[split..], body].concat();
         let path = dir.join(format!("commented-{format:?}.ply"));
         std::fs::write(&path, commented).unwrap();
-        assert_same_mesh(&load_mesh(&path).unwrap(), &mesh, &format!("commented {format:?}"));
+        assert_same_mesh(
+            &load_mesh(&path, &Default::default()).unwrap(),
+            &mesh,
+            &format!("commented {format:?}"),
+        );
     }
     let faces_first = "ply\nformat ascii 1.0\nelement face 2\nproperty list uchar int vertex_indices\n\
 element vertex 4\nproperty float x\nproperty float y\nproperty float z\nend_header\n\
 3 0 1 2\n3 0 2 3\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
     let path = dir.join("faces-first.ply");
     std::fs::write(&path, faces_first).unwrap();
-    let mesh = load_mesh(&path).unwrap();
+    let mesh = load_mesh(&path, &Default::default()).unwrap();
     assert_eq!(&mesh.triangles[..], &[[0, 1, 2], [0, 2, 3]]);
     assert_eq!(mesh.positions[2], Vec3::new(1.0, 1.0, 0.0));
     let beyond = faces_first.replace("3 0 2 3", "3 0 2 4");
@@ -321,7 +329,7 @@ fn texture_coordinates_are_read_under_each_name_with_v_flipped_as_mitsuba_reads_
         );
         let path = dir.join(format!("{u}.ply"));
         std::fs::write(&path, text).unwrap();
-        let uvs = load_mesh(&path).unwrap().uvs.expect("texture coordinates");
+        let uvs = load_mesh(&path, &Default::default()).unwrap().uvs.expect("texture coordinates");
         assert_eq!(
             uvs,
             [glam::Vec2::new(0.25, 0.5), glam::Vec2::new(1.0, 1.0), glam::Vec2::new(0.0, 0.0)],
@@ -341,7 +349,7 @@ property float z\nproperty float s\nproperty float t\nelement face 1\nproperty l
     }
     let path = dir.join("binary.ply");
     std::fs::write(&path, bytes).unwrap();
-    let uvs = load_mesh(&path).unwrap().uvs.expect("texture coordinates");
+    let uvs = load_mesh(&path, &Default::default()).unwrap().uvs.expect("texture coordinates");
     assert_eq!(uvs[0], glam::Vec2::new(0.25, 0.5));
-    assert!(load_mesh(&dir.join("binary.ply")).unwrap().normals.is_none());
+    assert!(load_mesh(&dir.join("binary.ply"), &Default::default()).unwrap().normals.is_none());
 }

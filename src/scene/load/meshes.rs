@@ -84,7 +84,7 @@ impl Loader<'_> {
                 let path = self.relative(file.get_ref());
                 self.inputs.push(path.clone());
                 let loaded = match &mesh.shape_index {
-                    None => load_mesh_file(&path)?,
+                    None => load_mesh_file(&path, self.progress)?,
                     Some(index) if path.extension().is_some_and(|e| e == "serialized") => {
                         read_serialized(&path, *index.get_ref())?
                     }
@@ -184,9 +184,9 @@ fn zero_area_message(index: usize, object: &str, [a, b, c]: [Vec3; 3]) -> String
 /// A built-in shape as one object without materials.
 fn built_in_shape(shape: BuiltInShape) -> MeshFile {
     let (name, mesh) = match shape {
-        BuiltInShape::Rectangle => ("rectangle", crate::mesh::generate::shapes::rectangle()),
-        BuiltInShape::Cube => ("cube", crate::mesh::generate::shapes::cube()),
-        BuiltInShape::Disk => ("disk", crate::mesh::generate::shapes::disk()),
+        BuiltInShape::Rectangle => ("rectangle", crate::mesh::shapes::rectangle()),
+        BuiltInShape::Cube => ("cube", crate::mesh::shapes::cube()),
+        BuiltInShape::Disk => ("disk", crate::mesh::shapes::disk()),
     };
     MeshFile {
         models: vec![MeshObject { name: name.into(), mesh, material: None }],

@@ -2,8 +2,8 @@
 
 use std::fmt::Write;
 
-use super::convert::ImportOptions;
 use super::document::Element;
+use super::import::ImportOptions;
 use super::scene_text::{at, SceneText};
 use super::values::Properties;
 use super::ImportError;

@@ -1,9 +1,9 @@
 //! Mitsuba 3 scene files (`<scene version="2.x">` or `"3.x"`) as veach scene files: what maps
 //! exactly is imported, what does not is refused with its file, line and element.
 
-mod convert;
 mod document;
 mod emitters;
+mod import;
 mod instances;
 mod integrator;
 mod material_sections;
@@ -21,7 +21,7 @@ mod values;
 
 use std::path::PathBuf;
 
-pub use convert::{import, ImportOptions, Imported};
+pub use import::{import_scene, ImportOptions, Imported};
 pub use scene_file::{is_mitsuba, load_scene_file};
 
 /// An element that cannot be imported, or a file that cannot be read.

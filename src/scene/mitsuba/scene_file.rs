@@ -3,9 +3,8 @@
 
 use std::path::Path;
 
-use super::{import, ImportError, ImportOptions, Imported};
-use crate::scene::{LoadedScene, Scene, SceneError};
-use crate::tracer::Bvh;
+use super::{import_scene, ImportError, ImportOptions, Imported};
+use crate::scene::{LoadOptions, LoadedScene, Scene, SceneError};
 
 /// Whether a scene path names a Mitsuba scene file.
 pub fn is_mitsuba(path: &Path) -> bool {
@@ -15,7 +14,7 @@ pub fn is_mitsuba(path: &Path) -> bool {
 /// The scene, and its import if it was a Mitsuba scene file.
 pub fn load_scene_file(
     path: &Path,
-    bvh: Option<Bvh>,
+    load: &LoadOptions,
     options: &ImportOptions,
 ) -> Result<(LoadedScene, Option<Imported>), SceneError> {
     if !is_mitsuba(path) {
@@ -25,13 +24,13 @@ pub fn load_scene_file(
             );
             return Err(SceneError::new(path, message));
         }
-        return Ok((Scene::load_with_bvh(path, bvh)?, None));
+        return Ok((Scene::load_with(path, load)?, None));
     }
     let start = std::time::Instant::now();
     let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let imported = import(path, options, folder)
+    let imported = import_scene(path, options, folder)
         .map_err(|e: ImportError| SceneError::at_line(&e.file, e.line, e.message))?;
-    let mut loaded = Scene::load_text(path, &imported.toml, imported.inputs.clone(), bvh, start)
+    let mut loaded = Scene::load_text(path, &imported.toml, imported.inputs.clone(), load, start)
         .map_err(|error| in_the_xml(error, &imported.toml))?;
     loaded.scene.parameters = options.defines.iter().cloned().collect();
     Ok((loaded, Some(imported)))

@@ -6,7 +6,7 @@ use std::path::Path;
 use veach::scene::Scene;
 
 use veach::compare::{
-    compare, report::write_report, Budget, CompareOptions, Comparison, Configuration, ReferenceSource,
+    compare, write_report, Budget, CompareOptions, Comparison, Configuration, ReferenceSource,
 };
 
 use crate::support::common::{bundled_scene, scratch};

@@ -3,11 +3,11 @@
 
 use glam::Vec3;
 use veach::files::image_file::write_exr;
-use veach::light::LightSelection;
-use veach::mesh::generate::sphere_mesh::uv_sphere;
 use veach::mesh::save_obj;
+use veach::mesh::uv_sphere;
 use veach::scene::Scene;
 use veach::settings::RenderSection;
+use veach::LightSelection;
 
 use crate::support::common::{assert_within_four_sigma, every_method, pixel, render_with, scratch, write};
 

@@ -4,9 +4,9 @@
 //! cost about the memory of one.
 
 use glam::{Affine3A, Quat, Vec2, Vec3};
-use veach::mesh::generate::{sphere_mesh::uv_sphere, terrain::terrain};
-use veach::mesh::ply_write::PlyFormat;
+use veach::mesh::PlyFormat;
 use veach::mesh::{save_mesh, MeshFormat, TriangleMesh};
+use veach::mesh::{terrain, uv_sphere};
 use veach::scene::Scene;
 use veach::settings::RenderSection;
 

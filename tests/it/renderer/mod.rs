@@ -1,6 +1,5 @@
 //! The renderer end to end: closed forms, convergence, failure regimes, determinism, bad input.
 
-mod bad_input;
 mod compare;
 mod convergence;
 mod delta_lights;

@@ -67,7 +67,7 @@ fn packet_and_scalar_paths_agree_under_every_sampler() {
 
 /// A GGX terrain seen at grazing angles under a sphere light: camera rays that share BVH nodes.
 fn terrain_scene(dir: &std::path::Path) -> veach::scene::LoadedScene {
-    let mesh = veach::mesh::generate::terrain::terrain(20_000);
+    let mesh = veach::mesh::terrain(20_000);
     veach::mesh::save_obj(&mesh, &dir.join("terrain.obj"), &Default::default()).unwrap();
     Scene::load(&write(
         dir,

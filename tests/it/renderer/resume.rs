@@ -314,7 +314,7 @@ fn merged_parts_have_the_sums_of_one_render_to_the_last_bit() {
             7,
             "a part from sample 40 keeps its 7 passes apart"
         );
-        let merged = veach::session::merge::merge(parts.into_iter().rev().collect()).unwrap();
+        let merged = veach::merge_parts(parts.into_iter().rev().collect()).unwrap();
         assert!(merged.film == whole, "{sampler:?}: the merged sums differ from one render's");
     }
 }

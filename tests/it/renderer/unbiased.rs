@@ -3,12 +3,12 @@
 
 use clap::ValueEnum;
 use glam::{DVec3, Vec3};
-use veach::light::{LightSelection, TriangleSampling};
-use veach::measure::convergence_rate::log_log_slope;
+use veach::measure::log_log_slope;
 use veach::sampling::Sampler;
 use veach::scene::{LoadedScene, Scene};
 use veach::settings::RenderSection;
 use veach::settings::{HeuristicName, Method};
+use veach::{LightSelection, TriangleSampling};
 
 use crate::support::common::{
     assert_within_four_sigma, every_method, pixel, render_loaded, render_with, scratch, write,

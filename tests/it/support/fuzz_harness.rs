@@ -4,13 +4,9 @@
 
 use std::path::PathBuf;
 
-use veach::light::EnvironmentLight;
-use veach::render::RenderControl;
-use veach::scene::Origin;
-use veach::scene::Scene;
-use veach::session::{Session, SessionOptions};
-use veach::settings::HeuristicName;
-use veach::settings::RenderSection;
+use veach::{
+    EnvironmentLight, HeuristicName, Origin, RenderControl, RenderSection, Scene, Session, SessionOptions,
+};
 
 /// The two files of an input, split at its first line `----`.
 fn split(data: &[u8]) -> (&[u8], &[u8]) {
@@ -80,7 +76,7 @@ pub fn obj_mtl(data: &[u8]) {
     std::fs::write(dir.join("m.mtl"), mtl).expect("writable");
     let path = dir.join("mesh.obj");
     std::fs::write(&path, obj).expect("writable");
-    match veach::mesh::load_mesh_file(&path) {
+    match veach::mesh::load_mesh_file(&path, &Default::default()) {
         Ok(file) => {
             assert_meshes_valid(&file);
             if !obj.contains(&b'\\') && !obj.contains(&b'#') {
@@ -123,7 +119,7 @@ fn agrees_with_tobj(path: &std::path::Path, file: &veach::mesh::MeshFile) {
 pub fn ply(data: &[u8]) {
     let path = scratch().join("mesh.ply");
     std::fs::write(&path, data).expect("writable");
-    match veach::mesh::load_mesh_file(&path) {
+    match veach::mesh::load_mesh_file(&path, &Default::default()) {
         Ok(file) => assert_meshes_valid(&file),
         Err(error) => assert_one_line(&error),
     }
@@ -145,15 +141,15 @@ pub fn serialized(data: &[u8]) {
 pub fn environment_map(data: &[u8]) {
     let path = scratch().join("map.exr");
     std::fs::write(&path, data).expect("writable");
-    let (width, height, texels) = match veach::files::image_file::read_exr(&path) {
+    let (width, height, texels) = match veach::read_exr(&path) {
         Ok(image) => image,
         Err(error) => return assert_one_line(&error),
     };
-    let map = match veach::light::EnvironmentMap::from_texels(width as usize, height as usize, texels) {
+    let map = match veach::EnvironmentMap::from_texels(width as usize, height as usize, texels) {
         Ok(map) => map,
         Err(error) => return assert_one_line(&error),
     };
-    let bilinear = map.clone().interpolated(veach::light::Interpolation::Bilinear).ok();
+    let bilinear = map.clone().interpolated(veach::Interpolation::Bilinear).ok();
     for map in std::iter::once(map).chain(bilinear) {
         let light = EnvironmentLight::new(map, 1.0, 1.0);
         assert!(light.power().is_finite());
@@ -171,9 +167,9 @@ pub fn environment_map(data: &[u8]) {
 /// A checkpoint or part of a frame: refused in one line, or read to what it writes again; also
 /// the input with its content hash put right, so that the fuzzer reaches the header and pixels.
 pub fn saved_render(data: &[u8]) {
-    use veach::session::saved_render::SavedRender;
+    use veach::SavedRender;
     let body = &data[..data.len().saturating_sub(8)];
-    let rehashed = [body, &veach::files::content_hash::hash_bytes(body).to_le_bytes()].concat();
+    let rehashed = [body, &veach::hash_bytes(body).to_le_bytes()].concat();
     for bytes in [data, &rehashed[..]] {
         match SavedRender::from_bytes(bytes) {
             Err(message) => assert_one_line(&message),
@@ -238,7 +234,7 @@ pub fn mitsuba_xml(data: &[u8]) {
     let dir = scratch();
     let path = dir.join("scene.xml");
     std::fs::write(&path, data).expect("writable");
-    import_and_load(&path, &veach::scene::mitsuba::ImportOptions::default(), &dir);
+    import_and_load(&path, &veach::ImportOptions::default(), &dir);
 }
 
 /// Files of an include graph at most this many.
@@ -257,7 +253,7 @@ pub fn mitsuba_includes(data: &[u8]) {
         std::fs::write(dir.join(format!("{index}.xml")), file).expect("writable");
         rest = after;
     }
-    import_and_load(&dir.join("0.xml"), &veach::scene::mitsuba::ImportOptions::default(), &dir);
+    import_and_load(&dir.join("0.xml"), &veach::ImportOptions::default(), &dir);
 }
 
 /// `-D NAME=VALUE` lines, then a line `----`, then the scene.
@@ -271,20 +267,16 @@ pub fn mitsuba_defines(data: &[u8]) {
     let dir = scratch();
     let path = dir.join("defined.xml");
     std::fs::write(&path, xml).expect("writable");
-    import_and_load(&path, &veach::scene::mitsuba::ImportOptions { defines, direct_only: false }, &dir);
+    import_and_load(&path, &veach::ImportOptions { defines, direct_only: false }, &dir);
 }
 
-fn import_and_load(
-    path: &std::path::Path,
-    options: &veach::scene::mitsuba::ImportOptions,
-    dir: &std::path::Path,
-) {
-    let imported = match veach::scene::mitsuba::import(path, options, dir) {
+fn import_and_load(path: &std::path::Path, options: &veach::ImportOptions, dir: &std::path::Path) {
+    let imported = match veach::import_scene(path, options, dir) {
         Ok(imported) => imported,
         Err(error) => return assert_one_line(&error),
     };
     let start = std::time::Instant::now();
-    if let Err(error) = Scene::load_text(path, &imported.toml, imported.inputs, None, start) {
+    if let Err(error) = Scene::load_text(path, &imported.toml, imported.inputs, &Default::default(), start) {
         assert_one_line(&error);
     }
 }

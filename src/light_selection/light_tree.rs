@@ -6,9 +6,9 @@
 use glam::Vec4;
 
 use super::importance::{ChildBounds, WIDTH};
-use super::light_bounds::{BoundedLight, LightBounds};
 use super::light_split::split;
-use super::receiver::Receiver;
+use crate::light::Receiver;
+use crate::light::{BoundedLight, LightBounds};
 use crate::math::float_error::ONE_BELOW;
 
 /// Below this many emitters, or this deep, subtrees are built on the calling thread (joining

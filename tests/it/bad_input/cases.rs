@@ -1,4 +1,4 @@
-//! Every file in `tests/bad_inputs/` is one kind of bad input: a command, the exact first line
+//! Every file in `tests/it/bad_input/cases/` is one kind of bad input: a command, the exact first line
 //! of the error it must give, and the files it reads. Each must fail with a non-zero exit
 //! code, that line, no panic, and no file left behind.
 //!
@@ -93,7 +93,7 @@ fn run_case(path: &Path) -> Result<(), String> {
 
 #[test]
 fn every_bad_input_gives_its_one_line_error() {
-    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs");
+    let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/it/bad_input/cases");
     let mut cases: Vec<PathBuf> =
         files_in(&folder).into_iter().filter(|p| p.extension().is_some_and(|e| e == "case")).collect();
     cases.sort();

@@ -6,8 +6,8 @@
 
 use glam::{BVec4A, Vec3, Vec4};
 
-use super::light_bounds::LightBounds;
-use super::receiver::Receiver;
+use crate::light::LightBounds;
+use crate::light::Receiver;
 
 /// Children per node of the light BVH.
 pub const WIDTH: usize = 4;

@@ -1,29 +1,14 @@
-//! How a light sample picks its emitter (by a light BVH, by power or uniformly) and samples
-//! it: the light sampler the integrator builds from the render settings over the scene's
-//! emitters.
+//! The light sampler the integrator builds from the render settings over the scene's
+//! emitters: it picks a light sample's emitter (by the light BVH, by power or uniformly) and
+//! samples it.
 
 use glam::{Vec2, Vec3};
 
-use super::emitter::Emitter;
-use super::light_bounds::BoundedLight;
-use super::light_sample::{LightSample, SamplingMode};
 use super::light_tree::LightTree;
-use super::receiver::Receiver;
+use super::LightSelection;
+use crate::light::{BoundedLight, Emitter, LightSample, Receiver, SamplingMode};
 use crate::math::float_error::ONE_BELOW;
 use crate::sampling::{Discrete, LightValues, PointValues};
-
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize, clap::ValueEnum,
-)]
-#[serde(rename_all = "kebab-case")]
-pub enum LightSelection {
-    /// By a BVH over the emitters, by their importance as seen from the shading point.
-    #[default]
-    Bvh,
-    /// In proportion to each emitter's power.
-    Power,
-    Uniform,
-}
 
 /// An emitter chosen for a light sample.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 
-use super::light_bounds::{bounds_of, spread_from, BoundedLight, LightBounds};
+use crate::light::{bounds_of, spread_from, BoundedLight, LightBounds};
 
 /// Buckets of the split search along the longest axis of the centroids.
 const BUCKETS: usize = 12;

@@ -29,7 +29,11 @@ pub struct Imported {
 
 /// Imports `path`; file names in the scene file are written relative to `scene_folder`, the
 /// folder the scene file will be read from.
-pub fn import(path: &Path, options: &ImportOptions, scene_folder: &Path) -> Result<Imported, ImportError> {
+pub fn import_scene(
+    path: &Path,
+    options: &ImportOptions,
+    scene_folder: &Path,
+) -> Result<Imported, ImportError> {
     let document = document::read(path, &options.defines)?;
     let folder_of =
         |p: &Path| p.parent().filter(|f| !f.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf();

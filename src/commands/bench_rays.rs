@@ -5,12 +5,10 @@ use std::time::Instant;
 
 use anyhow::Context;
 
-use veach::integrator::Integrator;
+use veach::measure::ray_throughput::Target;
 use veach::measure::ray_throughput::{self, BenchOptions, BenchReport};
 use veach::mesh::load_mesh;
-use veach::scene::{Origin, Scene};
-use veach::settings::RenderSection;
-use veach::tracer::throughput::Target;
+use veach::{Origin, RenderSection, Scene};
 
 #[derive(clap::Args)]
 pub struct BenchArgs {
@@ -40,8 +38,7 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
         anyhow::bail!("--repeats must be between 1 and 1000, not {repeats}");
     }
     let rays = image_side as f64 * image_side as f64;
-    veach::process::memory::check_fits(rays * ray_throughput::BYTES_PER_RAY, "--image-side")
-        .map_err(anyhow::Error::msg)?;
+    veach::check_fits(rays * ray_throughput::BYTES_PER_RAY, "--image-side").map_err(anyhow::Error::msg)?;
     let all = super::thread_count(threads)?;
     let mut thread_counts = vec![1];
     if all > 1 {
@@ -65,16 +62,15 @@ pub fn bench_rays(args: BenchArgs) -> anyhow::Result<()> {
 fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::Result<()> {
     use veach::measure::ray_throughput::RayKind;
     let loaded = Scene::load(path)?;
-    let one_pass = RenderSection { spp: Some(veach::integrator::WAVE_RUN), ..Default::default() };
+    let one_pass = RenderSection { spp: Some(veach::WAVE_RUN), ..Default::default() };
     let settings = loaded.settings.resolve(&one_pass, &Origin::CommandLine).map_err(anyhow::Error::msg)?;
     let camera = &loaded.scene.camera;
     let rays_per_pixel =
         settings.spp as f64 * (1.0 + settings.light_samples as f64 + settings.bsdf_samples as f64);
     let bytes =
         camera.width() as f64 * camera.height() as f64 * rays_per_pixel * ray_throughput::BYTES_PER_RAY / 3.0;
-    veach::process::memory::check_fits(bytes, "the render's rays").map_err(anyhow::Error::msg)?;
-    let integrator = Integrator::new(&loaded.scene, settings);
-    let mix = veach::render::record_rays(&loaded.scene, &integrator);
+    veach::check_fits(bytes, "the render's rays").map_err(anyhow::Error::msg)?;
+    let mix = veach::record_rays(&loaded.scene, settings);
     // BSDF rays are traced in the emitters' own scene; their shadow rays are among `shadow`.
     let sets = [
         (RayKind::Primary, Target::Scene, mix.camera.as_slice()),
@@ -101,7 +97,7 @@ fn benchmark_mesh(path: &std::path::Path) -> anyhow::Result<veach::mesh::Triangl
         let loaded = Scene::load(path)?;
         return Ok(veach::mesh::TriangleMesh::merged(loaded.scene.triangle_meshes()));
     }
-    Ok(load_mesh(path)?)
+    Ok(load_mesh(path, &super::progress_bars::terminal())?)
 }
 
 fn print_report(mesh: &std::path::Path, load_seconds: f64, options: &BenchOptions, report: &BenchReport) {
@@ -109,7 +105,7 @@ fn print_report(mesh: &std::path::Path, load_seconds: f64, options: &BenchOption
     println!(
         "OBJ load {load_seconds:.2} s, Embree build {:.3} s (Embree {})",
         report.build_seconds,
-        veach::tracer::BACKEND_MAJOR_VERSION
+        veach::BACKEND_MAJOR_VERSION
     );
     print_throughputs(options, &report.throughputs);
 }
