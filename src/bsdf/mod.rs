@@ -58,6 +58,9 @@ pub enum Sampled {
     Delta(DeltaLobe),
 }
 
+/// How many kinds `Material::kind` tells apart.
+pub const MATERIAL_KINDS: usize = 8;
+
 #[derive(Debug, Clone, PartialEq)]
 pub enum Material {
     Diffuse(Diffuse),
@@ -115,11 +118,10 @@ fn upper_pair(wo: Vec3, wi: Vec3) -> Option<(Vec3, Vec3)> {
 }
 
 impl Material {
-    /// The material with one colour parameter replaced (a texture's value at a point); `None`
-    /// when it has no such parameter.
-    pub fn with_color(&self, slot: ColorSlot, color: Rgb) -> Option<Material> {
-        let mut material = self.clone();
-        match (&mut material, slot) {
+    /// Replaces one colour parameter (a texture's value at a point) in place; false when the
+    /// material has no such parameter.
+    pub fn set_color(&mut self, slot: ColorSlot, color: Rgb) -> bool {
+        match (self, slot) {
             (Material::Diffuse(m), ColorSlot::Reflectance) => m.albedo = color,
             (Material::Ward(m), ColorSlot::Diffuse) => m.diffuse = color,
             (Material::Ward(m), ColorSlot::Specular) => m.specular = color,
@@ -129,9 +131,24 @@ impl Material {
             (Material::Plastic(m), ColorSlot::Specular) => m.set_specular(color),
             (Material::RoughPlastic(m), ColorSlot::Diffuse) => m.set_diffuse(color),
             (Material::RoughPlastic(m), ColorSlot::Specular) => m.set_specular(color),
-            _ => return None,
+            _ => return false,
         }
-        Some(material)
+        true
+    }
+
+    /// Which of the eight kinds the material is, as a small index (lanes are grouped by it).
+    #[inline(always)]
+    pub fn kind(&self) -> usize {
+        match self {
+            Material::Diffuse(_) => 0,
+            Material::Ward(_) => 1,
+            Material::RoughConductor(_) => 2,
+            Material::SmoothConductor(_) => 3,
+            Material::Plastic(_) => 4,
+            Material::RoughPlastic(_) => 5,
+            Material::Dielectric(_) => 6,
+            Material::RoughDielectric(_) => 7,
+        }
     }
 
     /// Whether light passes through to the other side.

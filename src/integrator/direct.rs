@@ -1,48 +1,45 @@
 //! Direct illumination at the first hit of a camera ray, in three sections: emitters seen
 //! directly, light sampling, BSDF sampling (Mitsuba's `direct`; Veach & Guibas 1995). The
-//! samples' weights are here; the loop that draws them is the wave's (`wavefront.rs`).
+//! samples' weights are here; the loop that draws them is the wave's (`wave/`).
 //!
 //! Multi-sample: F = Σ_i (1/n_i) Σ_j w_i(X_ij) f(X_ij) / p_i(X_ij).
 //! One-sample:   each sample picks technique i with c_i = n_i / Σ n and adds f / Σ_k c_k p_k.
 
 use super::adaptive_weights::PixelWeights;
-use super::technique::{ShadingPoint, Technique, TechniqueSample};
+use super::shading_points::VisibleSurface;
+use super::technique::{Technique, TechniqueSample};
 use super::{Heuristic, Method, RayCounts, SampleCounts};
-use crate::light_selection::LightSampler;
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
 use crate::scene::{Scene, SurfacePoint, MAX_SEE_THROUGH};
 
 /// What a camera ray found: a value already (the environment, an emitter, a surface that
-/// reflects nothing), or a point to shade.
-pub enum FirstHit<'a> {
+/// reflects nothing), or a surface to shade.
+pub enum FirstHit {
     Done(Rgb),
-    Shade(ShadingPoint<'a>),
+    Shade(VisibleSurface),
 }
 
 /// 1. Emitters seen directly (the environment, on a miss, behind everything); they reflect nothing.
 ///
 /// With `hide_emitters` the camera sees through emissive shapes to what is behind them, and
 /// black where it would see the environment (Mitsuba's `hide_emitters`).
-///
-/// `keeps_dark`: the shading point keeps samples that carry no light.
 #[inline(always)]
-pub fn first_hit<'a>(
-    scene: &'a Scene,
-    lights: &'a LightSampler,
+pub fn first_hit(
+    scene: &Scene,
     ray: &Ray,
     hit: Option<Hit>,
-    keeps_dark: bool,
     hide_emitters: bool,
     rays: &mut RayCounts,
-) -> FirstHit<'a> {
+) -> FirstHit {
     let (ray, point, found) = match visible_surface(scene, *ray, hit, hide_emitters, rays) {
         Ok(visible) => visible,
         Err(radiance) => return FirstHit::Done(radiance),
     };
-    let Some(material) = point.material.map(|m| &scene.materials[m]) else {
+    let Some(material_index) = point.material else {
         return FirstHit::Done(Rgb::ZERO);
     };
+    let material = &scene.materials[material_index];
     // A one-sided material seen from behind is black, as Mitsuba renders it.
     if material.one_sided && ray.direction.dot(point.shading.normal) > 0.0 {
         return FirstHit::Done(Rgb::ZERO);
@@ -51,7 +48,7 @@ pub fn first_hit<'a>(
         true => glam::Vec2::ZERO,
         false => scene.texture_coordinates(&found),
     };
-    FirstHit::Shade(ShadingPoint::new(scene, lights, point, material, uv, -ray.direction, keeps_dark))
+    FirstHit::Shade(VisibleSurface { point, material: material_index, uv, wo_world: -ray.direction })
 }
 
 /// The surface a camera ray sees, past hidden emitters and cut-out surfaces, with the ray that

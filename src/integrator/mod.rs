@@ -1,32 +1,30 @@
 //! The MIS direct-illumination estimator and its weighting heuristics. Read it in this order:
 //! `direct.rs` (what a camera ray's first hit gives, then the weights of light and BSDF
-//! samples), `technique.rs` (the two techniques at a shading point), `wavefront.rs` (the loop
-//! that draws every sample and traces its rays, `Integrator::radiance_wave`); then the pilot
-//! below and `adaptive_weights.rs` for the optimal and variance-aware weights.
+//! samples), `technique.rs` (the two techniques at a shading point), `shading_points.rs` (a
+//! wave's shading points as arrays), `wave/` (the loop that draws every sample and traces its
+//! rays, for the render and the pilot alike); then `adaptive_weights.rs` for the optimal and
+//! variance-aware weights.
 
 mod adaptive_weights;
 mod direct;
 mod heuristic;
 mod ray_counts;
+mod shading_points;
 mod technique;
-mod wavefront;
+mod wave;
 
 pub use adaptive_weights::{PilotStatistics, PixelWeights, Solution};
 pub use direct::Estimator;
-use direct::{first_hit, FirstHit};
 pub use heuristic::Heuristic;
 // The names the estimator is chosen by, where users of the integrator look for them.
 use crate::settings::{Method, SampleCounts};
 pub use ray_counts::RayCounts;
-pub use technique::Technique;
-#[cfg(feature = "internals")]
-pub use technique::{PendingBsdf, PendingLight, ShadingPoint, TechniqueSample};
-pub use wavefront::{RayMix, Wave, WAVE_RUN};
+pub use wave::{aligned_run, block_side, film_sample_start, run_length, PixelBlock, RayMix, Wave};
+pub use wave::{WAVE_LANES, WAVE_RUN};
 
 use crate::light::SamplingMode;
 use crate::light_selection::LightSampler;
-use crate::math::ray::Ray;
-use crate::sampling::{PixelSampler, SampleSource};
+use crate::sampling::SampleSource;
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 
@@ -58,32 +56,6 @@ impl Integrator {
         let counts = self.estimator.counts;
         let mis = self.estimator.method == Method::Mis;
         mis && self.estimator.heuristic.is_adaptive() && counts.light > 0 && counts.bsdf > 0
-    }
-
-    /// One pilot sample along a camera ray: every light and BSDF sample it draws, in `statistics`.
-    pub fn pilot_sample(
-        &self,
-        scene: &Scene,
-        ray: &Ray,
-        sampler: &mut PixelSampler,
-        rays: &mut RayCounts,
-        statistics: &mut PilotStatistics,
-    ) {
-        rays.camera += 1;
-        let hit = scene.tracer.intersect(ray);
-        let FirstHit::Shade(shading) =
-            first_hit(scene, &self.lights, ray, hit, true, self.settings.hide_emitters, rays)
-        else {
-            return;
-        };
-        statistics.add_shading_point();
-        let counts = self.estimator.counts;
-        for _ in 0..counts.light {
-            statistics.add(Technique::Light, shading.sample_light(sampler, rays).as_ref(), counts);
-        }
-        for _ in 0..counts.bsdf {
-            statistics.add(Technique::Bsdf, shading.sample_bsdf(sampler, rays).as_ref(), counts);
-        }
     }
 
     /// A pixel's weights from its pilot.

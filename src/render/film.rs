@@ -19,6 +19,16 @@ pub struct PixelSums {
     pub sum_squares: DVec3,
 }
 
+impl PixelSums {
+    /// Adds one sample's value.
+    #[inline(always)]
+    pub fn add(&mut self, value: crate::math::color::Rgb) {
+        let value = value.as_dvec3();
+        self.sum += value;
+        self.sum_squares += value * value;
+    }
+}
+
 impl Film {
     pub fn new(width: u32, height: u32) -> Self {
         let pixels = (width * height) as usize;

@@ -2,7 +2,6 @@
 //! pilot, and the film the passes add to.
 
 pub mod accumulation;
-pub mod camera_sample;
 pub mod film;
 mod passes;
 pub mod pilot;
@@ -11,6 +10,4 @@ pub mod tiles;
 
 pub use passes::{render_plan, RenderControl, RenderError, RenderResult};
 pub use sample_plan::SamplePlan;
-#[cfg(feature = "internals")]
-pub use tiles::aligned_run;
 pub use tiles::record_rays;

@@ -106,7 +106,7 @@ fn render_passes<E: std::error::Error + Send + Sync + 'static>(
     let weights = match integrator.uses_pilot() {
         true => {
             progress.report(Progress::Pilot);
-            let pilot = pool.install(|| run_pilot(scene, integrator, &control.cancel));
+            let pilot = pool.install(|| run_pilot(scene, integrator, control.isa, &control.cancel));
             let Some((weights, report, rays)) = pilot else {
                 return Err(RenderError::Interrupted(Box::new(accumulation)));
             };

@@ -4,11 +4,12 @@
 
 use rayon::prelude::*;
 
-use super::camera_sample::{camera_sample, CameraSample};
-use crate::integrator::{Integrator, PilotStatistics, PixelWeights, RayCounts, Solution};
+use crate::integrator::{film_sample_start, Integrator, PilotStatistics, PixelWeights, RayCounts};
+use crate::integrator::{Solution, Wave, WAVE_LANES};
 use crate::process::cancel::Cancel;
 use crate::scene::camera::{Camera, Crop};
 use crate::scene::Scene;
+use crate::simd::Isa;
 
 /// Set in a pilot sample's stream index, above every pixel sample's index (< 2²⁴).
 const PILOT_STREAM: u64 = 1 << 31;
@@ -41,25 +42,23 @@ impl WeightImage {
 /// radii 0–4 on veach-mis): one pixel's few samples rarely see a technique's rare large values.
 const POOL_RADIUS: i64 = 1;
 
-/// Runs the pilot on the current thread pool; `None` if cancelled.
+/// Runs the pilot on the current thread pool, its rows under `isa`; `None` if cancelled.
 pub fn run_pilot(
     scene: &Scene,
     integrator: &Integrator,
+    isa: Isa,
     cancel: &Cancel,
 ) -> Option<(WeightImage, PilotReport, RayCounts)> {
     let start = std::time::Instant::now();
     let window = measured_window(&scene.camera);
     let rows: Option<Vec<(Vec<PilotStatistics>, RayCounts)>> = (window.y..window.y + window.height)
         .into_par_iter()
-        .map(|film_y| {
+        .map_init(PilotBuffers::default, |buffers, film_y| {
             if cancel.is_cancelled() {
                 return None;
             }
-            let mut rays = RayCounts::default();
             let film_xs = window.x..window.x + window.width;
-            let row =
-                film_xs.map(|film_x| pilot_pixel(scene, integrator, film_x, film_y, &mut rays)).collect();
-            Some((row, rays))
+            Some(isa.run(PilotRow { scene, integrator, film_y, film_xs, buffers }))
         })
         .collect();
     let mut rays = RayCounts::default();
@@ -123,19 +122,51 @@ impl Grid<'_> {
     }
 }
 
-fn pilot_pixel(
-    scene: &Scene,
-    integrator: &Integrator,
-    film_x: u32,
+/// A render thread's pilot wave and its lanes' statistics, kept from row to row.
+#[derive(Default)]
+struct PilotBuffers {
+    wave: Wave,
+    lane_statistics: Vec<PilotStatistics>,
+}
+
+/// One row of the pilot: its pixels' samples in waves, lanes pixel by pixel and each pixel's
+/// samples in order, so that each pixel adds its samples' statistics in order. Compiled once
+/// per instruction-set level, as the tiles are.
+struct PilotRow<'b, 'a> {
+    scene: &'a Scene,
+    integrator: &'a Integrator,
     film_y: u32,
-    rays: &mut RayCounts,
-) -> PilotStatistics {
-    let mut statistics = PilotStatistics::default();
-    for sample in 0..integrator.settings.pilot_spp {
-        let stream = PILOT_STREAM | sample as u64;
-        let CameraSample { ray, mut sampler } =
-            camera_sample(scene, &integrator.samples, film_x, film_y, stream);
-        integrator.pilot_sample(scene, &ray, &mut sampler, rays, &mut statistics);
+    film_xs: std::ops::Range<u32>,
+    buffers: &'b mut PilotBuffers,
+}
+
+impl pulp::WithSimd for PilotRow<'_, '_> {
+    type Output = (Vec<PilotStatistics>, RayCounts);
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _level: S) -> Self::Output {
+        let PilotRow { scene, integrator, film_y, film_xs, buffers } = self;
+        let spp = integrator.settings.pilot_spp;
+        let mut rays = RayCounts::default();
+        let mut row = vec![PilotStatistics::default(); film_xs.len()];
+        let lanes = (film_xs.start as u64 * spp as u64)..(film_xs.end as u64 * spp as u64);
+        let mut wave_start = lanes.start;
+        while wave_start < lanes.end {
+            let wave_lanes = wave_start..(wave_start + WAVE_LANES as u64).min(lanes.end);
+            let wave = &mut buffers.wave;
+            wave.clear();
+            for lane in wave_lanes.clone() {
+                let (film_x, sample) = ((lane / spp as u64) as u32, lane % spp as u64);
+                let start =
+                    film_sample_start(scene, &integrator.samples, film_x, film_y, PILOT_STREAM | sample);
+                wave.push(start.film_pixel, start.sampler, PixelWeights::BALANCE, true);
+            }
+            integrator.pilot_wave(scene, wave, &mut rays, &mut buffers.lane_statistics);
+            for (lane, statistics) in wave_lanes.clone().zip(&buffers.lane_statistics) {
+                row[(lane / spp as u64) as usize - film_xs.start as usize] += statistics;
+            }
+            wave_start = wave_lanes.end;
+        }
+        (row, rays)
     }
-    statistics
 }

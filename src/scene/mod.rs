@@ -95,13 +95,15 @@ pub struct MaterialTexture {
 }
 
 impl SurfaceMaterial {
-    /// The BSDF at texture coordinates `uv`: the textures' values in their slots.
-    pub fn at(&self, uv: glam::Vec2) -> Material {
-        let mut bsdf = self.bsdf.clone();
+    /// Sets `bsdf` (a copy of this material's) to the BSDF at texture coordinates `uv`: the
+    /// textures' values in their slots.
+    #[inline(always)]
+    pub fn write_at(&self, uv: glam::Vec2, bsdf: &mut Material) {
+        bsdf.clone_from(&self.bsdf);
         for texture in &self.textures {
-            bsdf = bsdf.with_color(texture.slot, texture.texture.eval(uv)).expect("slots checked at load");
+            let set = bsdf.set_color(texture.slot, texture.texture.eval(uv));
+            debug_assert!(set, "slots checked at load");
         }
-        bsdf
     }
 }
 

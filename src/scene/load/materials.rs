@@ -61,7 +61,7 @@ impl Loader<'_> {
         let what = format!("a {} material", format!("{:?}", m.kind).to_lowercase());
         let mut placed = Vec::new();
         for texture in textures {
-            if bsdf.with_color(texture.slot, Rgb::ZERO).is_none() {
+            if !bsdf.clone().set_color(texture.slot, Rgb::ZERO) {
                 let message = format!("`{}_texture` is not a key of {what}", texture.key);
                 return Err(self.error_at(texture.span, message));
             }

@@ -1,20 +1,13 @@
-//! The start of one pixel sample: its film pixel and its sampler, and from them its camera ray.
+//! The start of one pixel sample: its film pixel and its sampler, before its camera ray is drawn.
 
 use glam::Vec2;
 
-use crate::math::ray::Ray;
 use crate::sampling::{PixelSampler, SampleSource};
 use crate::scene::Scene;
 
 /// A pixel sample before its first draw: the corner of its film pixel and its sampler.
 pub struct SampleStart {
     pub film_pixel: Vec2,
-    pub sampler: PixelSampler,
-}
-
-/// A pixel sample's camera ray and the sampler it goes on drawing from.
-pub struct CameraSample {
-    pub ray: Ray,
     pub sampler: PixelSampler,
 }
 
@@ -28,7 +21,7 @@ pub fn sample_start(scene: &Scene, source: &SampleSource, x: u32, y: u32, sample
 }
 
 #[inline(always)]
-fn film_sample_start(
+pub fn film_sample_start(
     scene: &Scene,
     source: &SampleSource,
     film_x: u32,
@@ -37,21 +30,4 @@ fn film_sample_start(
 ) -> SampleStart {
     let sampler = source.pixel(film_x, film_y, scene.camera.film_width(), sample);
     SampleStart { film_pixel: Vec2::new(film_x as f32, film_y as f32), sampler }
-}
-
-/// The camera ray of sample `sample` of film pixel (film_x, film_y), which may lie outside a
-/// crop: the first 2D value places it on the film by the pixel filter (as a wave draws it for all
-/// its lanes at once). The filter's weight is left out: the pilot's statistics set MIS
-/// parameters only, which no weight of a sample changes.
-#[inline(always)]
-pub fn camera_sample(
-    scene: &Scene,
-    source: &SampleSource,
-    film_x: u32,
-    film_y: u32,
-    sample: u64,
-) -> CameraSample {
-    let SampleStart { film_pixel, mut sampler } = film_sample_start(scene, source, film_x, film_y, sample);
-    let film = scene.camera.film_sample(film_pixel, sampler.next_vec2());
-    CameraSample { ray: scene.camera.ray(film.position), sampler }
 }

@@ -1,0 +1,148 @@
+//! The wave's stages: camera rays to shading points, and one draw of a technique at every
+//! shading point with its rays traced together. A stage leaves one result per shading point
+//! in `results`; what the result adds up to is the caller's (`estimate.rs`).
+
+use super::Wave;
+use crate::integrator::direct::{first_hit, FirstHit};
+use crate::integrator::ray_counts::RayCounts;
+use crate::integrator::technique::Techniques;
+use crate::math::color::Rgb;
+use crate::scene::Scene;
+
+/// Which technique each shading point of a stage samples.
+#[derive(Clone, Copy)]
+pub enum Choice {
+    Light,
+    Bsdf,
+    /// One-sample MIS: a light with this probability c_l, drawn per lane.
+    Either {
+        light_fraction: f32,
+    },
+}
+
+impl Wave {
+    /// Draws every lane's camera ray, traces them in packets of `WAVE_RUN`, and turns each
+    /// kept lane's first hit into its value (an emitter, the environment) or a shading point.
+    #[inline(always)]
+    pub(super) fn trace_camera_rays(&mut self, scene: &Scene, hide_emitters: bool, rays: &mut RayCounts) {
+        let lanes = &mut self.lanes;
+        lanes.samplers.next_vec2s(&mut self.pairs);
+        scene.camera.rays(&lanes.film_pixels, &self.pairs, &mut self.camera_rays, &mut self.filter_weights);
+        self.hits.clear();
+        self.hits.resize(self.camera_rays.len(), None);
+        let run = super::WAVE_RUN as usize;
+        for (packet, packet_hits) in self.camera_rays.chunks(run).zip(self.hits.chunks_mut(run)) {
+            scene.tracer.intersect_run(packet, packet_hits);
+        }
+        if let Some(mix) = &mut self.recorded {
+            let kept_rays = self.camera_rays.iter().zip(&lanes.kept).filter(|(_, &kept)| kept);
+            mix.camera.extend(kept_rays.map(|(ray, _)| ray));
+        }
+        self.points.clear();
+        lanes.values.clear();
+        for (lane, ((ray, hit), &kept)) in
+            self.camera_rays.iter().zip(&self.hits).zip(&lanes.kept).enumerate()
+        {
+            let value = match kept.then(|| first_hit(scene, ray, *hit, hide_emitters, rays)) {
+                None => Rgb::ZERO,
+                Some(FirstHit::Done(radiance)) => radiance,
+                Some(FirstHit::Shade(surface)) => {
+                    self.points.push(scene, lane, surface);
+                    Rgb::ZERO
+                }
+            };
+            lanes.values.push(value);
+        }
+        self.points.group_by_kind(scene);
+    }
+
+    /// Draws one sample of the technique `choice` names at every shading point, material kind
+    /// by material kind, traces the rays together, and leaves each point's traced sample in
+    /// `results`.
+    #[inline(always)]
+    pub(super) fn sample_stage(&mut self, techniques: &Techniques, rays: &mut RayCounts, choice: Choice) {
+        self.light_entries.clear();
+        self.light_samples.clear();
+        self.shadow_rays.clear();
+        self.bsdf_entries.clear();
+        self.bsdf_samples.clear();
+        self.bsdf_rays.clear();
+        let lanes = &mut self.lanes;
+        if let Choice::Either { .. } = choice {
+            lanes.samplers.next_f32s(&mut self.choices);
+        }
+        lanes.samplers.next_technique_values(&mut self.technique_values);
+        let points = &self.points;
+        for &entry in &points.by_kind {
+            let lane = points.lanes[entry as usize] as usize;
+            let values = self.technique_values[lane];
+            let light = match choice {
+                Choice::Light => true,
+                Choice::Bsdf => false,
+                Choice::Either { light_fraction } => self.choices[lane] < light_fraction,
+            };
+            if light {
+                if let Some(pending) = techniques.draw_light(points, entry as usize, values.light()) {
+                    self.light_entries.push(entry);
+                    self.light_samples.push(pending.sample);
+                    self.shadow_rays.push(pending.shadow_ray);
+                }
+            } else if let Some(pending) = techniques.draw_bsdf(points, entry as usize, values.bsdf()) {
+                self.bsdf_entries.push(entry);
+                self.bsdf_rays.push(pending.ray);
+                self.bsdf_samples.push(pending);
+            }
+        }
+        self.aim_bsdf_rays(techniques, rays);
+        self.trace_shadow_rays(techniques.scene, rays);
+        self.results.clear();
+        self.results.resize(self.points.len(), None);
+        let (light_occluded, target_occluded) = self.occluded.split_at(self.light_samples.len());
+        let light_samples = self.light_entries.iter().zip(&self.light_samples).zip(light_occluded);
+        for ((&entry, sample), _) in light_samples.filter(|(_, &occluded)| !occluded) {
+            self.results[entry as usize] = Some(*sample);
+        }
+        let targets = self.target_samples.iter().zip(&self.targets).zip(target_occluded);
+        for ((&sample, target), _) in targets.filter(|(_, &occluded)| !occluded) {
+            let entry = self.bsdf_entries[sample as usize] as usize;
+            let pending = &self.bsdf_samples[sample as usize];
+            self.results[entry] = Some(techniques.finish_bsdf(&self.points, entry, pending, target));
+        }
+    }
+
+    /// Finds the emitter each BSDF ray would reach (in the emitters' own scene) and appends
+    /// the shadow rays that decide whether they do to the light samples'.
+    #[inline(always)]
+    fn aim_bsdf_rays(&mut self, techniques: &Techniques, rays: &mut RayCounts) {
+        let tracer = &techniques.scene.tracer;
+        self.hits.clear();
+        self.hits.resize(self.bsdf_rays.len(), None);
+        if tracer.has_emitters() {
+            rays.bsdf += self.bsdf_rays.len() as u64;
+            tracer.intersect_emitters_batch(&self.bsdf_rays, &mut self.hits);
+            if let Some(mix) = &mut self.recorded {
+                mix.bsdf.extend_from_slice(&self.bsdf_rays);
+            }
+        }
+        self.target_samples.clear();
+        self.targets.clear();
+        for (sample, (pending, hit)) in self.bsdf_samples.iter().zip(&self.hits).enumerate() {
+            if let Some(target) = techniques.bsdf_target(pending, *hit) {
+                self.target_samples.push(sample as u32);
+                self.shadow_rays.push(target.visibility);
+                self.targets.push(target);
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn trace_shadow_rays(&mut self, scene: &Scene, rays: &mut RayCounts) {
+        rays.shadow += self.shadow_rays.len() as u64;
+        if let Some(mix) = &mut self.recorded {
+            mix.shadow.extend_from_slice(&self.shadow_rays);
+        }
+        self.occluded.clear();
+        self.occluded.resize(self.shadow_rays.len(), false);
+        scene.occluded_batch(&self.shadow_rays, &mut self.occluded);
+    }
+}
