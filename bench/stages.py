@@ -29,19 +29,21 @@ STAGES = [
     ("light samples: BSDF eval, pdf, shadow ray", ["draw_light"]),
     ("BSDF samples: sampling", ["draw_bsdf"]),
     ("BSDF samples: emitter found, light pdf", ["bsdf_target", "finish_bsdf", "aim_bsdf_rays"]),
-    ("camera hit -> shading point", ["first_hit"]),
+    ("camera hit -> shading point", ["first_hit", "add_surface", "group_by_kind"]),
     ("camera rays", ["rays", "trace_camera_rays"]),
     ("draws (sampler values)", ["next_technique_values", "next_f32s", "next_vec2s"]),
     ("MIS weights and sums", ["weighted_light", "weighted_bsdf", "one_sample_weighted"]),
-    ("wave: fill", ["fill_wave", "push_sample"]),
-    ("wave: add to film", ["add_wave"]),
-    ("wave: stage loops", ["sample_stage", "radiance_wave"]),
+    ("wave: fill", ["fill"]),
+    ("wave: add to film", ["add_to"]),
+    ("wave: stage loops", ["sample_stage", "radiance_wave", "pilot_wave", "mis_stages", "add_results"]),
 ]
 
 
 def marks(frame, key):
-    """Whether `frame` (a demangled or mangled function name) is the function `key`."""
-    return frame == key or frame.startswith(key + "<") or f"{len(key)}{key}17h" in frame or \
+    """Whether `frame` (a demangled or mangled function name) is the function `key`; a key with
+    a type (`ShadingPoints::push`) matches that type's method alone."""
+    mangled = "".join(f"{len(part)}{part}" for part in key.split("::"))
+    return frame == key or frame.startswith(key + "<") or f"{mangled}17h" in frame or \
         frame.endswith("::" + key)
 
 

@@ -69,7 +69,7 @@ impl ShadingPoints {
 
     /// Adds the surface seen by wave lane `lane`.
     #[inline(always)]
-    pub fn push(&mut self, scene: &Scene, lane: usize, surface: VisibleSurface) {
+    pub fn add_surface(&mut self, scene: &Scene, lane: usize, surface: VisibleSurface) {
         let VisibleSurface { point, material: material_index, uv, wo_world } = surface;
         let material = &scene.materials[material_index];
         let transmits = material.bsdf.transmits();

@@ -4,12 +4,20 @@
 
 use super::stages::Choice;
 use super::Wave;
-use crate::integrator::adaptive_weights::{PilotStatistics, PixelWeights};
+use crate::integrator::adaptive_weights::PilotStatistics;
+use crate::integrator::direct::Estimator;
 use crate::integrator::ray_counts::RayCounts;
-use crate::integrator::technique::{Technique, TechniqueSample, Techniques};
-use crate::integrator::{Integrator, Method};
-use crate::math::color::Rgb;
+use crate::integrator::technique::{Technique, Techniques};
+use crate::integrator::{Integrator, Method, SampleCounts};
 use crate::scene::Scene;
+
+/// What the flow does with each stage's results.
+enum Taking<'s> {
+    /// Weighted into each lane's value, as the estimator weights that technique's samples.
+    Radiance,
+    /// Into each lane's pilot statistics.
+    Pilot(&'s mut [PilotStatistics]),
+}
 
 impl Integrator {
     /// The radiance of every lane of `wave`.
@@ -25,7 +33,7 @@ impl Integrator {
                 let choice = Choice::Either { light_fraction: estimator.light_fraction() };
                 for _ in 0..estimator.one_sample_count() {
                     wave.sample_stage(&techniques, rays, choice);
-                    wave.add_results(|s, _| estimator.one_sample_weighted(s));
+                    wave.add_results(estimator, None);
                 }
                 let count = estimator.one_sample_count().max(1) as f32;
                 for &lane in &wave.points.lanes {
@@ -34,10 +42,7 @@ impl Integrator {
             }
             Method::Bsdf | Method::Light | Method::Mis => {
                 let bsdf_draws = estimator.bsdf_draws(scene);
-                self.mis_stages(wave, &techniques, rays, bsdf_draws, |wave, technique| match technique {
-                    Technique::Light => wave.add_results(|s, pixel| estimator.weighted_light(s, pixel)),
-                    Technique::Bsdf => wave.add_results(|s, pixel| estimator.weighted_bsdf(s, pixel)),
-                });
+                self.mis_stages(wave, &techniques, rays, bsdf_draws, Taking::Radiance);
             }
         }
         // A sample drawn from the pixel filter counts f / p of its value.
@@ -62,20 +67,18 @@ impl Integrator {
         for &lane in &wave.points.lanes {
             statistics[lane as usize].add_shading_point();
         }
-        let counts = self.estimator.counts;
         let techniques = self.techniques(scene, true);
-        self.mis_stages(wave, &techniques, rays, counts.bsdf, |wave, technique| {
-            for (&lane, result) in wave.points.lanes.iter().zip(&wave.results) {
-                statistics[lane as usize].add(technique, result.as_ref(), counts);
-            }
-        });
+        let bsdf_draws = self.estimator.counts.bsdf;
+        self.mis_stages(wave, &techniques, rays, bsdf_draws, Taking::Pilot(statistics));
     }
 
+    #[inline(always)]
     fn techniques<'a>(&'a self, scene: &'a Scene, keeps_dark: bool) -> Techniques<'a> {
         Techniques { scene, lights: &self.lights, keeps_dark }
     }
 
-    /// 2. n_l light stages, then 3. `bsdf_draws` BSDF stages, each handed to `take`.
+    /// The light stages (n_l), then the BSDF stages (`bsdf_draws`), each stage's results
+    /// taken as `taking` says.
     #[inline(always)]
     fn mis_stages(
         &self,
@@ -83,29 +86,45 @@ impl Integrator {
         techniques: &Techniques,
         rays: &mut RayCounts,
         bsdf_draws: u32,
-        mut take: impl FnMut(&mut Wave, Technique),
+        mut taking: Taking,
     ) {
-        for _ in 0..self.estimator.counts.light {
-            wave.sample_stage(techniques, rays, Choice::Light);
-            take(wave, Technique::Light);
-        }
-        for _ in 0..bsdf_draws {
-            wave.sample_stage(techniques, rays, Choice::Bsdf);
-            take(wave, Technique::Bsdf);
+        let stages = (0..self.estimator.counts.light).map(|_| Technique::Light);
+        for technique in stages.chain((0..bsdf_draws).map(|_| Technique::Bsdf)) {
+            let choice = match technique {
+                Technique::Light => Choice::Light,
+                Technique::Bsdf => Choice::Bsdf,
+            };
+            wave.sample_stage(techniques, rays, choice);
+            match &mut taking {
+                Taking::Radiance => wave.add_results(&self.estimator, Some(technique)),
+                Taking::Pilot(statistics) => wave.add_statistics(statistics, technique, self.estimator.counts),
+            }
         }
     }
 }
 
 impl Wave {
-    /// Adds each shading point's result of this stage, as `weighted` values it, to its lane.
+    /// Adds each shading point's result of this stage to its lane: weighted as a sample of
+    /// `technique` in multi-sample MIS, or as a one-sample draw (`None`).
     #[inline(always)]
-    fn add_results(&mut self, weighted: impl Fn(&TechniqueSample, &PixelWeights) -> Rgb) {
+    fn add_results(&mut self, estimator: &Estimator, technique: Option<Technique>) {
         let lanes = &mut self.lanes;
         for (&lane, result) in self.points.lanes.iter().zip(&self.results) {
-            if let Some(sample) = result {
-                let lane = lane as usize;
-                lanes.values[lane] += weighted(sample, &lanes.weights[lane]);
-            }
+            let (Some(sample), lane) = (result, lane as usize) else { continue };
+            lanes.values[lane] += match technique {
+                Some(Technique::Light) => estimator.weighted_light(sample, &lanes.weights[lane]),
+                Some(Technique::Bsdf) => estimator.weighted_bsdf(sample, &lanes.weights[lane]),
+                None => estimator.one_sample_weighted(sample),
+            };
+        }
+    }
+
+    /// Adds each shading point's result of this stage, a sample of `technique`, to its lane's
+    /// pilot statistics.
+    #[inline(always)]
+    fn add_statistics(&self, statistics: &mut [PilotStatistics], technique: Technique, counts: SampleCounts) {
+        for (&lane, result) in self.points.lanes.iter().zip(&self.results) {
+            statistics[lane as usize].add(technique, result.as_ref(), counts);
         }
     }
 }

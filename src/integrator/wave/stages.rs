@@ -43,11 +43,15 @@ impl Wave {
         for (lane, ((ray, hit), &kept)) in
             self.camera_rays.iter().zip(&self.hits).zip(&lanes.kept).enumerate()
         {
-            let value = match kept.then(|| first_hit(scene, ray, *hit, hide_emitters, rays)) {
-                None => Rgb::ZERO,
-                Some(FirstHit::Done(radiance)) => radiance,
-                Some(FirstHit::Shade(surface)) => {
-                    self.points.push(scene, lane, surface);
+            // No closure here: one would be compiled apart, for the baseline level alone.
+            if !kept {
+                lanes.values.push(Rgb::ZERO);
+                continue;
+            }
+            let value = match first_hit(scene, ray, *hit, hide_emitters, rays) {
+                FirstHit::Done(radiance) => radiance,
+                FirstHit::Shade(surface) => {
+                    self.points.add_surface(scene, lane, surface);
                     Rgb::ZERO
                 }
             };
