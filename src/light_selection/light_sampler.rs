@@ -61,7 +61,7 @@ impl LightSampler {
         let start = std::time::Instant::now();
         let selector = match selection {
             // One emitter is chosen with probability one: no importance decides anything.
-            LightSelection::Bvh if emitters.len() > 1 => TreeSelector::new(emitters).map(Selector::Tree),
+            LightSelection::Bvh if emitters.len() > 1 => TreeSelector::new(emitters).map(Selector::fixed_or_tree),
             _ => Discrete::new(&emitters.iter().map(weight).collect::<Vec<_>>()).map(Selector::Table),
         };
         LightSampler { selector, mode, build_seconds: start.elapsed().as_secs_f64() }
@@ -127,6 +127,18 @@ impl LightSampler {
             return 0.0;
         }
         probability * emitters[emitter].pdf_solid_angle(receiver.point, direction, point, self.mode)
+    }
+}
+
+impl Selector {
+    /// A table where the tree's choice is the same from every receiver, so that a scene with
+    /// one quad light pays for no tree walk per sample; else the tree.
+    fn fixed_or_tree(tree: TreeSelector) -> Selector {
+        let fixed = tree.tree.as_ref().filter(|_| tree.beside.is_empty()).and_then(LightTree::fixed_probabilities);
+        let Some(fixed) = fixed else { return Selector::Tree(tree) };
+        let mut weights = vec![0.0; tree.is_beside.len()];
+        fixed.iter().for_each(|&(emitter, probability)| weights[emitter] = probability as f64);
+        Discrete::new(&weights).map_or(Selector::Tree(tree), Selector::Table)
     }
 }
 

@@ -105,6 +105,15 @@ impl LightTree {
         }
     }
 
+    /// Each emitter's probability, where it is the same from every receiver: a tree of one
+    /// node whose children differ in power alone (a quad light's two triangles).
+    pub fn fixed_probabilities(&self) -> Option<Vec<(usize, f32)>> {
+        let [root] = self.nodes.as_slice() else { return None };
+        let probabilities = root.power_probabilities.filter(|_| root.by_power)?;
+        let leaves = root.links.iter().zip(probabilities).filter(|(&link, _)| link != EMPTY);
+        Some(leaves.map(|(&link, probability)| ((link & !LEAF) as usize, probability)).collect())
+    }
+
     /// The probability that `sample` from this receiver chooses `emitter`.
     #[inline(always)]
     pub fn probability(&self, receiver: Receiver, emitter: usize) -> f32 {
