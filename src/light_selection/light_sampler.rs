@@ -61,7 +61,9 @@ impl LightSampler {
         let start = std::time::Instant::now();
         let selector = match selection {
             // One emitter is chosen with probability one: no importance decides anything.
-            LightSelection::Bvh if emitters.len() > 1 => TreeSelector::new(emitters).map(Selector::fixed_or_tree),
+            LightSelection::Bvh if emitters.len() > 1 => {
+                TreeSelector::new(emitters).map(Selector::fixed_or_tree)
+            }
             _ => Discrete::new(&emitters.iter().map(weight).collect::<Vec<_>>()).map(Selector::Table),
         };
         LightSampler { selector, mode, build_seconds: start.elapsed().as_secs_f64() }
@@ -134,7 +136,8 @@ impl Selector {
     /// A table where the tree's choice is the same from every receiver, so that a scene with
     /// one quad light pays for no tree walk per sample; else the tree.
     fn fixed_or_tree(tree: TreeSelector) -> Selector {
-        let fixed = tree.tree.as_ref().filter(|_| tree.beside.is_empty()).and_then(LightTree::fixed_probabilities);
+        let fixed =
+            tree.tree.as_ref().filter(|_| tree.beside.is_empty()).and_then(LightTree::fixed_probabilities);
         let Some(fixed) = fixed else { return Selector::Tree(tree) };
         let mut weights = vec![0.0; tree.is_beside.len()];
         fixed.iter().for_each(|&(emitter, probability)| weights[emitter] = probability as f64);
@@ -195,5 +198,27 @@ impl TreeSelector {
             (Some(false), Some(tree)) => tree.probability(receiver, emitter) * self.tree_probability(),
             _ => 0.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::light::TriangleLight;
+
+    fn triangle(vertices: [Vec3; 3]) -> Emitter {
+        Emitter::Triangle(TriangleLight::new(vertices, Vec3::ONE).unwrap())
+    }
+
+    #[test]
+    fn a_quad_light_is_chosen_from_a_table_and_lights_apart_from_the_tree() {
+        let corners = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, 1.0), Vec3::Z];
+        let quad = [[corners[0], corners[2], corners[1]], [corners[0], corners[3], corners[2]]].map(triangle);
+        let sampler = LightSampler::new(&quad, LightSelection::Bvh, SamplingMode::default());
+        assert!(matches!(sampler.selector, Some(Selector::Table(_))));
+        let facing_apart = [[Vec3::ZERO, Vec3::X, Vec3::Y], [Vec3::Z, Vec3::Z + Vec3::Y, Vec3::Z + Vec3::X]];
+        let apart = facing_apart.map(triangle);
+        let sampler = LightSampler::new(&apart, LightSelection::Bvh, SamplingMode::default());
+        assert!(matches!(sampler.selector, Some(Selector::Tree(_))), "their importances differ by receiver");
     }
 }

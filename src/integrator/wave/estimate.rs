@@ -97,7 +97,9 @@ impl Integrator {
             wave.sample_stage(techniques, rays, choice);
             match &mut taking {
                 Taking::Radiance => wave.add_results(&self.estimator, Some(technique)),
-                Taking::Pilot(statistics) => wave.add_statistics(statistics, technique, self.estimator.counts),
+                Taking::Pilot(statistics) => {
+                    wave.add_statistics(statistics, technique, self.estimator.counts)
+                }
             }
         }
     }
