@@ -29,7 +29,7 @@ STAGES = [
     ("light samples: BSDF eval, pdf, shadow ray", ["draw_light"]),
     ("BSDF samples: sampling", ["draw_bsdf"]),
     ("BSDF samples: emitter found, light pdf", ["bsdf_target", "finish_bsdf", "aim_bsdf_rays"]),
-    ("camera hit -> shading point", ["first_hit", "add_surface", "group_by_kind"]),
+    ("camera hit -> shading point", ["first_hit", "add_surface", "group_by_kind", "shade_triangle_hits", "reconstruct", "plain_mesh", "TriangleHits::push"]),
     ("camera rays", ["rays", "trace_camera_rays"]),
     ("draws (sampler values)", ["next_technique_values", "next_f32s", "next_vec2s"]),
     ("MIS weights and sums", ["weighted_light", "weighted_bsdf", "one_sample_weighted"]),

@@ -36,6 +36,13 @@ pub fn first_hit(
         Ok(visible) => visible,
         Err(radiance) => return FirstHit::Done(radiance),
     };
+    shade_visible(scene, &ray, point, &found)
+}
+
+/// A visible surface point's material: black where it has none or is seen from behind, else
+/// the surface to shade.
+#[inline(always)]
+pub fn shade_visible(scene: &Scene, ray: &Ray, point: SurfacePoint, found: &Hit) -> FirstHit {
     let Some(material_index) = point.material else {
         return FirstHit::Done(Rgb::ZERO);
     };
@@ -46,7 +53,7 @@ pub fn first_hit(
     }
     let uv = match material.textures.is_empty() {
         true => glam::Vec2::ZERO,
-        false => scene.texture_coordinates(&found),
+        false => scene.texture_coordinates(found),
     };
     FirstHit::Shade(VisibleSurface { point, material: material_index, uv, wo_world: -ray.direction })
 }
@@ -101,6 +108,7 @@ impl Estimator {
     }
 
     /// A light sample's share of the multi-sample estimate: w_l f / (n_l p_l).
+    #[inline(always)]
     pub fn weighted_light(&self, s: &TechniqueSample, pixel: &PixelWeights) -> Rgb {
         if self.heuristic.is_adaptive() {
             return self.adapted(s, Technique::Light, pixel);
@@ -111,6 +119,7 @@ impl Estimator {
     }
 
     /// A BSDF sample's share: w_b f / (n_b p_b).
+    #[inline(always)]
     pub fn weighted_bsdf(&self, s: &TechniqueSample, pixel: &PixelWeights) -> Rgb {
         if self.heuristic.is_adaptive() {
             return self.adapted(s, Technique::Bsdf, pixel);
@@ -122,6 +131,7 @@ impl Estimator {
 
     /// The optimal and variance-aware share of technique i's sample, with w_i as in the paper:
     /// α_i / n_i + c_i (f − α_l p_l − α_b p_b) / (c_l n_l p_l + c_b n_b p_b).
+    #[inline(always)]
     fn adapted(&self, s: &TechniqueSample, from: Technique, pixel: &PixelWeights) -> Rgb {
         let (n_light, n_bsdf) = (self.counts.light as f32, self.counts.bsdf as f32);
         let mixture = pixel.scale_light * n_light * s.pdf_light + pixel.scale_bsdf * n_bsdf * s.pdf_bsdf;
@@ -148,16 +158,19 @@ impl Estimator {
     }
 
     /// Samples one-sample MIS draws per pixel sample: n_l + n_b.
+    #[inline(always)]
     pub fn one_sample_count(&self) -> u32 {
         self.counts.light + self.counts.bsdf
     }
 
     /// c_l, the probability that a one-sample draw samples a light.
+    #[inline(always)]
     pub fn light_fraction(&self) -> f32 {
         self.counts.light as f32 / self.one_sample_count().max(1) as f32
     }
 
     /// A one-sample draw's value, f / Σ_k c_k p_k (before dividing by the draw count).
+    #[inline(always)]
     pub fn one_sample_weighted(&self, s: &TechniqueSample) -> Rgb {
         let light_fraction = self.light_fraction();
         let mixture = light_fraction * s.pdf_light + (1.0 - light_fraction) * s.pdf_bsdf;

@@ -33,6 +33,7 @@ impl Heuristic {
     }
 
     /// Whether the weights take per-pixel parameters from a pilot.
+    #[inline(always)]
     pub fn is_adaptive(&self) -> bool {
         matches!(self, Heuristic::Optimal | Heuristic::VarianceAware)
     }
@@ -40,6 +41,7 @@ impl Heuristic {
     /// Weight of the technique with density `this` (= n·p) against the other's `other`.
     /// The two weights of a sample always sum to 1 when `this` > 0; a technique that cannot
     /// produce the sample (density 0) leaves the whole weight to the other.
+    #[inline(always)]
     pub fn weight(&self, this: f32, other: f32) -> f32 {
         if this.is_nan() || this <= 0.0 {
             return 0.0;

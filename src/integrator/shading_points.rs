@@ -63,6 +63,7 @@ impl ShadingPoints {
         self.by_kind.clear();
     }
 
+    #[inline(always)]
     pub fn len(&self) -> usize {
         self.lanes.len()
     }

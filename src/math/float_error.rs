@@ -37,7 +37,7 @@ pub fn triangle_point_error(vertices: [Vec3; 3], barycentrics: [f32; 3]) -> Vec3
 
 /// One rounding (the unit roundoff) of Embree's normal, in units of its length / sin of the
 /// smallest angle; an eighth of it already keeps the test fans unshadowed.
-const TILT_ROUNDING: f32 = f32::EPSILON / 2.0;
+pub const TILT_ROUNDING: f32 = f32::EPSILON / 2.0;
 
 /// The error bound of a point projected onto a sphere.
 pub fn sphere_point_error(point: Vec3) -> Vec3 {

@@ -144,7 +144,7 @@ impl pulp::WithSimd for PilotRow<'_, '_> {
     type Output = (Vec<PilotStatistics>, RayCounts);
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _level: S) -> Self::Output {
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
         let PilotRow { scene, integrator, film_y, film_xs, buffers } = self;
         let spp = integrator.settings.pilot_spp;
         let mut rays = RayCounts::default();
@@ -161,7 +161,7 @@ impl pulp::WithSimd for PilotRow<'_, '_> {
                     film_sample_start(scene, &integrator.samples, film_x, film_y, PILOT_STREAM | sample);
                 wave.push(start.film_pixel, start.sampler, PixelWeights::BALANCE, true);
             }
-            integrator.pilot_wave(scene, wave, &mut rays, &mut buffers.lane_statistics);
+            integrator.pilot_wave(simd, scene, wave, &mut rays, &mut buffers.lane_statistics);
             for (lane, statistics) in wave_lanes.clone().zip(&buffers.lane_statistics) {
                 row[(lane / spp as u64) as usize - film_xs.start as usize] += statistics;
             }

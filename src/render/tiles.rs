@@ -34,15 +34,8 @@ pub fn tiles(width: u32, height: u32) -> Vec<Tile> {
 
 /// The scalar path: pixel by pixel, each sample a wave of one lane, so each ray is traced alone.
 #[inline(always)]
-pub fn render_tile(
-    scene: &Scene,
-    integrator: &Integrator,
-    weights: Option<&WeightImage>,
-    tile: &Tile,
-    samples: Range<u32>,
-    wave: &mut Wave,
-    cancel: &Cancel,
-) -> Option<(Vec<PixelSums>, RayCounts)> {
+fn render_tile<S: pulp::Simd>(simd: S, kernel: TileKernel) -> Option<(Vec<PixelSums>, RayCounts)> {
+    let TileKernel { scene, integrator, weights, tile, samples, wave, cancel } = kernel;
     let mut rays = RayCounts::default();
     let mut sums = Vec::with_capacity(((tile.x1 - tile.x0) * (tile.y1 - tile.y0)) as usize);
     for y in tile.y0..tile.y1 {
@@ -55,7 +48,7 @@ pub fn render_tile(
             for sample in samples.clone() {
                 let one = sample..sample + 1;
                 wave.fill(scene, &integrator.samples, &pixel, one.clone(), one, pixel_weights(weights));
-                integrator.radiance_wave(scene, wave, &mut rays);
+                integrator.radiance_wave(simd, scene, wave, &mut rays);
                 pixel_sums.add(wave.values()[0]);
             }
             sums.push(pixel_sums);
@@ -86,11 +79,10 @@ impl pulp::WithSimd for TileKernel<'_, '_, '_> {
 
     /// Inlined into each level's target-feature function, as is all it calls.
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _level: S) -> Self::Output {
-        let TileKernel { scene, integrator, weights, tile, samples, wave, cancel } = self;
-        match integrator.settings.packets {
-            true => render_tile_packets(scene, integrator, weights, tile, samples, wave, cancel),
-            false => render_tile(scene, integrator, weights, tile, samples, wave, cancel),
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+        match self.integrator.settings.packets {
+            true => render_tile_packets(simd, self),
+            false => render_tile(simd, self),
         }
     }
 }
@@ -101,7 +93,10 @@ pub fn record_rays(scene: &Scene, settings: RenderSettings) -> RayMix {
     let mut wave = Wave::recording();
     for tile in tiles(scene.camera.width(), scene.camera.height()) {
         let samples = 0..integrator.settings.spp;
-        let _ = render_tile_packets(scene, integrator, None, &tile, samples, &mut wave, &Cancel::default());
+        let cancel = &Cancel::default();
+        let kernel =
+            TileKernel { scene, integrator, weights: None, tile: &tile, samples, wave: &mut wave, cancel };
+        let _ = render_tile_packets(pulp::Scalar::new(), kernel);
     }
     wave.recorded().cloned().unwrap_or_default()
 }
@@ -110,15 +105,8 @@ pub fn record_rays(scene: &Scene, settings: RenderSettings) -> RayMix {
 /// every pixel still adds its samples in order. A pass that ends inside a run (a sample range's
 /// end) traces the whole run's camera rays and shades its own samples only.
 #[inline(always)]
-pub fn render_tile_packets(
-    scene: &Scene,
-    integrator: &Integrator,
-    weights: Option<&WeightImage>,
-    tile: &Tile,
-    samples: Range<u32>,
-    wave: &mut Wave,
-    cancel: &Cancel,
-) -> Option<(Vec<PixelSums>, RayCounts)> {
+fn render_tile_packets<S: pulp::Simd>(simd: S, kernel: TileKernel) -> Option<(Vec<PixelSums>, RayCounts)> {
+    let TileKernel { scene, integrator, weights, tile, samples, wave, cancel } = kernel;
     let spp = integrator.settings.spp;
     let run_length = run_length(integrator.settings.samples_per_pass);
     let block = block_side(run_length.min(spp), TILE);
@@ -141,7 +129,7 @@ pub fn render_tile_packets(
                 let run = aligned_run(run_start, spp, run_length);
                 let kept = run.start.max(samples.start)..run.end.min(samples.end);
                 wave.fill(scene, &integrator.samples, &pixels, run.clone(), kept, pixel_weights(weights));
-                integrator.radiance_wave(scene, wave, &mut rays);
+                integrator.radiance_wave(simd, scene, wave, &mut rays);
                 wave.add_to(&pixels, run.len(), |x, y, value| {
                     sums[((y - tile.y0) * tile_width + x - tile.x0) as usize].add(value)
                 });

@@ -9,6 +9,9 @@ pub struct DiscreteSample {
     pub remapped: f32,
 }
 
+/// Tables up to this long are sampled by counting, longer ones by binary search.
+const SHORT: usize = 8;
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Discrete {
     /// cdf[i] = P(index ≤ i); the last entry is 1.
@@ -33,10 +36,12 @@ impl Discrete {
         Some(Discrete { cdf })
     }
 
+    #[inline(always)]
     pub fn probability(&self, index: usize) -> f32 {
         (self.cdf[index] - self.cdf_below(index)) as f32
     }
 
+    #[inline(always)]
     fn cdf_below(&self, index: usize) -> f64 {
         if index == 0 {
             0.0
@@ -45,10 +50,22 @@ impl Discrete {
         }
     }
 
+    #[inline(always)]
     pub fn sample(&self, u: f32) -> DiscreteSample {
         let target = u as f64;
-        // The first entry whose cdf exceeds u: zero-weight entries never do.
-        let index = self.cdf.partition_point(|&c| c <= target).min(self.cdf.len() - 1);
+        // The first entry whose cdf exceeds u: zero-weight entries never do. A few entries are
+        // counted without a branch (u is random: a search mispredicts every other step).
+        let index = match self.cdf.len() <= SHORT {
+            true => {
+                let mut below = 0;
+                for &c in &self.cdf {
+                    below += (c <= target) as usize;
+                }
+                below
+            }
+            false => self.cdf.partition_point(|&c| c <= target),
+        };
+        let index = index.min(self.cdf.len() - 1);
         let below = self.cdf_below(index);
         let share = self.cdf[index] - below;
         DiscreteSample {

@@ -11,6 +11,7 @@ mod opacity;
 pub mod pixel_filter;
 mod surface;
 pub(crate) mod transform;
+mod triangle_hits;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -27,6 +28,7 @@ pub use pixel_filter::{GaussianFilter, PixelFilter, TentFilter};
 #[cfg(feature = "internals")]
 pub use surface::EmitterHit;
 pub use surface::SurfacePoint;
+pub use triangle_hits::TriangleHits;
 
 use crate::bsdf::{ColorSlot, Material};
 use crate::light::Emitter;

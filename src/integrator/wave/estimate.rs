@@ -2,6 +2,8 @@
 //! BSDF stages (or n_l + n_b one-sample stages). The render weights each stage's results into
 //! its lanes' values; the pilot adds them to its lanes' statistics.
 
+use pulp::Simd;
+
 use super::stages::Choice;
 use super::Wave;
 use crate::integrator::adaptive_weights::PilotStatistics;
@@ -20,11 +22,11 @@ enum Taking<'s> {
 }
 
 impl Integrator {
-    /// The radiance of every lane of `wave`.
+    /// The radiance of every lane of `wave`, its vector stages in `simd`'s instruction set.
     #[inline(always)]
-    pub fn radiance_wave(&self, scene: &Scene, wave: &mut Wave, rays: &mut RayCounts) {
+    pub fn radiance_wave<S: Simd>(&self, simd: S, scene: &Scene, wave: &mut Wave, rays: &mut RayCounts) {
         rays.camera += wave.lanes.kept.iter().filter(|&&kept| kept).count() as u64;
-        wave.trace_camera_rays(scene, self.settings.hide_emitters, rays);
+        wave.trace_camera_rays(simd, scene, self.settings.hide_emitters, rays);
         let estimator = &self.estimator;
         let techniques = self.techniques(scene, estimator.heuristic.is_adaptive());
         match estimator.method {
@@ -53,15 +55,16 @@ impl Integrator {
 
     /// Every pilot sample of `wave` (whose lanes are all kept), into `statistics` lane by lane.
     #[inline(always)]
-    pub fn pilot_wave(
+    pub fn pilot_wave<S: Simd>(
         &self,
+        simd: S,
         scene: &Scene,
         wave: &mut Wave,
         rays: &mut RayCounts,
         statistics: &mut Vec<PilotStatistics>,
     ) {
         rays.camera += wave.lanes.len() as u64;
-        wave.trace_camera_rays(scene, self.settings.hide_emitters, rays);
+        wave.trace_camera_rays(simd, scene, self.settings.hide_emitters, rays);
         statistics.clear();
         statistics.resize(wave.lanes.len(), PilotStatistics::default());
         for &lane in &wave.points.lanes {

@@ -36,6 +36,7 @@ impl Lanes {
         self.kept.push(kept);
     }
 
+    #[inline(always)]
     pub fn len(&self) -> usize {
         self.kept.len()
     }

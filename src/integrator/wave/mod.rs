@@ -26,6 +26,7 @@ use super::technique::{BsdfTarget, PendingBsdf, TechniqueSample};
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
 use crate::sampling::{PixelSampler, TechniqueValues};
+use crate::scene::TriangleHits;
 use lanes::Lanes;
 
 /// The rays of each kind a render traced, kept when asked for (`bench-rays --scene`).
@@ -43,6 +44,8 @@ pub struct Wave {
     lanes: Lanes,
     /// The shading points of the lanes that are not done yet.
     points: ShadingPoints,
+    /// The camera hits on plain meshes, gathered to be reconstructed together.
+    triangle_hits: Box<TriangleHits>,
     /// Every lane's camera ray, traced 16 at a time as coherent packets.
     camera_rays: Vec<Ray>,
     /// Each lane's pixel-filter weight; empty for a box filter, whose weights are all one.
@@ -88,7 +91,6 @@ impl Wave {
 
     pub fn clear(&mut self) {
         self.lanes.clear();
-        self.points.clear();
     }
 
     /// Adds a pixel sample to the wave: its film pixel's corner, its stream (nothing drawn

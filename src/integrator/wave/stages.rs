@@ -2,8 +2,10 @@
 //! shading point with its rays traced together. A stage leaves one result per shading point
 //! in `results`; what the result adds up to is the caller's (`estimate.rs`).
 
+use pulp::Simd;
+
 use super::Wave;
-use crate::integrator::direct::{first_hit, FirstHit};
+use crate::integrator::direct::{first_hit, shade_visible, FirstHit};
 use crate::integrator::ray_counts::RayCounts;
 use crate::integrator::technique::Techniques;
 use crate::math::color::Rgb;
@@ -22,9 +24,16 @@ pub enum Choice {
 
 impl Wave {
     /// Draws every lane's camera ray, traces them in packets of `WAVE_RUN`, and turns each
-    /// kept lane's first hit into its value (an emitter, the environment) or a shading point.
+    /// kept lane's first hit into its value (an emitter, the environment) or a shading point:
+    /// hits on plain meshes are gathered and reconstructed as vectors, the others lane by lane.
     #[inline(always)]
-    pub(super) fn trace_camera_rays(&mut self, scene: &Scene, hide_emitters: bool, rays: &mut RayCounts) {
+    pub(super) fn trace_camera_rays<S: Simd>(
+        &mut self,
+        simd: S,
+        scene: &Scene,
+        hide_emitters: bool,
+        rays: &mut RayCounts,
+    ) {
         let lanes = &mut self.lanes;
         lanes.samplers.next_vec2s(&mut self.pairs);
         scene.camera.rays(&lanes.film_pixels, &self.pairs, &mut self.camera_rays, &mut self.filter_weights);
@@ -39,25 +48,52 @@ impl Wave {
             mix.camera.extend(kept_rays.map(|(ray, _)| ray));
         }
         self.points.clear();
-        lanes.values.clear();
-        for (lane, ((ray, hit), &kept)) in
-            self.camera_rays.iter().zip(&self.hits).zip(&lanes.kept).enumerate()
-        {
+        self.triangle_hits.clear();
+        self.lanes.values.clear();
+        for lane in 0..self.camera_rays.len() {
+            let (ray, hit, kept) = (&self.camera_rays[lane], self.hits[lane], self.lanes.kept[lane]);
             // No closure here: one would be compiled apart, for the baseline level alone.
             if !kept {
-                lanes.values.push(Rgb::ZERO);
+                self.lanes.values.push(Rgb::ZERO);
                 continue;
             }
-            let value = match first_hit(scene, ray, *hit, hide_emitters, rays) {
+            if let Some(found) = hit {
+                if let Some(shape) = scene.plain_mesh(&found) {
+                    if self.triangle_hits.is_full() {
+                        self.shade_triangle_hits(simd, scene);
+                    }
+                    self.triangle_hits.push(lane, shape, found);
+                    self.lanes.values.push(Rgb::ZERO);
+                    continue;
+                }
+            }
+            let value = match first_hit(scene, ray, hit, hide_emitters, rays) {
                 FirstHit::Done(radiance) => radiance,
                 FirstHit::Shade(surface) => {
                     self.points.add_surface(scene, lane, surface);
                     Rgb::ZERO
                 }
             };
-            lanes.values.push(value);
+            self.lanes.values.push(value);
         }
+        self.shade_triangle_hits(simd, scene);
         self.points.group_by_kind(scene);
+    }
+
+    /// The gathered plain-mesh hits, reconstructed together, to values or shading points.
+    #[inline(always)]
+    fn shade_triangle_hits<S: Simd>(&mut self, simd: S, scene: &Scene) {
+        let triangle_hits = &mut self.triangle_hits;
+        triangle_hits.reconstruct(simd);
+        for index in 0..triangle_hits.len() {
+            let lane = triangle_hits.lanes[index] as usize;
+            let ray = &self.camera_rays[lane];
+            match shade_visible(scene, ray, triangle_hits.point(index), &triangle_hits.hits[index]) {
+                FirstHit::Done(radiance) => self.lanes.values[lane] = radiance,
+                FirstHit::Shade(surface) => self.points.add_surface(scene, lane, surface),
+            }
+        }
+        triangle_hits.clear();
     }
 
     /// Draws one sample of the technique `choice` names at every shading point, material kind

@@ -17,4 +17,5 @@ mod resume;
 mod scene_loading;
 mod sidedness;
 mod textures_and_spheres;
+mod triangle_hits;
 mod unbiased;
