@@ -58,6 +58,9 @@ pub enum Sampled {
     Delta(DeltaLobe),
 }
 
+/// `Material::kind` of a diffuse material, whose BSDF samples a wave draws as vectors.
+pub const DIFFUSE_KIND: usize = 0;
+
 /// How many kinds `Material::kind` tells apart.
 pub const MATERIAL_KINDS: usize = 8;
 
@@ -140,7 +143,7 @@ impl Material {
     #[inline(always)]
     pub fn kind(&self) -> usize {
         match self {
-            Material::Diffuse(_) => 0,
+            Material::Diffuse(_) => DIFFUSE_KIND,
             Material::Ward(_) => 1,
             Material::RoughConductor(_) => 2,
             Material::SmoothConductor(_) => 3,

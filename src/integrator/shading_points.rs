@@ -47,6 +47,8 @@ pub struct ShadingPoints {
     /// The entries grouped by material kind, each group in lane order: stages that branch on
     /// the material visit them in this order, so that each branch runs for a group at once.
     pub by_kind: Vec<u32>,
+    /// Where each kind's group starts in `by_kind`, and where the last ends.
+    kind_starts: [u32; MATERIAL_KINDS + 1],
 }
 
 impl ShadingPoints {
@@ -123,6 +125,12 @@ impl ShadingPoints {
         }
     }
 
+    /// The places in `by_kind` of the entries whose material is of kind `kind`.
+    #[inline(always)]
+    pub fn kind_group(&self, kind: usize) -> std::ops::Range<usize> {
+        self.kind_starts[kind] as usize..self.kind_starts[kind + 1] as usize
+    }
+
     /// Orders the entries by material kind into `by_kind` (a counting sort, stable).
     #[inline(always)]
     pub fn group_by_kind(&mut self, scene: &Scene) {
@@ -133,6 +141,7 @@ impl ShadingPoints {
         for kind in 0..MATERIAL_KINDS {
             counts[kind + 1] += counts[kind];
         }
+        self.kind_starts = counts;
         self.by_kind.clear();
         self.by_kind.resize(self.len(), 0);
         for entry in 0..self.len() {

@@ -4,6 +4,8 @@ use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_1_PI, FRAC_PI_4};
 
 use crate::math::trig::sin_cos_eighth_turn;
+use crate::simd::lanes::V3;
+use pulp::Simd;
 
 /// A direction with the density it was drawn from (per steradian).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +37,47 @@ pub fn concentric_disk(u: Vec2) -> Vec2 {
         let (sin, cos) = sin_cos_eighth_turn(FRAC_PI_4 * (offset.x / offset.y));
         offset.y * Vec2::new(sin, cos)
     }
+}
+
+/// `cosine_hemisphere(u).direction` for `S::F32_LANES` values of u at once, each lane with the
+/// scalar warp's operations in its order (the wedge chosen by a mask, not a branch).
+#[inline(always)]
+pub fn cosine_hemisphere_lanes<S: Simd>(simd: S, ux: S::f32s, uy: S::f32s) -> V3<S::f32s> {
+    let (one, two) = (simd.splat_f32s(1.0), simd.splat_f32s(2.0));
+    let (x, y) = (simd.sub_f32s(simd.mul_f32s(two, ux), one), simd.sub_f32s(simd.mul_f32s(two, uy), one));
+    let zero = simd.splat_f32s(0.0);
+    let centre = simd.and_m32s(simd.equal_f32s(x, zero), simd.equal_f32s(y, zero));
+    let around_x = simd.greater_than_f32s(simd.abs_f32s(x), simd.abs_f32s(y));
+    let (along, across) = (simd.select_f32s(around_x, x, y), simd.select_f32s(around_x, y, x));
+    let t = simd.mul_f32s(simd.splat_f32s(FRAC_PI_4), simd.div_f32s(across, along));
+    let (sin, cos) = sin_cos_eighth_turn_lanes(simd, t);
+    let disk_x = simd.mul_f32s(along, simd.select_f32s(around_x, cos, sin));
+    let disk_y = simd.mul_f32s(along, simd.select_f32s(around_x, sin, cos));
+    let (disk_x, disk_y) = (simd.select_f32s(centre, zero, disk_x), simd.select_f32s(centre, zero, disk_y));
+    let length_squared = simd.add_f32s(simd.mul_f32s(disk_x, disk_x), simd.mul_f32s(disk_y, disk_y));
+    // `max` keeps its second operand where the first is NaN, as f32::max does.
+    let z = simd.sqrt_f32s(simd.max_f32s(simd.sub_f32s(one, length_squared), zero));
+    V3 { x: disk_x, y: disk_y, z }
+}
+
+/// `sin_cos_eighth_turn`, lane by lane, with its polynomials' constants and order.
+#[inline(always)]
+fn sin_cos_eighth_turn_lanes<S: Simd>(simd: S, t: S::f32s) -> (S::f32s, S::f32s) {
+    let t2 = simd.mul_f32s(t, t);
+    let sin =
+        simd.mul_f32s(t, horner(simd, t2, [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0]));
+    let cos = horner(simd, t2, [1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0]);
+    (sin, cos)
+}
+
+/// c0 + x (c1 + x (c2 + x (c3 + x c4))), innermost first as the scalar polynomials nest.
+#[inline(always)]
+fn horner<S: Simd>(simd: S, x: S::f32s, coefficients: [f32; 5]) -> S::f32s {
+    let mut value = simd.splat_f32s(coefficients[4]);
+    for index in (0..4).rev() {
+        value = simd.add_f32s(simd.splat_f32s(coefficients[index]), simd.mul_f32s(x, value));
+    }
+    value
 }
 
 /// Uniform barycentric coordinates (b1, b2) on a triangle: x = (1 − b1 − b2)·p0 + b1·p1 + b2·p2.

@@ -10,6 +10,7 @@ use super::{MeshShape, Scene, Shape, SurfacePoint};
 use crate::math::float_error::{gamma, TILT_ROUNDING};
 use crate::math::frame::Frame;
 use crate::math::ray::Hit;
+use crate::simd::lanes::{greater, load, negated, one_signed_as, store, V3};
 
 /// Lanes are padded to a multiple of this: the widest vector (AVX-512) holds 16 floats.
 const PAD: usize = 16;
@@ -192,17 +193,6 @@ impl TriangleHits {
     }
 }
 
-/// A whole vector from `field` at `start` (pulp's partial loads call a masked-load routine).
-#[inline(always)]
-fn load<S: Simd>(_simd: S, field: &[f32], start: usize) -> S::f32s {
-    S::as_simd_f32s(&field[start..start + S::F32_LANES]).0[0]
-}
-
-#[inline(always)]
-fn store<S: Simd>(_simd: S, field: &mut [f32], start: usize, values: S::f32s) {
-    S::as_mut_simd_f32s(&mut field[start..start + S::F32_LANES]).0[0] = values;
-}
-
 #[inline(always)]
 fn load3<S: Simd>(simd: S, coordinates: &Coordinates, start: usize) -> V3<S::f32s> {
     let [x, y, z] = &coordinates.0;
@@ -215,87 +205,6 @@ fn store3<S: Simd>(simd: S, coordinates: &mut Coordinates, start: usize, values:
     store(simd, x, start, values.x);
     store(simd, y, start, values.y);
     store(simd, z, start, values.z);
-}
-
-/// A vector of each coordinate.
-#[derive(Clone, Copy)]
-struct V3<F> {
-    x: F,
-    y: F,
-    z: F,
-}
-
-impl<F: Copy> V3<F> {
-    #[inline(always)]
-    fn add<S: Simd<f32s = F>>(self, simd: S, o: Self) -> Self {
-        V3 { x: simd.add_f32s(self.x, o.x), y: simd.add_f32s(self.y, o.y), z: simd.add_f32s(self.z, o.z) }
-    }
-
-    #[inline(always)]
-    fn sub<S: Simd<f32s = F>>(self, simd: S, o: Self) -> Self {
-        V3 { x: simd.sub_f32s(self.x, o.x), y: simd.sub_f32s(self.y, o.y), z: simd.sub_f32s(self.z, o.z) }
-    }
-
-    /// s times each coordinate, as glam's `f32 * Vec3`.
-    #[inline(always)]
-    fn scale<S: Simd<f32s = F>>(self, simd: S, s: F) -> Self {
-        V3 { x: simd.mul_f32s(s, self.x), y: simd.mul_f32s(s, self.y), z: simd.mul_f32s(s, self.z) }
-    }
-
-    #[inline(always)]
-    fn abs<S: Simd<f32s = F>>(self, simd: S) -> Self {
-        V3 { x: simd.abs_f32s(self.x), y: simd.abs_f32s(self.y), z: simd.abs_f32s(self.z) }
-    }
-
-    /// (x x' + y y') + z z', as glam's `dot`.
-    #[inline(always)]
-    fn dot<S: Simd<f32s = F>>(self, simd: S, o: Self) -> F {
-        let xy = simd.add_f32s(simd.mul_f32s(self.x, o.x), simd.mul_f32s(self.y, o.y));
-        simd.add_f32s(xy, simd.mul_f32s(self.z, o.z))
-    }
-
-    /// As glam's `cross`.
-    #[inline(always)]
-    fn cross<S: Simd<f32s = F>>(self, simd: S, o: Self) -> Self {
-        V3 {
-            x: difference_of_products(simd, self.y, o.z, o.y, self.z),
-            y: difference_of_products(simd, self.z, o.x, o.z, self.x),
-            z: difference_of_products(simd, self.x, o.y, o.x, self.y),
-        }
-    }
-
-    #[inline(always)]
-    fn select<S: Simd<f32s = F>>(simd: S, mask: S::m32s, yes: Self, no: Self) -> Self {
-        V3 {
-            x: simd.select_f32s(mask, yes.x, no.x),
-            y: simd.select_f32s(mask, yes.y, no.y),
-            z: simd.select_f32s(mask, yes.z, no.z),
-        }
-    }
-}
-
-/// a b − c d, rounded as glam's `cross` rounds it.
-#[inline(always)]
-fn difference_of_products<S: Simd>(simd: S, a: S::f32s, b: S::f32s, c: S::f32s, d: S::f32s) -> S::f32s {
-    simd.sub_f32s(simd.mul_f32s(a, b), simd.mul_f32s(c, d))
-}
-
-/// −x, by its sign bit.
-#[inline(always)]
-fn negated<S: Simd>(simd: S, x: S::f32s) -> S::f32s {
-    simd.xor_f32s(x, simd.splat_f32s(-0.0))
-}
-
-/// 1 with the sign of x, as `1.0f32.copysign(x)`.
-#[inline(always)]
-fn one_signed_as<S: Simd>(simd: S, x: S::f32s) -> S::f32s {
-    simd.or_f32s(simd.and_f32s(x, simd.splat_f32s(-0.0)), simd.splat_f32s(1.0))
-}
-
-/// `a > b ? a : b`, as glam's `max_element` compares.
-#[inline(always)]
-fn greater<S: Simd>(simd: S, a: S::f32s, b: S::f32s) -> S::f32s {
-    simd.select_f32s(simd.greater_than_f32s(a, b), a, b)
 }
 
 /// `triangle_point_error`, lane by lane: `weighted` are the vertices times their barycentrics.

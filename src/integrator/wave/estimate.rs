@@ -34,7 +34,7 @@ impl Integrator {
                 // 2 and 3 at once: each draw picks its technique with c_l = n_l / (n_l + n_b).
                 let choice = Choice::Either { light_fraction: estimator.light_fraction() };
                 for _ in 0..estimator.one_sample_count() {
-                    wave.sample_stage(&techniques, rays, choice);
+                    wave.sample_stage(simd, &techniques, rays, choice);
                     wave.add_results(estimator, None);
                 }
                 let count = estimator.one_sample_count().max(1) as f32;
@@ -44,7 +44,7 @@ impl Integrator {
             }
             Method::Bsdf | Method::Light | Method::Mis => {
                 let bsdf_draws = estimator.bsdf_draws(scene);
-                self.mis_stages(wave, &techniques, rays, bsdf_draws, Taking::Radiance);
+                self.mis_stages(simd, wave, &techniques, rays, bsdf_draws, Taking::Radiance);
             }
         }
         // A sample drawn from the pixel filter counts f / p of its value.
@@ -72,7 +72,7 @@ impl Integrator {
         }
         let techniques = self.techniques(scene, true);
         let bsdf_draws = self.estimator.counts.bsdf;
-        self.mis_stages(wave, &techniques, rays, bsdf_draws, Taking::Pilot(statistics));
+        self.mis_stages(simd, wave, &techniques, rays, bsdf_draws, Taking::Pilot(statistics));
     }
 
     #[inline(always)]
@@ -83,8 +83,9 @@ impl Integrator {
     /// The light stages (n_l), then the BSDF stages (`bsdf_draws`), each stage's results
     /// taken as `taking` says.
     #[inline(always)]
-    fn mis_stages(
+    fn mis_stages<S: Simd>(
         &self,
+        simd: S,
         wave: &mut Wave,
         techniques: &Techniques,
         rays: &mut RayCounts,
@@ -97,7 +98,7 @@ impl Integrator {
                 Technique::Light => Choice::Light,
                 Technique::Bsdf => Choice::Bsdf,
             };
-            wave.sample_stage(techniques, rays, choice);
+            wave.sample_stage(simd, techniques, rays, choice);
             match &mut taking {
                 Taking::Radiance => wave.add_results(&self.estimator, Some(technique)),
                 Taking::Pilot(statistics) => {

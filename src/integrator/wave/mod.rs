@@ -9,6 +9,7 @@
 //! on the other lanes; only a camera ray that ties on a shared edge may find another triangle
 //! in a packet than alone.
 
+mod diffuse_draws;
 mod estimate;
 mod lane_order;
 mod lanes;
@@ -27,6 +28,7 @@ use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
 use crate::sampling::{PixelSampler, TechniqueValues};
 use crate::scene::TriangleHits;
+use diffuse_draws::DiffuseDraws;
 use lanes::Lanes;
 
 /// The rays of each kind a render traced, kept when asked for (`bench-rays --scene`).
@@ -46,6 +48,8 @@ pub struct Wave {
     points: ShadingPoints,
     /// The camera hits on plain meshes, gathered to be reconstructed together.
     triangle_hits: Box<TriangleHits>,
+    /// A BSDF stage's diffuse draws, gathered to be drawn together.
+    diffuse_draws: Box<DiffuseDraws>,
     /// Every lane's camera ray, traced 16 at a time as coherent packets.
     camera_rays: Vec<Ray>,
     /// Each lane's pixel-filter weight; empty for a box filter, whose weights are all one.

@@ -5,6 +5,7 @@
 use pulp::Simd;
 
 use super::Wave;
+use crate::bsdf::DIFFUSE_KIND;
 use crate::integrator::direct::{first_hit, shade_visible, FirstHit};
 use crate::integrator::ray_counts::RayCounts;
 use crate::integrator::technique::Techniques;
@@ -100,7 +101,13 @@ impl Wave {
     /// by material kind, traces the rays together, and leaves each point's traced sample in
     /// `results`.
     #[inline(always)]
-    pub(super) fn sample_stage(&mut self, techniques: &Techniques, rays: &mut RayCounts, choice: Choice) {
+    pub(super) fn sample_stage<S: Simd>(
+        &mut self,
+        simd: S,
+        techniques: &Techniques,
+        rays: &mut RayCounts,
+        choice: Choice,
+    ) {
         self.light_entries.clear();
         self.light_samples.clear();
         self.shadow_rays.clear();
@@ -112,8 +119,17 @@ impl Wave {
             lanes.samplers.next_f32s(&mut self.choices);
         }
         lanes.samplers.next_technique_values(&mut self.technique_values);
+        // A BSDF stage draws its diffuse points (the first group) as vectors.
+        let scalar_from = match choice {
+            Choice::Bsdf => {
+                let diffuse = self.points.kind_group(DIFFUSE_KIND);
+                self.draw_diffuse(simd, techniques.scene, diffuse.clone());
+                diffuse.end
+            }
+            _ => 0,
+        };
         let points = &self.points;
-        for &entry in &points.by_kind {
+        for &entry in &points.by_kind[scalar_from..] {
             let lane = points.lanes[entry as usize] as usize;
             let values = self.technique_values[lane];
             let light = match choice {

@@ -47,12 +47,18 @@ fn vector_reconstruction_gives_the_scalar_surface_bits_at_every_level() {
         let hits: Vec<(usize, Hit)> =
             rays.iter().enumerate().filter_map(|(i, ray)| Some((i, scene.tracer.intersect(ray)?))).collect();
         let only_hits: Vec<Hit> = hits.iter().map(|&(_, hit)| hit).collect();
-        for level in Isa::available() {
-            let gathered = level.run(Reconstruct { scene, hits: &only_hits });
-            assert!(gathered.len() > only_hits.len() / 2, "{name}: most hits are on plain meshes");
+        // Batches below the gathering's capacity (a wave's 256 lanes), the last of odd length.
+        let mut compared = 0;
+        let levels = Isa::available();
+        let batches = levels
+            .iter()
+            .flat_map(|&level| only_hits.chunks(250).zip(hits.chunks(250)).map(move |b| (level, b)));
+        for (level, (batch, batch_hits)) in batches {
+            let gathered = level.run(Reconstruct { scene, hits: batch });
+            compared += gathered.len();
             for index in 0..gathered.len() {
                 let lane = gathered.lanes[index] as usize;
-                let (ray_index, hit) = hits[lane];
+                let (ray_index, hit) = batch_hits[lane];
                 let expected = scene.surface(&rays[ray_index], &hit);
                 let what = format!("{name}, {level}, ray {ray_index}");
                 let point = gathered.point(index);
@@ -74,5 +80,6 @@ fn vector_reconstruction_gives_the_scalar_surface_bits_at_every_level() {
                 assert_eq!((point.material, point.emitter), (expected.material, expected.emitter), "{what}");
             }
         }
+        assert!(compared > levels.len() * only_hits.len() / 2, "{name}: most hits are on plain meshes");
     }
 }
