@@ -86,3 +86,57 @@ pub fn uniform_triangle(u: Vec2) -> Vec2 {
     let root = u.x.sqrt();
     Vec2::new(1.0 - root, u.y * root)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::float_error::ONE_BELOW;
+    use crate::simd::Isa;
+
+    /// Draws `cosine_hemisphere_lanes` over a list of values under one level.
+    struct Lanes<'a>(&'a [Vec2]);
+
+    impl pulp::WithSimd for Lanes<'_> {
+        type Output = Vec<Vec3>;
+
+        #[inline(always)]
+        fn with_simd<S: Simd>(self, simd: S) -> Vec<Vec3> {
+            let mut directions = Vec::new();
+            for chunk in self.0.chunks(S::F32_LANES) {
+                let mut lanes = [[0.0f32; 16]; 2];
+                for (lane, u) in chunk.iter().enumerate() {
+                    (lanes[0][lane], lanes[1][lane]) = (u.x, u.y);
+                }
+                let load = |values: &[f32; 16]| S::as_simd_f32s(&values[..S::F32_LANES]).0[0];
+                let drawn = cosine_hemisphere_lanes(simd, load(&lanes[0]), load(&lanes[1]));
+                let mut out = [[0.0f32; 16]; 3];
+                for (axis, values) in [drawn.x, drawn.y, drawn.z].into_iter().enumerate() {
+                    S::as_mut_simd_f32s(&mut out[axis][..S::F32_LANES]).0[0] = values;
+                }
+                directions
+                    .extend((0..chunk.len()).map(|lane| Vec3::new(out[0][lane], out[1][lane], out[2][lane])));
+            }
+            directions
+        }
+    }
+
+    #[test]
+    fn the_vector_cosine_warp_gives_the_scalar_bits_at_every_level() {
+        // A 67 × 67 grid with both edges, the centre (0.5, 0.5) and the wedges' diagonals.
+        let steps = 66;
+        let grid: Vec<Vec2> = (0..=steps)
+            .flat_map(|i| {
+                (0..=steps).map(move |j| Vec2::new(i as f32 / steps as f32, j as f32 / steps as f32))
+            })
+            .map(|u| u.min(Vec2::splat(ONE_BELOW)))
+            .collect();
+        let expected: Vec<[u32; 3]> =
+            grid.iter().map(|&u| cosine_hemisphere(u).direction.to_array().map(f32::to_bits)).collect();
+        assert!(grid.contains(&Vec2::splat(0.5)), "the centre is drawn");
+        for level in Isa::available() {
+            let drawn: Vec<[u32; 3]> =
+                level.run(Lanes(&grid)).iter().map(|d| d.to_array().map(f32::to_bits)).collect();
+            assert_eq!(drawn, expected, "{level}");
+        }
+    }
+}
