@@ -22,52 +22,85 @@ pub struct VisibleSurface {
 /// Marks an entry whose BSDF is its material's own (no textures).
 const UNTEXTURED: u32 = u32::MAX;
 
-#[derive(Default)]
+/// The most shading points a wave holds: one per lane of the widest wave.
+pub const MAX_POINTS: usize = 256;
+
+/// A frame and a receiver that no entry reads: what the arrays start as.
+const NO_FRAME: Frame = Frame { tangent: Vec3::X, bitangent: Vec3::Y, normal: Vec3::Z };
+const NO_RECEIVER: Receiver = Receiver { point: Vec3::ZERO, normal: Vec3::ZERO };
+
+/// Fixed arrays, stored by index: a push per quantity cost more than the quantities.
 pub struct ShadingPoints {
+    count: usize,
     /// The wave lane of each entry, ascending: the active lanes, as a list.
-    pub lanes: Vec<u32>,
+    lanes: [u32; MAX_POINTS],
     /// The shading frame: the point itself is not needed once the origins are known.
-    pub frames: Vec<Frame>,
+    pub frames: [Frame; MAX_POINTS],
     /// Where every ray from the point starts, just off the surface on the side of ωo; both
     /// techniques sample directions from here, so their densities describe the same rays.
-    pub origins: Vec<Vec3>,
+    origins: [Vec3; MAX_POINTS],
     /// Where rays through a transmitting surface start, off its other side (else the origin).
-    pub origins_behind: Vec<Vec3>,
+    origins_behind: [Vec3; MAX_POINTS],
     /// ωo in the shading frame.
-    pub wo: Vec<Vec3>,
+    pub wo: [Vec3; MAX_POINTS],
     /// The point and normal light selection sees; both techniques use the same.
-    pub receivers: Vec<Receiver>,
+    pub receivers: [Receiver; MAX_POINTS],
     /// Index into the scene's materials.
-    pub materials: Vec<u32>,
+    materials: [u32; MAX_POINTS],
     /// Index into `textured`, or `UNTEXTURED`.
-    textured_slots: Vec<u32>,
+    textured_slots: [u32; MAX_POINTS],
     /// Kept from wave to wave; the first `textured_in_use` belong to this wave's entries.
     textured: Vec<Material>,
     textured_in_use: usize,
     /// The entries grouped by material kind, each group in lane order: stages that branch on
     /// the material visit them in this order, so that each branch runs for a group at once.
-    pub by_kind: Vec<u32>,
+    by_kind: [u32; MAX_POINTS],
     /// Where each kind's group starts in `by_kind`, and where the last ends.
     kind_starts: [u32; MATERIAL_KINDS + 1],
 }
 
+impl Default for ShadingPoints {
+    fn default() -> Self {
+        ShadingPoints {
+            count: 0,
+            lanes: [0; MAX_POINTS],
+            frames: [NO_FRAME; MAX_POINTS],
+            origins: [Vec3::ZERO; MAX_POINTS],
+            origins_behind: [Vec3::ZERO; MAX_POINTS],
+            wo: [Vec3::Z; MAX_POINTS],
+            receivers: [NO_RECEIVER; MAX_POINTS],
+            materials: [0; MAX_POINTS],
+            textured_slots: [UNTEXTURED; MAX_POINTS],
+            textured: Vec::new(),
+            textured_in_use: 0,
+            by_kind: [0; MAX_POINTS],
+            kind_starts: [0; MATERIAL_KINDS + 1],
+        }
+    }
+}
+
 impl ShadingPoints {
     pub fn clear(&mut self) {
-        self.lanes.clear();
-        self.frames.clear();
-        self.origins.clear();
-        self.origins_behind.clear();
-        self.wo.clear();
-        self.receivers.clear();
-        self.materials.clear();
-        self.textured_slots.clear();
+        self.count = 0;
         self.textured_in_use = 0;
-        self.by_kind.clear();
+        self.kind_starts = [0; MATERIAL_KINDS + 1];
     }
 
     #[inline(always)]
     pub fn len(&self) -> usize {
-        self.lanes.len()
+        self.count
+    }
+
+    /// The wave lane of each entry, ascending.
+    #[inline(always)]
+    pub fn lanes(&self) -> &[u32] {
+        &self.lanes[..self.count]
+    }
+
+    /// The entries grouped by material kind (`group_by_kind`).
+    #[inline(always)]
+    pub fn by_kind(&self) -> &[u32] {
+        &self.by_kind[..self.count]
     }
 
     /// Adds the surface seen by wave lane `lane`.
@@ -78,24 +111,27 @@ impl ShadingPoints {
         let transmits = material.bsdf.transmits();
         let origin = scene.spawn_origin(&point, wo_world);
         let wo = point.shading.to_local(wo_world);
-        self.lanes.push(lane as u32);
-        self.origins.push(origin);
-        self.origins_behind.push(match transmits {
+        let entry = self.count;
+        assert!(entry < MAX_POINTS, "a wave holds at most {MAX_POINTS} lanes");
+        self.count += 1;
+        self.lanes[entry] = lane as u32;
+        self.origins[entry] = origin;
+        self.origins_behind[entry] = match transmits {
             true => scene.spawn_origin(&point, -wo_world),
             false => origin,
-        });
+        };
         // A reflecting material takes its light from ωo's side; a transmitting one from every side.
         let normal = match transmits {
             true => Vec3::ZERO,
             false if wo.z < 0.0 => -point.shading.normal,
             false => point.shading.normal,
         };
-        self.receivers.push(Receiver { point: origin, normal });
-        self.wo.push(wo);
-        self.frames.push(point.shading);
-        self.materials.push(material_index as u32);
+        self.receivers[entry] = Receiver { point: origin, normal };
+        self.wo[entry] = wo;
+        self.frames[entry] = point.shading;
+        self.materials[entry] = material_index as u32;
         if material.textures.is_empty() {
-            self.textured_slots.push(UNTEXTURED);
+            self.textured_slots[entry] = UNTEXTURED;
             return;
         }
         let slot = self.textured_in_use;
@@ -104,7 +140,7 @@ impl ShadingPoints {
             self.textured.push(material.bsdf.clone());
         }
         material.write_at(uv, &mut self.textured[slot]);
-        self.textured_slots.push(slot as u32);
+        self.textured_slots[entry] = slot as u32;
     }
 
     /// The BSDF of entry `entry`: its material's, or its own with the textures' values.
@@ -142,8 +178,6 @@ impl ShadingPoints {
             counts[kind + 1] += counts[kind];
         }
         self.kind_starts = counts;
-        self.by_kind.clear();
-        self.by_kind.resize(self.len(), 0);
         for entry in 0..self.len() {
             let kind = self.bsdf(scene, entry).kind();
             self.by_kind[counts[kind] as usize] = entry as u32;

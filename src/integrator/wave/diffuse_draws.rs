@@ -68,8 +68,8 @@ impl Wave {
         let draws = &mut self.diffuse_draws;
         draws.entries.clear();
         for (index, by_kind) in chunk.enumerate() {
-            let entry = self.points.by_kind[by_kind] as usize;
-            let lane = self.points.lanes[entry] as usize;
+            let entry = self.points.by_kind()[by_kind] as usize;
+            let lane = self.points.lanes()[entry] as usize;
             let u = self.technique_values[lane].bsdf().direction;
             let frame = self.points.frames[entry];
             draws.entries.push(entry as u32);

@@ -38,7 +38,7 @@ impl Integrator {
                     wave.add_results(estimator, None);
                 }
                 let count = estimator.one_sample_count().max(1) as f32;
-                for &lane in &wave.points.lanes {
+                for &lane in wave.points.lanes() {
                     wave.lanes.values[lane as usize] /= count;
                 }
             }
@@ -67,7 +67,7 @@ impl Integrator {
         wave.trace_camera_rays(simd, scene, self.settings.hide_emitters, rays);
         statistics.clear();
         statistics.resize(wave.lanes.len(), PilotStatistics::default());
-        for &lane in &wave.points.lanes {
+        for &lane in wave.points.lanes() {
             statistics[lane as usize].add_shading_point();
         }
         let techniques = self.techniques(scene, true);
@@ -115,7 +115,7 @@ impl Wave {
     #[inline(always)]
     fn add_results(&mut self, estimator: &Estimator, technique: Option<Technique>) {
         let lanes = &mut self.lanes;
-        for (&lane, result) in self.points.lanes.iter().zip(&self.results) {
+        for (&lane, result) in self.points.lanes().iter().zip(&self.results) {
             let (Some(sample), lane) = (result, lane as usize) else { continue };
             lanes.values[lane] += match technique {
                 Some(Technique::Light) => estimator.weighted_light(sample, &lanes.weights[lane]),
@@ -129,7 +129,7 @@ impl Wave {
     /// pilot statistics.
     #[inline(always)]
     fn add_statistics(&self, statistics: &mut [PilotStatistics], technique: Technique, counts: SampleCounts) {
-        for (&lane, result) in self.points.lanes.iter().zip(&self.results) {
+        for (&lane, result) in self.points.lanes().iter().zip(&self.results) {
             statistics[lane as usize].add(technique, result.as_ref(), counts);
         }
     }

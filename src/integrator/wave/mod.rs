@@ -45,7 +45,7 @@ pub struct RayMix {
 pub struct Wave {
     lanes: Lanes,
     /// The shading points of the lanes that are not done yet.
-    points: ShadingPoints,
+    points: Box<ShadingPoints>,
     /// The camera hits on plain meshes, gathered to be reconstructed together.
     triangle_hits: Box<TriangleHits>,
     /// A BSDF stage's diffuse draws, gathered to be drawn together.

@@ -129,8 +129,8 @@ impl Wave {
             _ => 0,
         };
         let points = &self.points;
-        for &entry in &points.by_kind[scalar_from..] {
-            let lane = points.lanes[entry as usize] as usize;
+        for &entry in &points.by_kind()[scalar_from..] {
+            let lane = points.lanes()[entry as usize] as usize;
             let values = self.technique_values[lane];
             let light = match choice {
                 Choice::Light => true,
