@@ -42,7 +42,7 @@ impl Coordinates {
     }
 }
 
-/// The gathered hits and what they reconstruct to, field by field. Past `len()` the arrays hold
+/// The gathered hits and what they reconstruct to, field by field. Past `count()` the arrays hold
 /// stale values, which the vectors compute on and nobody reads.
 pub struct TriangleHits {
     /// Each hit's wave lane, its hit, and its shape's material.
@@ -105,13 +105,10 @@ impl TriangleHits {
         self.materials.clear();
     }
 
+    /// How many hits are gathered.
     #[inline(always)]
-    pub fn len(&self) -> usize {
+    pub fn count(&self) -> usize {
         self.lanes.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.lanes.is_empty()
     }
 
     /// Whether `CAPACITY` hits are gathered: they must be reconstructed before the next.
@@ -164,7 +161,7 @@ impl TriangleHits {
     /// Every gathered hit's position, error bound and shading frame, `S::F32_LANES` at a time.
     #[inline(always)]
     pub fn reconstruct<S: Simd>(&mut self, simd: S) {
-        let padded = self.len().div_ceil(PAD) * PAD;
+        let padded = self.count().div_ceil(PAD) * PAD;
         for start in (0..padded).step_by(S::F32_LANES) {
             self.reconstruct_lanes(simd, start);
         }

@@ -86,7 +86,7 @@ impl Wave {
     fn shade_triangle_hits<S: Simd>(&mut self, simd: S, scene: &Scene) {
         let triangle_hits = &mut self.triangle_hits;
         triangle_hits.reconstruct(simd);
-        for index in 0..triangle_hits.len() {
+        for index in 0..triangle_hits.count() {
             let lane = triangle_hits.lanes[index] as usize;
             let ray = &self.camera_rays[lane];
             match shade_visible(scene, ray, triangle_hits.point(index), &triangle_hits.hits[index]) {

@@ -55,8 +55,8 @@ fn vector_reconstruction_gives_the_scalar_surface_bits_at_every_level() {
             .flat_map(|&level| only_hits.chunks(250).zip(hits.chunks(250)).map(move |b| (level, b)));
         for (level, (batch, batch_hits)) in batches {
             let gathered = level.run(Reconstruct { scene, hits: batch });
-            compared += gathered.len();
-            for index in 0..gathered.len() {
+            compared += gathered.count();
+            for index in 0..gathered.count() {
                 let lane = gathered.lanes[index] as usize;
                 let (ray_index, hit) = batch_hits[lane];
                 let expected = scene.surface(&rays[ray_index], &hit);
