@@ -1,6 +1,7 @@
 //! A wave's shading points as a structure of arrays: one entry per lane still being shaded,
-//! in lane order, each quantity an array of its own, and no reference into the scene. Only
-//! a textured material keeps a BSDF of its own, its textures' values set once per point.
+//! in the order the camera stage adds them (a batch of plain-mesh hits, reconstructed
+//! together, after the lanes before it), each quantity an array of its own, and no reference
+//! into the scene. Only a textured material keeps a BSDF of its own, set once per point.
 
 use glam::{Vec2, Vec3};
 
@@ -32,7 +33,7 @@ const NO_RECEIVER: Receiver = Receiver { point: Vec3::ZERO, normal: Vec3::ZERO }
 /// Fixed arrays, stored by index: a push per quantity cost more than the quantities.
 pub struct ShadingPoints {
     count: usize,
-    /// The wave lane of each entry, ascending: the active lanes, as a list.
+    /// The wave lane of each entry: the active lanes, as a list.
     lanes: [u32; MAX_POINTS],
     /// The shading frame: the point itself is not needed once the origins are known.
     pub frames: [Frame; MAX_POINTS],
@@ -52,7 +53,7 @@ pub struct ShadingPoints {
     /// Kept from wave to wave; the first `textured_in_use` belong to this wave's entries.
     textured: Vec<Material>,
     textured_in_use: usize,
-    /// The entries grouped by material kind, each group in lane order: stages that branch on
+    /// The entries grouped by material kind, each group in entry order: stages that branch on
     /// the material visit them in this order, so that each branch runs for a group at once.
     by_kind: [u32; MAX_POINTS],
     /// Where each kind's group starts in `by_kind`, and where the last ends.
@@ -91,7 +92,7 @@ impl ShadingPoints {
         self.count
     }
 
-    /// The wave lane of each entry, ascending.
+    /// The wave lane of each entry.
     #[inline(always)]
     pub fn lanes(&self) -> &[u32] {
         &self.lanes[..self.count]
