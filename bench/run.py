@@ -270,7 +270,8 @@ def embree_floor(veach, scene, stats_path, threads):
         stats = json.load(f)
     counts = {"primary": stats["rays"]["camera"], "shadow": stats["rays"]["shadow"],
               "secondary": stats["rays"]["bsdf"]}
-    traced = {kind: count for kind, count in counts.items() if count > 0}
+    # A kind without a rate costs Embree nothing (a few emissive triangles are tested outside it).
+    traced = {kind: count for kind, count in counts.items() if count > 0 and kind in rates}
     packet8 = sum(count / (rates[kind]["packet8"] * 1e6) for kind, count in traced.items())
     fastest = sum(count / (max(rates[kind].values()) * 1e6) for kind, count in traced.items())
     bound = sum(traced.values()) / packet8 / 1e6

@@ -72,10 +72,15 @@ fn bench_render_rays(path: &std::path::Path, options: &BenchOptions) -> anyhow::
     veach::check_fits(bytes, "the render's rays").map_err(anyhow::Error::msg)?;
     let mix = veach::record_rays(&loaded.scene, settings);
     // BSDF rays are traced in the emitters' own scene; their shadow rays are among `shadow`.
+    // A few emissive triangles are tested outside Embree: nothing of Embree's to time.
+    let bsdf_rays = match loaded.scene.tracer.emitters_in_embree() {
+        true => mix.bsdf.as_slice(),
+        false => &[],
+    };
     let sets = [
         (RayKind::Primary, Target::Scene, mix.camera.as_slice()),
         (RayKind::Shadow, Target::Scene, mix.shadow.as_slice()),
-        (RayKind::Secondary, Target::Emitters, mix.bsdf.as_slice()),
+        (RayKind::Secondary, Target::Emitters, bsdf_rays),
     ];
     let throughputs = ray_throughput::measure_rays(&loaded.scene.tracer, sets, options);
     println!(
@@ -114,7 +119,7 @@ fn print_throughputs(options: &BenchOptions, throughputs: &[veach::measure::ray_
     let columns: Vec<String> = options.thread_counts.iter().map(|t| format!("{t} thr Mrays/s")).collect();
     println!("{:<10} {:<10} {:>9} {:>7} {}", "rays", "form", "count", "hit %", columns.join("  "));
     for row in throughputs {
-        // A scene without emissive geometry traces no BSDF rays: nothing to time.
+        // No BSDF rays where nothing emits, or where no emitter is in Embree: nothing to time.
         let figure = |m: &f64| if row.rays == 0 { format!("{:>14}", "-") } else { format!("{m:>14.2}") };
         let figures: Vec<String> = row.mrays_per_second.iter().map(figure).collect();
         println!(

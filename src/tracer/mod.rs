@@ -3,12 +3,15 @@
 //! and never names an Embree type.
 
 mod bvh;
+mod emitter_triangles;
 mod scene_tracer;
 mod spheres;
 pub mod throughput;
 mod tracer_builder;
 
 pub use bvh::Bvh;
+#[cfg(feature = "internals")]
+pub use emitter_triangles::MAX_ANALYTIC_TRIANGLES;
 #[cfg(feature = "internals")]
 pub use scene_tracer::BvhMemory;
 pub use scene_tracer::{thread_pool, Tracer, TracerError, BACKEND_MAJOR_VERSION};

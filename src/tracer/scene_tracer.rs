@@ -1,5 +1,8 @@
 //! A committed scene and its emitters' own scene, traced from any number of threads.
 
+use pulp::Simd;
+
+use super::emitter_triangles::EmitterTriangles;
 use super::spheres::{block_all, closest_of_all, SphereSet};
 use crate::embree::{self, Coherence, EmbreeError};
 use crate::math::ray::{GeometryId, Hit, Ray};
@@ -34,11 +37,18 @@ pub(super) struct EmitterScene {
     pub(super) geometries: Vec<GeometryId>,
 }
 
+/// Where `intersect_emitters` looks for the emissive meshes (spheres apart).
+pub(super) enum EmitterMeshes {
+    None,
+    /// A few triangles, tested one by one.
+    Triangles(EmitterTriangles),
+    Scene(EmitterScene),
+}
+
 /// Hits name the geometry in the order the builder added it (a shape's index).
 pub struct Tracer {
     pub(super) scene: embree::Scene,
-    /// The emissive meshes' own scene, if any emit.
-    pub(super) emitters: Option<EmitterScene>,
+    pub(super) emitters: EmitterMeshes,
     /// Spheres traced outside Embree, lights and not.
     pub(super) spheres: Vec<SphereSet>,
     pub(super) memory: BvhMemory,
@@ -82,26 +92,36 @@ impl Tracer {
 
     /// Whether the scene has emissive shapes for `intersect_emitters` to find.
     pub fn has_emitters(&self) -> bool {
-        self.emitters.is_some() || self.spheres.iter().any(|set| set.emissive)
+        !matches!(self.emitters, EmitterMeshes::None) || self.spheres.iter().any(|set| set.emissive)
+    }
+
+    /// Whether BSDF rays look for emissive meshes in an Embree scene (they are many), rather
+    /// than in the tracer's own test.
+    pub fn emitters_in_embree(&self) -> bool {
+        matches!(self.emitters, EmitterMeshes::Scene(_))
     }
 
     /// The closest emissive shape along the ray, ignoring everything else; its hit names the
     /// shape's geometry in the whole scene.
     pub fn intersect_emitters(&self, ray: &Ray) -> Option<Hit> {
-        let emitters = self.emitters.as_ref();
-        let mut hits = [emitters.and_then(|e| e.scene.intersect(ray).map(|hit| e.in_scene(hit)))];
-        closest_of_all(&self.spheres, std::slice::from_ref(ray), &mut hits, true);
+        let mut hits = [None];
+        self.intersect_emitters_batch(pulp::Scalar::new(), std::slice::from_ref(ray), &mut hits);
         hits[0]
     }
 
-    /// `intersect_emitters` for each ray, traced in packets.
-    pub fn intersect_emitters_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
+    /// `intersect_emitters` for each ray: a few triangles `simd`'s lanes at a time, many in
+    /// Embree's packets.
+    #[inline(always)]
+    pub fn intersect_emitters_batch<S: Simd>(&self, simd: S, rays: &[Ray], hits: &mut [Option<Hit>]) {
         match &self.emitters {
-            Some(emitters) => {
+            EmitterMeshes::Triangles(triangles) => triangles.intersect(simd, rays, hits),
+            EmitterMeshes::Scene(emitters) => {
                 intersect_in(&emitters.scene, rays, hits, Coherence::Incoherent);
-                hits.iter_mut().for_each(|hit| *hit = hit.map(|hit| emitters.in_scene(hit)));
+                for found in hits.iter_mut().flatten() {
+                    *found = emitters.in_scene(*found);
+                }
             }
-            None => hits.iter_mut().for_each(|hit| *hit = None),
+            EmitterMeshes::None => hits.fill(None),
         }
         closest_of_all(&self.spheres, rays, hits, true);
     }

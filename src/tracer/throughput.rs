@@ -1,9 +1,9 @@
 //! The tracer's Embree scenes measured as they are: single rays, packets of 8 and 16 with and
 //! without the coherent flag, and (on Embree 3) streams, for the ray-query yardstick (`veach
-//! bench-rays`). It measures Embree alone: the sphere lights the tracer intersects itself are
-//! not in these scenes.
+//! bench-rays`). It measures Embree alone: the sphere lights and the few emissive triangles
+//! that the tracer intersects itself are not in these scenes.
 
-use super::scene_tracer::Tracer;
+use super::scene_tracer::{EmitterMeshes, Tracer};
 use crate::embree::Coherence;
 use crate::math::ray::Ray;
 
@@ -11,7 +11,8 @@ use crate::math::ray::Ray;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Target {
     Scene,
-    /// The emissive meshes alone (the whole scene when none emit), as BSDF rays see them.
+    /// The emissive meshes' own Embree scene, as BSDF rays see it (the whole scene when
+    /// there is none: see `Tracer::emitters_in_embree`).
     Emitters,
 }
 
@@ -54,7 +55,7 @@ impl QueryForm {
 /// Traces `rays` through `target` in `form` and counts hits (or occlusions, with `any_hit`).
 pub fn answer(tracer: &Tracer, target: Target, form: QueryForm, any_hit: bool, rays: &[Ray]) -> usize {
     let scene = match (target, &tracer.emitters) {
-        (Target::Emitters, Some(emitters)) => &emitters.scene,
+        (Target::Emitters, EmitterMeshes::Scene(emitters)) => &emitters.scene,
         _ => &tracer.scene,
     };
     let count = |answers: &[bool]| answers.iter().filter(|&&a| a).count();

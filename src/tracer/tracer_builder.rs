@@ -6,7 +6,8 @@ use std::sync::Arc;
 use glam::Affine3A;
 
 use super::bvh::Bvh;
-use super::scene_tracer::{BvhMemory, EmitterScene, Tracer, TracerError};
+use super::emitter_triangles::{EmitterTriangles, MAX_ANALYTIC_TRIANGLES};
+use super::scene_tracer::{BvhMemory, EmitterMeshes, EmitterScene, Tracer, TracerError};
 use super::spheres::{SphereSet, MAX_ANALYTIC_SPHERES};
 use crate::embree::{self, BuildOptions, Device, SceneBuilder};
 use crate::math::ray::GeometryId;
@@ -20,6 +21,11 @@ pub struct TracerBuilder {
     scene: SceneBuilder,
     emitters: SceneBuilder,
     emitter_geometries: Vec<GeometryId>,
+    /// The emissive meshes' triangles while there are few, for the tracer to test itself.
+    emitter_triangles: EmitterTriangles,
+    emitter_triangle_count: usize,
+    /// Whether Embree's emitter scene holds spheres (which leaves the triangles there too).
+    emitter_spheres: bool,
     spheres: Vec<SphereSet>,
     prototypes: Vec<Arc<embree::Scene>>,
 }
@@ -36,6 +42,9 @@ impl TracerBuilder {
             scene,
             emitters,
             emitter_geometries: Vec::new(),
+            emitter_triangles: EmitterTriangles::default(),
+            emitter_triangle_count: 0,
+            emitter_spheres: false,
             spheres: Vec::new(),
             prototypes: Vec::new(),
         })
@@ -61,6 +70,10 @@ impl TracerBuilder {
         if emissive {
             self.emitters.add_shared_triangle_mesh(&mesh.positions, &mesh.triangles)?;
             self.emitter_geometries.push(id);
+            self.emitter_triangle_count += mesh.triangles.len();
+            if self.emitter_triangle_count <= MAX_ANALYTIC_TRIANGLES {
+                self.emitter_triangles.add_mesh(id, &mesh.positions, &mesh.triangles);
+            }
         }
         Ok(id)
     }
@@ -77,6 +90,7 @@ impl TracerBuilder {
         if emissive {
             self.emitters.add_spheres(spheres)?;
             self.emitter_geometries.push(id);
+            self.emitter_spheres = true;
         }
         Ok(id)
     }
@@ -93,11 +107,14 @@ impl TracerBuilder {
 
     pub fn commit(self) -> Result<Tracer, TracerError> {
         let scene = self.scene.commit()?;
-        let emitters = match self.emitter_geometries.is_empty() {
-            true => None,
-            false => {
-                Some(EmitterScene { scene: self.emitters.commit()?, geometries: self.emitter_geometries })
-            }
+        let analytic = !self.emitter_spheres && self.emitter_triangle_count <= MAX_ANALYTIC_TRIANGLES;
+        let emitters = match (self.emitter_geometries.is_empty(), analytic) {
+            (true, _) => EmitterMeshes::None,
+            (false, true) => EmitterMeshes::Triangles(self.emitter_triangles),
+            (false, false) => EmitterMeshes::Scene(EmitterScene {
+                scene: self.emitters.commit()?,
+                geometries: self.emitter_geometries,
+            }),
         };
         let memory = self.device.memory();
         let memory = BvhMemory { bytes: memory.current_bytes, peak_bytes: memory.peak_bytes };

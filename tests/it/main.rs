@@ -22,6 +22,7 @@ mod session;
 mod slurm;
 mod support;
 mod surface;
+mod tracer_emitter_triangles;
 mod tracer_spheres;
 mod xml_limits;
 mod xml_parameters;

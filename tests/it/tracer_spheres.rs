@@ -135,7 +135,7 @@ fn batches_and_runs_of_analytic_spheres_are_single_rays_exactly() {
     tracer.occluded_batch(&rays, &mut occluded);
     assert_eq!(occluded, rays.iter().map(|ray| tracer.occluded(ray)).collect::<Vec<_>>());
     let mut emitters = vec![None; rays.len()];
-    tracer.intersect_emitters_batch(&rays, &mut emitters);
+    tracer.intersect_emitters_batch(pulp::Scalar::new(), &rays, &mut emitters);
     assert_eq!(emitters, rays.iter().map(|ray| tracer.intersect_emitters(ray)).collect::<Vec<_>>());
     assert!(emitters.iter().any(Option::is_some), "some rays reach a sphere");
 }

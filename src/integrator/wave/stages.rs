@@ -149,7 +149,7 @@ impl Wave {
                 self.bsdf_samples.push(pending);
             }
         }
-        self.aim_bsdf_rays(techniques, rays);
+        self.aim_bsdf_rays(simd, techniques, rays);
         self.trace_shadow_rays(techniques.scene, rays);
         self.results.clear();
         self.results.resize(self.points.len(), None);
@@ -169,13 +169,13 @@ impl Wave {
     /// Finds the emitter each BSDF ray would reach (in the emitters' own scene) and appends
     /// the shadow rays that decide whether they do to the light samples'.
     #[inline(always)]
-    fn aim_bsdf_rays(&mut self, techniques: &Techniques, rays: &mut RayCounts) {
+    fn aim_bsdf_rays<S: Simd>(&mut self, simd: S, techniques: &Techniques, rays: &mut RayCounts) {
         let tracer = &techniques.scene.tracer;
         self.hits.clear();
         self.hits.resize(self.bsdf_rays.len(), None);
         if tracer.has_emitters() {
             rays.bsdf += self.bsdf_rays.len() as u64;
-            tracer.intersect_emitters_batch(&self.bsdf_rays, &mut self.hits);
+            tracer.intersect_emitters_batch(simd, &self.bsdf_rays, &mut self.hits);
             if let Some(mix) = &mut self.recorded {
                 mix.bsdf.extend_from_slice(&self.bsdf_rays);
             }
