@@ -4,6 +4,8 @@
 use glam::Vec3;
 
 use super::shading_points::ShadingPoints;
+use crate::bsdf::Material;
+use crate::light::LightSample;
 use crate::light_selection::LightSampler;
 use crate::math::color::Rgb;
 use crate::math::ray::{Hit, Ray};
@@ -51,9 +53,20 @@ impl Techniques<'_> {
         if !bsdf.has_smooth_lobe() {
             return None;
         }
-        let emitters = &self.scene.emitters;
-        let selected = self.lights.sample(emitters, points.receivers[entry], values)?;
-        let light = selected.sample;
+        let selected = self.lights.sample(&self.scene.emitters, points.receivers[entry], values)?;
+        self.pending_light(points, entry, bsdf, selected.sample)
+    }
+
+    /// What `light` (its pdf with the selection probability) adds at shading point `entry`,
+    /// whose BSDF is `bsdf`, if nothing blocks its shadow ray.
+    #[inline(always)]
+    pub fn pending_light(
+        &self,
+        points: &ShadingPoints,
+        entry: usize,
+        bsdf: &Material,
+        light: LightSample,
+    ) -> Option<PendingLight> {
         let (frame, wo) = (points.frames[entry], points.wo[entry]);
         let wi = frame.to_local(light.direction);
         let f = bsdf.eval(wo, wi);

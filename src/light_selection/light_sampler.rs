@@ -2,13 +2,13 @@
 //! emitters: it picks a light sample's emitter (by the light BVH, by power or uniformly) and
 //! samples it.
 
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 use super::light_tree::LightTree;
 use super::LightSelection;
 use crate::light::{BoundedLight, Emitter, LightSample, Receiver, SamplingMode};
 use crate::math::float_error::ONE_BELOW;
-use crate::sampling::{Discrete, LightValues, PointValues};
+use crate::sampling::{Discrete, LightValues};
 
 /// An emitter chosen for a light sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,10 +104,7 @@ impl LightSampler {
         values: LightValues,
     ) -> Option<SelectedLight> {
         let choice = self.select(receiver, values.select)?;
-        let u = match values.point {
-            PointValues::Drawn(u) => u,
-            PointValues::SharedWithChoice { y } => Vec2::new(choice.remapped, y),
-        };
+        let u = values.point_after(choice.remapped);
         let mut sample = emitters[choice.emitter].sample(receiver.point, u, self.mode)?;
         // For a delta light (pdf 1) this leaves the discrete probability of choosing it.
         sample.pdf_solid_angle *= choice.probability;

@@ -20,4 +20,6 @@ pub use lane_samplers::LaneSamplers;
 pub use pixel_sampler::PixelSampler;
 pub use rng::Rng;
 pub use sampler::{SampleSource, Sampler};
-pub use technique_values::{BsdfValues, LightValues, LobeValue, PointValues, TechniqueValues};
+#[cfg(feature = "internals")]
+pub use technique_values::PointValues;
+pub use technique_values::{BsdfValues, LightValues, LobeValue, TechniqueValues};

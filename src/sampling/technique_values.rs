@@ -46,6 +46,18 @@ pub struct LightValues {
     pub point: PointValues,
 }
 
+impl LightValues {
+    /// The point's 2D value once the choice has fallen `remapped` of the way through its
+    /// emitter's share.
+    #[inline(always)]
+    pub fn point_after(self, remapped: f32) -> Vec2 {
+        match self.point {
+            PointValues::Drawn(u) => u,
+            PointValues::SharedWithChoice { y } => Vec2::new(remapped, y),
+        }
+    }
+}
+
 /// The 2D value of the point on the light.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PointValues {

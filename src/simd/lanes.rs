@@ -2,6 +2,7 @@
 //! whole loads and stores, and the few operations whose rounding must match glam's and
 //! f32's, so that a vector stage gives each lane the bits of its scalar code.
 
+use glam::Vec3;
 use pulp::Simd;
 
 /// A whole vector from `field` at `start` (pulp's partial loads call a masked-load routine).
@@ -24,6 +25,12 @@ pub struct V3<F> {
 }
 
 impl<F: Copy> V3<F> {
+    /// `v` in every lane.
+    #[inline(always)]
+    pub fn splat<S: Simd<f32s = F>>(simd: S, v: Vec3) -> Self {
+        V3 { x: simd.splat_f32s(v.x), y: simd.splat_f32s(v.y), z: simd.splat_f32s(v.z) }
+    }
+
     #[inline(always)]
     pub fn add<S: Simd<f32s = F>>(self, simd: S, o: Self) -> Self {
         V3 { x: simd.add_f32s(self.x, o.x), y: simd.add_f32s(self.y, o.y), z: simd.add_f32s(self.z, o.z) }

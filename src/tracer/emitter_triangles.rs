@@ -91,9 +91,9 @@ impl EmitterTriangles {
         let (mut triangle, mut closest_u, mut closest_v) = (simd.splat_f32s(-1.0), zero, zero);
         for (index, shape) in self.triangles.iter().enumerate() {
             // No closures here: one would be compiled apart, for the baseline level alone.
-            let a = space.sheared(simd, splat_v3(simd, shape.corners[0]).sub(simd, origin));
-            let b = space.sheared(simd, splat_v3(simd, shape.corners[1]).sub(simd, origin));
-            let c = space.sheared(simd, splat_v3(simd, shape.corners[2]).sub(simd, origin));
+            let a = space.sheared(simd, V3::splat(simd, shape.corners[0]).sub(simd, origin));
+            let b = space.sheared(simd, V3::splat(simd, shape.corners[1]).sub(simd, origin));
+            let c = space.sheared(simd, V3::splat(simd, shape.corners[2]).sub(simd, origin));
             // Each corner's weight, times twice the projected area.
             let weight_a = difference_of_products(simd, c.x, b.y, c.y, b.x);
             let weight_b = difference_of_products(simd, a.x, c.y, a.y, c.x);
@@ -225,9 +225,4 @@ impl HitLanes {
 #[inline(always)]
 fn load_v3<S: Simd>(simd: S, [x, y, z]: &[[f32; CHUNK]; 3]) -> V3<S::f32s> {
     V3 { x: load(simd, x, 0), y: load(simd, y, 0), z: load(simd, z, 0) }
-}
-
-#[inline(always)]
-fn splat_v3<S: Simd>(simd: S, v: Vec3) -> V3<S::f32s> {
-    V3 { x: simd.splat_f32s(v.x), y: simd.splat_f32s(v.y), z: simd.splat_f32s(v.z) }
 }
