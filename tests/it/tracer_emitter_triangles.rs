@@ -15,8 +15,11 @@ fn mesh(positions: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> TriangleMesh {
 }
 
 /// A box light of 12 triangles over a floor that does not emit, and with `far_away`, a far
-/// emissive mesh that puts the emitters past `MAX_ANALYTIC_TRIANGLES` (into Embree).
-fn tracer(far_away: bool) -> Tracer {
+/// emissive mesh that puts the emitters past `MAX_ANALYTIC_TRIANGLES` (into Embree); every
+/// coordinate times `scale`.
+fn tracer(far_away: bool, scale: f32) -> Tracer {
+    let mesh =
+        |positions: Vec<Vec3>, triangles| mesh(positions.into_iter().map(|p| p * scale).collect(), triangles);
     let mut builder = TracerBuilder::new(Bvh::Balanced).unwrap();
     let floor = [(-9.0, -9.0), (9.0, -9.0), (9.0, 9.0), (-9.0, 9.0)].map(|(x, z)| Vec3::new(x, 0.0, z));
     builder.add_mesh(&mesh(floor.to_vec(), vec![[0, 2, 1], [0, 3, 2]]), false).unwrap();
@@ -36,46 +39,49 @@ fn tracer(far_away: bool) -> Tracer {
     builder.commit().unwrap()
 }
 
-fn rays(count: usize) -> Vec<Ray> {
+fn rays(count: usize, scale: f32) -> Vec<Ray> {
     let mut rng = Rng::new(11, 0);
     let mut coordinate = |scale: f32| scale * (2.0 * rng.next_f32() - 1.0);
     (0..count)
         .map(|_| {
             let origin = Vec3::new(coordinate(6.0), 0.05 + coordinate(2.0).abs(), coordinate(6.0));
             let target = Vec3::new(coordinate(2.5), 0.8 + coordinate(0.8), coordinate(2.5));
-            Ray::new(origin, (target - origin).normalize())
+            Ray::new(origin * scale, (target - origin).normalize())
         })
         .collect()
 }
 
 #[test]
 fn few_emissive_triangles_give_embree_s_emitter_hits() {
-    let (analytic, by_embree) = (tracer(false), tracer(true));
-    assert!(!analytic.emitters_in_embree() && by_embree.emitters_in_embree());
-    let (mut hits, mut inside) = (0, 0);
-    for ray in &rays(20_000) {
-        let (a, b) = (analytic.intersect_emitters(ray), by_embree.intersect_emitters(ray));
-        match (a, b) {
-            (Some(a), Some(b)) => {
-                assert_eq!((a.geometry, a.primitive), (b.geometry, b.primitive), "along {ray:?}");
-                // Each rounds as it does: within a few ulps of the box's coordinates (about 2).
-                assert!((a.t - b.t).abs() <= 1e-5 * (b.t + 1.0), "t {a:?} vs {b:?}");
-                assert!((a.u - b.u).abs() <= 1e-5 && (a.v - b.v).abs() <= 1e-5, "{a:?} vs {b:?}");
-                assert!((a.geometric_normal - b.geometric_normal).length() < 1e-6, "{a:?} vs {b:?}");
-                hits += 1;
-                inside += (ray.origin.y < 1.3 && ray.origin.x.abs() < 1.5) as usize;
+    // At the unit scale and six orders of magnitude either way.
+    for scale in [1e-6, 1.0, 1e6] {
+        let (analytic, by_embree) = (tracer(false, scale), tracer(true, scale));
+        assert!(!analytic.emitters_in_embree() && by_embree.emitters_in_embree());
+        let (mut hits, mut inside) = (0, 0);
+        for ray in &rays(20_000, scale) {
+            let (a, b) = (analytic.intersect_emitters(ray), by_embree.intersect_emitters(ray));
+            match (a, b) {
+                (Some(a), Some(b)) => {
+                    assert_eq!((a.geometry, a.primitive), (b.geometry, b.primitive), "along {ray:?}");
+                    // Each rounds as it does: within a few ulps of the box's coordinates (2 scale).
+                    assert!((a.t - b.t).abs() <= 1e-5 * (b.t + scale), "t {a:?} vs {b:?}");
+                    assert!((a.u - b.u).abs() <= 1e-5 && (a.v - b.v).abs() <= 1e-5, "{a:?} vs {b:?}");
+                    assert!((a.geometric_normal - b.geometric_normal).length() < 1e-6, "{a:?} vs {b:?}");
+                    hits += 1;
+                    inside += (ray.origin.y < 1.3 * scale && ray.origin.x.abs() < 1.5 * scale) as usize;
+                }
+                (None, None) => {}
+                (a, b) => panic!("scale {scale}: one finds {a:?}, the other {b:?}, along {ray:?}"),
             }
-            (None, None) => {}
-            (a, b) => panic!("one finds {a:?}, the other {b:?}, along {ray:?}"),
         }
+        assert!(hits > 5_000 && inside > 100, "scale {scale}: {hits} hits, {inside} from under the box");
     }
-    assert!(hits > 5_000 && inside > 100, "{hits} hits, {inside} from under the box");
 }
 
 #[test]
 fn no_ray_through_a_shared_edge_passes_between_its_triangles() {
     // The box's bottom face: triangles 4 and 5, which share the diagonal from corner 0 to 5.
-    let tracer = tracer(false);
+    let tracer = tracer(false, 1.0);
     let (from, to) = (Vec3::new(-1.5, 0.4, -2.0), Vec3::new(2.0, 0.4, 1.0));
     let mut rng = Rng::new(3, 0);
     for step in 1..4_000 {
@@ -106,9 +112,9 @@ impl pulp::WithSimd for Batch<'_> {
 
 #[test]
 fn batches_at_every_level_give_the_single_ray_s_bits() {
-    let tracer = tracer(false);
+    let tracer = tracer(false, 1.0);
     // An odd count: the last chunk's lanes are partly empty.
-    let rays = rays(3_001);
+    let rays = rays(3_001, 1.0);
     let single: Vec<Option<Hit>> = rays.iter().map(|ray| tracer.intersect_emitters(ray)).collect();
     assert!(single.iter().filter(|hit| hit.is_some()).count() > 500);
     for level in Isa::available() {
