@@ -21,11 +21,11 @@ FREQUENCY = 2000
 
 # (stage, inlined function names that mark it); the first match from the innermost frame wins.
 STAGES = [
-    ("ray queries: packets, masks, analytic spheres",
+    ("ray queries: packets, masks, spheres in vector lanes",
      ["trace_packet", "occlude_packet", "intersect_in", "intersect_run", "occluded_batch",
       "intersect_emitters_batch", "veach_intersect", "veach_occluded"]),
     ("BSDF rays: emissive triangles tested outside Embree",
-     ["EmitterTriangles::intersect", "intersect_lanes", "RaySpace::new", "sheared", "permuted", "gather", "hit"]),
+     ["intersect_lanes", "RaySpace::new", "sheared", "permuted", "HitLanes::hit"]),
     ("light samples: selection", ["select"]),
     ("light samples: emitter sampling", ["sample_area", "sample_solid_angle", "faces"]),
     ("light samples: BSDF eval, pdf, shadow ray", ["draw_light"]),

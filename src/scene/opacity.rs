@@ -70,9 +70,10 @@ impl Scene {
     }
 
     /// `occluded` for many rays: Embree's packets unless the scene has masks.
-    pub fn occluded_batch(&self, rays: &[Ray], occluded: &mut [bool]) {
+    #[inline(always)]
+    pub fn occluded_batch<S: pulp::Simd>(&self, simd: S, rays: &[Ray], occluded: &mut [bool]) {
         if !self.masked {
-            return self.tracer.occluded_batch(rays, occluded);
+            return self.tracer.occluded_batch(simd, rays, occluded);
         }
         for (ray, blocked) in rays.iter().zip(occluded) {
             *blocked = self.occluded(ray);

@@ -5,14 +5,12 @@
 use glam::Vec3;
 use pulp::Simd;
 
+use super::ray_lanes::{RayLanes, CHUNK};
 use crate::math::ray::{GeometryId, Hit, Ray};
-use crate::simd::lanes::{difference_of_products, load, store, V3};
+use crate::simd::lanes::{difference_of_products, store, V3};
 
 /// At most this many emissive triangles are tested one by one; more go into Embree's BVH.
 pub const MAX_ANALYTIC_TRIANGLES: usize = 16;
-
-/// Rays gathered at once: the widest level's lanes.
-const CHUNK: usize = 16;
 
 /// One emissive triangle, as the test reads it.
 #[derive(Debug, Clone, Copy)]
@@ -28,14 +26,6 @@ struct EmitterTriangle {
 #[derive(Debug, Default)]
 pub(super) struct EmitterTriangles {
     triangles: Vec<EmitterTriangle>,
-}
-
-/// A chunk of rays as lane arrays; lanes past the chunk's rays hold rays that hit nothing.
-struct RayLanes {
-    origin: [[f32; CHUNK]; 3],
-    direction: [[f32; CHUNK]; 3],
-    tnear: [f32; CHUNK],
-    tfar: [f32; CHUNK],
 }
 
 /// The closest triangle each lane's ray hit (its index as a float; −1 for none), t, u and v.
@@ -61,12 +51,7 @@ impl EmitterTriangles {
     /// rays at a time.
     #[inline(always)]
     pub(super) fn intersect<S: Simd>(&self, simd: S, rays: &[Ray], hits: &mut [Option<Hit>]) {
-        let mut lanes = RayLanes {
-            origin: [[0.0; CHUNK]; 3],
-            direction: [[0.0; CHUNK]; 3],
-            tnear: [f32::INFINITY; CHUNK],
-            tfar: [0.0; CHUNK],
-        };
+        let mut lanes = RayLanes::new();
         let mut found =
             HitLanes { triangle: [-1.0; CHUNK], t: [0.0; CHUNK], u: [0.0; CHUNK], v: [0.0; CHUNK] };
         for (chunk, chunk_hits) in rays.chunks(S::F32_LANES).zip(hits.chunks_mut(S::F32_LANES)) {
@@ -84,10 +69,10 @@ impl EmitterTriangles {
     #[inline(always)]
     fn intersect_lanes<S: Simd>(&self, simd: S, rays: &RayLanes, found: &mut HitLanes) {
         let zero = simd.splat_f32s(0.0);
-        let origin = load_v3(simd, &rays.origin);
-        let space = RaySpace::new(simd, load_v3(simd, &rays.direction));
-        let tnear = load(simd, &rays.tnear, 0);
-        let mut closest = load(simd, &rays.tfar, 0);
+        let origin = rays.origin(simd);
+        let space = RaySpace::new(simd, rays.direction(simd));
+        let tnear = rays.tnear(simd);
+        let mut closest = rays.tfar(simd);
         let (mut triangle, mut closest_u, mut closest_v) = (simd.splat_f32s(-1.0), zero, zero);
         for (index, shape) in self.triangles.iter().enumerate() {
             // No closures here: one would be compiled apart, for the baseline level alone.
@@ -189,23 +174,6 @@ impl<S: Simd> RaySpace<S> {
     }
 }
 
-impl RayLanes {
-    /// The rays of `chunk` into the first lanes; the rest find nothing (an empty interval).
-    #[inline(always)]
-    fn gather(&mut self, chunk: &[Ray]) {
-        for (lane, ray) in chunk.iter().enumerate() {
-            for axis in 0..3 {
-                self.origin[axis][lane] = ray.origin[axis];
-                self.direction[axis][lane] = ray.direction[axis];
-            }
-            (self.tnear[lane], self.tfar[lane]) = (ray.tnear, ray.tfar);
-        }
-        for lane in chunk.len()..CHUNK {
-            (self.tnear[lane], self.tfar[lane]) = (f32::INFINITY, 0.0);
-        }
-    }
-}
-
 impl HitLanes {
     #[inline(always)]
     fn hit(&self, triangles: &[EmitterTriangle], lane: usize) -> Option<Hit> {
@@ -220,9 +188,4 @@ impl HitLanes {
             instance: None,
         })
     }
-}
-
-#[inline(always)]
-fn load_v3<S: Simd>(simd: S, [x, y, z]: &[[f32; CHUNK]; 3]) -> V3<S::f32s> {
-    V3 { x: load(simd, x, 0), y: load(simd, y, 0), z: load(simd, z, 0) }
 }

@@ -4,6 +4,7 @@
 
 mod bvh;
 mod emitter_triangles;
+mod ray_lanes;
 mod scene_tracer;
 mod spheres;
 pub mod throughput;

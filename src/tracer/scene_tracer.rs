@@ -58,36 +58,40 @@ impl Tracer {
     /// The closest hit along the ray, if any.
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
         let mut hits = [self.scene.intersect(ray)];
-        closest_of_all(&self.spheres, std::slice::from_ref(ray), &mut hits, false);
+        closest_of_all(pulp::Scalar::new(), &self.spheres, std::slice::from_ref(ray), &mut hits, false);
         hits[0]
     }
 
     /// Whether anything lies along the ray segment.
     pub fn occluded(&self, ray: &Ray) -> bool {
-        self.spheres.iter().any(|set| set.blocks(ray)) || self.scene.occluded(ray)
+        let mut occluded = [self.scene.occluded(ray)];
+        block_all(pulp::Scalar::new(), &self.spheres, std::slice::from_ref(ray), &mut occluded);
+        occluded[0]
     }
 
     /// `intersect` for each ray, traced in packets (a batch of one ray alone).
     pub fn intersect_batch(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
         intersect_in(&self.scene, rays, hits, Coherence::Incoherent);
-        closest_of_all(&self.spheres, rays, hits, false);
+        closest_of_all(pulp::Scalar::new(), &self.spheres, rays, hits, false);
     }
 
     /// `intersect` for at most 16 neighbouring rays, traced together as one coherent packet
     /// (one ray alone).
-    pub fn intersect_run(&self, rays: &[Ray], hits: &mut [Option<Hit>]) {
+    #[inline(always)]
+    pub fn intersect_run<S: Simd>(&self, simd: S, rays: &[Ray], hits: &mut [Option<Hit>]) {
         assert!(rays.len() <= 16, "a run is one packet");
         intersect_in(&self.scene, rays, hits, Coherence::Coherent);
-        closest_of_all(&self.spheres, rays, hits, false);
+        closest_of_all(simd, &self.spheres, rays, hits, false);
     }
 
     /// `occluded` for each ray, traced in packets (a batch of one ray alone).
-    pub fn occluded_batch(&self, rays: &[Ray], occluded: &mut [bool]) {
+    #[inline(always)]
+    pub fn occluded_batch<S: Simd>(&self, simd: S, rays: &[Ray], occluded: &mut [bool]) {
         match rays {
             [ray] => occluded[0] = self.scene.occluded(ray),
             _ => self.scene.occluded_batch(rays, occluded, Coherence::Incoherent),
         }
-        block_all(&self.spheres, rays, occluded);
+        block_all(simd, &self.spheres, rays, occluded);
     }
 
     /// Whether the scene has emissive shapes for `intersect_emitters` to find.
@@ -123,7 +127,7 @@ impl Tracer {
             }
             EmitterMeshes::None => hits.fill(None),
         }
-        closest_of_all(&self.spheres, rays, hits, true);
+        closest_of_all(simd, &self.spheres, rays, hits, true);
     }
 
     pub fn memory(&self) -> BvhMemory {

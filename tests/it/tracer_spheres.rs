@@ -125,14 +125,14 @@ fn batches_and_runs_of_analytic_spheres_are_single_rays_exactly() {
     assert_eq!(batch, single);
     for (run, expected) in rays.chunks(16).zip(single.chunks(16)) {
         let mut hits = vec![None; run.len()];
-        tracer.intersect_run(run, &mut hits);
+        tracer.intersect_run(pulp::Scalar::new(), run, &mut hits);
         // A coherent packet may break a tie on the floor's shared edge another way; spheres never tie.
         for ((ray, hit), expected) in run.iter().zip(&hits).zip(expected) {
             assert_same_surface(ray, *hit, *expected, "run");
         }
     }
     let mut occluded = vec![false; rays.len()];
-    tracer.occluded_batch(&rays, &mut occluded);
+    tracer.occluded_batch(pulp::Scalar::new(), &rays, &mut occluded);
     assert_eq!(occluded, rays.iter().map(|ray| tracer.occluded(ray)).collect::<Vec<_>>());
     let mut emitters = vec![None; rays.len()];
     tracer.intersect_emitters_batch(pulp::Scalar::new(), &rays, &mut emitters);

@@ -42,7 +42,7 @@ impl Wave {
         self.hits.resize(self.camera_rays.len(), None);
         let run = super::WAVE_RUN as usize;
         for (packet, packet_hits) in self.camera_rays.chunks(run).zip(self.hits.chunks_mut(run)) {
-            scene.tracer.intersect_run(packet, packet_hits);
+            scene.tracer.intersect_run(simd, packet, packet_hits);
         }
         if let Some(mix) = &mut self.recorded {
             let kept_rays = self.camera_rays.iter().zip(&lanes.kept).filter(|(_, &kept)| kept);
@@ -150,7 +150,7 @@ impl Wave {
             }
         }
         self.aim_bsdf_rays(simd, techniques, rays);
-        self.trace_shadow_rays(techniques.scene, rays);
+        self.trace_shadow_rays(simd, techniques.scene, rays);
         self.results.clear();
         self.results.resize(self.points.len(), None);
         let (light_occluded, target_occluded) = self.occluded.split_at(self.light_samples.len());
@@ -192,13 +192,13 @@ impl Wave {
     }
 
     #[inline(always)]
-    fn trace_shadow_rays(&mut self, scene: &Scene, rays: &mut RayCounts) {
+    fn trace_shadow_rays<S: Simd>(&mut self, simd: S, scene: &Scene, rays: &mut RayCounts) {
         rays.shadow += self.shadow_rays.len() as u64;
         if let Some(mix) = &mut self.recorded {
             mix.shadow.extend_from_slice(&self.shadow_rays);
         }
         self.occluded.clear();
         self.occluded.resize(self.shadow_rays.len(), false);
-        scene.occluded_batch(&self.shadow_rays, &mut self.occluded);
+        scene.occluded_batch(simd, &self.shadow_rays, &mut self.occluded);
     }
 }
