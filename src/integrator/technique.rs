@@ -60,7 +60,7 @@ impl Techniques<'_> {
     /// What `light` (its pdf with the selection probability) adds at shading point `entry`,
     /// whose BSDF is `bsdf`, if nothing blocks its shadow ray.
     #[inline(always)]
-    pub fn pending_light(
+    fn pending_light(
         &self,
         points: &ShadingPoints,
         entry: usize,
